@@ -1,0 +1,17 @@
+#pragma once
+// Subcommand registration: each file adds its subcommands to the app and returns the action to
+// run once parsing succeeded.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace sv::cli {
+
+using Action = std::function<int()>;
+
+/// Registers `sim run` and `sim world`; sets *action when one of them is chosen.
+void AddSimCommands(CLI::App& app, Action* action);
+/// Registers `demo`.
+void AddDemoCommand(CLI::App& app, Action* action);
+
+}  // namespace sv::cli

@@ -1,0 +1,30 @@
+// sonarvision: one CLI with git-style subcommands. Thin: parse, call the library, print.
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.h"
+#include "sonarvision/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sonarvision: camera + sonar navigation and shape recognition for mobile robots"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "sonarvision 0.1.0");
+  sv::cli::Action action;
+  sv::cli::AddSimCommands(app, &action);
+  sv::cli::AddDemoCommand(app, &action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action ? action() : 0;
+  } catch (const sv::InputError& e) {
+    std::cerr << "sonarvision: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "sonarvision: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

@@ -1,0 +1,40 @@
+#pragma once
+// What `sim run` and `demo` share: run a controller in a world and write the outputs.
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace sv::cli {
+
+struct SimRunRequest {
+  std::string world = "builtin:corridor";
+  std::string controller = "wander";
+  double duration_s = 60.0;
+  std::uint64_t seed = 1;
+  std::filesystem::path out = "out";
+  int extra_robots = 0;
+  bool realtime = false;
+  double step_ms = 10.0;
+  bool progress = true;
+};
+
+/// Runs the request, writes DIR/trajectory.png, DIR/trajectory.svg and DIR/run.json, and returns
+/// the summary that run.json holds.
+nlohmann::json RunSimulation(const SimRunRequest& req);
+
+/// Prints a progress line on stderr when it is a terminal.
+class Progress {
+ public:
+  explicit Progress(std::string label, bool enabled);
+  void Update(double done, double total);
+  void Finish();
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool printed_ = false;
+};
+
+}  // namespace sv::cli

@@ -1,0 +1,178 @@
+// Simulator throughput: ray casts against the spatial index (vs a linear scan, the baseline, in
+// the same run) and closed-loop stepping of 1..1000 wandering robots in three worlds.
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <vector>
+
+#include "bench_worlds.h"
+#include "sonarvision/core/rng.h"
+#include "sonarvision/fusion/wander.h"
+#include "sonarvision/sim/segment_grid.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv::bench {
+namespace {
+
+std::vector<IndexedSegment> Segments(const World& w) {
+  std::vector<IndexedSegment> s;
+  for (const auto& x : w.walls) s.push_back({x.segment, x.appear_s});
+  return s;
+}
+
+struct Rays {
+  std::vector<Vec2> origins, dirs;
+};
+Rays RandomRays(int n, double size) {
+  Rng rng(99);
+  Rays r;
+  for (int i = 0; i < n; ++i) {
+    r.origins.push_back({rng.Uniform(1, size - 1), rng.Uniform(1, size - 1)});
+    r.dirs.push_back(UnitFromAngle(rng.Uniform(-kPi, kPi)));
+  }
+  return r;
+}
+
+// Ray casts of 5 m against N segments in 100 m x 100 m, through the uniform-grid index.
+void BM_SegmentGrid_Cast(benchmark::State& state) {
+  const World w = ClutterWorld(static_cast<int>(state.range(0)), 1);
+  const SegmentGrid grid(Segments(w));
+  const Rays rays = RandomRays(4096, 100);
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    const auto h = grid.Cast(rays.origins[i & 4095], rays.dirs[i & 4095], 5.0, 0.0);
+    hits += h.has_value();
+    ++i;
+  }
+  benchmark::DoNotOptimize(hits);
+  state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SegmentGrid_Cast)->Arg(100)->Arg(1000)->Arg(10000)->Arg(100000);
+
+// The baseline: the same rays tested against every segment.
+void BM_LinearScan_Cast(benchmark::State& state) {
+  const World w = ClutterWorld(static_cast<int>(state.range(0)), 1);
+  const auto segs = Segments(w);
+  const Rays rays = RandomRays(4096, 100);
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    double best = 5.0;
+    const Vec2 o = rays.origins[i & 4095], d = rays.dirs[i & 4095];
+    for (const auto& s : segs) {
+      const double t = RaySegment(o, d, s.segment);
+      if (t >= 0 && t < best) best = t;
+    }
+    sum += best;
+    ++i;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LinearScan_Cast)->Arg(100)->Arg(1000)->Arg(10000);
+
+// Ray casts in the occupancy-grid floor plan (140 m x 60 m at 2 cm).
+void BM_OccupancyGrid_Cast(benchmark::State& state) {
+  static const auto grid = HospitalGrid();
+  Rng rng(5);
+  std::vector<Vec2> o, d;
+  while (o.size() < 4096) {
+    const Vec2 p{rng.Uniform(1, 139), rng.Uniform(1, 59)};
+    const int ix = int(p.x / 0.02), iy = int(p.y / 0.02);
+    if (grid->Occupied(ix, iy)) continue;
+    o.push_back(p);
+    d.push_back(UnitFromAngle(rng.Uniform(-kPi, kPi)));
+  }
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    hits += grid->Cast(o[i & 4095], d[i & 4095], 5.0).has_value();
+    ++i;
+  }
+  benchmark::DoNotOptimize(hits);
+  state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OccupancyGrid_Cast);
+
+enum WorldKind { kOffice = 0, kClutter10k = 1, kHospital = 2 };
+const char* kWorldNames[] = {"office", "clutter10k", "hospital"};
+
+World MakeWorld(WorldKind k) {
+  switch (k) {
+    case kOffice:
+      return LoadWorld("builtin:office");
+    case kClutter10k:
+      return ClutterWorld(10000, 1);
+    case kHospital: {
+      World w;
+      w.name = "hospital";
+      w.size_m = {140, 60};
+      static const auto grid = HospitalGrid();
+      w.grid = grid;
+      return w;
+    }
+  }
+  return {};
+}
+
+// Closed loop: N robots with the wander controller (10 Hz), 10 ms steps, sonar with the 30 deg
+// cone sampled by `rays` rays and the incidence model on (rays = 1, model off: Stage-like).
+// One iteration = 1 s of simulated time.
+void BM_Sim_ClosedLoop(benchmark::State& state) {
+  const auto kind = static_cast<WorldKind>(state.range(0));
+  const int robots = static_cast<int>(state.range(1));
+  const bool stage_like = state.range(2) != 0;
+  SimConfig cfg;
+  cfg.track_clearance = false;
+  if (stage_like) {
+    cfg.sonar.rays = 1;
+    cfg.sonar.incidence_model = false;
+  }
+  World w = MakeWorld(kind);
+  w.robots.clear();
+  Simulator sim(w, cfg, 1);
+  PlaceRobots(sim, robots, 7);
+  if (sim.robot_count() < robots) {
+    state.SkipWithError("not enough free space for the robots");
+    return;
+  }
+  std::vector<std::unique_ptr<WanderController>> ctl;
+  for (int i = 0; i < robots; ++i) {
+    ctl.push_back(std::make_unique<WanderController>(WanderConfig{}, Rng(i + 1)));
+  }
+  std::vector<LatestRanges> latest(static_cast<std::size_t>(robots), LatestRanges(8));
+  const std::uint64_t rays0 = sim.rays_cast(), steps0 = sim.robot_steps();
+  double sim_s = 0;
+  for (auto _ : state) {
+    for (int step = 0; step < 100; ++step) {
+      if (step % 10 == 0) {
+        for (int i = 0; i < robots; ++i) {
+          for (const auto& r : sim.robot(i).TakeRanges()) latest[std::size_t(i)].Add(r);
+          SensorSnapshot snap{latest[std::size_t(i)].latest(), sim.robot(i).Odometry(), sim.now()};
+          sim.robot(i).Drive(ctl[std::size_t(i)]->Step(snap));
+        }
+      }
+      sim.Step();
+    }
+    sim_s += 1.0;
+  }
+  state.SetLabel(std::string(kWorldNames[kind]) +
+                 (stage_like ? " stage-like" : " cone5+incidence"));
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(double(sim.robot_steps() - steps0), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(double(sim.rays_cast() - rays0), benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["sim_MB"] = double(sim.MemoryBytes()) / 1e6;
+  state.counters["peak_rss_MB"] = double(PeakRssBytes()) / 1e6;
+}
+BENCHMARK(BM_Sim_ClosedLoop)
+    ->ArgsProduct({{kOffice}, {1, 10, 100}, {0}})
+    ->ArgsProduct({{kClutter10k, kHospital}, {1, 10, 100, 1000}, {0}})
+    ->ArgsProduct({{kHospital}, {1, 1000}, {1}})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace sv::bench
+
+BENCHMARK_MAIN();

@@ -1,0 +1,50 @@
+# Shared helpers: one library per module, one test binary per unit.
+
+set(SV_WARNINGS -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports std::string operator+ in its own headers (GCC bug 105329, a false positive).
+  list(APPEND SV_WARNINGS -Wno-restrict)
+endif()
+if(SONARVISION_WERROR)
+  list(APPEND SV_WARNINGS -Werror)
+endif()
+
+set(SV_SANITIZE_FLAGS "")
+if(SONARVISION_SANITIZE STREQUAL "address")
+  set(SV_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+elseif(SONARVISION_SANITIZE STREQUAL "thread")
+  set(SV_SANITIZE_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
+elseif(NOT SONARVISION_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "SONARVISION_SANITIZE must be '', 'address' or 'thread'")
+endif()
+
+function(sv_target_defaults target)
+  target_compile_options(${target} PRIVATE ${SV_WARNINGS} ${SV_SANITIZE_FLAGS})
+  target_link_options(${target} PRIVATE ${SV_SANITIZE_FLAGS})
+endfunction()
+
+# sv_add_library(<module> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+function(sv_add_library module)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target sonarvision_${module})
+  add_library(${target} STATIC ${ARG_SOURCES})
+  add_library(sonarvision::${module} ALIAS ${target})
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  sv_target_defaults(${target})
+endfunction()
+
+# sv_add_test(<module> <unit> [DEPS ...]) builds test/<unit>_test.cc of the module.
+function(sv_add_test module unit)
+  if(NOT SONARVISION_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  set(target ${module}_${unit}_test)
+  add_executable(${target} test/${unit}_test.cc)
+  target_link_libraries(${target} PRIVATE sonarvision::${module} ${ARG_DEPS} GTest::gtest_main)
+  sv_target_defaults(${target})
+  add_test(NAME ${target} COMMAND ${target})
+  set_tests_properties(${target} PROPERTIES LABELS "unit" TIMEOUT 300
+    ENVIRONMENT "SV_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endfunction()

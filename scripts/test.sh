@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The whole test suite: set up and build (warnings are errors), then
+#   1. the ASan+UBSan build of the unit tests,
+#   2. a short libFuzzer run of the world parser (clang),
+#   3. every test of the Release build under ctest: unit, end-to-end and the clang-format check.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SONARVISION_WERROR=ON bash scripts/setup.sh
+jobs=$(nproc)
+
+echo "== sanitizer build (ASan + UBSan)"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=address \
+  -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF -DSONARVISION_WERROR=ON >/dev/null
+cmake --build build-asan -j "$jobs"
+
+echo "== fuzz build (clang, libFuzzer)"
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DSONARVISION_FUZZ=ON -DSONARVISION_BUILD_TESTS=OFF -DSONARVISION_BUILD_APPS=OFF \
+  -DSONARVISION_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz
+corpus=$(mktemp -d)
+./build-fuzz/fuzz/world_parser_fuzz -max_total_time="${SV_FUZZ_SECONDS:-20}" -timeout=5 \
+  -rss_limit_mb=2048 -print_final_stats=1 "$corpus" fuzz/corpus/world 2>&1 | tail -n 3
+rm -rf "$corpus"
+
+echo "== unit tests under ASan + UBSan"
+ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan -L unit --output-on-failure -j "$jobs"
+
+echo "== all tests (Release)"
+ctest --test-dir build --output-on-failure -j "$jobs"

@@ -1,0 +1,5 @@
+sv_add_library(core SOURCES rng.cc atomic_file.cc geometry.cc)
+sv_add_test(core geometry)
+sv_add_test(core rng)
+sv_add_test(core atomic_file)
+sv_add_test(core time)

@@ -1,0 +1,69 @@
+#include "sonarvision/core/geometry.h"
+
+#include <gtest/gtest.h>
+
+namespace sv {
+namespace {
+
+TEST(Geometry, WrapAngleRange) {
+  EXPECT_NEAR(WrapAngle(3 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(WrapAngle(-3 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(WrapAngle(0.5), 0.5, 1e-15);
+  EXPECT_NEAR(WrapAngle(-0.5 - 4 * kPi), -0.5, 1e-12);
+}
+
+TEST(Geometry, AngleUnits) {
+  EXPECT_NEAR(Angle::Degrees(90).radians(), kPi / 2, 1e-15);
+  EXPECT_NEAR(Angle::Radians(kPi).degrees(), 180.0, 1e-12);
+}
+
+TEST(Geometry, PoseTransformRoundTrip) {
+  const Pose2 p{1.0, 2.0, 0.7};
+  const Vec2 local{0.3, -0.4};
+  const Vec2 back = p.InverseTransform(p.Transform(local));
+  EXPECT_NEAR(back.x, local.x, 1e-12);
+  EXPECT_NEAR(back.y, local.y, 1e-12);
+  const Vec2 fwd = Pose2{0, 0, kPi / 2}.Transform({1, 0});
+  EXPECT_NEAR(fwd.x, 0.0, 1e-12);
+  EXPECT_NEAR(fwd.y, 1.0, 1e-12);
+}
+
+TEST(Geometry, RaySegmentHitsAndMisses) {
+  const Segment wall{{2, -1}, {2, 1}};
+  EXPECT_NEAR(RaySegment({0, 0}, {1, 0}, wall), 2.0, 1e-12);
+  EXPECT_LT(RaySegment({0, 0}, {-1, 0}, wall), 0.0);  // behind
+  EXPECT_LT(RaySegment({0, 0}, {0, 1}, wall), 0.0);   // parallel
+  EXPECT_LT(RaySegment({0, 5}, {1, 0}, wall), 0.0);   // beyond the end
+}
+
+TEST(Geometry, SegmentIntersection) {
+  EXPECT_TRUE(SegmentsIntersect({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}}));
+  EXPECT_FALSE(SegmentsIntersect({{0, 0}, {1, 0}}, {{0, 1}, {1, 1}}));
+  EXPECT_TRUE(SegmentsIntersect({{0, 0}, {1, 0}}, {{1, 0}, {1, 1}}));  // touching
+  EXPECT_NEAR(DistanceSegmentSegment({{0, 0}, {1, 0}}, {{0, 1}, {1, 1}}), 1.0, 1e-12);
+}
+
+TEST(Geometry, OrientedBoxSegment) {
+  const OrientedBox box{{0, 0, kPi / 4}, 0.5, 0.25};
+  EXPECT_TRUE(box.Contains({0.3, 0.3}));
+  EXPECT_FALSE(box.Contains({0.3, -0.3}));
+  EXPECT_TRUE(box.IntersectsSegment({{-1, 0}, {1, 0}}));
+  EXPECT_FALSE(box.IntersectsSegment({{-1, 1}, {1, 1}}));
+  // A segment fully inside counts as intersecting.
+  EXPECT_TRUE(box.IntersectsSegment({{0.0, 0.0}, {0.1, 0.1}}));
+  const OrientedBox axis{{0, 0, 0}, 0.5, 0.25};
+  EXPECT_NEAR(axis.DistanceToSegment({{-1, 1}, {1, 1}}), 0.75, 1e-12);
+}
+
+TEST(Geometry, OrientedBoxOverlap) {
+  const OrientedBox a{{0, 0, 0}, 0.3, 0.25};
+  EXPECT_TRUE(a.Intersects({{0.5, 0, 0.3}, 0.3, 0.25}));
+  EXPECT_FALSE(a.Intersects({{1.0, 0, 0}, 0.3, 0.25}));
+  // Rotated by 45 degrees its corner reaches x = 0.7 - 0.424 < 0.3; unrotated it stops at 0.4.
+  EXPECT_TRUE(a.Intersects({{0.7, 0, kPi / 4}, 0.3, 0.3}));
+  EXPECT_FALSE(a.Intersects({{0.7, 0, 0}, 0.3, 0.3}));
+  EXPECT_FALSE(a.Intersects({{0.7, 0.8, kPi / 4}, 0.3, 0.3}));
+}
+
+}  // namespace
+}  // namespace sv

@@ -1,0 +1,156 @@
+#include "sonarvision/sim/builtin_worlds.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include "sonarvision/core/rng.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv {
+namespace {
+
+// A 2 m x 20 m corridor with a 0.9 m door in its upper wall at x = 14 m leading into a room,
+// and the two-circle landmark on the corridor face beside the door.
+constexpr const char* kCorridorBase = R"(name: corridor
+size: [20, 6]
+walls:
+  - {from: [0, 0], to: [20, 0], height: 2.0, color: beige}
+  - {from: [0, 2], to: [20, 2], height: 2.0, color: beige}
+  - {from: [0, 0], to: [0, 2], height: 2.0, color: cream}
+  - {from: [20, 0], to: [20, 2], height: 2.0, color: cream}
+  - {from: [12, 2], to: [12, 6], height: 2.0, color: cream}
+  - {from: [12, 6], to: [16, 6], height: 2.0, color: cream}
+  - {from: [16, 6], to: [16, 2], height: 2.0, color: cream}
+doors:
+  - {at: [14, 2], width: 0.9}
+robots:
+  - {name: r0, model: p3at, pose: [1.0, 1.0, 0]}
+)";
+
+constexpr const char* kCorridorLandmark = R"(landmarks:
+  - {at: [15.0, 2.0], facing_deg: -90, radius: 0.1, spacing: 0.3, height: 1.0, color: blue}
+)";
+
+// An office floor: a corridor with four rooms on each side, doors, clutter and a landmark.
+std::string OfficeYaml() {
+  std::ostringstream y;
+  y << "name: office\nsize: [24, 14]\nwalls:\n";
+  y << "  - {from: [0, 0], to: [24, 0], color: cream}\n";
+  y << "  - {from: [0, 14], to: [24, 14], color: cream}\n";
+  y << "  - {from: [0, 0], to: [0, 14], color: cream}\n";
+  y << "  - {from: [24, 0], to: [24, 14], color: cream}\n";
+  y << "  - {from: [0, 6], to: [24, 6], color: beige}\n";
+  y << "  - {from: [0, 8], to: [24, 8], color: beige}\n";
+  for (int k = 1; k < 4; ++k) {
+    y << "  - {from: [" << 6 * k << ", 0], to: [" << 6 * k << ", 6], color: cream}\n";
+    y << "  - {from: [" << 6 * k << ", 8], to: [" << 6 * k << ", 14], color: cream}\n";
+  }
+  y << "doors:\n";
+  for (int k = 0; k < 4; ++k) {
+    y << "  - {at: [" << 6 * k + 3 << ", 6], width: 0.9}\n";
+    y << "  - {at: [" << 6 * k + 3 << ", 8], width: 1.0}\n";
+  }
+  y << "boxes:\n";
+  const double clutter[][5] = {{1.5, 2.0, 0.8, 0.6, 20},  {4.5, 4.0, 0.5, 0.5, 0},
+                               {9.0, 1.5, 1.2, 0.6, 0},   {14.5, 3.5, 0.6, 0.6, 45},
+                               {20.0, 2.0, 0.8, 0.8, 10}, {2.0, 12.0, 1.0, 0.5, 0},
+                               {8.5, 11.0, 0.6, 0.6, 30}, {15.0, 12.5, 1.5, 0.6, 0},
+                               {21.5, 10.0, 0.7, 0.7, 0}, {11.0, 6.6, 0.4, 0.4, 0}};
+  for (const auto& c : clutter) {
+    y << "  - {center: [" << c[0] << ", " << c[1] << "], size: [" << c[2] << ", " << c[3]
+      << "], heading_deg: " << c[4] << ", height: 0.7, color: brown}\n";
+  }
+  y << "landmarks:\n";
+  y << "  - {at: [16.0, 8.0], facing_deg: -90, radius: 0.1, spacing: 0.3, height: 1.0}\n";
+  y << "robots:\n  - {name: r0, model: p3at, pose: [1.0, 7.0, 0]}\n";
+  return y.str();
+}
+
+std::string Fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string BuiltinWorldYaml(const std::string& name) {
+  if (name == "corridor") return std::string(kCorridorBase) + kCorridorLandmark;
+  if (name == "corridor-plain") {
+    std::string y = kCorridorBase;
+    y.replace(0, std::string("name: corridor").size(), "name: corridor-plain");
+    return y;
+  }
+  if (name == "office") return OfficeYaml();
+  return "";
+}
+
+std::vector<std::string> BuiltinWorldNames() { return {"corridor", "corridor-plain", "office"}; }
+
+std::string RandomWorldYaml(std::uint64_t seed) {
+  Rng rng(seed);
+  const double length = 20.0;
+  const double width = rng.Uniform(1.6, 3.0);
+  const bool door_top = rng.Bernoulli(0.5);
+  const double door_x = rng.Uniform(7.0, 16.0);
+  const double door_w = rng.Uniform(0.6, 1.2);
+  const bool landmark = rng.Bernoulli(0.6);
+  const double wall_y = door_top ? width : 0.0;
+  const double room_far = door_top ? width + 3.0 : -3.0;
+
+  std::ostringstream y;
+  y << "# random world, seed " << seed << "\n";
+  y << "name: random-" << seed << "\n";
+  // Shift everything up so coordinates stay positive when the room is below the corridor.
+  const double oy = door_top ? 0.0 : 3.0;
+  auto P = [&](double x, double yy) { return "[" + Fmt(x) + ", " + Fmt(yy + oy) + "]"; };
+  y << "size: [" << Fmt(length) << ", " << Fmt(width + 3.0) << "]\n";
+  y << "walls:\n";
+  y << "  - {from: " << P(0, 0) << ", to: " << P(length, 0) << ", color: beige}\n";
+  y << "  - {from: " << P(0, width) << ", to: " << P(length, width) << ", color: beige}\n";
+  y << "  - {from: " << P(0, 0) << ", to: " << P(0, width) << ", color: cream}\n";
+  y << "  - {from: " << P(length, 0) << ", to: " << P(length, width) << ", color: cream}\n";
+  const double rx0 = door_x - 2.0, rx1 = door_x + 2.0;
+  y << "  - {from: " << P(rx0, wall_y) << ", to: " << P(rx0, room_far) << ", color: cream}\n";
+  y << "  - {from: " << P(rx0, room_far) << ", to: " << P(rx1, room_far) << ", color: cream}\n";
+  y << "  - {from: " << P(rx1, room_far) << ", to: " << P(rx1, wall_y) << ", color: cream}\n";
+  y << "doors:\n  - {at: " << P(door_x, wall_y) << ", width: " << Fmt(door_w) << "}\n";
+  if (landmark) {
+    const double side = rng.Bernoulli(0.5) ? 1.0 : -1.0;
+    const double lx = door_x + side * (door_w / 2 + 0.45);
+    y << "landmarks:\n  - {at: " << P(lx, wall_y) << ", facing_deg: " << (door_top ? -90 : 90)
+      << ", radius: 0.1, spacing: 0.3, height: 1.0}\n";
+  }
+  const int obstacles = static_cast<int>(rng.UniformInt(3));
+  std::vector<double> xs;
+  std::ostringstream boxes;
+  int placed = 0;
+  for (int k = 0; k < obstacles; ++k) {
+    const double l = rng.Uniform(0.3, 0.6), wd = rng.Uniform(0.3, 0.6);
+    const double x = rng.Uniform(3.5, length - 1.5);
+    // Keep clear of the door and of other boxes; leave a passage of at least 0.9 m.
+    if (std::abs(x - door_x) < 1.8) continue;
+    if (std::any_of(xs.begin(), xs.end(), [&](double o) { return std::abs(o - x) < 2.0; }))
+      continue;
+    const double passage = width - wd;
+    if (passage < 0.9 + 0.05) continue;
+    const bool near_bottom = rng.Bernoulli(0.5);
+    const double free_side = passage - 0.9;
+    const double offset = rng.Uniform(0.0, std::min(free_side, width / 2));
+    const double cy = near_bottom ? wd / 2 + offset * 0.5 : width - wd / 2 - offset * 0.5;
+    const bool sudden = rng.Bernoulli(0.3);
+    boxes << "  - {center: " << P(x, cy) << ", size: [" << Fmt(l) << ", " << Fmt(wd)
+          << "], height: 0.6, color: brown";
+    if (sudden) boxes << ", appear_at_s: " << Fmt(rng.Uniform(2.0, 12.0));
+    boxes << "}\n";
+    xs.push_back(x);
+    ++placed;
+  }
+  if (placed > 0) y << "boxes:\n" << boxes.str();
+  y << "robots:\n  - {name: r0, model: p3at, pose: [1.000, " << Fmt(width / 2 + oy) << ", 0]}\n";
+  return y.str();
+}
+
+}  // namespace sv

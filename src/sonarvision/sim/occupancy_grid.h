@@ -1,0 +1,72 @@
+#pragma once
+// An occupancy-grid floor plan (e.g. a ROS map_server map), stored as one bit per cell with an
+// 8x8-cell block summary so rays skip empty space. A 140 m x 60 m plan at 2 cm is 21 M cells:
+// 2.6 MB of bits.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "sonarvision/core/geometry.h"
+
+namespace sv {
+
+/// Where a ray met a surface: distance (m) and the surface normal (unit, facing the ray).
+struct SurfaceHit {
+  double distance_m = 0.0;
+  Vec2 normal;
+};
+
+class OccupancyGrid {
+ public:
+  /// width x height cells of `resolution_m`; cell (0,0) has its lower-left corner at origin.
+  OccupancyGrid(int width, int height, double resolution_m, Vec2 origin_m);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double resolution_m() const { return resolution_m_; }
+  Vec2 origin_m() const { return origin_m_; }
+  Vec2 extent_m() const { return {width_ * resolution_m_, height_ * resolution_m_}; }
+
+  void Set(int ix, int iy, bool occupied);
+  /// Out-of-map cells are free (rays leave the map and see nothing).
+  bool Occupied(int ix, int iy) const {
+    if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) return false;
+    const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) +
+                          static_cast<std::size_t>(ix);
+    return (bits_[i >> 6] >> (i & 63)) & 1u;
+  }
+  std::size_t OccupiedCount() const;
+
+  /// First occupied cell along the ray (unit `dir`) within max_range_m, with a normal estimated
+  /// from the occupancy around the hit cell.
+  std::optional<SurfaceHit> Cast(Vec2 origin, Vec2 dir, double max_range_m) const;
+  /// True if any occupied cell (as a solid square) overlaps the box.
+  bool Collides(const OrientedBox& box) const;
+  /// Distance from the box to the nearest occupied cell, searched up to `radius_m` (returns
+  /// radius_m if none is nearer).
+  double Clearance(const OrientedBox& box, double radius_m) const;
+  std::size_t MemoryBytes() const;
+
+ private:
+  static constexpr int kBlockShift = 3;  // 8x8-cell blocks
+  bool BlockOccupied(int bx, int by) const {
+    return block_count_[static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_x_) +
+                        static_cast<std::size_t>(bx)] != 0;
+  }
+  Vec2 EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
+
+  int width_, height_;
+  double resolution_m_;
+  Vec2 origin_m_;
+  int blocks_x_, blocks_y_;
+  std::vector<std::uint64_t> bits_;
+  std::vector<std::uint16_t> block_count_;
+};
+
+/// Loads a ROS map_server map: a YAML file naming a PGM/PNG image, with resolution, origin,
+/// negate, occupied_thresh, free_thresh and mode. Throws InputError naming file:line.
+OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path);
+
+}  // namespace sv

@@ -1,0 +1,213 @@
+#include "sonarvision/sim/segment_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sv {
+
+SegmentGrid::SegmentGrid(std::vector<IndexedSegment> segments, double cell_m)
+    : segments_(std::move(segments)) {
+  Vec2 lo{0, 0}, hi{1, 1};
+  if (!segments_.empty()) {
+    lo = hi = segments_[0].segment.a;
+    for (const auto& s : segments_) {
+      for (Vec2 p : {s.segment.a, s.segment.b}) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+      }
+    }
+  }
+  lo = lo - Vec2{0.5, 0.5};
+  hi = hi + Vec2{0.5, 0.5};
+  const Vec2 ext = hi - lo;
+  if (cell_m <= 0.0) {
+    const double area = ext.x * ext.y;
+    cell_m = std::clamp(std::sqrt(area / std::max<std::size_t>(1, segments_.size())), 0.25, 4.0);
+  }
+  // Keep the cell count bounded (hostile or huge worlds).
+  while ((ext.x / cell_m) * (ext.y / cell_m) > 4e6) cell_m *= 2.0;
+  cell_m_ = cell_m;
+  lo_ = lo;
+  nx_ = std::max(1, static_cast<int>(std::ceil(ext.x / cell_m_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(ext.y / cell_m_)));
+
+  // Two passes: count, then fill (CSR).
+  const std::size_t ncell = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  std::vector<std::uint32_t> count(ncell + 1, 0);
+  auto visit = [&](auto&& emit) {
+    for (std::uint32_t i = 0; i < segments_.size(); ++i) {
+      const Segment& s = segments_[i].segment;
+      const int x0 = std::clamp(int((std::min(s.a.x, s.b.x) - lo_.x) / cell_m_), 0, nx_ - 1);
+      const int x1 = std::clamp(int((std::max(s.a.x, s.b.x) - lo_.x) / cell_m_), 0, nx_ - 1);
+      const int y0 = std::clamp(int((std::min(s.a.y, s.b.y) - lo_.y) / cell_m_), 0, ny_ - 1);
+      const int y1 = std::clamp(int((std::max(s.a.y, s.b.y) - lo_.y) / cell_m_), 0, ny_ - 1);
+      const double h = cell_m_ / 2 + 1e-6;
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          const OrientedBox cell{
+              {lo_.x + (x + 0.5) * cell_m_, lo_.y + (y + 0.5) * cell_m_, 0.0}, h, h};
+          if (x0 == x1 || y0 == y1 || cell.IntersectsSegment(s)) {
+            emit(static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
+                     static_cast<std::size_t>(x),
+                 i);
+          }
+        }
+      }
+    }
+  };
+  visit([&](std::size_t c, std::uint32_t) { ++count[c + 1]; });
+  for (std::size_t c = 0; c < ncell; ++c) count[c + 1] += count[c];
+  cell_start_ = count;
+  cell_items_.resize(cell_start_.back());
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  visit([&](std::size_t c, std::uint32_t i) { cell_items_[fill[c]++] = i; });
+  stamp_.assign(segments_.size(), 0);
+}
+
+std::size_t SegmentGrid::MemoryBytes() const {
+  return segments_.capacity() * sizeof(IndexedSegment) +
+         cell_start_.capacity() * sizeof(std::uint32_t) +
+         cell_items_.capacity() * sizeof(std::uint32_t) + stamp_.capacity() * sizeof(std::uint32_t);
+}
+
+std::optional<SurfaceHit> SegmentGrid::Cast(Vec2 origin, Vec2 dir, double max_range_m,
+                                            double now_s) const {
+  const double inv = 1.0 / cell_m_;
+  const double gx = (origin.x - lo_.x) * inv, gy = (origin.y - lo_.y) * inv;
+  double t_enter = 0.0, t_exit = max_range_m * inv;
+  const double o[2] = {gx, gy}, d[2] = {dir.x, dir.y}, hi[2] = {double(nx_), double(ny_)};
+  for (int a = 0; a < 2; ++a) {
+    if (d[a] == 0.0) {
+      if (o[a] < 0.0 || o[a] >= hi[a]) return std::nullopt;
+    } else {
+      double t0 = -o[a] / d[a], t1 = (hi[a] - o[a]) / d[a];
+      if (t0 > t1) std::swap(t0, t1);
+      t_enter = std::max(t_enter, t0);
+      t_exit = std::min(t_exit, t1);
+    }
+  }
+  if (t_enter > t_exit) return std::nullopt;
+  const double inf = std::numeric_limits<double>::infinity();
+  int ix = std::clamp(int(std::floor(gx + dir.x * t_enter)), 0, nx_ - 1);
+  int iy = std::clamp(int(std::floor(gy + dir.y * t_enter)), 0, ny_ - 1);
+  const int sx = dir.x > 0 ? 1 : -1, sy = dir.y > 0 ? 1 : -1;
+  const double tdx = dir.x != 0.0 ? std::abs(inv / dir.x) * cell_m_ : inf;
+  const double tdy = dir.y != 0.0 ? std::abs(inv / dir.y) * cell_m_ : inf;
+  double tmx = dir.x != 0.0 ? ((sx > 0 ? ix + 1 - gx : ix - gx) / dir.x) : inf;
+  double tmy = dir.y != 0.0 ? ((sy > 0 ? iy + 1 - gy : iy - gy) / dir.y) : inf;
+
+  double best = max_range_m;
+  int best_i = -1;
+  for (;;) {
+    const std::size_t c =
+        static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
+    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const std::uint32_t i = cell_items_[k];
+      const IndexedSegment& s = segments_[i];
+      if (s.appear_s > now_s) continue;
+      const double t = RaySegment(origin, dir, s.segment);
+      if (t >= 0.0 && t < best) {
+        best = t;
+        best_i = static_cast<int>(i);
+      }
+    }
+    const double t_next = std::min(tmx, tmy);  // in cell units
+    if (best_i >= 0 && best * inv <= t_next) break;
+    if (t_next > t_exit) break;
+    if (tmx < tmy) {
+      ix += sx;
+      tmx += tdx;
+      if (ix < 0 || ix >= nx_) break;
+    } else {
+      iy += sy;
+      tmy += tdy;
+      if (iy < 0 || iy >= ny_) break;
+    }
+  }
+  if (best_i < 0) return std::nullopt;
+  const Segment& s = segments_[static_cast<std::size_t>(best_i)].segment;
+  const Vec2 e = s.b - s.a;
+  Vec2 n = Vec2{-e.y, e.x} * (1.0 / e.Norm());
+  if (Dot(n, dir) > 0.0) n = -n;
+  return SurfaceHit{best, n};
+}
+
+template <typename F>
+void SegmentGrid::ForEachInRect(Vec2 lo, Vec2 hi, F&& f) const {
+  const int x0 = std::clamp(int(std::floor((lo.x - lo_.x) / cell_m_)), 0, nx_ - 1);
+  const int x1 = std::clamp(int(std::floor((hi.x - lo_.x) / cell_m_)), 0, nx_ - 1);
+  const int y0 = std::clamp(int(std::floor((lo.y - lo_.y) / cell_m_)), 0, ny_ - 1);
+  const int y1 = std::clamp(int(std::floor((hi.y - lo_.y) / cell_m_)), 0, ny_ - 1);
+  if (++epoch_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const std::size_t c =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const std::uint32_t i = cell_items_[k];
+        if (stamp_[i] == epoch_) continue;
+        stamp_[i] = epoch_;
+        if (f(segments_[i])) return;
+      }
+    }
+  }
+}
+
+bool SegmentGrid::Collides(const OrientedBox& box, double now_s) const {
+  const double r = box.BoundingRadius();
+  const Vec2 c = box.pose.position();
+  bool hit = false;
+  ForEachInRect(c - Vec2{r, r}, c + Vec2{r, r}, [&](const IndexedSegment& s) {
+    if (s.appear_s <= now_s && box.IntersectsSegment(s.segment)) hit = true;
+    return hit;
+  });
+  return hit;
+}
+
+double SegmentGrid::Clearance(const OrientedBox& box, double radius_m, double now_s) const {
+  const double r = box.BoundingRadius() + radius_m;
+  const Vec2 c = box.pose.position();
+  double best = radius_m;
+  ForEachInRect(c - Vec2{r, r}, c + Vec2{r, r}, [&](const IndexedSegment& s) {
+    if (s.appear_s <= now_s) best = std::min(best, box.DistanceToSegment(s.segment));
+    return best == 0.0;
+  });
+  return best;
+}
+
+std::optional<SurfaceHit> RayBox(Vec2 origin, Vec2 dir, const OrientedBox& box,
+                                 double max_range_m) {
+  const Vec2 o = box.pose.InverseTransform(origin);
+  const Vec2 d = Rotate(dir, -box.pose.heading_rad);
+  double t0 = 0.0, t1 = max_range_m;
+  int axis0 = -1;
+  double sign0 = 0.0;
+  const double oo[2] = {o.x, o.y}, dd[2] = {d.x, d.y}, h[2] = {box.half_length_m, box.half_width_m};
+  for (int a = 0; a < 2; ++a) {
+    if (dd[a] == 0.0) {
+      if (std::abs(oo[a]) > h[a]) return std::nullopt;
+      continue;
+    }
+    double ta = (-h[a] - oo[a]) / dd[a], tb = (h[a] - oo[a]) / dd[a];
+    double s = -1.0;  // entering through the -h face
+    if (ta > tb) {
+      std::swap(ta, tb);
+      s = 1.0;
+    }
+    if (ta > t0) {
+      t0 = ta;
+      axis0 = a;
+      sign0 = s;
+    }
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return std::nullopt;
+  }
+  if (axis0 < 0) return std::nullopt;  // origin inside
+  const Vec2 local_n = axis0 == 0 ? Vec2{sign0, 0.0} : Vec2{0.0, sign0};
+  return SurfaceHit{t0, Rotate(local_n, box.pose.heading_rad)};
+}
+
+}  // namespace sv

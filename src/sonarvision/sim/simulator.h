@@ -1,0 +1,114 @@
+#pragma once
+// The 2D simulator: Pioneer 3-AT robots with their front sonar rings in a World, stepped in
+// virtual time. Deterministic: the same world, config and seed give the same run, bit for bit.
+//
+// @code
+//   Simulator sim(LoadWorld("builtin:corridor"), SimConfig{}, /*seed=*/1);
+//   sim.robot(0).Drive({0.3, 0.0});
+//   for (int i = 0; i < 100; ++i) sim.Step();    // 1 s of virtual time at the default 10 ms
+//   auto readings = sim.robot(0).TakeRanges();  // sonar fired meanwhile, oldest first
+// @endcode
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "sonarvision/core/rng.h"
+#include "sonarvision/core/time.h"
+#include "sonarvision/robot/robot.h"
+#include "sonarvision/sim/kinematics.h"
+#include "sonarvision/sim/segment_grid.h"
+#include "sonarvision/sim/sonar_model.h"
+#include "sonarvision/sim/world.h"
+
+namespace sv {
+
+struct OdometryNoise {
+  double forward_frac_sigma = 0.0;  ///< multiplicative noise on the forward speed
+  double turn_frac_sigma = 0.0;     ///< multiplicative noise on the turn rate
+  double turn_bias_radps = 0.0;     ///< constant gyro-like drift
+};
+
+struct SimConfig {
+  Duration step = std::chrono::milliseconds(10);
+  SonarModelConfig sonar;
+  DriveLimits limits;
+  OdometryNoise odometry;
+  bool track_clearance = true;      ///< compute each robot's minimum clearance every step
+  double clearance_radius_m = 2.0;  ///< clearances beyond this read as this
+  void Validate() const;
+};
+
+/// Ground truth of one simulated robot.
+struct RobotTruth {
+  std::string name;
+  Pose2 pose;
+  DriveState drive;
+  bool stalled = false;
+  bool in_contact = false;
+  int collisions = 0;
+  double distance_m = 0.0;
+  double min_clearance_m = 0.0;
+};
+
+class Simulator {
+ public:
+  Simulator(World world, SimConfig config, std::uint64_t seed);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// Adds a robot; throws InputError if its start overlaps anything.
+  int AddRobot(const RobotSpec& spec);
+  int robot_count() const { return static_cast<int>(robots_.size()); }
+  RobotInterface& robot(int i);
+  const RobotTruth& truth(int i) const;
+  /// The last firing of transducer k of robot i, with ground truth (for pictures and tests).
+  const std::optional<SonarMeasurement>& last_sonar(int i, int k) const;
+
+  /// Advances virtual time by one step: motion with collisions, then the sonars due.
+  void Step();
+  TimePoint now() const { return clock_.Now(); }
+  const Clock& clock() const { return clock_; }
+  const World& world() const { return world_; }
+  const SimConfig& config() const { return config_; }
+  const std::vector<TransducerPose>& transducers() const { return transducers_; }
+
+  /// Nearest surface along a ray (walls, present boxes, map, robots other than ignore_robot).
+  std::optional<SurfaceHit> CastRay(Vec2 origin, Vec2 dir, double max_m, int ignore_robot) const;
+  bool Collides(const OrientedBox& box, int ignore_robot) const;
+  /// Distance to the nearest obstacle, searched up to radius_m (returns radius_m if none).
+  double Clearance(const OrientedBox& box, int ignore_robot, double radius_m) const;
+  OrientedBox Footprint(const Pose2& pose) const;
+
+  std::uint64_t rays_cast() const { return rays_cast_; }
+  std::uint64_t robot_steps() const { return robot_steps_; }
+  std::size_t MemoryBytes() const;
+
+ private:
+  class Robot;
+  void RebuildRobotIndex();
+  template <typename F>
+  void ForRobotsNear(Vec2 lo, Vec2 hi, int ignore, F&& f) const;
+  void MoveRobot(Robot& r, double dt);
+  void FireSonars(Robot& r);
+
+  World world_;
+  SimConfig config_;
+  std::uint64_t seed_;
+  SimulatedClock clock_;
+  SonarModel sonar_;
+  std::vector<TransducerPose> transducers_;
+  std::unique_ptr<SegmentGrid> walls_;
+  std::vector<std::unique_ptr<Robot>> robots_;
+  // Robot index: a uniform grid rebuilt every step (CSR).
+  double robot_cell_m_ = 2.0;
+  Vec2 robot_lo_;
+  int robot_nx_ = 1, robot_ny_ = 1;
+  std::vector<std::uint32_t> robot_cell_start_, robot_cell_items_;
+  mutable std::uint64_t rays_cast_ = 0;
+  std::uint64_t robot_steps_ = 0;
+};
+
+}  // namespace sv

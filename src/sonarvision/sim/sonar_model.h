@@ -1,0 +1,113 @@
+#pragma once
+// A Pioneer-class ultrasonic range sensor model: a cone sampled by several rays, a specular
+// (incidence-angle) no-echo rule, random dropouts, Gaussian range noise and rare false short
+// echoes. Defaults and their sources are listed in docs/sonar-model.md.
+
+#include <functional>
+#include <optional>
+
+#include "sonarvision/core/geometry.h"
+#include "sonarvision/core/rng.h"
+#include "sonarvision/core/time.h"
+#include "sonarvision/sim/occupancy_grid.h"
+
+namespace sv {
+
+struct SonarModelConfig {
+  double min_range_m = 0.1;         ///< MobileSim / Stage
+  double max_range_m = 5.0;         ///< ArSonarDevice max range; also the no-echo value
+  Angle cone = Angle::Degrees(30);  ///< full beam width (Stage, ARNL SonarAperture)
+  int rays = 5;                     ///< rays sampling the cone
+  /// Beyond this incidence angle the reflection is specular and no echo returns
+  /// (ARNL SonarIncidenceLimit 15 deg, Webots 22.5 deg).
+  Angle critical_incidence = Angle::Degrees(20);
+  /// Width of the transition around the critical angle (logistic scale); 0 = a hard step.
+  Angle incidence_softness = Angle::Degrees(1);
+  bool incidence_model = true;  ///< off: every hit echoes (as Stage)
+  double dropout_prob = 0.02;   ///< random missed echo per reading (reads max range)
+  double noise_sigma_m = 0.03;  ///< Gaussian range noise (ARNL SonarSigma 30 mm)
+  /// False short echoes: probability 1 - exp(-rate * r) of a spurious reading uniform in
+  /// [min, r] before the true range r (ARNL SonarLambdaF 2e-5 /mm = 0.02 /m).
+  double false_echo_rate_per_m = 0.02;
+  Duration firing_interval = std::chrono::milliseconds(40);  ///< one transducer after another
+
+  void Validate() const;
+};
+
+/// The geometric part: what a ray meets. Implemented by the simulator's scene.
+using RayCaster = std::function<std::optional<SurfaceHit>(Vec2 origin, Vec2 dir, double max_m)>;
+
+/// Result of one firing, with the ground truth for tests and metrics.
+struct SonarMeasurement {
+  double range_m = 0.0;
+  bool echo = false;
+  double true_range_m = 0.0;  ///< nearest echoing surface in the cone (max if none)
+  enum class Cause { kEcho, kNoSurface, kSpecular, kDropout, kFalseEcho } cause = Cause::kEcho;
+};
+
+class SonarModel {
+ public:
+  explicit SonarModel(SonarModelConfig config);
+  const SonarModelConfig& config() const { return config_; }
+
+  /// Fires one transducer at `pose` (world frame) through `cast`, using `rng` for every random
+  /// choice.
+  template <typename Cast>
+  SonarMeasurement Fire(const Pose2& pose, Cast&& cast, Rng& rng) const;
+
+  /// Probability that a surface seen at `incidence_rad` returns an echo.
+  double EchoProbability(double incidence_rad) const;
+
+ private:
+  SonarModelConfig config_;
+};
+
+template <typename Cast>
+SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, Rng& rng) const {
+  const SonarModelConfig& c = config_;
+  const Vec2 origin = pose.position();
+  double best = c.max_range_m;
+  bool any_surface = false, any_echo = false;
+  const int n = c.rays;
+  for (int i = 0; i < n; ++i) {
+    const double off = n == 1 ? 0.0 : c.cone.radians() * (double(i) / (n - 1) - 0.5);
+    const Vec2 dir = UnitFromAngle(pose.heading_rad + off);
+    const std::optional<SurfaceHit> hit = cast(origin, dir, c.max_range_m);
+    if (!hit) continue;
+    any_surface = true;
+    if (c.incidence_model) {
+      const double cosang = std::min(1.0, std::abs(Dot(dir, hit->normal)));
+      const double incidence = std::acos(cosang);
+      const double p = EchoProbability(incidence);
+      if (p < 1.0 && !(p > 0.0 && rng.Uniform() < p)) continue;
+    }
+    any_echo = true;
+    best = std::min(best, hit->distance_m);
+  }
+  SonarMeasurement m;
+  m.true_range_m = any_echo ? std::max(best, c.min_range_m) : c.max_range_m;
+  m.echo = any_echo;
+  m.cause = any_echo ? SonarMeasurement::Cause::kEcho
+                     : (any_surface ? SonarMeasurement::Cause::kSpecular
+                                    : SonarMeasurement::Cause::kNoSurface);
+  m.range_m = m.true_range_m;
+  if (m.echo && rng.Bernoulli(c.dropout_prob)) {
+    m.echo = false;
+    m.range_m = c.max_range_m;
+    m.cause = SonarMeasurement::Cause::kDropout;
+  }
+  if (m.echo)
+    m.range_m =
+        std::clamp(m.range_m + rng.Normal(0.0, c.noise_sigma_m), c.min_range_m, c.max_range_m);
+  // A false short echo can arrive before the true one (or instead of none).
+  const double span = m.echo ? m.range_m : c.max_range_m;
+  if (c.false_echo_rate_per_m > 0.0 &&
+      rng.Uniform() < 1.0 - std::exp(-c.false_echo_rate_per_m * span)) {
+    m.range_m = rng.Uniform(c.min_range_m, span);
+    m.echo = true;
+    m.cause = SonarMeasurement::Cause::kFalseEcho;
+  }
+  return m;
+}
+
+}  // namespace sv

@@ -1,0 +1,3 @@
+sv_add_library(sonar SOURCES ring.cc filter.cc PUBLIC_DEPS sonarvision::robot sonarvision::core)
+sv_add_test(sonar ring)
+sv_add_test(sonar filter)

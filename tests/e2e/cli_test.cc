@@ -1,0 +1,141 @@
+// Runs the real CLI binary and checks what a user sees: files, JSON keys, errors, exit codes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result RunCli(const std::string& args) {
+  const std::string cmd = std::string(SV_CLI) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sv_e2e_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+nlohmann::json WithoutWallKeys(nlohmann::json j) {
+  for (auto it = j.begin(); it != j.end();) {
+    it = it.key().find("wall") != std::string::npos ? j.erase(it) : std::next(it);
+  }
+  return j;
+}
+
+TEST(Cli, HelpEverywhere) {
+  for (const char* sub : {"", "sim", "sim run", "sim world", "demo"}) {
+    const Result r = RunCli(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+  }
+}
+
+TEST(Cli, SimRunWritesPicturesAndJsonForEveryBuiltinWorld) {
+  for (const std::string world :
+       {"builtin:corridor", "builtin:corridor-plain", "builtin:office", "random:3"}) {
+    const fs::path out = TempDir("run_" + world.substr(world.find(':') + 1));
+    const Result r =
+        RunCli("sim run --world " + world + " --controller wander --duration 20 --seed 1 --out " +
+               out.string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    for (const char* key :
+         {"distance_m", "collisions", "min_clearance_m", "sim_time_s", "wall_time_s"}) {
+      EXPECT_TRUE(j.contains(key)) << key;
+    }
+    EXPECT_DOUBLE_EQ(j["sim_time_s"].get<double>(), 20.0);
+    EXPECT_GT(j["distance_m"].get<double>(), 1.0) << world;
+    EXPECT_EQ(Slurp(out / "run.json"), j.dump(2) + "\n");
+    EXPECT_EQ(Slurp(out / "trajectory.png").substr(1, 3), "PNG");
+    EXPECT_NE(Slurp(out / "trajectory.svg").find("<svg"), std::string::npos);
+  }
+}
+
+TEST(Cli, SameSeedGivesByteIdenticalOutputs) {
+  const fs::path a = TempDir("det_a"), b = TempDir("det_b"), c = TempDir("det_c");
+  for (const auto& [dir, seed] : {std::pair{a, 5}, std::pair{b, 5}, std::pair{c, 6}}) {
+    ASSERT_EQ(RunCli("sim run --world random:9 --duration 30 --seed " + std::to_string(seed) +
+                     " --robots 2 --out " + dir.string())
+                  .code,
+              0);
+  }
+  const auto ja = nlohmann::json::parse(Slurp(a / "run.json"));
+  const auto jb = nlohmann::json::parse(Slurp(b / "run.json"));
+  const auto jc = nlohmann::json::parse(Slurp(c / "run.json"));
+  EXPECT_EQ(WithoutWallKeys(ja).dump(), WithoutWallKeys(jb).dump());
+  EXPECT_NE(WithoutWallKeys(ja)["robots"].dump(), WithoutWallKeys(jc)["robots"].dump());
+  EXPECT_EQ(Slurp(a / "trajectory.png"), Slurp(b / "trajectory.png"));
+  EXPECT_EQ(Slurp(a / "trajectory.svg"), Slurp(b / "trajectory.svg"));
+}
+
+TEST(Cli, BadWorldFileIsOneClearLine) {
+  const fs::path d = TempDir("bad");
+  std::ofstream(d / "w.yaml") << "size: [5, 5]\nwalls:\n  - {from: [0, 0], to: [5, 0], width: 2}\n";
+  const Result r = RunCli("sim run --world " + (d / "w.yaml").string() + " --out " + d.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "sonarvision: error: " + (d / "w.yaml").string() +
+                       ":3:32: walls[0]: unknown key 'width' (expected one of: color, from, "
+                       "height, texture, to)\n");
+  const Result missing = RunCli("sim run --world /nonexistent/w.yaml");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.out, "sonarvision: error: /nonexistent/w.yaml: cannot open world file\n");
+  const Result ctrl = RunCli("sim run --controller dance --out " + d.string());
+  EXPECT_EQ(ctrl.code, 2);
+  EXPECT_NE(ctrl.out.find("unknown controller 'dance'"), std::string::npos);
+  const Result garbage = RunCli("sim world " + (d / "nothing").string());
+  EXPECT_EQ(garbage.code, 2);
+}
+
+TEST(Cli, WorldCommandDescribesAndDumps) {
+  const Result r = RunCli("sim world builtin:corridor --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["doors"].get<int>(), 1);
+  EXPECT_EQ(j["landmarks"].get<int>(), 1);
+  const Result y = RunCli("sim world random:4 --yaml");
+  EXPECT_EQ(y.code, 0);
+  EXPECT_NE(y.out.find("# random world, seed 4"), std::string::npos);
+}
+
+TEST(Cli, DemoRuns) {
+  const fs::path d = TempDir("demo");
+  const Result r = RunCli("demo --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("collisions"), std::string::npos);
+  EXPECT_TRUE(fs::exists(d / "trajectory.png"));
+  EXPECT_TRUE(fs::exists(d / "run.json"));
+}
+
+}  // namespace
