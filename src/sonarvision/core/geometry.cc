@@ -70,13 +70,96 @@ bool OrientedBox::Contains(Vec2 p) const {
 }
 
 bool OrientedBox::IntersectsSegment(const Segment& s) const {
+  return BoxTester(*this).IntersectsSegment(s);
+}
+
+BoxTester::BoxTester(const OrientedBox& box)
+    : BoxTester(box.pose.position(), std::cos(box.pose.heading_rad), std::sin(box.pose.heading_rad),
+                box.half_length_m, box.half_width_m) {}
+
+BoxTester::BoxTester(Vec2 center, double c, double s, double hl, double hw)
+    : center_(center), c_(c), s_(s), hl_(hl), hw_(hw) {
+  ex_ = hl_ * std::abs(c_) + hw_ * std::abs(s_);
+  ey_ = hl_ * std::abs(s_) + hw_ * std::abs(c_);
+  radius_ = std::sqrt(hl_ * hl_ + hw_ * hw_);
+  const Vec2 u{c_, s_}, v{-s_, c_};
+  corners_[0] = center_ + u * hl_ + v * hw_;
+  corners_[1] = center_ - u * hl_ + v * hw_;
+  corners_[2] = center_ - u * hl_ - v * hw_;
+  corners_[3] = center_ + u * hl_ - v * hw_;
+}
+
+bool BoxTester::Intersects(const BoxTester& o) const {
+  const Vec2 d = o.center_ - center_;
+  const double rr = radius_ + o.radius_;
+  if (d.SquaredNorm() > rr * rr) return false;
+  // Separating axes: the two boxes' own axes.
+  const Vec2 axes[4] = {{c_, s_}, {-s_, c_}, {o.c_, o.s_}, {-o.s_, o.c_}};
+  for (const Vec2& ax : axes) {
+    double amin = Dot(corners_[0], ax), amax = amin, bmin = Dot(o.corners_[0], ax), bmax = bmin;
+    for (int i = 1; i < 4; ++i) {
+      const double pa = Dot(corners_[i], ax), pb = Dot(o.corners_[i], ax);
+      amin = std::min(amin, pa);
+      amax = std::max(amax, pa);
+      bmin = std::min(bmin, pb);
+      bmax = std::max(bmax, pb);
+    }
+    if (amax < bmin || bmax < amin) return false;
+  }
+  return true;
+}
+
+bool BoxTester::Ray(Vec2 origin, Vec2 dir, double max_m, double* distance_m, Vec2* normal) const {
+  // Quick reject: the ray's line passes farther from the centre than the bounding radius.
+  const Vec2 w = center_ - origin;
+  const double along = Dot(w, dir);
+  if (along + radius_ < 0.0 || along - radius_ > max_m) return false;
+  const double perp = Cross(dir, w);
+  if (perp * perp > radius_ * radius_) return false;
+  const Vec2 o = ToLocal(origin);
+  const Vec2 d{c_ * dir.x + s_ * dir.y, -s_ * dir.x + c_ * dir.y};
+  double t0 = 0.0, t1 = max_m;
+  int axis0 = -1;
+  double sign0 = 0.0;
+  const double oo[2] = {o.x, o.y}, dd[2] = {d.x, d.y}, h[2] = {hl_, hw_};
+  for (int a = 0; a < 2; ++a) {
+    if (dd[a] == 0.0) {
+      if (std::abs(oo[a]) > h[a]) return false;
+      continue;
+    }
+    double ta = (-h[a] - oo[a]) / dd[a], tb = (h[a] - oo[a]) / dd[a];
+    double sg = -1.0;  // entering through the -h face
+    if (ta > tb) {
+      std::swap(ta, tb);
+      sg = 1.0;
+    }
+    if (ta > t0) {
+      t0 = ta;
+      axis0 = a;
+      sign0 = sg;
+    }
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  if (axis0 < 0) return false;  // origin inside
+  *distance_m = t0;
+  const Vec2 ln = axis0 == 0 ? Vec2{sign0, 0.0} : Vec2{0.0, sign0};
+  *normal = {c_ * ln.x - s_ * ln.y, s_ * ln.x + c_ * ln.y};
+  return true;
+}
+
+bool BoxTester::IntersectsSegment(const Segment& s) const {
+  // Cheap reject: the segment's bounds miss the box's axis-aligned bounds.
+  if (std::max(s.a.x, s.b.x) < center_.x - ex_ || std::min(s.a.x, s.b.x) > center_.x + ex_ ||
+      std::max(s.a.y, s.b.y) < center_.y - ey_ || std::min(s.a.y, s.b.y) > center_.y + ey_) {
+    return false;
+  }
   // Liang-Barsky clip of the segment, in the box frame, against the box.
-  const Vec2 a = pose.InverseTransform(s.a), b = pose.InverseTransform(s.b);
+  const Vec2 a = ToLocal(s.a), b = ToLocal(s.b);
   const Vec2 d = b - a;
   double t0 = 0.0, t1 = 1.0;
   const double p[4] = {-d.x, d.x, -d.y, d.y};
-  const double q[4] = {a.x + half_length_m, half_length_m - a.x, a.y + half_width_m,
-                       half_width_m - a.y};
+  const double q[4] = {a.x + hl_, hl_ - a.x, a.y + hw_, hw_ - a.y};
   for (int i = 0; i < 4; ++i) {
     if (p[i] == 0.0) {
       if (q[i] < 0.0) return false;
@@ -93,38 +176,33 @@ bool OrientedBox::IntersectsSegment(const Segment& s) const {
   return true;
 }
 
-bool OrientedBox::Intersects(const OrientedBox& o) const {
-  // Separating axis theorem over the four face normals.
-  Vec2 ca[4], cb[4];
-  Corners(ca);
-  o.Corners(cb);
-  const Vec2 axes[4] = {UnitFromAngle(pose.heading_rad), UnitFromAngle(pose.heading_rad + kPi / 2),
-                        UnitFromAngle(o.pose.heading_rad),
-                        UnitFromAngle(o.pose.heading_rad + kPi / 2)};
-  for (const Vec2& ax : axes) {
-    double amin = std::numeric_limits<double>::infinity(), amax = -amin;
-    double bmin = amin, bmax = -amin;
-    for (int i = 0; i < 4; ++i) {
-      const double pa = Dot(ca[i], ax), pb = Dot(cb[i], ax);
-      amin = std::min(amin, pa);
-      amax = std::max(amax, pa);
-      bmin = std::min(bmin, pb);
-      bmax = std::max(bmax, pb);
-    }
-    if (amax < bmin || bmax < amin) return false;
-  }
+bool BoxTester::IntersectsAxisSquare(Vec2 center, double half) const {
+  // Separating axes: the world axes, then the box's own axes.
+  const Vec2 d = center - center_;
+  if (std::abs(d.x) > ex_ + half || std::abs(d.y) > ey_ + half) return false;
+  const double r = half * (std::abs(c_) + std::abs(s_));
+  if (std::abs(c_ * d.x + s_ * d.y) > hl_ + r) return false;
+  if (std::abs(-s_ * d.x + c_ * d.y) > hw_ + r) return false;
   return true;
 }
 
-double OrientedBox::DistanceToSegment(const Segment& s) const {
+double BoxTester::DistanceToSegment(const Segment& s) const {
   if (IntersectsSegment(s)) return 0.0;
-  Vec2 c[4];
-  Corners(c);
+  // In the box frame: the segment against the four edges.
+  const Segment l{ToLocal(s.a), ToLocal(s.b)};
+  const Vec2 c[4] = {{hl_, hw_}, {-hl_, hw_}, {-hl_, -hw_}, {hl_, -hw_}};
   double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 4; ++i) {
-    best = std::min(best, DistanceSegmentSegment({c[i], c[(i + 1) % 4]}, s));
-  }
+  for (int i = 0; i < 4; ++i)
+    best = std::min(best, DistanceSegmentSegment({c[i], c[(i + 1) % 4]}, l));
   return best;
+}
+
+bool OrientedBox::Intersects(const OrientedBox& o) const {
+  return BoxTester(*this).Intersects(BoxTester(o));
+}
+
+double OrientedBox::DistanceToSegment(const Segment& s) const {
+  return BoxTester(*this).DistanceToSegment(s);
 }
 
 }  // namespace sv

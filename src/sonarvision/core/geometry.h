@@ -19,7 +19,7 @@ struct Vec2 {
   constexpr Vec2 operator*(double s) const { return {x * s, y * s}; }
   constexpr Vec2 operator-() const { return {-x, -y}; }
   constexpr bool operator==(const Vec2&) const = default;
-  double Norm() const { return std::hypot(x, y); }
+  double Norm() const { return std::sqrt(x * x + y * y); }
   constexpr double SquaredNorm() const { return x * x + y * y; }
 };
 
@@ -94,6 +94,39 @@ struct OrientedBox {
   /// Shortest distance to a segment (0 when touching or overlapping).
   double DistanceToSegment(const Segment& s) const;
   double BoundingRadius() const { return std::hypot(half_length_m, half_width_m); }
+};
+
+/// An OrientedBox with its rotation precomputed, for many tests against the same box.
+class BoxTester {
+ public:
+  explicit BoxTester(const OrientedBox& box);
+  /// The same box from its centre and the cosine and sine of its heading (no trigonometry).
+  BoxTester(Vec2 center, double cos_heading, double sin_heading, double half_length_m,
+            double half_width_m);
+  Vec2 ToLocal(Vec2 p) const {
+    const Vec2 d = p - center_;
+    return {c_ * d.x + s_ * d.y, -s_ * d.x + c_ * d.y};
+  }
+  bool IntersectsSegment(const Segment& seg) const;
+  /// Overlap with the axis-aligned square of half side `half` centred at `center`.
+  bool IntersectsAxisSquare(Vec2 center, double half) const;
+  double DistanceToSegment(const Segment& seg) const;
+  bool Intersects(const BoxTester& other) const;
+  /// Ray (unit dir) entry distance and face normal; false on a miss, beyond max_m, or when the
+  /// origin is inside.
+  bool Ray(Vec2 origin, Vec2 dir, double max_m, double* distance_m, Vec2* normal) const;
+  Vec2 center() const { return center_; }
+  double cos_heading() const { return c_; }
+  double sin_heading() const { return s_; }
+  double radius() const { return radius_; }
+  const Vec2* corners() const { return corners_; }
+
+ private:
+  Vec2 center_;
+  double c_, s_, hl_, hw_;
+  double ex_, ey_;  // half extents of the box's axis-aligned bounds
+  double radius_;
+  Vec2 corners_[4];
 };
 
 }  // namespace sv

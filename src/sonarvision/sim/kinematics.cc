@@ -41,6 +41,27 @@ DriveState StepDrive(const DriveState& s, const DriveCommand& cmd, const DriveLi
           Approach(s.turn_radps, w_target, l.turn_accel_radps2, l.turn_accel_radps2, dt)};
 }
 
+Pose2 IntegrateUnicycle(const Pose2& p, double c0, double s0, double v, double w, double dt,
+                        double* c1, double* s1) {
+  const double dth = w * dt;
+  const double h1 = p.heading_rad + dth;
+  *c1 = std::cos(h1);
+  *s1 = std::sin(h1);
+  double dx, dy;
+  if (std::abs(dth) < 1e-9) {
+    // Chord of a (nearly) straight arc: direction at mid-heading.
+    const double cm = c0 + *c1, sm = s0 + *s1;
+    const double norm = std::sqrt(cm * cm + sm * sm);
+    dx = v * dt * cm / norm;
+    dy = v * dt * sm / norm;
+  } else {
+    const double r = v / w;
+    dx = r * (*s1 - s0);
+    dy = -r * (*c1 - c0);
+  }
+  return {p.x_m + dx, p.y_m + dy, WrapAngle(h1)};
+}
+
 Pose2 IntegrateUnicycle(const Pose2& p, double v, double w, double dt) {
   const double dth = w * dt;
   double dx, dy;

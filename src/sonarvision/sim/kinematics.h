@@ -30,4 +30,9 @@ DriveState StepDrive(const DriveState& state, const DriveCommand& cmd, const Dri
 /// Exact unicycle integration: the pose after moving at (v, w) for dt seconds.
 Pose2 IntegrateUnicycle(const Pose2& pose, double forward_mps, double turn_radps, double dt_s);
 
+/// The same, given cos/sin of the start heading, also returning cos/sin of the end heading
+/// (for callers that step many times from one pose; one sincos per call).
+Pose2 IntegrateUnicycle(const Pose2& pose, double cos0, double sin0, double forward_mps,
+                        double turn_radps, double dt_s, double* cos1, double* sin1);
+
 }  // namespace sv

@@ -36,6 +36,7 @@ void OccupancyGrid::Set(int ix, int iy, bool occupied) {
   auto& count = block_count_[static_cast<std::size_t>(iy >> kBlockShift) *
                                  static_cast<std::size_t>(blocks_x_) +
                              static_cast<std::size_t>(ix >> kBlockShift)];
+  block_dist_dirty_ = true;
   if (occupied) {
     bits_[i >> 6] |= (std::uint64_t{1} << (i & 63));
     ++count;
@@ -45,6 +46,44 @@ void OccupancyGrid::Set(int ix, int iy, bool occupied) {
   }
 }
 
+void OccupancyGrid::ComputeBlockDistance() const {
+  // Two-pass chamfer transform with unit weights on all eight neighbours: the exact
+  // Chebyshev distance to the nearest occupied block.
+  const int W = blocks_x_, H = blocks_y_;
+  block_dist_.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 255);
+  auto at = [&](int x, int y) -> std::uint8_t& {
+    return block_dist_[static_cast<std::size_t>(y) * static_cast<std::size_t>(W) +
+                       static_cast<std::size_t>(x)];
+  };
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      if (BlockOccupied(x, y)) at(x, y) = 0;
+    }
+  }
+  auto relax = [&](int x, int y, int nx, int ny) {
+    if (nx < 0 || ny < 0 || nx >= W || ny >= H) return;
+    const int v = at(nx, ny) + 1;
+    if (v < at(x, y)) at(x, y) = static_cast<std::uint8_t>(v);
+  };
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      relax(x, y, x - 1, y);
+      relax(x, y, x - 1, y - 1);
+      relax(x, y, x, y - 1);
+      relax(x, y, x + 1, y - 1);
+    }
+  }
+  for (int y = H - 1; y >= 0; --y) {
+    for (int x = W - 1; x >= 0; --x) {
+      relax(x, y, x + 1, y);
+      relax(x, y, x + 1, y + 1);
+      relax(x, y, x, y + 1);
+      relax(x, y, x - 1, y + 1);
+    }
+  }
+  block_dist_dirty_ = false;
+}
+
 std::size_t OccupancyGrid::OccupiedCount() const {
   std::size_t n = 0;
   for (auto w : bits_) n += static_cast<std::size_t>(__builtin_popcountll(w));
@@ -52,23 +91,61 @@ std::size_t OccupancyGrid::OccupiedCount() const {
 }
 
 std::size_t OccupancyGrid::MemoryBytes() const {
-  return bits_.capacity() * sizeof(std::uint64_t) + block_count_.capacity() * sizeof(std::uint16_t);
+  return bits_.capacity() * sizeof(std::uint64_t) +
+         block_count_.capacity() * sizeof(std::uint16_t) + block_dist_.capacity();
+}
+
+namespace {
+/// Per 7-bit row pattern: number of set bits, sum and sum of squares of their offsets -3..3.
+struct RowStats {
+  int count[128], sum[128], sum2[128];
+  RowStats() {
+    for (int m = 0; m < 128; ++m) {
+      count[m] = sum[m] = sum2[m] = 0;
+      for (int k = 0; k < 7; ++k) {
+        if ((m >> k) & 1) {
+          ++count[m];
+          sum[m] += k - 3;
+          sum2[m] += (k - 3) * (k - 3);
+        }
+      }
+    }
+  }
+};
+const RowStats kRowStats;
+}  // namespace
+
+unsigned OccupancyGrid::RowBits7(int ix0, int iy) const {
+  // Bit k = Occupied(ix0 + k, iy) for k in 0..6, with cells outside the map free.
+  if (iy < 0 || iy >= height_) return 0;
+  unsigned m = 0;
+  if (ix0 >= 0 && ix0 + 7 <= width_) {
+    const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) +
+                          static_cast<std::size_t>(ix0);
+    const std::size_t w = i >> 6, b = i & 63;
+    std::uint64_t v = bits_[w] >> b;
+    if (b > 57 && w + 1 < bits_.size()) v |= bits_[w + 1] << (64 - b);
+    return static_cast<unsigned>(v & 0x7f);
+  }
+  for (int k = 0; k < 7; ++k) m |= static_cast<unsigned>(Occupied(ix0 + k, iy)) << k;
+  return m;
 }
 
 Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
-  // The surface direction is the principal axis of the occupied cells around the hit (a thin
-  // line or the edge of a filled region alike); the normal is perpendicular, facing the ray.
+  // The surface direction is the principal axis of the occupied cells in the 7x7 neighbourhood
+  // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
+  // facing the ray.
   double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
   for (int dy = -3; dy <= 3; ++dy) {
-    for (int dx = -3; dx <= 3; ++dx) {
-      if (!Occupied(ix + dx, iy + dy)) continue;
-      n += 1;
-      sx += dx;
-      sy += dy;
-      sxx += dx * dx;
-      syy += dy * dy;
-      sxy += dx * dy;
-    }
+    const unsigned m = RowBits7(ix - 3, iy + dy);
+    if (m == 0) continue;
+    const int c = kRowStats.count[m];
+    n += c;
+    sx += kRowStats.sum[m];
+    sxx += kRowStats.sum2[m];
+    sy += c * dy;
+    syy += c * dy * dy;
+    sxy += dy * kRowStats.sum[m];
   }
   if (n < 3) return face_normal;
   const double mx = sx / n, my = sy / n;
@@ -86,106 +163,164 @@ Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) c
 }
 
 std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_range_m) const {
-  // Work in cell units: g = (p - origin) / resolution.
+  // Two-level DDA in cell units (g = (p - origin) / resolution): an incremental walk over 8x8
+  // blocks, descending to a cell walk only inside blocks that hold an occupied cell.
   const double inv_res = 1.0 / resolution_m_;
   const double gx = (origin.x - origin_m_.x) * inv_res, gy = (origin.y - origin_m_.y) * inv_res;
-  const double max_t = max_range_m * inv_res;
-  // Clip the ray to the map rectangle.
-  double t_enter = 0.0, t_exit = max_t;
+  double t_enter = 0.0, t_exit = max_range_m * inv_res;
   const double o[2] = {gx, gy}, d[2] = {dir.x, dir.y}, hi[2] = {double(width_), double(height_)};
+  int enter_axis = -1;
   for (int a = 0; a < 2; ++a) {
     if (d[a] == 0.0) {
       if (o[a] < 0.0 || o[a] >= hi[a]) return std::nullopt;
     } else {
       double t0 = (0.0 - o[a]) / d[a], t1 = (hi[a] - o[a]) / d[a];
       if (t0 > t1) std::swap(t0, t1);
-      t_enter = std::max(t_enter, t0);
+      if (t0 > t_enter) {
+        t_enter = t0;
+        enter_axis = a;
+      }
       t_exit = std::min(t_exit, t1);
     }
   }
   if (t_enter > t_exit) return std::nullopt;
 
-  const int step_x = dir.x > 0 ? 1 : -1, step_y = dir.y > 0 ? 1 : -1;
+  const int sx = dir.x > 0 ? 1 : -1, sy = dir.y > 0 ? 1 : -1;
   const double inf = std::numeric_limits<double>::infinity();
   const double tdx = dir.x != 0.0 ? std::abs(1.0 / dir.x) : inf;
   const double tdy = dir.y != 0.0 ? std::abs(1.0 / dir.y) : inf;
+  constexpr int kB = 1 << kBlockShift;
+  const double tdbx = tdx * kB, tdby = tdy * kB;
 
-  double t = t_enter;
-  Vec2 face{0, 0};
-  if (t_enter > 0.0) {
-    // Entered from outside: the face normal is that of the map border crossed.
-    face = (std::abs((gx + dir.x * t) - 0.0) < 1e-9 || std::abs(gx + dir.x * t - hi[0]) < 1e-9)
-               ? Vec2{double(-step_x), 0.0}
-               : Vec2{0.0, double(-step_y)};
-  }
-  while (t <= t_exit) {
-    // (Re)start a DDA at parameter t.
-    const double px = gx + dir.x * t, py = gy + dir.y * t;
-    int ix = std::clamp(static_cast<int>(std::floor(px)), 0, width_ - 1);
-    int iy = std::clamp(static_cast<int>(std::floor(py)), 0, height_ - 1);
-    double tmx = dir.x != 0.0 ? ((step_x > 0 ? ix + 1 - gx : ix - gx) / dir.x) : inf;
-    double tmy = dir.y != 0.0 ? ((step_y > 0 ? iy + 1 - gy : iy - gy) / dir.y) : inf;
-    const int bx = ix >> kBlockShift, by = iy >> kBlockShift;
-    if (!BlockOccupied(bx, by)) {
-      // Skip the empty block: advance t to where the ray leaves it.
-      const double bxe = step_x > 0 ? double((bx + 1) << kBlockShift) : double(bx << kBlockShift);
-      const double bye = step_y > 0 ? double((by + 1) << kBlockShift) : double(by << kBlockShift);
-      const double tbx = dir.x != 0.0 ? (bxe - gx) / dir.x : inf;
-      const double tby = dir.y != 0.0 ? (bye - gy) / dir.y : inf;
-      const double tb = std::min(tbx, tby);
-      face = tbx < tby ? Vec2{double(-step_x), 0.0} : Vec2{0.0, double(-step_y)};
-      t = std::max(tb, t) + 1e-9;
+  auto cell_at = [&](double t, int& ix, int& iy) {
+    ix = std::clamp(static_cast<int>(std::floor(gx + dir.x * t)), 0, width_ - 1);
+    iy = std::clamp(static_cast<int>(std::floor(gy + dir.y * t)), 0, height_ - 1);
+  };
+  int ix0, iy0;
+  cell_at(t_enter, ix0, iy0);
+  int bx = ix0 >> kBlockShift, by = iy0 >> kBlockShift;
+  double tbx = dir.x != 0.0 ? ((sx > 0 ? (bx + 1) * kB - gx : bx * kB - gx) / dir.x) : inf;
+  double tby = dir.y != 0.0 ? ((sy > 0 ? (by + 1) * kB - gy : by * kB - gy) / dir.y) : inf;
+  Vec2 face = enter_axis == 0   ? Vec2{double(-sx), 0.0}
+              : enter_axis == 1 ? Vec2{0.0, double(-sy)}
+                                : Vec2{0.0, 0.0};
+  double t_in = t_enter;
+  for (;;) {
+    // Far from anything: jump (D - 1) blocks at once, then restart the block walk there.
+    const int D = BlockDistance(bx, by);
+    if (D >= 3) {
+      t_in += (D - 1) * kB;
+      if (t_in >= t_exit) return std::nullopt;
+      int jx, jy;
+      cell_at(t_in, jx, jy);
+      bx = jx >> kBlockShift;
+      by = jy >> kBlockShift;
+      tbx = dir.x != 0.0 ? ((sx > 0 ? (bx + 1) * kB - gx : bx * kB - gx) / dir.x) : inf;
+      tby = dir.y != 0.0 ? ((sy > 0 ? (by + 1) * kB - gy : by * kB - gy) / dir.y) : inf;
+      face = {0.0, 0.0};
       continue;
     }
-    // Cell-by-cell inside an occupied block.
-    for (;;) {
-      if (Occupied(ix, iy)) {
-        if (t > max_t) return std::nullopt;
-        return SurfaceHit{t * resolution_m_, EstimateNormal(ix, iy, dir, face)};
+    const double t_out = std::min({tbx, tby, t_exit});
+    if (BlockOccupied(bx, by)) {
+      // Cell walk from t_in to t_out inside this block.
+      int ix, iy;
+      cell_at(t_in, ix, iy);
+      ix = std::clamp(ix, bx << kBlockShift, std::min(width_ - 1, ((bx + 1) << kBlockShift) - 1));
+      iy = std::clamp(iy, by << kBlockShift, std::min(height_ - 1, ((by + 1) << kBlockShift) - 1));
+      double tmx = dir.x != 0.0 ? ((sx > 0 ? ix + 1 - gx : ix - gx) / dir.x) : inf;
+      double tmy = dir.y != 0.0 ? ((sy > 0 ? iy + 1 - gy : iy - gy) / dir.y) : inf;
+      double t = t_in;
+      Vec2 f = face;
+      for (;;) {
+        if (Occupied(ix, iy)) {
+          if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
+          return SurfaceHit{t * resolution_m_, EstimateNormal(ix, iy, dir, f)};
+        }
+        if (tmx < tmy) {
+          t = tmx;
+          tmx += tdx;
+          ix += sx;
+          f = {double(-sx), 0.0};
+        } else {
+          t = tmy;
+          tmy += tdy;
+          iy += sy;
+          f = {0.0, double(-sy)};
+        }
+        if (t >= t_out || (ix >> kBlockShift) != bx || (iy >> kBlockShift) != by) break;
       }
-      if (tmx < tmy) {
-        t = tmx;
-        tmx += tdx;
-        ix += step_x;
-        face = {double(-step_x), 0.0};
-      } else {
-        t = tmy;
-        tmy += tdy;
-        iy += step_y;
-        face = {0.0, double(-step_y)};
-      }
-      if (t > t_exit || ix < 0 || iy < 0 || ix >= width_ || iy >= height_) return std::nullopt;
-      if ((ix >> kBlockShift) != bx || (iy >> kBlockShift) != by) break;
     }
-    t += 1e-9;
+    if (t_out >= t_exit) return std::nullopt;
+    if (tbx < tby) {
+      t_in = tbx;
+      tbx += tdbx;
+      bx += sx;
+      face = {double(-sx), 0.0};
+      if (bx < 0 || bx >= blocks_x_) return std::nullopt;
+    } else {
+      t_in = tby;
+      tby += tdby;
+      by += sy;
+      face = {0.0, double(-sy)};
+      if (by < 0 || by >= blocks_y_) return std::nullopt;
+    }
   }
-  return std::nullopt;
 }
 
-bool OccupancyGrid::Collides(const OrientedBox& box) const {
-  const double r = box.BoundingRadius();
+std::uint64_t OccupancyGrid::RowBits(int ix0, int iy, int n) const {
+  if (iy < 0 || iy >= height_ || n <= 0) return 0;
+  int lo = ix0, hi = std::min(ix0 + n, width_);  // [lo, hi) clipped to the map
+  if (lo < 0) lo = 0;
+  if (lo >= hi) return 0;
+  const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) +
+                        static_cast<std::size_t>(lo);
+  const std::size_t w = i >> 6, b = i & 63;
+  std::uint64_t v = bits_[w] >> b;
+  if (b != 0 && w + 1 < bits_.size()) v |= bits_[w + 1] << (64 - b);
+  const int len = hi - lo;
+  if (len < 64) v &= (std::uint64_t{1} << len) - 1;
+  return v << (lo - ix0);
+}
+
+bool OccupancyGrid::Collides(const BoxTester& box) const {
+  const double r = box.radius();
   const double inv = 1.0 / resolution_m_;
-  const Vec2 c = box.pose.position() - origin_m_;
+  const Vec2 c = box.center() - origin_m_;
   const int x0 = std::max(0, static_cast<int>(std::floor((c.x - r) * inv)));
   const int x1 = std::min(width_ - 1, static_cast<int>(std::floor((c.x + r) * inv)));
   const int y0 = std::max(0, static_cast<int>(std::floor((c.y - r) * inv)));
   const int y1 = std::min(height_ - 1, static_cast<int>(std::floor((c.y + r) * inv)));
+  if (x0 > x1 || y0 > y1) return false;
+  {
+    // Fast path: every block the bounding square touches is farther than it from anything.
+    const int bx = ((x0 + x1) / 2) >> kBlockShift, by = ((y0 + y1) / 2) >> kBlockShift;
+    const int span = std::max(x1 - x0, y1 - y0) / (1 << kBlockShift) + 2;
+    if (BlockDistance(bx, by) > span) return false;
+  }
   const double h = resolution_m_ / 2;
-  for (int iy = y0; iy <= y1; ++iy) {
-    for (int ix = x0; ix <= x1; ++ix) {
-      if (!BlockOccupied(ix >> kBlockShift, iy >> kBlockShift)) {
-        ix |= 7;  // skip to the end of this block's row segment
-        continue;
+  for (int cx = x0; cx <= x1; cx += 57) {
+    const int n = std::min(57, x1 - cx + 1);
+    for (int iy = y0; iy <= y1; ++iy) {
+      std::uint64_t m = RowBits(cx, iy, n);
+      while (m != 0) {
+        const int k = __builtin_ctzll(m);
+        m &= m - 1;
+        const Vec2 cell{origin_m_.x + (cx + k + 0.5) * resolution_m_,
+                        origin_m_.y + (iy + 0.5) * resolution_m_};
+        if (box.IntersectsAxisSquare(cell, h)) return true;
       }
-      if (!Occupied(ix, iy)) continue;
-      const OrientedBox cell{
-          {origin_m_.x + (ix + 0.5) * resolution_m_, origin_m_.y + (iy + 0.5) * resolution_m_, 0.0},
-          h,
-          h};
-      if (box.Intersects(cell)) return true;
     }
   }
   return false;
+}
+
+double OccupancyGrid::ClearanceLowerBound(const BoxTester& box) const {
+  // Any occupied block is at least D - 1 whole blocks away from the centre's block.
+  const Vec2 c = (box.center() - origin_m_) * (1.0 / resolution_m_);
+  const int ix = static_cast<int>(std::floor(c.x)), iy = static_cast<int>(std::floor(c.y));
+  if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) return 0.0;
+  const int D = BlockDistance(ix >> kBlockShift, iy >> kBlockShift);
+  return std::max(0.0, (D - 1) * (1 << kBlockShift) * resolution_m_ - box.radius());
 }
 
 double OccupancyGrid::Clearance(const OrientedBox& box, double radius_m) const {
@@ -197,6 +332,7 @@ double OccupancyGrid::Clearance(const OrientedBox& box, double radius_m) const {
   const int y0 = std::max(0, static_cast<int>(std::floor((c.y - r) * inv)));
   const int y1 = std::min(height_ - 1, static_cast<int>(std::floor((c.y + r) * inv)));
   double best = radius_m;
+  const BoxTester tester(box);
   for (int iy = y0; iy <= y1; ++iy) {
     for (int ix = x0; ix <= x1; ++ix) {
       if (!BlockOccupied(ix >> kBlockShift, iy >> kBlockShift)) {
@@ -206,7 +342,7 @@ double OccupancyGrid::Clearance(const OrientedBox& box, double radius_m) const {
       if (!Occupied(ix, iy)) continue;
       const Vec2 p{origin_m_.x + (ix + 0.5) * resolution_m_,
                    origin_m_.y + (iy + 0.5) * resolution_m_};
-      const Vec2 l = box.pose.InverseTransform(p);
+      const Vec2 l = tester.ToLocal(p);
       const double dx = std::max(0.0, std::abs(l.x) - box.half_length_m);
       const double dy = std::max(0.0, std::abs(l.y) - box.half_width_m);
       best = std::min(best, std::max(0.0, std::hypot(dx, dy) - resolution_m_ / 2));

@@ -43,10 +43,13 @@ class OccupancyGrid {
   /// from the occupancy around the hit cell.
   std::optional<SurfaceHit> Cast(Vec2 origin, Vec2 dir, double max_range_m) const;
   /// True if any occupied cell (as a solid square) overlaps the box.
-  bool Collides(const OrientedBox& box) const;
+  bool Collides(const BoxTester& box) const;
+  bool Collides(const OrientedBox& box) const { return Collides(BoxTester(box)); }
   /// Distance from the box to the nearest occupied cell, searched up to `radius_m` (returns
   /// radius_m if none is nearer).
   double Clearance(const OrientedBox& box, double radius_m) const;
+  /// A cheap lower bound on Clearance() from the block distance map (0 near anything).
+  double ClearanceLowerBound(const BoxTester& box) const;
   std::size_t MemoryBytes() const;
 
  private:
@@ -55,7 +58,18 @@ class OccupancyGrid {
     return block_count_[static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_x_) +
                         static_cast<std::size_t>(bx)] != 0;
   }
+  /// Chebyshev distance, in blocks, from block (bx, by) to the nearest block holding an
+  /// occupied cell (0 = this block; capped at 255). Recomputed lazily after Set().
+  int BlockDistance(int bx, int by) const {
+    if (block_dist_dirty_) ComputeBlockDistance();
+    return block_dist_[static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_x_) +
+                       static_cast<std::size_t>(bx)];
+  }
+  void ComputeBlockDistance() const;
   Vec2 EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
+  unsigned RowBits7(int ix0, int iy) const;
+  /// Bit k = Occupied(ix0 + k, iy) for k < n (n <= 57); cells outside the map are free.
+  std::uint64_t RowBits(int ix0, int iy, int n) const;
 
   int width_, height_;
   double resolution_m_;
@@ -63,6 +77,9 @@ class OccupancyGrid {
   int blocks_x_, blocks_y_;
   std::vector<std::uint64_t> bits_;
   std::vector<std::uint16_t> block_count_;
+  // Derived acceleration data (not thread-safe while the grid is being modified).
+  mutable std::vector<std::uint8_t> block_dist_;
+  mutable bool block_dist_dirty_ = true;
 };
 
 /// Loads a ROS map_server map: a YAML file naming a PGM/PNG image, with resolution, origin,

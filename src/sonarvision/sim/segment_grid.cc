@@ -156,23 +156,41 @@ void SegmentGrid::ForEachInRect(Vec2 lo, Vec2 hi, F&& f) const {
   }
 }
 
-bool SegmentGrid::Collides(const OrientedBox& box, double now_s) const {
-  const double r = box.BoundingRadius();
-  const Vec2 c = box.pose.position();
+bool SegmentGrid::Collides(const BoxTester& tester, double now_s) const {
+  const double r = tester.radius();
+  const Vec2 c = tester.center();
   bool hit = false;
   ForEachInRect(c - Vec2{r, r}, c + Vec2{r, r}, [&](const IndexedSegment& s) {
-    if (s.appear_s <= now_s && box.IntersectsSegment(s.segment)) hit = true;
+    if (s.appear_s <= now_s && tester.IntersectsSegment(s.segment)) hit = true;
     return hit;
   });
   return hit;
 }
 
-double SegmentGrid::Clearance(const OrientedBox& box, double radius_m, double now_s) const {
-  const double r = box.BoundingRadius() + radius_m;
-  const Vec2 c = box.pose.position();
+bool SegmentGrid::CollidesWithBound(const BoxTester& tester, double margin_m, double now_s,
+                                    double* bound_m) const {
+  const double r = tester.radius(), reach = r + margin_m;
+  const Vec2 c = tester.center();
+  bool hit = false;
+  double bound = margin_m;
+  ForEachInRect(c - Vec2{reach, reach}, c + Vec2{reach, reach}, [&](const IndexedSegment& s) {
+    if (s.appear_s > now_s) return false;
+    // The footprint lies within r of its centre: a segment d away is at least d - r away.
+    const double d = DistancePointSegment(c, s.segment);
+    if (d < r && tester.IntersectsSegment(s.segment)) hit = true;
+    bound = std::min(bound, std::max(0.0, d - r));
+    return hit;
+  });
+  *bound_m = hit ? 0.0 : bound;
+  return hit;
+}
+
+double SegmentGrid::Clearance(const BoxTester& tester, double radius_m, double now_s) const {
+  const double r = tester.radius() + radius_m;
+  const Vec2 c = tester.center();
   double best = radius_m;
   ForEachInRect(c - Vec2{r, r}, c + Vec2{r, r}, [&](const IndexedSegment& s) {
-    if (s.appear_s <= now_s) best = std::min(best, box.DistanceToSegment(s.segment));
+    if (s.appear_s <= now_s) best = std::min(best, tester.DistanceToSegment(s.segment));
     return best == 0.0;
   });
   return best;
@@ -180,34 +198,9 @@ double SegmentGrid::Clearance(const OrientedBox& box, double radius_m, double no
 
 std::optional<SurfaceHit> RayBox(Vec2 origin, Vec2 dir, const OrientedBox& box,
                                  double max_range_m) {
-  const Vec2 o = box.pose.InverseTransform(origin);
-  const Vec2 d = Rotate(dir, -box.pose.heading_rad);
-  double t0 = 0.0, t1 = max_range_m;
-  int axis0 = -1;
-  double sign0 = 0.0;
-  const double oo[2] = {o.x, o.y}, dd[2] = {d.x, d.y}, h[2] = {box.half_length_m, box.half_width_m};
-  for (int a = 0; a < 2; ++a) {
-    if (dd[a] == 0.0) {
-      if (std::abs(oo[a]) > h[a]) return std::nullopt;
-      continue;
-    }
-    double ta = (-h[a] - oo[a]) / dd[a], tb = (h[a] - oo[a]) / dd[a];
-    double s = -1.0;  // entering through the -h face
-    if (ta > tb) {
-      std::swap(ta, tb);
-      s = 1.0;
-    }
-    if (ta > t0) {
-      t0 = ta;
-      axis0 = a;
-      sign0 = s;
-    }
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return std::nullopt;
-  }
-  if (axis0 < 0) return std::nullopt;  // origin inside
-  const Vec2 local_n = axis0 == 0 ? Vec2{sign0, 0.0} : Vec2{0.0, sign0};
-  return SurfaceHit{t0, Rotate(local_n, box.pose.heading_rad)};
+  SurfaceHit h;
+  if (!BoxTester(box).Ray(origin, dir, max_range_m, &h.distance_m, &h.normal)) return std::nullopt;
+  return h;
 }
 
 }  // namespace sv

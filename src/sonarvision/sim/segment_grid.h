@@ -26,9 +26,19 @@ class SegmentGrid {
   /// Nearest segment present at now_s hit by the ray (unit dir) within max_range_m.
   std::optional<SurfaceHit> Cast(Vec2 origin, Vec2 dir, double max_range_m, double now_s) const;
   /// True if any segment present at now_s meets the box.
-  bool Collides(const OrientedBox& box, double now_s) const;
+  bool Collides(const BoxTester& box, double now_s) const;
+  /// Collides(), and when there is no collision also a lower bound (at most margin_m) on the
+  /// distance from the box to every present segment, in *bound_m.
+  bool CollidesWithBound(const BoxTester& box, double margin_m, double now_s,
+                         double* bound_m) const;
+  bool Collides(const OrientedBox& box, double now_s) const {
+    return Collides(BoxTester(box), now_s);
+  }
   /// Distance from the box to the nearest present segment, searched up to radius_m.
-  double Clearance(const OrientedBox& box, double radius_m, double now_s) const;
+  double Clearance(const BoxTester& box, double radius_m, double now_s) const;
+  double Clearance(const OrientedBox& box, double radius_m, double now_s) const {
+    return Clearance(BoxTester(box), radius_m, now_s);
+  }
 
   std::size_t size() const { return segments_.size(); }
   double cell_m() const { return cell_m_; }

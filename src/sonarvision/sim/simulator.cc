@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/sonar/ring.h"
 
 namespace sv {
+namespace {
+constexpr std::size_t kBruteForceRobots = 8;
+}  // namespace
 
 void SimConfig::Validate() const {
   if (step <= Duration::zero() || step > std::chrono::seconds(1)) {
@@ -31,6 +35,7 @@ class Simulator::Robot final : public RobotInterface {
         last_(sim.transducers_.size()) {
     truth.name = spec.name;
     truth.pose = spec.start;
+    footprint = BoxTester(sim.Footprint(spec.start));
     truth.min_clearance_m = sim.config_.clearance_radius_m;
     odom_pose = {0, 0, 0};  // like ARIA: odometry starts at the origin
     // Stagger the first firing so robots do not all fire on the same step.
@@ -40,6 +45,7 @@ class Simulator::Robot final : public RobotInterface {
   std::vector<RangeReading> TakeRanges() override {
     std::vector<RangeReading> out;
     out.swap(pending);
+    pending.reserve(out.capacity());
     return out;
   }
   const std::vector<TransducerPose>& Transducers() const override { return sim_.transducers_; }
@@ -53,6 +59,9 @@ class Simulator::Robot final : public RobotInterface {
   int index_;
   Rng sonar_rng_, odom_rng_;
   RobotTruth truth;
+  BoxTester footprint{OrientedBox{}};  // at truth.pose, kept in step with it
+  double static_free_m = 0.0;          // lower bound on the distance to static geometry
+  double free_travel_m = 0.0;          // footprint travel since the last contact
   DriveCommand command;
   Pose2 odom_pose;
   double odom_v = 0.0, odom_w = 0.0;
@@ -82,14 +91,20 @@ Simulator::Simulator(World world, SimConfig config, std::uint64_t seed)
     const Vec2 ghi = world_.grid->origin_m() + world_.grid->extent_m();
     hi = {std::max(hi.x, ghi.x), std::max(hi.y, ghi.y)};
   }
-  robot_nx_ =
-      std::clamp(static_cast<int>(std::ceil((hi.x - robot_lo_.x) / robot_cell_m_)), 1, 4096);
-  robot_ny_ =
-      std::clamp(static_cast<int>(std::ceil((hi.y - robot_lo_.y) / robot_cell_m_)), 1, 4096);
+  robot_hi_ = hi;
+  next_appear_s_ = NextAppearance(-std::numeric_limits<double>::infinity());
   for (const RobotSpec& r : world_.robots) AddRobot(r);
 }
 
 Simulator::~Simulator() = default;
+
+double Simulator::NextAppearance(double after_s) const {
+  double next = std::numeric_limits<double>::infinity();
+  for (const Wall& w : world_.walls) {
+    if (w.appear_s > after_s) next = std::min(next, w.appear_s);
+  }
+  return next;
+}
 
 int Simulator::AddRobot(const RobotSpec& spec) {
   const OrientedBox fp = Footprint(spec.start);
@@ -131,6 +146,18 @@ std::size_t Simulator::MemoryBytes() const {
 }
 
 void Simulator::RebuildRobotIndex() {
+  if (robots_.size() <= kBruteForceRobots) {
+    // Few robots are tested one by one (and big worlds skip the per-step index cost).
+    robot_cell_start_.assign(2, 0);
+    robot_nx_ = robot_ny_ = 1;
+    return;
+  }
+  // Cells of at least 2 m, and not many more cells than four per robot.
+  const Vec2 ext = robot_hi_ - robot_lo_;
+  const double min_cell = std::sqrt(ext.x * ext.y / (4.0 * double(robots_.size())));
+  robot_cell_m_ = std::max(2.0, min_cell);
+  robot_nx_ = std::clamp(static_cast<int>(std::ceil(ext.x / robot_cell_m_)), 1, 4096);
+  robot_ny_ = std::clamp(static_cast<int>(std::ceil(ext.y / robot_cell_m_)), 1, 4096);
   const std::size_t ncell =
       static_cast<std::size_t>(robot_nx_) * static_cast<std::size_t>(robot_ny_);
   robot_cell_start_.assign(ncell + 1, 0);
@@ -154,6 +181,12 @@ void Simulator::RebuildRobotIndex() {
 template <typename F>
 void Simulator::ForRobotsNear(Vec2 lo, Vec2 hi, int ignore, F&& f) const {
   if (robots_.empty()) return;
+  if (robots_.size() <= kBruteForceRobots) {
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      if (static_cast<int>(i) != ignore) f(*robots_[i]);
+    }
+    return;
+  }
   // Robots move less than a cell between index rebuilds; widen by one robot radius + slack.
   const double pad = 0.5;
   const int x0 =
@@ -189,15 +222,15 @@ std::optional<SurfaceHit> Simulator::CastRay(Vec2 origin, Vec2 dir, double max_m
       reach = g->distance_m;
     }
   }
-  if (robots_.size() > 1 || (robots_.size() == 1 && ignore_robot != 0)) {
+  if (!robots_.empty()) {
     const Vec2 end = origin + dir * reach;
     const Vec2 lo{std::min(origin.x, end.x), std::min(origin.y, end.y)};
     const Vec2 hi{std::max(origin.x, end.x), std::max(origin.y, end.y)};
     ForRobotsNear(lo, hi, ignore_robot, [&](const Robot& r) {
-      if (auto h = RayBox(origin, dir, Footprint(r.truth.pose), reach);
-          h && h->distance_m < reach) {
+      SurfaceHit h;
+      if (r.footprint.Ray(origin, dir, reach, &h.distance_m, &h.normal) && h.distance_m < reach) {
         best = h;
-        reach = h->distance_m;
+        reach = h.distance_m;
       }
     });
   }
@@ -205,14 +238,36 @@ std::optional<SurfaceHit> Simulator::CastRay(Vec2 origin, Vec2 dir, double max_m
 }
 
 bool Simulator::Collides(const OrientedBox& box, int ignore_robot) const {
+  const BoxTester tester(box);
+  return CollidesStatic(tester) || CollidesRobots(tester, ignore_robot);
+}
+
+bool Simulator::CollidesStatic(const BoxTester& tester) const {
   const double now_s = ToSeconds(now());
-  if (walls_->Collides(box, now_s)) return true;
-  if (world_.grid && world_.grid->Collides(box)) return true;
-  const double r = box.BoundingRadius();
-  const Vec2 c = box.pose.position();
+  if (walls_->Collides(tester, now_s)) return true;
+  return world_.grid && world_.grid->Collides(tester);
+}
+
+bool Simulator::CollidesStaticWithBound(const BoxTester& tester, double* bound_m) const {
+  // A margin of 0.3 m lets a robot in the open skip static checks for many steps.
+  constexpr double kMargin_m = 0.3;
+  if (walls_->CollidesWithBound(tester, kMargin_m, ToSeconds(now()), bound_m)) return true;
+  if (world_.grid) {
+    if (world_.grid->Collides(tester)) {
+      *bound_m = 0.0;
+      return true;
+    }
+    *bound_m = std::min(*bound_m, world_.grid->ClearanceLowerBound(tester));
+  }
+  return false;
+}
+
+bool Simulator::CollidesRobots(const BoxTester& tester, int ignore_robot) const {
+  const double r = tester.radius();
+  const Vec2 c = tester.center();
   bool hit = false;
   ForRobotsNear(c - Vec2{r, r}, c + Vec2{r, r}, ignore_robot, [&](const Robot& o) {
-    if (!hit && box.Intersects(Footprint(o.truth.pose))) hit = true;
+    if (!hit && tester.Intersects(o.footprint)) hit = true;
   });
   return hit;
 }
@@ -222,13 +277,14 @@ double Simulator::Clearance(const OrientedBox& box, int ignore_robot, double rad
   if (world_.grid && best > 0.0) best = std::min(best, world_.grid->Clearance(box, best));
   const double r = box.BoundingRadius() + best;
   const Vec2 c = box.pose.position();
+  const BoxTester tester(box);
   ForRobotsNear(c - Vec2{r, r}, c + Vec2{r, r}, ignore_robot, [&](const Robot& o) {
-    Vec2 corners[4];
-    const OrientedBox ob = Footprint(o.truth.pose);
-    ob.Corners(corners);
-    for (int k = 0; k < 4; ++k) {
-      best = std::min(best, box.DistanceToSegment({corners[k], corners[(k + 1) % 4]}));
-    }
+    // Bounding circles first: most robots are farther than the current best.
+    const double gap = (o.footprint.center() - c).Norm() - o.footprint.radius() - tester.radius();
+    if (gap >= best) return;
+    const Vec2* k = o.footprint.corners();
+    for (int i = 0; i < 4; ++i)
+      best = std::min(best, tester.DistanceToSegment({k[i], k[(i + 1) % 4]}));
   });
   return best;
 }
@@ -242,43 +298,72 @@ void Simulator::MoveRobot(Robot& r, double dt) {
     return;
   }
   // Sub-steps small enough that no footprint point moves more than 1 cm between checks.
-  const double sweep = std::abs(v) * dt + std::abs(w) * dt * Footprint(t.pose).BoundingRadius();
+  // `sweep` bounds how far any footprint point moves this step.
+  const double sweep = std::abs(v) * dt + std::abs(w) * dt * r.footprint.radius();
   const int n = std::max(1, static_cast<int>(std::ceil(sweep / 0.01)));
+  // Static geometry (walls, boxes, map) is skipped while the robot provably cannot reach it:
+  // static_free_m is a lower bound on its distance, spent as the robot moves.
+  const bool check_static = !(r.static_free_m > sweep);
+  double bound = 0.0;  // static distance bound at the last pose checked
+  const double c0 = r.footprint.cos_heading(), s0 = r.footprint.sin_heading();
+  const double hl = kP3atLength_m / 2, hw = kP3atWidth_m / 2;
+  // Pose after `frac` of the step, with the footprint there (one sincos).
+  auto advance = [&](double frac, BoxTester* box) {
+    double c1, s1;
+    const Pose2 p = IntegrateUnicycle(t.pose, c0, s0, v, w, dt * frac, &c1, &s1);
+    *box = BoxTester({p.x_m, p.y_m}, c1, s1, hl, hw);
+    return p;
+  };
+  auto collides = [&](const BoxTester& box) {
+    return (check_static && CollidesStaticWithBound(box, &bound)) || CollidesRobots(box, r.index_);
+  };
   Pose2 free = t.pose;
+  BoxTester free_box = r.footprint, box = r.footprint;
   bool hit = false;
   double free_frac = 0.0;
   for (int s = 1; s <= n; ++s) {
     const double frac = double(s) / n;
-    const Pose2 p = IntegrateUnicycle(t.pose, v, w, dt * frac);
-    if (Collides(Footprint(p), r.index_)) {
-      // Bisect between the last free sub-step and this one.
+    const Pose2 p = advance(frac, &box);
+    if (collides(box)) {
+      // Bisect between the last free sub-step and this one, to 0.5 mm of footprint travel.
       double lo = free_frac, hi = frac;
-      for (int k = 0; k < 10; ++k) {
+      const double span_m = sweep / n;
+      const int iterations =
+          span_m > 0.0005 ? static_cast<int>(std::ceil(std::log2(span_m / 0.0005))) : 0;
+      for (int k = 0; k < iterations; ++k) {
         const double mid = (lo + hi) / 2;
-        if (Collides(Footprint(IntegrateUnicycle(t.pose, v, w, dt * mid)), r.index_)) {
+        advance(mid, &box);
+        if (collides(box)) {
           hi = mid;
         } else {
           lo = mid;
         }
       }
       free_frac = lo;
-      free = IntegrateUnicycle(t.pose, v, w, dt * lo);
+      free = advance(lo, &free_box);
       hit = true;
       break;
     }
     free = p;
+    free_box = box;
     free_frac = frac;
   }
   t.distance_m += (free.position() - t.pose.position()).Norm();
   t.pose = free;
+  r.footprint = free_box;
+  r.static_free_m = !check_static ? r.static_free_m - sweep : (hit ? 0.0 : bound);
   if (hit) {
     t.drive = {0.0, 0.0};
     t.stalled = true;
+    // One contact, one collision: pushing on, or creeping back into the bisection gap, is the
+    // same contact until the robot has moved 1 cm freely.
     if (!t.in_contact) ++t.collisions;
     t.in_contact = true;
+    r.free_travel_m = 0.0;
   } else {
     t.stalled = false;
-    t.in_contact = false;
+    r.free_travel_m += sweep;
+    if (r.free_travel_m > 0.01) t.in_contact = false;
   }
   // Odometry integrates what the wheels did, with optional noise.
   const OdometryNoise& on = config_.odometry;
@@ -314,6 +399,11 @@ void Simulator::FireSonars(Robot& r) {
 
 void Simulator::Step() {
   const double dt = ToSeconds(config_.step);
+  if (ToSeconds(now()) + dt >= next_appear_s_) {
+    // A box appears during this step: every robot's static distance bound is void.
+    for (auto& r : robots_) r->static_free_m = 0.0;
+    next_appear_s_ = NextAppearance(ToSeconds(now()) + dt);
+  }
   for (auto& r : robots_) MoveRobot(*r, dt);
   clock_.Advance(config_.step);
   RebuildRobotIndex();

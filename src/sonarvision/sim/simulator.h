@@ -92,6 +92,13 @@ class Simulator {
   template <typename F>
   void ForRobotsNear(Vec2 lo, Vec2 hi, int ignore, F&& f) const;
   void MoveRobot(Robot& r, double dt);
+  bool CollidesStatic(const BoxTester& box) const;
+  bool CollidesRobots(const BoxTester& box, int ignore_robot) const;
+  /// CollidesStatic(), also giving a lower bound on the distance from the box to walls,
+  /// present boxes and the map when there is no collision.
+  bool CollidesStaticWithBound(const BoxTester& box, double* bound_m) const;
+  /// The first time after `after_s` at which a box appears (+inf if none).
+  double NextAppearance(double after_s) const;
   void FireSonars(Robot& r);
 
   World world_;
@@ -104,9 +111,10 @@ class Simulator {
   std::vector<std::unique_ptr<Robot>> robots_;
   // Robot index: a uniform grid rebuilt every step (CSR).
   double robot_cell_m_ = 2.0;
-  Vec2 robot_lo_;
+  Vec2 robot_lo_, robot_hi_;
   int robot_nx_ = 1, robot_ny_ = 1;
   std::vector<std::uint32_t> robot_cell_start_, robot_cell_items_;
+  double next_appear_s_ = 0.0;
   mutable std::uint64_t rays_cast_ = 0;
   std::uint64_t robot_steps_ = 0;
 };

@@ -25,7 +25,19 @@ void SonarModelConfig::Validate() const {
   if (firing_interval <= Duration::zero()) bad("firing_interval", "must be > 0");
 }
 
-SonarModel::SonarModel(SonarModelConfig config) : config_(config) { config_.Validate(); }
+SonarModel::SonarModel(SonarModelConfig config) : config_(config) {
+  config_.Validate();
+  const int n = config_.rays;
+  for (int i = 0; i < n; ++i) {
+    const double off = n == 1 ? 0.0 : config_.cone.radians() * (double(i) / (n - 1) - 0.5);
+    ray_offsets_.push_back(UnitFromAngle(off));
+  }
+  // EchoProbability is exactly 1 below crit - 14 soft and exactly 0 above crit + 14 soft.
+  const double crit = config_.critical_incidence.radians();
+  const double band = 14.0 * config_.incidence_softness.radians();
+  cos_always_ = std::cos(std::max(0.0, crit - band));
+  cos_never_ = crit + band >= kPi / 2 ? -1.0 : std::cos(crit + band);
+}
 
 double SonarModel::EchoProbability(double incidence_rad) const {
   const double crit = config_.critical_incidence.radians();

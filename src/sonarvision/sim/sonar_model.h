@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "sonarvision/core/geometry.h"
 #include "sonarvision/core/rng.h"
@@ -60,6 +61,9 @@ class SonarModel {
 
  private:
   SonarModelConfig config_;
+  std::vector<Vec2> ray_offsets_;  // unit vectors of the rays relative to the beam axis
+  double cos_always_ = 1.0;        // cos of the incidence below which an echo is certain
+  double cos_never_ = 0.0;         // cos of the incidence beyond which it is impossible
 };
 
 template <typename Cast>
@@ -68,18 +72,20 @@ SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, Rng& rng) cons
   const Vec2 origin = pose.position();
   double best = c.max_range_m;
   bool any_surface = false, any_echo = false;
-  const int n = c.rays;
-  for (int i = 0; i < n; ++i) {
-    const double off = n == 1 ? 0.0 : c.cone.radians() * (double(i) / (n - 1) - 0.5);
-    const Vec2 dir = UnitFromAngle(pose.heading_rad + off);
+  const Vec2 axis = UnitFromAngle(pose.heading_rad);
+  for (const Vec2& off : ray_offsets_) {
+    const Vec2 dir{axis.x * off.x - axis.y * off.y, axis.y * off.x + axis.x * off.y};
     const std::optional<SurfaceHit> hit = cast(origin, dir, c.max_range_m);
     if (!hit) continue;
     any_surface = true;
     if (c.incidence_model) {
       const double cosang = std::min(1.0, std::abs(Dot(dir, hit->normal)));
-      const double incidence = std::acos(cosang);
-      const double p = EchoProbability(incidence);
-      if (p < 1.0 && !(p > 0.0 && rng.Uniform() < p)) continue;
+      // Outside the transition band the answer is certain: no acos, no random draw.
+      if (cosang < cos_never_) continue;
+      if (cosang < cos_always_) {
+        const double p = EchoProbability(std::acos(cosang));
+        if (p < 1.0 && !(p > 0.0 && rng.Uniform() < p)) continue;
+      }
     }
     any_echo = true;
     best = std::min(best, hit->distance_m);
