@@ -10,6 +10,7 @@
 #include "sonarvision/core/rng.h"
 #include "sonarvision/fusion/wander.h"
 #include "sonarvision/sim/segment_grid.h"
+#include "sonarvision/sim/sonar_model.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv::bench {
@@ -95,9 +96,10 @@ void BM_OccupancyGrid_Cast(benchmark::State& state) {
 BENCHMARK(BM_OccupancyGrid_Cast);
 
 enum WorldKind { kOffice = 0, kClutter10k = 1, kHospital = 2 };
+World MakeWorld(int kind);
 const char* kWorldNames[] = {"office", "clutter10k", "hospital"};
 
-World MakeWorld(WorldKind k) {
+World MakeWorld(int k) {
   switch (k) {
     case kOffice:
       return LoadWorld("builtin:office");
@@ -114,6 +116,37 @@ World MakeWorld(WorldKind k) {
   }
   return {};
 }
+
+// Sonar firings alone: the 30 deg cone of 5 rays with the incidence model, noise, dropouts and
+// false echoes, from random free poses in world W. Counter: rays per CPU second.
+void BM_SonarModel_Fire(benchmark::State& state) {
+  World w = MakeWorld(static_cast<int>(state.range(0)));
+  w.robots.clear();
+  const Simulator sim(w, SimConfig{}, 1);
+  const SonarModel model(SonarModelConfig{});
+  Rng rng(3);
+  std::vector<Pose2> poses;
+  while (poses.size() < 1024) {
+    const Pose2 p{rng.Uniform(0.5, w.size_m.x - 0.5), rng.Uniform(0.5, w.size_m.y - 0.5),
+                  rng.Uniform(-kPi, kPi)};
+    if (!sim.Collides(sim.Footprint(p), -1)) poses.push_back(p);
+  }
+  std::size_t i = 0;
+  double sum = 0;
+  const std::uint64_t rays0 = sim.rays_cast();
+  for (auto _ : state) {
+    const auto m = model.Fire(
+        poses[i & 1023], [&](Vec2 o, Vec2 d, double max_m) { return sim.CastRay(o, d, max_m, -1); },
+        rng);
+    sum += m.range_m;
+    ++i;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(kWorldNames[state.range(0)]);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(double(sim.rays_cast() - rays0), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SonarModel_Fire)->Arg(kOffice)->Arg(kClutter10k)->Arg(kHospital);
 
 // Closed loop: N robots with the wander controller (10 Hz), 10 ms steps, sonar with the 30 deg
 // cone sampled by `rays` rays and the incidence model on (rays = 1, model off: Stage-like).
