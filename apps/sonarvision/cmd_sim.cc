@@ -1,11 +1,38 @@
 #include <iostream>
 
+#include <cmath>
 #include "commands.h"
 #include "sim_session.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/world_io.h"
+#include "sonarvision/viz/image_png.h"
 
 namespace sv::cli {
+namespace {
+Pose2 ParsePose(const std::string& text, const std::string& flag) {
+  double v[3];
+  std::size_t pos = 0;
+  std::string rest = text;
+  for (int i = 0; i < 3; ++i) {
+    try {
+      v[i] = std::stod(rest, &pos);
+    } catch (const std::exception&) {
+      throw InputError(flag + ": expected x,y,heading_deg, got '" + text + "'");
+    }
+    if (!std::isfinite(v[i])) throw InputError(flag + ": values must be finite");
+    rest = rest.substr(pos);
+    if (i < 2) {
+      if (rest.empty() || rest[0] != ',') {
+        throw InputError(flag + ": expected x,y,heading_deg, got '" + text + "'");
+      }
+      rest = rest.substr(1);
+    }
+  }
+  if (!rest.empty()) throw InputError(flag + ": expected x,y,heading_deg, got '" + text + "'");
+  return {v[0], v[1], Angle::Degrees(v[2]).radians()};
+}
+}  // namespace
 
 void AddSimCommands(CLI::App& app, Action* action) {
   CLI::App* sim = app.add_subcommand("sim", "Run the simulator");
@@ -47,6 +74,54 @@ void AddSimCommands(CLI::App& app, Action* action) {
                   << (r.out / "trajectory.svg").string() << ", " << (r.out / "run.json").string()
                   << "\n";
       }
+      return 0;
+    };
+  });
+
+  // sim render: one camera frame.
+  struct RenderArgs {
+    std::string world = "builtin:corridor";
+    std::string pose = "1,1,0";
+    std::string out = "frame.png";
+    double time_s = 0.0;
+    double pitch_deg = 0.0;
+    double illumination = 1.0;
+    double noise = 0.0;
+    int blur = 0;
+    std::uint64_t seed = 1;
+  };
+  auto ra = std::make_shared<RenderArgs>();
+  CLI::App* render = sim->add_subcommand("render", "Render one camera frame (320x240 PNG)");
+  render->add_option("--world", ra->world, "World spec")->capture_default_str();
+  render->add_option("--pose", ra->pose, "Robot pose x,y,heading_deg")->capture_default_str();
+  render->add_option("--out", ra->out, "PNG file to write")->capture_default_str();
+  render->add_option("--time", ra->time_s, "Simulated time (boxes appear on time)")
+      ->capture_default_str();
+  render->add_option("--pitch-deg", ra->pitch_deg, "Camera pitch, degrees up")
+      ->capture_default_str();
+  render->add_option("--illumination", ra->illumination, "Global illumination gain")
+      ->capture_default_str();
+  render->add_option("--noise", ra->noise, "Sensor noise sigma (grey levels)")
+      ->capture_default_str();
+  render->add_option("--blur", ra->blur, "Horizontal motion blur (pixels)")->capture_default_str();
+  render->add_option("--seed", ra->seed, "Seed for the noise")->capture_default_str();
+  render->callback([=] {
+    *action = [=] {
+      const World wd = LoadWorld(ra->world);
+      const Pose2 pose = ParsePose(ra->pose, "--pose");
+      CameraConfig cc;
+      cc.pitch = Angle::Degrees(ra->pitch_deg);
+      const CameraRenderer cam(wd, cc);
+      ImageBgr img;
+      cam.Render(pose, ra->time_s, {}, &img);
+      ImageEffects fx;
+      fx.illumination = ra->illumination;
+      fx.noise_sigma = ra->noise;
+      fx.motion_blur_px = ra->blur;
+      Rng rng(ra->seed);
+      cam.ApplyEffects(fx, rng, &img);
+      WritePng(img, ra->out);
+      std::cout << "wrote " << ra->out << " (" << img.width << "x" << img.height << ")\n";
       return 0;
     };
   });

@@ -11,8 +11,10 @@
 namespace sv {
 namespace {
 
-// A 2 m x 20 m corridor with a 0.9 m door in its upper wall at x = 14 m leading into a room,
-// and the two-circle landmark on the corridor face beside the door.
+// A 2 m x 20 m corridor. A 0.9 m door in its upper wall near the far end leads into a room,
+// and the two-circle landmark is painted on the end wall beside the door, facing down the
+// corridor. (The paper's shape-ratio rule, > 0.7, accepts circles seen within about 45 deg of
+// face-on, so a landmark that is to be seen 3-4 m ahead must face the approaching robot.)
 constexpr const char* kCorridorBase = R"(name: corridor
 size: [20, 6]
 walls:
@@ -20,17 +22,17 @@ walls:
   - {from: [0, 2], to: [20, 2], height: 2.0, color: beige}
   - {from: [0, 0], to: [0, 2], height: 2.0, color: cream}
   - {from: [20, 0], to: [20, 2], height: 2.0, color: cream}
-  - {from: [12, 2], to: [12, 6], height: 2.0, color: cream}
-  - {from: [12, 6], to: [16, 6], height: 2.0, color: cream}
-  - {from: [16, 6], to: [16, 2], height: 2.0, color: cream}
+  - {from: [16, 2], to: [16, 6], height: 2.0, color: cream}
+  - {from: [16, 6], to: [20, 6], height: 2.0, color: cream}
+  - {from: [20, 6], to: [20, 2], height: 2.0, color: cream}
 doors:
-  - {at: [14, 2], width: 0.9}
+  - {at: [18.95, 2], width: 0.9}
 robots:
   - {name: r0, model: p3at, pose: [1.0, 1.0, 0]}
 )";
 
 constexpr const char* kCorridorLandmark = R"(landmarks:
-  - {at: [15.0, 2.0], facing_deg: -90, radius: 0.1, spacing: 0.3, height: 1.0, color: blue}
+  - {at: [20, 1.45], facing_deg: 180, radius: 0.1, spacing: 0.3, height: 1.0, color: blue}
 )";
 
 // An office floor: a corridor with four rooms on each side, doors, clutter and a landmark.
@@ -90,12 +92,15 @@ std::string BuiltinWorldYaml(const std::string& name) {
 std::vector<std::string> BuiltinWorldNames() { return {"corridor", "corridor-plain", "office"}; }
 
 std::string RandomWorldYaml(std::uint64_t seed) {
+  // A corridor of random length and width ending in a wall; a door in one side wall near the
+  // end leads into a room; when present, the landmark is on the end wall beside the door,
+  // facing down the corridor.
   Rng rng(seed);
-  const double length = 20.0;
+  const double length = rng.Uniform(12.0, 20.0);
   const double width = rng.Uniform(1.6, 3.0);
   const bool door_top = rng.Bernoulli(0.5);
-  const double door_x = rng.Uniform(7.0, 16.0);
   const double door_w = rng.Uniform(0.6, 1.2);
+  const double door_x = length - rng.Uniform(0.3, 1.2) - door_w / 2;
   const bool landmark = rng.Bernoulli(0.6);
   const double wall_y = door_top ? width : 0.0;
   const double room_far = door_top ? width + 3.0 : -3.0;
@@ -112,16 +117,17 @@ std::string RandomWorldYaml(std::uint64_t seed) {
   y << "  - {from: " << P(0, width) << ", to: " << P(length, width) << ", color: beige}\n";
   y << "  - {from: " << P(0, 0) << ", to: " << P(0, width) << ", color: cream}\n";
   y << "  - {from: " << P(length, 0) << ", to: " << P(length, width) << ", color: cream}\n";
-  const double rx0 = door_x - 2.0, rx1 = door_x + 2.0;
+  const double rx0 = length - 4.0, rx1 = length;
   y << "  - {from: " << P(rx0, wall_y) << ", to: " << P(rx0, room_far) << ", color: cream}\n";
   y << "  - {from: " << P(rx0, room_far) << ", to: " << P(rx1, room_far) << ", color: cream}\n";
   y << "  - {from: " << P(rx1, room_far) << ", to: " << P(rx1, wall_y) << ", color: cream}\n";
   y << "doors:\n  - {at: " << P(door_x, wall_y) << ", width: " << Fmt(door_w) << "}\n";
   if (landmark) {
-    const double side = rng.Bernoulli(0.5) ? 1.0 : -1.0;
-    const double lx = door_x + side * (door_w / 2 + 0.45);
-    y << "landmarks:\n  - {at: " << P(lx, wall_y) << ", facing_deg: " << (door_top ? -90 : 90)
-      << ", radius: 0.1, spacing: 0.3, height: 1.0}\n";
+    // On the end wall, between the corridor's centre line and the door's side.
+    const double ly = door_top ? width - 0.35 - rng.Uniform(0.0, width / 2 - 0.6)
+                               : 0.35 + rng.Uniform(0.0, width / 2 - 0.6);
+    y << "landmarks:\n  - {at: " << P(length, ly)
+      << ", facing_deg: 180, radius: 0.1, spacing: 0.3, height: 1.0}\n";
   }
   const int obstacles = static_cast<int>(rng.UniformInt(3));
   std::vector<double> xs;
@@ -129,9 +135,9 @@ std::string RandomWorldYaml(std::uint64_t seed) {
   int placed = 0;
   for (int k = 0; k < obstacles; ++k) {
     const double l = rng.Uniform(0.3, 0.6), wd = rng.Uniform(0.3, 0.6);
-    const double x = rng.Uniform(3.5, length - 1.5);
+    const double x = rng.Uniform(3.5, length - 2.5);
     // Keep clear of the door and of other boxes; leave a passage of at least 0.9 m.
-    if (std::abs(x - door_x) < 1.8) continue;
+    if (std::abs(x - door_x) < 2.0) continue;
     if (std::any_of(xs.begin(), xs.end(), [&](double o) { return std::abs(o - x) < 2.0; }))
       continue;
     const double passage = width - wd;

@@ -59,6 +59,25 @@ struct Landmark {
   Vec2 RightCircle() const;
 };
 
+/// A shape painted on a wall face (distractors for the landmark detector): a circle of
+/// radius_m, or a rectangle width_m x tall_m, centred at `center` on the wall at height_m.
+struct WallDecal {
+  enum class Shape { kCircle, kRectangle } shape = Shape::kCircle;
+  Vec2 center;
+  Vec2 facing;  ///< unit normal of the painted face
+  double height_m = 1.0;
+  double radius_m = 0.1;
+  double width_m = 0.2, tall_m = 0.2;
+  Rgb color{0, 0, 255};
+};
+
+/// A coloured patch on the floor (e.g. a blue mat), a rectangle in plan.
+struct FloorPatch {
+  Pose2 pose;
+  double length_m = 1.0, width_m = 1.0;
+  Rgb color{0, 0, 255};
+};
+
 /// A robot to place in the world.
 struct RobotSpec {
   std::string name;
@@ -73,6 +92,8 @@ struct World {
   std::vector<Door> doors;
   std::vector<Box> boxes;
   std::vector<Landmark> landmarks;
+  std::vector<WallDecal> decals;
+  std::vector<FloorPatch> floor_patches;
   std::vector<RobotSpec> robots;
   std::shared_ptr<const OccupancyGrid> grid;  ///< optional floor plan
   std::string source;                         ///< file name or builtin:/random: spec

@@ -379,6 +379,58 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
     }
   }
 
+  // Distractors: blue shapes that are not the landmark (on walls, or patches on the floor).
+  if (const auto ds = P.Sequence(root, "distractors")) {
+    for (std::size_t i = 0; i < ds.size(); ++i) {
+      const std::string where = "distractors[" + std::to_string(i) + "]";
+      const YAML::Node n = ds[i];
+      const std::string shape = P.String(P.Require(n, where, "shape"), where + ".shape");
+      if (shape == "floor") {
+        P.CheckKeys(n, where, {"shape", "center", "size", "heading_deg", "color"});
+        FloorPatch f;
+        const Vec2 c = P.Point(P.Require(n, where, "center"), where + ".center");
+        const Vec2 size = P.Point(P.Require(n, where, "size"), where + ".size");
+        if (size.x <= 0 || size.y <= 0)
+          P.Fail(n["size"], where + ".size: both extents must be > 0");
+        f.pose = {c.x, c.y, Angle::Degrees(P.NumberOr(n, "heading_deg", where, 0.0)).radians()};
+        f.length_m = size.x;
+        f.width_m = size.y;
+        if (n["color"]) f.color = P.Color(n["color"], where + ".color");
+        w.floor_patches.push_back(f);
+        continue;
+      }
+      if (shape != "circle" && shape != "rectangle") {
+        P.Fail(n["shape"], where + ".shape: expected circle, rectangle or floor");
+      }
+      P.CheckKeys(n, where, {"shape", "at", "facing_deg", "radius", "size", "height", "color"});
+      WallDecal d;
+      d.shape = shape == "circle" ? WallDecal::Shape::kCircle : WallDecal::Shape::kRectangle;
+      d.center = P.Point(P.Require(n, where, "at"), where + ".at");
+      const double facing =
+          Angle::Degrees(P.Number(P.Require(n, where, "facing_deg"), where + ".facing_deg"))
+              .radians();
+      d.height_m = P.PositiveOr(n, "height", where, 1.0);
+      if (d.shape == WallDecal::Shape::kCircle) {
+        d.radius_m = P.PositiveOr(n, "radius", where, 0.1);
+      } else {
+        const Vec2 size = P.Point(P.Require(n, where, "size"), where + ".size");
+        if (size.x <= 0 || size.y <= 0)
+          P.Fail(n["size"], where + ".size: both extents must be > 0");
+        d.width_m = size.x;
+        d.tall_m = size.y;
+      }
+      if (n["color"]) d.color = P.Color(n["color"], where + ".color");
+      const int wi = WallThrough(w.walls, d.center);
+      if (wi < 0) P.Fail(n["at"], where + ".at: no wall passes through this point");
+      const Segment& seg = w.walls[static_cast<std::size_t>(wi)].segment;
+      const Vec2 e = seg.b - seg.a;
+      Vec2 normal = Vec2{-e.y, e.x} * (1.0 / e.Norm());
+      if (Dot(normal, UnitFromAngle(facing)) < 0) normal = -normal;
+      d.facing = normal;
+      w.decals.push_back(d);
+    }
+  }
+
   if (const auto m = root["map"]) {
     std::filesystem::path p = P.String(m, "map");
     if (p.is_relative()) p = base_dir / p;

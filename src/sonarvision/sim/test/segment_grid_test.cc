@@ -85,3 +85,32 @@ TEST(SegmentGrid, RayBoxFacesAndMisses) {
 
 }  // namespace
 }  // namespace sv
+
+namespace sv {
+namespace {
+
+TEST(SegmentGrid, ForEachHitReportsEverySegmentInOrderOnce) {
+  Rng rng(21);
+  const auto segs = RandomSegments(400, 30.0, rng);
+  const SegmentGrid grid(segs);
+  for (int k = 0; k < 500; ++k) {
+    const Vec2 o{rng.Uniform(0, 30), rng.Uniform(0, 30)};
+    const Vec2 d = UnitFromAngle(rng.Uniform(-kPi, kPi));
+    std::vector<double> brute;
+    for (const auto& s : segs) {
+      const double t = RaySegment(o, d, s.segment);
+      if (t >= 0 && t <= 12.0) brute.push_back(t);
+    }
+    std::sort(brute.begin(), brute.end());
+    std::vector<double> got;
+    grid.ForEachHit(o, d, 12.0, 0.0, [&](double t, std::size_t) {
+      got.push_back(t);
+      return false;
+    });
+    ASSERT_EQ(got.size(), brute.size()) << k;
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], brute[i], 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace sv

@@ -1,0 +1,438 @@
+#include "sonarvision/sim/camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/sonar/ring.h"
+
+namespace sv {
+
+namespace {
+constexpr double kRobotHeight_m = 0.25;  // a Pioneer 3-AT stands about 24-28 cm
+constexpr Rgb kRobotColor{150, 30, 30};
+constexpr Rgb kMapColor{150, 150, 150};
+constexpr Rgb kFloorColor{120, 114, 104};
+constexpr Rgb kCeilingColor{228, 228, 232};
+
+void Put(std::uint8_t* px, Rgb c, double f) {
+  px[0] = static_cast<std::uint8_t>(std::clamp(c.b * f + 0.5, 0.0, 255.0));
+  px[1] = static_cast<std::uint8_t>(std::clamp(c.g * f + 0.5, 0.0, 255.0));
+  px[2] = static_cast<std::uint8_t>(std::clamp(c.r * f + 0.5, 0.0, 255.0));
+}
+}  // namespace
+
+struct CameraRenderer::Hit {
+  enum class Kind { kWall, kBox, kMap } kind = Kind::kWall;
+  double d_in = 0.0, d_out = 0.0;  // horizontal distances along the column's ray
+  double height_m = 0.0;           // surfaces span [0, height_m]
+  double shade = 1.0;              // Lambert factor from the incidence
+  Rgb color;
+  int wall = -1;         // world wall index, for texture and decals
+  double s_along = 0.0;  // metres from the wall's `from` end
+};
+
+void CameraConfig::Validate() const {
+  auto bad = [](const std::string& f, const std::string& rule) {
+    throw InputError("camera: " + f + ": " + rule);
+  };
+  if (width < 8 || width > 8192 || height < 8 || height > 8192) bad("size", "must be 8..8192 px");
+  if (!(hfov.degrees() > 1.0 && hfov.degrees() < 170.0)) bad("hfov", "must be in (1, 170) deg");
+  if (!(height_m > 0.0 && height_m < 10.0)) bad("height_m", "must be in (0, 10)");
+  if (!(std::abs(pitch.degrees()) <= 60.0)) bad("pitch", "must be within +-60 deg");
+  if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) bad("rate_hz", "must be in (0, 1000]");
+  if (!(max_range_m > 0.0)) bad("max_range_m", "must be > 0");
+  if (!(map_wall_height_m > 0.0)) bad("map_wall_height_m", "must be > 0");
+}
+
+double CameraConfig::focal_px() const { return (width / 2.0) / std::tan(hfov.radians() / 2.0); }
+
+void ImageEffects::Validate() const {
+  if (!(illumination >= 0.0 && illumination <= 10.0)) {
+    throw InputError("image effects: illumination: must be in [0, 10]");
+  }
+  if (!(noise_sigma >= 0.0 && noise_sigma <= 255.0)) {
+    throw InputError("image effects: noise_sigma: must be in [0, 255]");
+  }
+  if (motion_blur_px < 0 || motion_blur_px > 100) {
+    throw InputError("image effects: motion_blur_px: must be in [0, 100]");
+  }
+}
+
+CameraRenderer::CameraRenderer(const World& world, CameraConfig config)
+    : world_(world), config_(config) {
+  config_.Validate();
+  std::vector<IndexedSegment> segs;
+  for (std::size_t i = 0; i < world_.walls.size(); ++i) {
+    const Wall& w = world_.walls[i];
+    if (w.box >= 0) continue;  // boxes are drawn as volumes
+    segs.push_back({w.segment, w.appear_s});
+    wall_of_segment_.push_back(static_cast<int>(i));
+  }
+  walls_ = std::make_unique<SegmentGrid>(std::move(segs));
+  // Painted shapes, attached to the wall pieces they lie on.
+  decals_of_wall_.resize(world_.walls.size());
+  std::vector<WallDecal> all = world_.decals;
+  for (const Landmark& lm : world_.landmarks) {
+    for (Vec2 c : {lm.LeftCircle(), lm.RightCircle()}) {
+      WallDecal d;
+      d.shape = WallDecal::Shape::kCircle;
+      d.center = c;
+      d.facing = lm.facing;
+      d.height_m = lm.height_m;
+      d.radius_m = lm.radius_m;
+      d.color = lm.color;
+      all.push_back(d);
+    }
+  }
+  for (const WallDecal& d : all) {
+    const double reach = d.shape == WallDecal::Shape::kCircle ? d.radius_m : d.width_m / 2;
+    for (std::size_t i = 0; i < world_.walls.size(); ++i) {
+      const Wall& w = world_.walls[i];
+      if (w.box >= 0) continue;
+      // On this wall's line (within 2 cm) and overlapping its extent.
+      const Vec2 e = w.segment.b - w.segment.a;
+      const double len = e.Norm();
+      const Vec2 u = e * (1.0 / len);
+      const double s = Dot(d.center - w.segment.a, u);
+      const double off = std::abs(Cross(u, d.center - w.segment.a));
+      if (off <= 0.02 && s + reach >= 0.0 && s - reach <= len) decals_of_wall_[i].push_back(d);
+    }
+  }
+}
+
+Pose2 CameraRenderer::CameraPose(const Pose2& r) const {
+  const Vec2 p = r.Transform({config_.forward_m, 0.0});
+  return {p.x, p.y, r.heading_rad};
+}
+
+double CameraRenderer::HorizonRow() const {
+  return config_.cy() - config_.focal_px() * std::tan(config_.pitch.radians());
+}
+
+std::optional<Vec2> CameraRenderer::Project(const Pose2& robot_pose, Vec3 p) const {
+  const Pose2 cam = CameraPose(robot_pose);
+  const Vec2 rel = cam.InverseTransform({p.x, p.y});
+  const double F = rel.x, L = rel.y, U = p.z - config_.height_m;
+  const double cp = std::cos(config_.pitch.radians()), sp = std::sin(config_.pitch.radians());
+  const double F0 = F * cp + U * sp, U0 = -F * sp + U * cp;
+  if (F0 <= 1e-9) return std::nullopt;
+  const double f = config_.focal_px();
+  return Vec2{config_.cx() - f * L / F0, config_.cy() - f * U0 / F0};
+}
+
+void CameraRenderer::CollectHits(Vec2 origin, Vec2 dir, double max_tan, double now_s,
+                                 const std::vector<Pose2>& others, std::vector<Hit>* hits) const {
+  hits->clear();
+  const double h_cam = config_.height_m;
+  double reach = config_.max_range_m;
+  walls_->ForEachHit(origin, dir, reach, now_s, [&](double t, std::size_t seg) {
+    const int wi = wall_of_segment_[seg];
+    const Wall& w = world_.walls[static_cast<std::size_t>(wi)];
+    const Vec2 e = w.segment.b - w.segment.a;
+    const double len = e.Norm();
+    const Vec2 n{-e.y / len, e.x / len};
+    Hit h;
+    h.kind = Hit::Kind::kWall;
+    h.d_in = h.d_out = t;
+    h.height_m = w.height_m;
+    h.shade = 0.55 + 0.45 * std::abs(Dot(dir, n));
+    h.color = w.color;
+    h.wall = wi;
+    h.s_along = Dot(origin + dir * t - w.segment.a, e * (1.0 / len));
+    hits->push_back(h);
+    // A wall that reaches above the top of the view hides everything behind it.
+    if (w.height_m >= h_cam + t * max_tan) {
+      reach = t;
+      return true;
+    }
+    return false;
+  });
+  if (world_.grid) {
+    if (auto g = world_.grid->Cast(origin, dir, reach)) {
+      Hit h;
+      h.kind = Hit::Kind::kMap;
+      h.d_in = h.d_out = g->distance_m;
+      h.height_m = config_.map_wall_height_m;
+      h.shade = 0.55 + 0.45 * std::abs(Dot(dir, g->normal));
+      h.color = kMapColor;
+      hits->push_back(h);
+    }
+  }
+  auto add_box = [&](const OrientedBox& box, double height, Rgb color) {
+    const BoxTester bt(box);
+    double d_in;
+    Vec2 n;
+    if (!bt.Ray(origin, dir, reach, &d_in, &n)) return;
+    // Exit distance: enter the box from the far side, backwards.
+    const double far = d_in + 2.0 * bt.radius() + 0.01;
+    double back;
+    Vec2 n2;
+    const double d_out = bt.Ray(origin + dir * far, -dir, far, &back, &n2) ? far - back : d_in;
+    Hit h;
+    h.kind = Hit::Kind::kBox;
+    h.d_in = d_in;
+    h.d_out = d_out;
+    h.height_m = height;
+    h.shade = 0.55 + 0.45 * std::abs(Dot(dir, n));
+    h.color = color;
+    hits->push_back(h);
+  };
+  for (const Box& b : world_.boxes) {
+    if (b.appear_s <= now_s) add_box(b.Footprint(), b.height_m, b.color);
+  }
+  for (const Pose2& p : others) {
+    add_box({p, kP3atLength_m / 2, kP3atWidth_m / 2}, kRobotHeight_m, kRobotColor);
+  }
+  std::sort(hits->begin(), hits->end(), [](const Hit& a, const Hit& b) { return a.d_in < b.d_in; });
+}
+
+namespace {
+
+/// Colour of a wall surface at height z: texture, then painted shapes facing the viewer.
+void WallPixel(const CameraRenderer::Hit& h, const Wall* wall, const std::vector<WallDecal>* decals,
+               Vec2 dir, double z, std::uint8_t* px) {
+  double f = h.shade;
+  Rgb c = h.color;
+  if (wall != nullptr && !wall->texture.empty()) {
+    if (wall->texture == "brick") {
+      const double row = std::floor(z / 0.075);
+      const double s = h.s_along + (static_cast<long>(row) % 2 ? 0.11 : 0.0);
+      if (z - row * 0.075 < 0.012 || std::fmod(std::abs(s), 0.22) < 0.012) f *= 0.7;
+    } else if (wall->texture == "stripes") {
+      if (std::fmod(std::abs(h.s_along), 0.4) < 0.2) f *= 0.8;
+    }
+  }
+  if (decals != nullptr) {
+    const Segment& seg = wall->segment;
+    const Vec2 e = seg.b - seg.a;
+    const Vec2 u = e * (1.0 / e.Norm());
+    for (const WallDecal& d : *decals) {
+      if (Dot(d.facing, dir) >= 0.0) continue;  // painted on the other face
+      const double ds = h.s_along - Dot(d.center - seg.a, u), dz = z - d.height_m;
+      const bool inside = d.shape == WallDecal::Shape::kCircle
+                              ? ds * ds + dz * dz <= d.radius_m * d.radius_m
+                              : std::abs(ds) <= d.width_m / 2 && std::abs(dz) <= d.tall_m / 2;
+      if (inside) {
+        c = d.color;
+        f = h.shade;
+      }
+    }
+  }
+  Put(px, c, f);
+}
+
+}  // namespace
+
+void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, Vec2 dir, double k,
+                                 ImageBgr* out) const {
+  const int H = config_.height;
+  const double cy = config_.cy(), h_cam = config_.height_m;
+  bool filled_buf[8192];
+  bool* filled = filled_buf;
+  std::fill(filled, filled + H, false);
+  int remaining = H;
+  auto rows = [&](double y_lo, double y_hi, int* v0, int* v1) {
+    // Rows whose centre offset (v + 0.5 - cy) lies in [y_lo, y_hi].
+    *v0 = std::max(0, static_cast<int>(std::ceil(cy + y_lo - 0.5)));
+    *v1 = std::min(H - 1, static_cast<int>(std::floor(cy + y_hi - 0.5)));
+  };
+  for (const Hit& h : hits) {
+    if (remaining == 0) break;
+    const double d = std::max(h.d_in, 1e-3);
+    const Wall* wall = h.wall >= 0 ? &world_.walls[static_cast<std::size_t>(h.wall)] : nullptr;
+    const std::vector<WallDecal>* decals =
+        h.wall >= 0 && !decals_of_wall_[static_cast<std::size_t>(h.wall)].empty()
+            ? &decals_of_wall_[static_cast<std::size_t>(h.wall)]
+            : nullptr;
+    int v0, v1;
+    rows(k * (h_cam - h.height_m) / d, k * h_cam / d, &v0, &v1);
+    for (int v = v0; v <= v1; ++v) {
+      if (filled[v]) continue;
+      filled[v] = true;
+      --remaining;
+      std::uint8_t* px = out->pixel(u, v);
+      if (h.kind == Hit::Kind::kBox) {
+        Put(px, h.color, h.shade);
+      } else {
+        const double z = h_cam - d * (v + 0.5 - cy) / k;
+        WallPixel(h, wall, decals, dir, z, px);
+      }
+    }
+    if (h.kind == Hit::Kind::kBox && h.height_m < h_cam && h.d_out > h.d_in) {
+      // The top face, seen from above between the entry and exit distances.
+      rows(k * (h_cam - h.height_m) / h.d_out, k * (h_cam - h.height_m) / d, &v0, &v1);
+      for (int v = v0; v <= v1; ++v) {
+        if (filled[v]) continue;
+        filled[v] = true;
+        --remaining;
+        Put(out->pixel(u, v), h.color, 1.05);
+      }
+    }
+  }
+  if (remaining == 0) return;
+  for (int v = 0; v < H; ++v) {
+    if (filled[v]) continue;
+    const double yv = v + 0.5 - cy;
+    std::uint8_t* px = out->pixel(u, v);
+    if (yv <= 0.0) {
+      Put(px, kCeilingColor, 1.0);
+      continue;
+    }
+    const double d_floor = h_cam * k / yv;
+    Rgb c = kFloorColor;
+    if (!world_.floor_patches.empty()) {
+      const Vec2 p = cam + dir * d_floor;
+      for (const FloorPatch& fp : world_.floor_patches) {
+        const Vec2 l = fp.pose.InverseTransform(p);
+        if (std::abs(l.x) <= fp.length_m / 2 && std::abs(l.y) <= fp.width_m / 2) c = fp.color;
+      }
+    }
+    Put(px, c, 1.0 / (1.0 + 0.03 * d_floor));
+  }
+}
+
+void CameraRenderer::ShadePixel(const std::vector<Hit>& hits, Vec2 cam, Vec2 dir, double tan_elev,
+                                std::uint8_t* px) const {
+  const double h_cam = config_.height_m;
+  for (const Hit& h : hits) {
+    const double d = std::max(h.d_in, 1e-3);
+    const double z = h_cam + d * tan_elev;
+    if (z < 0.0) break;  // the ray met the floor first
+    if (z <= h.height_m) {
+      if (h.kind == Hit::Kind::kBox) {
+        Put(px, h.color, h.shade);
+      } else {
+        const Wall* wall = h.wall >= 0 ? &world_.walls[static_cast<std::size_t>(h.wall)] : nullptr;
+        const auto* decals =
+            h.wall >= 0 && !decals_of_wall_[static_cast<std::size_t>(h.wall)].empty()
+                ? &decals_of_wall_[static_cast<std::size_t>(h.wall)]
+                : nullptr;
+        WallPixel(h, wall, decals, dir, z, px);
+      }
+      return;
+    }
+    if (h.kind == Hit::Kind::kBox && h.height_m < h_cam && tan_elev < 0.0) {
+      const double d_top = (h_cam - h.height_m) / -tan_elev;
+      if (d_top >= d && d_top <= h.d_out) {
+        Put(px, h.color, 1.05);
+        return;
+      }
+    }
+  }
+  if (tan_elev >= 0.0) {
+    Put(px, kCeilingColor, 1.0);
+    return;
+  }
+  const double d_floor = h_cam / -tan_elev;
+  Rgb c = kFloorColor;
+  const Vec2 p = cam + dir * d_floor;
+  for (const FloorPatch& fp : world_.floor_patches) {
+    const Vec2 l = fp.pose.InverseTransform(p);
+    if (std::abs(l.x) <= fp.length_m / 2 && std::abs(l.y) <= fp.width_m / 2) c = fp.color;
+  }
+  Put(px, c, 1.0 / (1.0 + 0.03 * d_floor));
+}
+
+void CameraRenderer::Render(const Pose2& robot_pose, double now_s, const std::vector<Pose2>& others,
+                            ImageBgr* out) const {
+  const int W = config_.width, H = config_.height;
+  if (out->width != W || out->height != H) *out = ImageBgr(W, H);
+  const Pose2 cam = CameraPose(robot_pose);
+  const Vec2 origin = cam.position();
+  const double f = config_.focal_px(), cx = config_.cx(), cy = config_.cy();
+  std::vector<Hit> hits;
+  hits.reserve(16);
+  const double pitch = config_.pitch.radians();
+  if (pitch == 0.0) {
+    for (int u = 0; u < W; ++u) {
+      const double L = -(u + 0.5 - cx);
+      const double k = std::sqrt(f * f + L * L);
+      const Vec2 dir = Rotate(Vec2{f / k, L / k}, cam.heading_rad);
+      CollectHits(origin, dir, cy / k, now_s, others, &hits);
+      ShadeColumn(u, hits, origin, dir, k, out);
+    }
+    return;
+  }
+  // Pitched camera: azimuth bins a quarter column wide, each cast once, shaded per pixel.
+  const double cp = std::cos(pitch), sp = std::sin(pitch);
+  const double half = std::atan2(cx + 1.0, f * std::min(cp, 1.0) * 0.5) + 0.1;
+  const double step = std::atan2(1.0, f) / 4.0;
+  const int nbins = static_cast<int>(std::ceil(2 * half / step)) + 1;
+  std::vector<std::vector<Hit>> bins(static_cast<std::size_t>(nbins));
+  std::vector<bool> cast(static_cast<std::size_t>(nbins), false);
+  const double max_tan = std::tan(std::abs(pitch) + std::atan2(cy, f)) + 1e-9;
+  for (int v = 0; v < H; ++v) {
+    const double U0 = -(v + 0.5 - cy);
+    for (int u = 0; u < W; ++u) {
+      const double L = -(u + 0.5 - cx);
+      const double F = f * cp - U0 * sp, U = f * sp + U0 * cp;
+      const double a = std::atan2(L, F);
+      const int b = std::clamp(static_cast<int>(std::lround((a + half) / step)), 0, nbins - 1);
+      const double ab = -half + b * step;
+      const Vec2 dir = UnitFromAngle(cam.heading_rad + ab);
+      if (!cast[static_cast<std::size_t>(b)]) {
+        CollectHits(origin, dir, max_tan, now_s, others, &bins[static_cast<std::size_t>(b)]);
+        cast[static_cast<std::size_t>(b)] = true;
+      }
+      ShadePixel(bins[static_cast<std::size_t>(b)], origin, dir, U / std::sqrt(F * F + L * L),
+                 out->pixel(u, v));
+    }
+  }
+}
+
+bool CameraRenderer::Visible(const Pose2& robot_pose, double now_s,
+                             const std::vector<Pose2>& others, Vec3 p) const {
+  const Pose2 cam = CameraPose(robot_pose);
+  const Vec2 d = Vec2{p.x, p.y} - cam.position();
+  const double dist = d.Norm();
+  if (dist < 1e-6) return true;
+  const Vec2 dir = d * (1.0 / dist);
+  const double tan_elev = (p.z - config_.height_m) / dist;
+  std::vector<Hit> hits;
+  CollectHits(cam.position(), dir, std::abs(tan_elev) + 1.0, now_s, others, &hits);
+  for (const Hit& h : hits) {
+    if (h.d_in >= dist - 0.005) break;  // the point's own wall, or beyond
+    const double z = config_.height_m + h.d_in * tan_elev;
+    if (z >= 0.0 && z <= h.height_m) return false;
+    if (h.kind == Hit::Kind::kBox && h.height_m < config_.height_m && tan_elev < 0.0) {
+      const double d_top = (config_.height_m - h.height_m) / -tan_elev;
+      if (d_top >= h.d_in && d_top <= std::min(h.d_out, dist)) return false;
+    }
+  }
+  return true;
+}
+
+void CameraRenderer::ApplyEffects(const ImageEffects& e, Rng& rng, ImageBgr* img) const {
+  e.Validate();
+  auto& data = img->data;
+  if (e.motion_blur_px > 1) {
+    const int L = e.motion_blur_px, W = img->width;
+    std::vector<int> row(static_cast<std::size_t>(W) * 3);
+    for (int y = 0; y < img->height; ++y) {
+      std::uint8_t* r = img->pixel(0, y);
+      for (int i = 0; i < W * 3; ++i) row[static_cast<std::size_t>(i)] = r[i];
+      for (int x = 0; x < W; ++x) {
+        for (int c = 0; c < 3; ++c) {
+          int sum = 0, n = 0;
+          for (int k = x - L / 2; k < x - L / 2 + L; ++k) {
+            if (k < 0 || k >= W) continue;
+            sum += row[static_cast<std::size_t>(k * 3 + c)];
+            ++n;
+          }
+          r[x * 3 + c] = static_cast<std::uint8_t>((sum + n / 2) / n);
+        }
+      }
+    }
+  }
+  if (e.illumination != 1.0 || e.noise_sigma > 0.0) {
+    for (auto& v : data) {
+      double x = v * e.illumination;
+      if (e.noise_sigma > 0.0) x += rng.Normal(0.0, e.noise_sigma);
+      v = static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
+    }
+  }
+}
+
+}  // namespace sv

@@ -1,0 +1,9 @@
+#pragma once
+#include <filesystem>
+
+#include "sonarvision/core/image.h"
+
+namespace sv {
+/// Writes a BGR image as PNG, atomically. Throws InputError naming the path on failure.
+void WritePng(const ImageBgr& image, const std::filesystem::path& path);
+}  // namespace sv
