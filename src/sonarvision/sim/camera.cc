@@ -108,7 +108,8 @@ Pose2 CameraRenderer::CameraPose(const Pose2& r) const {
 }
 
 double CameraRenderer::HorizonRow() const {
-  return config_.cy() - config_.focal_px() * std::tan(config_.pitch.radians());
+  // Looking up moves level lines down the image.
+  return config_.cy() + config_.focal_px() * std::tan(config_.pitch.radians());
 }
 
 std::optional<Vec2> CameraRenderer::Project(const Pose2& robot_pose, Vec3 p) const {

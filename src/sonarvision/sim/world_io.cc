@@ -217,9 +217,9 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
     P.Fail(e.mark, std::string("YAML: ") + e.what());
   }
   if (!root || root.IsNull()) throw InputError(filename + ": empty world file");
-  P.CheckKeys(
-      root, "world",
-      {"name", "size", "walls", "polygons", "doors", "boxes", "landmarks", "robots", "map"});
+  P.CheckKeys(root, "world",
+              {"name", "size", "walls", "polygons", "doors", "boxes", "landmarks", "distractors",
+               "robots", "map"});
   World w;
   w.source = filename;
   w.name = root["name"] ? P.String(root["name"], "name")

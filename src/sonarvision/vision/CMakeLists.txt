@@ -1,0 +1,4 @@
+sv_add_library(vision SOURCES landmark_detector.cc
+  PUBLIC_DEPS sonarvision::core opencv_core PRIVATE_DEPS opencv_imgproc opencv_imgcodecs)
+target_include_directories(sonarvision_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+sv_add_test(vision landmark_detector DEPS sonarvision::sim opencv_imgproc)
