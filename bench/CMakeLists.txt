@@ -7,3 +7,8 @@ sv_target_defaults(sim_bench)
 add_executable(sim_floorplan_memory floorplan_memory.cc bench_worlds.cc)
 target_link_libraries(sim_floorplan_memory PRIVATE sonarvision::sim opencv_core opencv_imgcodecs)
 sv_target_defaults(sim_floorplan_memory)
+
+add_executable(vision_bench vision_bench.cc)
+target_link_libraries(vision_bench PRIVATE sonarvision::sim sonarvision::vision benchmark::benchmark
+                      opencv_core)
+sv_target_defaults(vision_bench)

@@ -11,6 +11,8 @@ using Action = std::function<int()>;
 
 /// Registers `sim run` and `sim world`; sets *action when one of them is chosen.
 void AddSimCommands(CLI::App& app, Action* action);
+/// Registers `landmark detect` and `landmark eval`.
+void AddLandmarkCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "sonarvision 0.1.0");
   sv::cli::Action action;
   sv::cli::AddSimCommands(app, &action);
+  sv::cli::AddLandmarkCommands(app, &action);
   sv::cli::AddDemoCommand(app, &action);
   try {
     app.parse(argc, argv);

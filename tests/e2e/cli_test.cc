@@ -55,7 +55,8 @@ nlohmann::json WithoutWallKeys(nlohmann::json j) {
 }
 
 TEST(Cli, HelpEverywhere) {
-  for (const char* sub : {"", "sim", "sim run", "sim world", "demo"}) {
+  for (const char* sub : {"", "sim", "sim run", "sim world", "sim render", "landmark",
+                          "landmark detect", "landmark eval", "demo"}) {
     const Result r = RunCli(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -127,6 +128,52 @@ TEST(Cli, WorldCommandDescribesAndDumps) {
   const Result y = RunCli("sim world random:4 --yaml");
   EXPECT_EQ(y.code, 0);
   EXPECT_NE(y.out.find("# random world, seed 4"), std::string::npos);
+}
+
+TEST(Cli, RenderThenDetectTheLandmark) {
+  const fs::path d = TempDir("render");
+  const Result r = RunCli("sim render --world builtin:corridor --pose 16.4,1.35,0 --out " +
+                          (d / "f.png").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Result det = RunCli("landmark detect " + (d / "f.png").string() + " --json --annotate " +
+                            (d / "a.png").string());
+  ASSERT_EQ(det.code, 0) << det.out;
+  const auto j = nlohmann::json::parse(det.out);
+  EXPECT_EQ(j["found"], "pair");
+  EXPECT_EQ(j["circles"].size(), 2u);
+  EXPECT_NEAR(j["range_m"].get<double>(), 3.5, 0.2);
+  EXPECT_TRUE(fs::exists(d / "a.png"));
+  // A view without the landmark.
+  ASSERT_EQ(RunCli("sim render --world builtin:corridor-plain --pose 16.4,1.35,0 --out " +
+                   (d / "g.png").string())
+                .code,
+            0);
+  const auto none =
+      nlohmann::json::parse(RunCli("landmark detect " + (d / "g.png").string() + " --json").out);
+  EXPECT_EQ(none["found"], "none");
+  EXPECT_TRUE(none["circles"].empty());
+  // Unreadable input: one clear line.
+  std::ofstream(d / "bad.png") << "not a png";
+  const Result bad = RunCli("landmark detect " + (d / "bad.png").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out,
+            "sonarvision: error: " + (d / "bad.png").string() + ": not a readable image\n");
+  const Result pose = RunCli("sim render --pose 1,2 --out " + (d / "x.png").string());
+  EXPECT_EQ(pose.code, 2);
+  EXPECT_EQ(pose.out, "sonarvision: error: --pose: expected x,y,heading_deg, got '1,2'\n");
+}
+
+TEST(Cli, LandmarkEvalReportsDetectionDistance) {
+  const fs::path d = TempDir("leval");
+  const Result r =
+      RunCli("landmark eval --world builtin:corridor --runs 2 --seed 3 --json --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["first_detection_m"].get<double>(), 3.0);
+  EXPECT_LE(j["first_detection_m"].get<double>(), 4.5);
+  EXPECT_LE(j["false_positive_rate"].get<double>(), 0.01);
+  EXPECT_TRUE(fs::exists(d / "detection_rate.png"));
+  EXPECT_TRUE(fs::exists(d / "landmark_eval.json"));
 }
 
 TEST(Cli, DemoRuns) {

@@ -71,6 +71,23 @@ CameraRenderer::CameraRenderer(const World& world, CameraConfig config)
     wall_of_segment_.push_back(static_cast<int>(i));
   }
   walls_ = std::make_unique<SegmentGrid>(std::move(segs));
+  // The level camera's floor and ceiling, per pixel.
+  background_ = ImageBgr(config_.width, config_.height);
+  {
+    const double f = config_.focal_px();
+    for (int v = 0; v < config_.height; ++v) {
+      for (int u = 0; u < config_.width; ++u) {
+        const double L = -(u + 0.5 - config_.cx());
+        const double k = std::sqrt(f * f + L * L);
+        const double yv = v + 0.5 - config_.cy();
+        if (yv <= 0.0) {
+          Put(background_.pixel(u, v), kCeilingColor, 1.0);
+        } else {
+          Put(background_.pixel(u, v), kFloorColor, 1.0 / (1.0 + 0.03 * config_.height_m * k / yv));
+        }
+      }
+    }
+  }
   // Painted shapes, attached to the wall pieces they lie on.
   decals_of_wall_.resize(world_.walls.size());
   std::vector<WallDecal> all = world_.decals;
@@ -249,13 +266,18 @@ void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, 
             : nullptr;
     int v0, v1;
     rows(k * (h_cam - h.height_m) / d, k * h_cam / d, &v0, &v1);
+    const bool plain = h.kind != Hit::Kind::kWall || (decals == nullptr && wall->texture.empty());
+    std::uint8_t flat[3];
+    if (plain) Put(flat, h.color, h.shade);
     for (int v = v0; v <= v1; ++v) {
       if (filled[v]) continue;
       filled[v] = true;
       --remaining;
       std::uint8_t* px = out->pixel(u, v);
-      if (h.kind == Hit::Kind::kBox) {
-        Put(px, h.color, h.shade);
+      if (plain) {
+        px[0] = flat[0];
+        px[1] = flat[1];
+        px[2] = flat[2];
       } else {
         const double z = h_cam - d * (v + 0.5 - cy) / k;
         WallPixel(h, wall, decals, dir, z, px);
@@ -275,20 +297,26 @@ void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, 
   if (remaining == 0) return;
   for (int v = 0; v < H; ++v) {
     if (filled[v]) continue;
-    const double yv = v + 0.5 - cy;
     std::uint8_t* px = out->pixel(u, v);
+    if (world_.floor_patches.empty()) {
+      // Floor and ceiling depend only on the pixel, not on the pose: precomputed.
+      const std::uint8_t* b = background_.pixel(u, v);
+      px[0] = b[0];
+      px[1] = b[1];
+      px[2] = b[2];
+      continue;
+    }
+    const double yv = v + 0.5 - cy;
     if (yv <= 0.0) {
       Put(px, kCeilingColor, 1.0);
       continue;
     }
     const double d_floor = h_cam * k / yv;
     Rgb c = kFloorColor;
-    if (!world_.floor_patches.empty()) {
-      const Vec2 p = cam + dir * d_floor;
-      for (const FloorPatch& fp : world_.floor_patches) {
-        const Vec2 l = fp.pose.InverseTransform(p);
-        if (std::abs(l.x) <= fp.length_m / 2 && std::abs(l.y) <= fp.width_m / 2) c = fp.color;
-      }
+    const Vec2 p = cam + dir * d_floor;
+    for (const FloorPatch& fp : world_.floor_patches) {
+      const Vec2 l = fp.pose.InverseTransform(p);
+      if (std::abs(l.x) <= fp.length_m / 2 && std::abs(l.y) <= fp.width_m / 2) c = fp.color;
     }
     Put(px, c, 1.0 / (1.0 + 0.03 * d_floor));
   }
@@ -428,9 +456,27 @@ void CameraRenderer::ApplyEffects(const ImageEffects& e, Rng& rng, ImageBgr* img
     }
   }
   if (e.illumination != 1.0 || e.noise_sigma > 0.0) {
+    // Gaussian noise from a table of 4096 standard-normal samples (made once by our portable
+    // generator), indexed by 12 random bits: five values per 64-bit draw.
+    static const std::vector<double> kNormals = [] {
+      Rng g(0x5eed);
+      std::vector<double> t(4096);
+      for (double& x : t) x = g.Normal();
+      return t;
+    }();
+    std::uint64_t bits = 0;
+    int left = 0;
     for (auto& v : data) {
       double x = v * e.illumination;
-      if (e.noise_sigma > 0.0) x += rng.Normal(0.0, e.noise_sigma);
+      if (e.noise_sigma > 0.0) {
+        if (left == 0) {
+          bits = rng.NextU64();
+          left = 5;
+        }
+        x += e.noise_sigma * kNormals[bits & 4095];
+        bits >>= 12;
+        --left;
+      }
       v = static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
     }
   }

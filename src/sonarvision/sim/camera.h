@@ -45,7 +45,7 @@ struct CameraConfig {
 /// Image effects, each off by default; all randomness from the Rng passed to ApplyEffects.
 struct ImageEffects {
   double illumination = 1.0;  ///< global gain on every colour
-  double noise_sigma = 0.0;   ///< Gaussian sensor noise per channel, in grey levels
+  double noise_sigma = 0.0;   ///< Gaussian sensor noise per channel, in grey levels (tabulated)
   int motion_blur_px = 0;     ///< horizontal box blur length (e.g. while turning)
   void Validate() const;
 };
@@ -93,6 +93,7 @@ class CameraRenderer {
   std::unique_ptr<SegmentGrid> walls_;  // walls that are not box faces
   std::vector<int> wall_of_segment_;    // index into world_.walls
   std::vector<std::vector<WallDecal>> decals_of_wall_;
+  ImageBgr background_;  // floor and ceiling of the level camera, per pixel
 };
 
 }  // namespace sv

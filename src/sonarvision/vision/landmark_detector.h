@@ -40,7 +40,9 @@ struct LandmarkDetectorConfig {
   double band_above_px = 100.0;
   double band_below_px = 30.0;
   double min_shape_ratio = 0.7;  ///< eq. (1)
-  int min_pixels = 110;          ///< a 0.1 m-radius circle at about 4.5 m
+  /// 250 px: a 0.1 m-radius circle at about 4 m through the default 48-deg camera, which puts
+  /// first detection where the paper reports it (3-4 m before the landmark).
+  int min_pixels = 250;
   int max_pixels = 4000;
   double min_fill = 0.62, max_fill = 0.92;
   // The pair.

@@ -35,12 +35,12 @@ bool SameDetection(const LandmarkDetection& a, const LandmarkDetection& b) {
 
 TEST(LandmarkDetector, FindsAPairOfCircles) {
   cv::Mat img = Blank();
-  cv::circle(img, {140, 90}, 8, kBlue, cv::FILLED);
-  cv::circle(img, {164, 90}, 8, kBlue, cv::FILLED);
+  cv::circle(img, {140, 90}, 10, kBlue, cv::FILLED);
+  cv::circle(img, {170, 90}, 10, kBlue, cv::FILLED);
   const auto d = Detector().Detect(img);
   ASSERT_EQ(d.found, LandmarkFound::kPair);
   EXPECT_NEAR(d.circles[0].center_px.x, 140.5, 0.01);
-  EXPECT_NEAR(d.circles[1].center_px.x, 164.5, 0.01);
+  EXPECT_NEAR(d.circles[1].center_px.x, 170.5, 0.01);
   EXPECT_NEAR(d.circles[0].center_px.y, 90.5, 0.01);
   EXPECT_TRUE(SameDetection(d, Detector().DetectReference(img)));
 }
@@ -62,8 +62,8 @@ TEST(LandmarkDetector, ShapeRatioRuleOfEquationOne) {
 
 TEST(LandmarkDetector, PixelCountBounds) {
   cv::Mat small = Blank(), big = Blank();
-  cv::circle(small, {140, 90}, 4, kBlue, cv::FILLED);  // ~50 px < 110
-  cv::circle(small, {160, 90}, 4, kBlue, cv::FILLED);
+  cv::circle(small, {140, 90}, 8, kBlue, cv::FILLED);  // ~200 px < 250
+  cv::circle(small, {164, 90}, 8, kBlue, cv::FILLED);
   EXPECT_EQ(Detector().Detect(small).found, LandmarkFound::kNone);
   cv::circle(big, {100, 80}, 38, kBlue, cv::FILLED);  // ~4500 px > 4000
   cv::circle(big, {200, 80}, 38, kBlue, cv::FILLED);
@@ -72,12 +72,12 @@ TEST(LandmarkDetector, PixelCountBounds) {
 
 TEST(LandmarkDetector, OnlyInsideTheBandAroundTheVanishingPoint) {
   cv::Mat high = Blank();
-  cv::circle(high, {140, 12}, 8, kBlue, cv::FILLED);  // band is rows 20..150
-  cv::circle(high, {164, 12}, 8, kBlue, cv::FILLED);
+  cv::circle(high, {140, 10}, 9, kBlue, cv::FILLED);  // band is rows 20..150
+  cv::circle(high, {170, 10}, 9, kBlue, cv::FILLED);
   EXPECT_EQ(Detector().Detect(high).found, LandmarkFound::kNone);
   cv::Mat edge = Blank();
-  cv::circle(edge, {140, 24}, 8, kBlue, cv::FILLED);  // crosses the band's top row
-  cv::circle(edge, {164, 24}, 8, kBlue, cv::FILLED);
+  cv::circle(edge, {140, 25}, 10, kBlue, cv::FILLED);  // crosses the band's top row
+  cv::circle(edge, {170, 25}, 10, kBlue, cv::FILLED);
   const auto d = Detector().Detect(edge);
   EXPECT_EQ(d.found, LandmarkFound::kNone);
   EXPECT_TRUE(SameDetection(d, Detector().DetectReference(edge)));
@@ -100,12 +100,12 @@ TEST(LandmarkDetector, RejectsDistractors) {
 
 TEST(LandmarkDetector, PairNeedsSimilarLevelCircles) {
   cv::Mat uneven = Blank();
-  cv::circle(uneven, {140, 90}, 7, kBlue, cv::FILLED);
-  cv::circle(uneven, {164, 110}, 7, kBlue, cv::FILLED);  // 20 px lower
+  cv::circle(uneven, {140, 90}, 10, kBlue, cv::FILLED);
+  cv::circle(uneven, {170, 110}, 10, kBlue, cv::FILLED);  // 20 px lower
   EXPECT_EQ(Detector().Detect(uneven).found, LandmarkFound::kSingle);
   cv::Mat sizes = Blank();
-  cv::circle(sizes, {140, 90}, 7, kBlue, cv::FILLED);
-  cv::circle(sizes, {175, 90}, 14, kBlue, cv::FILLED);
+  cv::circle(sizes, {130, 90}, 10, kBlue, cv::FILLED);
+  cv::circle(sizes, {175, 90}, 20, kBlue, cv::FILLED);
   EXPECT_EQ(Detector().Detect(sizes).found, LandmarkFound::kSingle);
 }
 
@@ -177,7 +177,7 @@ TEST(LandmarkDetector, FastAndReferenceAgreeOnRenderedFrames) {
   Rng rng(5);
   int pairs = 0;
   for (int k = 0; k < 120; ++k) {
-    const Pose2 pose{rng.Uniform(8, 19), rng.Uniform(0.5, 1.5), rng.Uniform(-0.6, 0.6)};
+    const Pose2 pose{rng.Uniform(13.5, 18.5), rng.Uniform(0.5, 1.5), rng.Uniform(-0.6, 0.6)};
     ImageBgr img;
     cam.Render(pose, 0.0, {}, &img);
     ImageEffects fx;

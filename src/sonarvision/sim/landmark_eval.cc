@@ -1,0 +1,162 @@
+#include "sonarvision/sim/landmark_eval.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv {
+
+void LandmarkEvalConfig::Validate() const {
+  if (runs < 1 || runs > 100000) throw InputError("--runs: must be in [1, 100000]");
+  if (!(speed_mps > 0.0 && speed_mps <= 5.0)) throw InputError("speed: must be in (0, 5] m/s");
+  if (!(noise_sigma >= 0.0)) throw InputError("noise: must be >= 0");
+  if (!(match_px > 0.0)) throw InputError("match_px: must be > 0");
+}
+
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return -1.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Paints distractors on the two longest walls and the floor: a blue rectangle (a square
+/// poster), a blue circle too big to be the landmark's, and a blue mat.
+void AddDistractors(World* w, Rng& rng) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < w->walls.size(); ++i) {
+    if (w->walls[i].box < 0) idx.push_back(i);
+  }
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+    return w->walls[a].segment.Length() > w->walls[b].segment.Length();
+  });
+  const Vec2 start = w->robots.empty() ? Vec2{0, 0} : w->robots[0].start.position();
+  for (std::size_t k = 0; k < std::min<std::size_t>(2, idx.size()); ++k) {
+    const Wall& wall = w->walls[idx[k]];
+    const Vec2 e = wall.segment.b - wall.segment.a;
+    const double len = e.Norm();
+    Vec2 n{-e.y / len, e.x / len};
+    if (Dot(start - wall.segment.a, n) < 0) n = -n;  // the face toward the robot
+    WallDecal d;
+    d.center = wall.segment.a + e * rng.Uniform(0.3, 0.7);
+    d.facing = n;
+    d.height_m = 1.0;
+    if (k == 0) {
+      d.shape = WallDecal::Shape::kRectangle;
+      d.width_m = d.tall_m = 0.25;
+    } else {
+      d.shape = WallDecal::Shape::kCircle;
+      d.radius_m = 0.3;
+    }
+    w->decals.push_back(d);
+  }
+  FloorPatch f;
+  f.pose = {start.x + rng.Uniform(3.0, 6.0), start.y, 0.0};
+  f.length_m = 1.0;
+  f.width_m = 0.6;
+  w->floor_patches.push_back(f);
+}
+
+}  // namespace
+
+LandmarkEvalResult EvaluateLandmarkDetector(const LandmarkEvalConfig& cfg,
+                                            const LandmarkDetector& detector,
+                                            const std::function<void(int, int)>& progress) {
+  cfg.Validate();
+  LandmarkEvalResult res;
+  for (int b = 0; b <= 10; ++b) res.bands.push_back({double(b), b < 10 ? b + 1.0 : 1e9, 0, 0});
+  std::vector<double> errors;
+  const CameraConfig cc;
+  std::uint64_t next_world_seed = cfg.seed * 1000;
+  for (int run = 0; run < cfg.runs; ++run) {
+    Rng rng = Rng(cfg.seed).Fork(static_cast<std::uint64_t>(run) + 1);
+    std::string spec = cfg.world;
+    World w;
+    if (cfg.world == "random") {
+      for (;;) {
+        spec = "random:" + std::to_string(next_world_seed++);
+        w = LoadWorld(spec);
+        if (!w.landmarks.empty()) break;
+      }
+    } else {
+      w = LoadWorld(spec);
+    }
+    if (w.landmarks.empty()) throw InputError(spec + ": the world has no landmark to evaluate");
+    if (w.robots.empty()) throw InputError(spec + ": the world has no robot start pose");
+    res.worlds.push_back(spec);
+    if (cfg.distractors) AddDistractors(&w, rng);
+    const CameraRenderer cam(w, cc);
+    const Landmark& lm = w.landmarks[0];
+    const Vec3 lc{lm.LeftCircle().x, lm.LeftCircle().y, lm.height_m};
+    const Vec3 rc{lm.RightCircle().x, lm.RightCircle().y, lm.height_m};
+    ImageEffects fx;
+    fx.noise_sigma = cfg.noise_sigma;
+    fx.illumination = rng.Uniform(0.7, 1.2);
+    Pose2 pose = w.robots[0].start;
+    pose.y_m += rng.Uniform(-0.25, 0.25);
+    const double wobble = Angle::Degrees(rng.Uniform(0.0, 4.0)).radians();
+    const double dt = 1.0 / cc.rate_hz;
+    double first = -1.0;
+    ImageBgr img;
+    for (int frame = 0; frame < 100000; ++frame) {
+      const Vec2 to = lm.center - pose.position();
+      const double dist_robot = to.Norm();
+      if (dist_robot < cfg.stop_distance_m) break;
+      pose.heading_rad = std::atan2(to.y, to.x) + wobble * std::sin(0.7 * frame * dt);
+      cam.Render(pose, frame * dt, {}, &img);
+      cam.ApplyEffects(fx, rng, &img);
+      const cv::Mat m(img.height, img.width, CV_8UC3, img.data.data());
+      const LandmarkDetection d = detector.Detect(m);
+      // Ground truth.
+      const auto pl = cam.Project(pose, lc), pr = cam.Project(pose, rc);
+      auto in_view = [&](const std::optional<Vec2>& p) {
+        return p && p->x >= 0 && p->y >= 0 && p->x < cc.width && p->y < cc.height;
+      };
+      const bool visible = in_view(pl) && in_view(pr) && cam.Visible(pose, frame * dt, {}, lc) &&
+                           cam.Visible(pose, frame * dt, {}, rc);
+      const double dist = (lm.center - cam.CameraPose(pose).position()).Norm();
+      bool correct = false;
+      if (d.found == LandmarkFound::kPair && visible) {
+        const double e0 = (d.circles[0].center_px - *pl).Norm();
+        const double e1 = (d.circles[1].center_px - *pr).Norm();
+        correct = e0 <= cfg.match_px && e1 <= cfg.match_px;
+        if (correct) {
+          errors.push_back(e0);
+          errors.push_back(e1);
+        }
+      }
+      ++res.frames;
+      if (d.found == LandmarkFound::kPair && !correct) ++res.false_positive_frames;
+      if (visible) {
+        DistanceBand& b = res.bands[std::min<std::size_t>(10, static_cast<std::size_t>(dist))];
+        ++b.visible_frames;
+        b.detected_frames += correct;
+      }
+      if (correct && first < 0) first = dist;
+      // Drive on.
+      pose = {pose.x_m + cfg.speed_mps * dt * std::cos(pose.heading_rad),
+              pose.y_m + cfg.speed_mps * dt * std::sin(pose.heading_rad), pose.heading_rad};
+    }
+    res.first_detection_per_run_m.push_back(first);
+    if (progress) progress(run + 1, cfg.runs);
+  }
+  std::vector<double> firsts;
+  for (double f : res.first_detection_per_run_m) {
+    if (f >= 0) firsts.push_back(f);
+  }
+  res.first_detection_m = Median(firsts);
+  res.false_positive_rate = res.frames ? double(res.false_positive_frames) / res.frames : 0.0;
+  if (!errors.empty()) {
+    double s = 0;
+    for (double e : errors) s += e;
+    res.centre_error_mean_px = s / errors.size();
+    res.centre_error_median_px = Median(errors);
+  }
+  return res;
+}
+
+}  // namespace sv

@@ -1,0 +1,52 @@
+#pragma once
+// Evaluation of the landmark detector against the simulator's ground truth: a robot drives
+// toward the landmark in a world (or in random worlds that have one), its camera renders
+// frames at the camera rate with noise and varied illumination, distractors are painted in
+// the world, and every frame's detection is compared with the true projections of the circles.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sonarvision/sim/camera.h"
+#include "sonarvision/vision/landmark_detector.h"
+
+namespace sv {
+
+struct LandmarkEvalConfig {
+  std::string world =
+      "random";  ///< a world spec, or "random" for random:SEED worlds with a landmark
+  int runs = 20;
+  std::uint64_t seed = 1;
+  double speed_mps = 0.3;
+  bool distractors = true;
+  double noise_sigma = 3.0;
+  double match_px = 4.0;  ///< a detected centre within this of the truth is correct
+  double stop_distance_m = 1.0;
+  void Validate() const;
+};
+
+struct DistanceBand {
+  double from_m = 0, to_m = 0;
+  int visible_frames = 0;   ///< frames in which both circles are in view and unoccluded
+  int detected_frames = 0;  ///< of those, detected as the pair at the right place
+};
+
+struct LandmarkEvalResult {
+  int frames = 0;
+  int false_positive_frames = 0;  ///< a pair reported where the landmark is not, or not seen
+  double false_positive_rate = 0.0;
+  std::vector<DistanceBand> bands;
+  std::vector<double> first_detection_per_run_m;  ///< < 0: never detected in that run
+  double first_detection_m = -1.0;                ///< median over the runs that detected it
+  double centre_error_mean_px = 0.0, centre_error_median_px = 0.0;
+  std::vector<std::string> worlds;
+};
+
+/// Runs the evaluation; `progress(run, runs)` is called after each run.
+LandmarkEvalResult EvaluateLandmarkDetector(const LandmarkEvalConfig& config,
+                                            const LandmarkDetector& detector,
+                                            const std::function<void(int, int)>& progress = {});
+
+}  // namespace sv

@@ -1,0 +1,69 @@
+#include "sonarvision/viz/plot.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "sonarvision/core/atomic_file.h"
+#include "sonarvision/core/error.h"
+
+namespace sv {
+
+void WriteBarChartPng(const BarChart& c, const std::filesystem::path& path) {
+  if (c.labels.size() != c.values.size())
+    throw InputError("bar chart: labels and values differ in count");
+  const int n = static_cast<int>(c.values.size());
+  const double bar = 44, gap = 10, left = 60, right = 20, top = 40, bottom = 60, plot_h = 260;
+  const int W = static_cast<int>(left + right + std::max(1, n) * (bar + gap));
+  const int H = static_cast<int>(top + plot_h + bottom);
+  WriteFileAtomicWith(path, [&](const std::filesystem::path& tmp) {
+    cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+    cairo_t* cr = cairo_create(s);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_font_size(cr, 14);
+    cairo_move_to(cr, left, 24);
+    cairo_show_text(cr, c.title.c_str());
+    cairo_set_font_size(cr, 11);
+    // Axes and grid.
+    for (int k = 0; k <= 4; ++k) {
+      const double y = top + plot_h * (1.0 - k / 4.0);
+      cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+      cairo_move_to(cr, left, y);
+      cairo_line_to(cr, W - right, y);
+      cairo_set_line_width(cr, 1);
+      cairo_stroke(cr);
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%.2f", k / 4.0);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_move_to(cr, 20, y + 4);
+      cairo_show_text(cr, buf);
+    }
+    for (int i = 0; i < n; ++i) {
+      const double x = left + gap / 2 + i * (bar + gap);
+      const double v = c.values[static_cast<std::size_t>(i)];
+      if (v >= 0) {
+        const double h = plot_h * std::min(1.0, v);
+        cairo_rectangle(cr, x, top + plot_h - h, bar, h);
+        cairo_set_source_rgb(cr, 0.16, 0.42, 0.78);
+        cairo_fill(cr);
+      }
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_move_to(cr, x + 2, top + plot_h + 16);
+      cairo_show_text(cr, c.labels[static_cast<std::size_t>(i)].c_str());
+    }
+    cairo_move_to(cr, left, H - 14);
+    cairo_show_text(cr, c.x_label.c_str());
+    cairo_destroy(cr);
+    const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
+    cairo_surface_destroy(s);
+    if (st != CAIRO_STATUS_SUCCESS) {
+      throw InputError(path.string() + ": cannot write PNG: " + cairo_status_to_string(st));
+    }
+  });
+}
+
+}  // namespace sv
