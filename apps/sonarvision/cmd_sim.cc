@@ -56,6 +56,8 @@ void AddSimCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   run->add_option("--step-ms", req->step_ms, "Physics step in milliseconds")->capture_default_str();
   run->add_flag("--realtime", req->realtime, "Pace virtual time against the wall clock");
+  run->add_option("--record", req->record,
+                  "Save robot 0's camera frames (15 Hz PNG) in this directory");
   run->add_flag("--json", *json, "Print the run summary as JSON on stdout");
   run->callback([=] {
     *action = [=] {

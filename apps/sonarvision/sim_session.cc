@@ -9,8 +9,10 @@
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/wander.h"
+#include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/runner.h"
 #include "sonarvision/sim/world_io.h"
+#include "sonarvision/viz/image_png.h"
 #include "sonarvision/viz/trajectory.h"
 
 namespace sv::cli {
@@ -98,6 +100,28 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
   opt.realtime = req.realtime;
   opt.wall = &wall;
   opt.progress = [&](double d, double t) { progress.Update(d, t); };
+  // --record: robot 0's camera at its frame rate, frames written as PNG files.
+  std::unique_ptr<CameraRenderer> camera;
+  int frames_recorded = 0;
+  if (!req.record.empty()) {
+    std::filesystem::create_directories(req.record, ec);
+    if (ec) throw InputError(req.record.string() + ": cannot create directory: " + ec.message());
+    camera = std::make_unique<CameraRenderer>(sim.world(), CameraConfig{});
+    const Duration frame_period = FromSeconds(1.0 / camera->config().rate_hz);
+    auto next_frame = std::make_shared<TimePoint>(sim.now());
+    opt.on_step = [&, next_frame, frame_period](const Simulator& s) {
+      while (s.now() >= *next_frame) {
+        std::vector<Pose2> others;
+        for (int i = 1; i < s.robot_count(); ++i) others.push_back(s.truth(i).pose);
+        ImageBgr img;
+        camera->Render(s.truth(0).pose, ToSeconds(s.now()), others, &img);
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06d.png", frames_recorded++);
+        WritePng(img, req.record / name);
+        *next_frame += frame_period;
+      }
+    };
+  }
   const RunResult run = RunClosedLoop(sim, controllers, opt);
   progress.Finish();
 
@@ -130,6 +154,7 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
   j["robots"] = robots;
   // File names relative to run.json's directory, so that outputs do not depend on --out.
   j["outputs"] = {{"png", "trajectory.png"}, {"svg", "trajectory.svg"}, {"json", "run.json"}};
+  if (!req.record.empty()) j["frames_recorded"] = frames_recorded;
   j["wall_time_s"] = run.wall_time_s;
   j["wall_realtime_factor"] = run.wall_time_s > 0 ? run.sim_time_s / run.wall_time_s : 0.0;
 

@@ -18,6 +18,7 @@ struct SimRunRequest {
   bool realtime = false;
   double step_ms = 10.0;
   bool progress = true;
+  std::filesystem::path record;  ///< non-empty: save robot 0's camera frames (PNG) here
 };
 
 /// Runs the request, writes DIR/trajectory.png, DIR/trajectory.svg and DIR/run.json, and returns

@@ -163,6 +163,18 @@ TEST(Cli, RenderThenDetectTheLandmark) {
   EXPECT_EQ(pose.out, "sonarvision: error: --pose: expected x,y,heading_deg, got '1,2'\n");
 }
 
+TEST(Cli, SimRunRecordsCameraFrames) {
+  const fs::path d = TempDir("record");
+  const Result r = RunCli("sim run --world builtin:corridor --duration 2 --json --out " +
+                          d.string() + " --record " + (d / "frames").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  // 2 s at 15 Hz: frames for t = 1/15 s .. 2 s (the first after the first step).
+  EXPECT_GE(j["frames_recorded"].get<int>(), 29);
+  EXPECT_LE(j["frames_recorded"].get<int>(), 31);
+  EXPECT_TRUE(fs::exists(d / "frames" / "frame_000000.png"));
+}
+
 TEST(Cli, LandmarkEvalReportsDetectionDistance) {
   const fs::path d = TempDir("leval");
   const Result r =

@@ -71,6 +71,7 @@ RunResult RunClosedLoop(Simulator& sim, const std::vector<Controller*>& controll
     }
     sim.Step();
     ++result.steps;
+    if (options.on_step) options.on_step(sim);
     if (options.realtime) {
       const Duration ahead = (sim.now() - start) - (options.wall->Now() - wall_origin);
       if (ahead > Duration::zero()) std::this_thread::sleep_for(ahead);

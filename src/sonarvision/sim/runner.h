@@ -20,6 +20,8 @@ struct RunOptions {
   const Clock* wall = nullptr;
   /// Called about every simulated second with (sim_s, total_s).
   std::function<void(double, double)> progress;
+  /// Called after every simulation step (e.g. to render camera frames at their own rate).
+  std::function<void(const Simulator&)> on_step;
   /// Stop early when this returns true (checked every control period).
   std::function<bool(const Simulator&)> stop;
   void Validate() const;
