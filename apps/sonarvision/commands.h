@@ -13,6 +13,8 @@ using Action = std::function<int()>;
 void AddSimCommands(CLI::App& app, Action* action);
 /// Registers `landmark detect` and `landmark eval`.
 void AddLandmarkCommands(CLI::App& app, Action* action);
+/// Registers `mlp cv`, `mlp train` and `mlp predict`.
+void AddMlpCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

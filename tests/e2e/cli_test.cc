@@ -188,6 +188,40 @@ TEST(Cli, LandmarkEvalReportsDetectionDistance) {
   EXPECT_TRUE(fs::exists(d / "landmark_eval.json"));
 }
 
+TEST(Cli, MlpCrossValidationTrainAndPredict) {
+  const std::string data = std::string(SV_DATA) + "/weka/us60.arff";
+  const Result r = RunCli("mlp cv " + data + " --lr 0.9 --epochs 25 --folds 10 --seed 1 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"percent_correct", "mean_absolute_error", "relative_absolute_error",
+                          "weighted_f_measure", "weighted_auc", "confusion_matrix"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(j["percent_correct"].get<double>(), 70.0);  // Weka 3.6 prints 70 %
+  const Result text = RunCli("mlp cv " + data);
+  EXPECT_NE(text.out.find("Mean absolute error                 0.3198"), std::string::npos)
+      << text.out;
+  const fs::path d = TempDir("mlp");
+  ASSERT_EQ(RunCli("mlp train " + data + " --epochs 50 --model " + (d / "m.json").string()).code,
+            0);
+  const Result p =
+      RunCli("mlp predict " + data + " --model " + (d / "m.json").string() + " --json");
+  ASSERT_EQ(p.code, 0) << p.out;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_EQ(pj["predictions"].size(), 60u);
+  EXPECT_GT(pj["correct"].get<int>(), 40);
+  std::ofstream(d / "bad.arff")
+      << "@relation r\n@attribute a numeric\n@attribute c {x,y}\n@data\n1,z\n";
+  const Result bad = RunCli("mlp cv " + (d / "bad.arff").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out, "sonarvision: error: " + (d / "bad.arff").string() +
+                         ":5: attribute 'c': 'z' is not one of its values\n");
+  std::ofstream(d / "m2.json") << "{\"format\": \"something else\"}";
+  const Result badm = RunCli("mlp predict " + data + " --model " + (d / "m2.json").string());
+  EXPECT_EQ(badm.code, 2);
+  EXPECT_NE(badm.out.find("not a sonarvision MLP model"), std::string::npos);
+}
+
 TEST(Cli, DemoRuns) {
   const fs::path d = TempDir("demo");
   const Result r = RunCli("demo --out " + d.string());
