@@ -12,3 +12,12 @@ add_executable(vision_bench vision_bench.cc)
 target_link_libraries(vision_bench PRIVATE sonarvision::sim sonarvision::vision benchmark::benchmark
                       opencv_core)
 sv_target_defaults(vision_bench)
+
+add_executable(nn_bench nn_bench.cc)
+target_link_libraries(nn_bench PRIVATE sonarvision::nn benchmark::benchmark)
+sv_target_defaults(nn_bench)
+find_library(DOUBLEFANN_LIB doublefann)
+if(DOUBLEFANN_LIB)
+  target_link_libraries(nn_bench PRIVATE ${DOUBLEFANN_LIB} m)
+  target_compile_definitions(nn_bench PRIVATE SV_HAVE_FANN)
+endif()

@@ -202,50 +202,79 @@ Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
       Y.push_back(y);
       Wt.push_back(data.weights[r]);
     }
-    // Online backpropagation with momentum.
-    std::vector<std::vector<std::vector<double>>> dW = m.weights_;
-    for (auto& l : dW) {
-      for (auto& u : l) std::fill(u.begin(), u.end(), 0.0);
+    // Online backpropagation with momentum, on flat arrays: per weight layer l, unit j's
+    // weights are W[l][j * (fan_in + 1) + 0 .. fan_in] (bias first), as Weka orders them.
+    std::vector<std::vector<double>> W(L), dW(L), act(L + 1), delta(L + 1);
+    std::vector<std::size_t> fan(L);
+    for (std::size_t l = 0; l < L; ++l) {
+      fan[l] = static_cast<std::size_t>(m.layers_[l]) + 1;
+      for (const auto& unit : m.weights_[l]) W[l].insert(W[l].end(), unit.begin(), unit.end());
+      dW[l].assign(W[l].size(), 0.0);
     }
-    std::vector<std::vector<double>> act, delta(L + 1);
-    for (std::size_t l = 1; l <= L; ++l) delta[l].resize(static_cast<std::size_t>(m.layers_[l]));
+    for (std::size_t l = 0; l <= L; ++l) {
+      act[l].resize(static_cast<std::size_t>(m.layers_[l]));
+      delta[l].resize(static_cast<std::size_t>(m.layers_[l]));
+    }
+    auto sync = [&] {  // flat weights back into the model's layout
+      for (std::size_t l = 0; l < L; ++l) {
+        for (std::size_t j = 0; j < m.weights_[l].size(); ++j) {
+          std::copy(W[l].begin() + static_cast<long>(j * fan[l]),
+                    W[l].begin() + static_cast<long>((j + 1) * fan[l]), m.weights_[l][j].begin());
+        }
+      }
+    };
+    const bool numeric = m.numeric_class_;
     bool diverged = false;
     for (int epoch = 1; epoch <= config.epochs; ++epoch) {
       double err = 0.0, wsum = 0.0;
       for (std::size_t n = 0; n < X.size(); ++n) {
-        m.Forward(X[n], &act);
+        // Forward: net = bias + sum of input * weight, in connection order.
+        for (std::size_t l = 0; l < L; ++l) {
+          const double* w = W[l].data();
+          const double* a = l == 0 ? X[n].data() : act[l].data();
+          const std::size_t fi = fan[l] - 1;
+          const bool linear = numeric && l + 1 == L;
+          for (std::size_t j = 0; j < act[l + 1].size(); ++j, w += fan[l]) {
+            double net = w[0];
+            for (std::size_t i = 0; i < fi; ++i) net += a[i] * w[i + 1];
+            act[l + 1][j] = linear ? net : Sigmoid(net);
+          }
+        }
         const auto& out = act[L];
         for (int k = 0; k < K; ++k) {
           const double o = out[static_cast<std::size_t>(k)];
-          const double t = m.numeric_class_ ? Y[n] : (k == static_cast<int>(Y[n]) ? 1.0 : 0.0);
-          delta[L][static_cast<std::size_t>(k)] =
-              m.numeric_class_ ? (t - o) : (t - o) * o * (1.0 - o);
+          const double t = numeric ? Y[n] : (k == static_cast<int>(Y[n]) ? 1.0 : 0.0);
+          delta[L][static_cast<std::size_t>(k)] = numeric ? (t - o) : (t - o) * o * (1.0 - o);
           err += (t - o) * (t - o) / K * Wt[n];
         }
         wsum += Wt[n];
+        // Hidden deltas from the pre-update weights.
         for (std::size_t l = L - 1; l >= 1; --l) {
-          const auto& Wn = m.weights_[l];
+          const double* w = W[l].data();
+          const std::size_t units = act[l + 1].size();
           for (std::size_t j = 0; j < delta[l].size(); ++j) {
             double s = 0.0;
-            for (std::size_t k = 0; k < Wn.size(); ++k) s += delta[l + 1][k] * Wn[k][j + 1];
+            for (std::size_t k = 0; k < units; ++k) s += delta[l + 1][k] * w[k * fan[l] + j + 1];
             const double a = act[l][j];
             delta[l][j] = a * (1.0 - a) * s;
           }
         }
         double lr = rate * Wt[n];
         if (config.decay) lr /= epoch;
+        const double mom = config.momentum;
         for (std::size_t l = 0; l < L; ++l) {
-          const auto& a = act[l];
-          for (std::size_t j = 0; j < m.weights_[l].size(); ++j) {
-            auto& w = m.weights_[l][j];
-            auto& dw = dW[l][j];
+          const double* a = l == 0 ? X[n].data() : act[l].data();
+          const std::size_t fi = fan[l] - 1;
+          double* w = W[l].data();
+          double* dw = dW[l].data();
+          for (std::size_t j = 0; j < act[l + 1].size(); ++j, w += fan[l], dw += fan[l]) {
             const double lte = lr * delta[l + 1][j];
-            double c = lte + config.momentum * dw[0];
+            double c = lte + mom * dw[0];
             w[0] += c;
             dw[0] = c;
-            for (std::size_t i = 0; i < a.size(); ++i) {
+            for (std::size_t i = 0; i < fi; ++i) {
               c = lte * a[i];
-              c += config.momentum * dw[i + 1];
+              c += mom * dw[i + 1];
               w[i + 1] += c;
               dw[i + 1] = c;
             }
@@ -258,8 +287,12 @@ Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
         break;
       }
       m.epochs_trained_ = epoch;
-      if (epoch_callback) epoch_callback(epoch, m);
+      if (epoch_callback) {
+        sync();
+        epoch_callback(epoch, m);
+      }
     }
+    sync();
     if (!diverged || !config.reset) return m;
     rate /= 2;  // as Weka: start again with half the learning rate
   }

@@ -1,0 +1,82 @@
+// MLP training cost per instance presentation (forward + backward + update), for the paper's
+// 13-7-2 and 8-5-2 networks. Weka 3.6's figures on this machine are quoted in docs/performance.md.
+
+#include <benchmark/benchmark.h>
+
+#include "sonarvision/core/rng.h"
+#ifdef SV_HAVE_FANN
+#include <doublefann.h>
+#endif
+#include "sonarvision/nn/mlp.h"
+
+namespace sv::bench {
+namespace {
+
+Dataset Synthetic(int attributes, int n) {
+  Dataset d;
+  for (int a = 0; a < attributes; ++a) d.attributes.push_back({"a" + std::to_string(a), false, {}});
+  d.attributes.push_back({"class", true, {"triangle", "rectangle"}});
+  d.class_index = attributes;
+  Rng r(4);
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> row;
+    for (int a = 0; a < attributes; ++a) row.push_back(std::round(r.Uniform(-3, 3)));
+    row.push_back(i % 2);
+    d.Add(row);
+  }
+  return d;
+}
+
+// state.range(0) = attributes (13 or 8); 200 instances; 50 epochs per iteration.
+void BM_Mlp_WekaExactPresentation(benchmark::State& state) {
+  const Dataset d = Synthetic(static_cast<int>(state.range(0)), 200);
+  MlpConfig c;
+  c.epochs = 50;
+  c.learning_rate = 0.3;
+  std::int64_t presentations = 0;
+  for (auto _ : state) {
+    const Mlp m = Mlp::Train(d, c);
+    benchmark::DoNotOptimize(m.layers().data());
+    presentations += 50 * 200;
+  }
+  state.counters["presentations_per_s"] =
+      benchmark::Counter(double(presentations), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Mlp_WekaExactPresentation)->Arg(13)->Arg(8)->Unit(benchmark::kMillisecond);
+
+#ifdef SV_HAVE_FANN
+// The baseline: FANN 2.2 (double precision) with the same shape, sigmoid units, incremental
+// (online) training, the same learning rate and momentum, on the same data.
+void BM_Fann_Presentation(benchmark::State& state) {
+  const int attrs = static_cast<int>(state.range(0));
+  const Dataset d = Synthetic(attrs, 200);
+  const unsigned hidden = static_cast<unsigned>((attrs + 2) / 2);
+  fann* net = fann_create_standard(3, static_cast<unsigned>(attrs), hidden, 2u);
+  fann_set_activation_function_hidden(net, FANN_SIGMOID);
+  fann_set_activation_function_output(net, FANN_SIGMOID);
+  fann_set_training_algorithm(net, FANN_TRAIN_INCREMENTAL);
+  fann_set_learning_rate(net, 0.3f);
+  fann_set_learning_momentum(net, 0.2f);
+  fann_train_data* td = fann_create_train(200, static_cast<unsigned>(attrs), 2);
+  for (unsigned i = 0; i < 200; ++i) {
+    for (int a = 0; a < attrs; ++a) td->input[i][a] = d.rows[i][static_cast<std::size_t>(a)] / 3.0;
+    td->output[i][0] = d.rows[i][static_cast<std::size_t>(attrs)] == 0 ? 1 : 0;
+    td->output[i][1] = 1 - td->output[i][0];
+  }
+  std::int64_t presentations = 0;
+  for (auto _ : state) {
+    for (int e = 0; e < 50; ++e) fann_train_epoch(net, td);
+    presentations += 50 * 200;
+  }
+  state.counters["presentations_per_s"] =
+      benchmark::Counter(double(presentations), benchmark::Counter::kIsRate);
+  fann_destroy_train(td);
+  fann_destroy(net);
+}
+BENCHMARK(BM_Fann_Presentation)->Arg(13)->Arg(8)->Unit(benchmark::kMillisecond);
+#endif
+
+}  // namespace
+}  // namespace sv::bench
+
+BENCHMARK_MAIN();
