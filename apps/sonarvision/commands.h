@@ -15,6 +15,8 @@ void AddSimCommands(CLI::App& app, Action* action);
 void AddLandmarkCommands(CLI::App& app, Action* action);
 /// Registers `mlp cv`, `mlp train` and `mlp predict`.
 void AddMlpCommands(CLI::App& app, Action* action);
+/// Registers `experiment` and `experiment merge`.
+void AddExperimentCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

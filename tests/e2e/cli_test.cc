@@ -222,6 +222,34 @@ TEST(Cli, MlpCrossValidationTrainAndPredict) {
   EXPECT_NE(badm.out.find("not a sonarvision MLP model"), std::string::npos);
 }
 
+TEST(Cli, ExperimentShardsResumeAndMerge) {
+  const std::string data = std::string(SV_DATA) + "/weka/us60.arff";
+  const fs::path a = TempDir("exp_a"), b = TempDir("exp_b"), m = TempDir("exp_m");
+  const std::string grid =
+      "experiment " + data + " --lr 0.3,0.9 --epochs 25,50 --runs 2 --folds 5 ";
+  const Result r0 = RunCli(grid + "--shard 0/2 --out " + a.string());
+  ASSERT_EQ(r0.code, 0) << r0.out;
+  EXPECT_NE(r0.out.find("computed 2 units"), std::string::npos) << r0.out;
+  EXPECT_NE(r0.out.find("2 units still missing"), std::string::npos) << r0.out;
+  ASSERT_EQ(RunCli(grid + "--shard 1/2 --jobs 2 --out " + b.string()).code, 0);
+  // Resume: nothing left to do for shard 0.
+  const Result again = RunCli(grid + "--shard 0/2 --out " + a.string());
+  EXPECT_NE(again.out.find("computed 0 units"), std::string::npos) << again.out;
+  const Result merged =
+      RunCli("experiment merge " + a.string() + " " + b.string() + " --out " + m.string());
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  const auto j = nlohmann::json::parse(Slurp(m / "results.json"));
+  EXPECT_EQ(j["cells"].size(), 4u);
+  EXPECT_TRUE(j["missing_units"].empty());
+  const std::string md = Slurp(m / "tables.md");
+  EXPECT_NE(md.find("| Success rate (%) [LR = 0.9] |"), std::string::npos);
+  EXPECT_NE(md.find("Relative Absolute Error (%)"), std::string::npos);
+  EXPECT_TRUE(fs::exists(m / "roc_us60.png"));
+  EXPECT_TRUE(fs::exists(m / "cells.csv"));
+  const Result bad = RunCli("experiment merge " + TempDir("exp_none").string());
+  EXPECT_EQ(bad.code, 2);
+}
+
 TEST(Cli, DemoRuns) {
   const fs::path d = TempDir("demo");
   const Result r = RunCli("demo --out " + d.string());

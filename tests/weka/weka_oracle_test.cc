@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "sonarvision/eval/arff.h"
+#include "sonarvision/eval/experiment.h"
 #include "sonarvision/eval/mlp_cv.h"
 
 namespace sv {
@@ -76,6 +77,37 @@ TEST(WekaOracle, CrossValidationMatchesWekasPrintedDigits) {
     EXPECT_NEAR(Printed(e.WeightedFMeasure(), 3), g.wf, 1e-9);
     EXPECT_NEAR(Printed(e.WeightedAreaUnderRoc(), 3), g.wauc, 1e-9);
   }
+}
+
+TEST(WekaOracle, ExperimenterRunsUseSeedsOneToR) {
+  std::ifstream in(DataDir() / "golden_runs.tsv");
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string file;
+    double lr, mean;
+    int epochs;
+    ss >> file >> lr >> epochs >> mean;
+    ExperimentConfig c;
+    c.datasets = {DataDir() / file};
+    c.learning_rates = {lr};
+    c.epochs = {epochs};
+    c.baseline_lr = lr;
+    c.baseline_epochs = epochs;
+    c.runs = 10;
+    const fs::path out = fs::temp_directory_path() / ("sv_weka_runs_" + std::to_string(rows));
+    fs::remove_all(out);
+    RunExperiment(c, out);
+    const ExperimentReport rep = SummariseExperiment(c, {out});
+    ASSERT_EQ(rep.cells.size(), 1u);
+    EXPECT_NEAR(Printed(rep.cells[0].mean.at("percent_correct"), 4), mean, 1e-9) << line;
+    EXPECT_EQ(rep.cells[0].percent_correct.size(), 100u);
+    fs::remove_all(out);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2);
 }
 
 TEST(WekaOracle, LiveWekaAgreesWithTheGoldenFile) {

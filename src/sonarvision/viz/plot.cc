@@ -67,3 +67,108 @@ void WriteBarChartPng(const BarChart& c, const std::filesystem::path& path) {
 }
 
 }  // namespace sv
+
+#include <cairo-svg.h>
+
+namespace sv {
+namespace {
+constexpr double kHalfTurn = 3.14159265358979323846;
+void DrawRoc(
+    cairo_t* cr, double W, double H, const std::string& title,
+    const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& curves) {
+  const double left = 60, top = 40, size = std::min(W - 80, H - 100);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_font_size(cr, 14);
+  cairo_move_to(cr, left, 24);
+  cairo_show_text(cr, title.c_str());
+  cairo_set_font_size(cr, 11);
+  auto X = [&](double x) { return left + x * size; };
+  auto Y = [&](double y) { return top + (1 - y) * size; };
+  cairo_set_line_width(cr, 1);
+  cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+  for (int k = 0; k <= 4; ++k) {
+    cairo_move_to(cr, X(k / 4.0), Y(0));
+    cairo_line_to(cr, X(k / 4.0), Y(1));
+    cairo_move_to(cr, X(0), Y(k / 4.0));
+    cairo_line_to(cr, X(1), Y(k / 4.0));
+  }
+  cairo_stroke(cr);
+  const double dash[] = {4, 4};
+  cairo_set_dash(cr, dash, 2, 0);
+  cairo_move_to(cr, X(0), Y(0));
+  cairo_line_to(cr, X(1), Y(1));
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, X(0), Y(1), size, size);
+  cairo_stroke(cr);
+  for (int k = 0; k <= 4; ++k) {
+    char b[8];
+    std::snprintf(b, sizeof b, "%.2f", k / 4.0);
+    cairo_move_to(cr, X(k / 4.0) - 10, Y(0) + 16);
+    cairo_show_text(cr, b);
+    cairo_move_to(cr, 22, Y(k / 4.0) + 4);
+    cairo_show_text(cr, b);
+  }
+  cairo_move_to(cr, X(0.3), Y(0) + 34);
+  cairo_show_text(cr, "false positive rate");
+  cairo_save(cr);
+  cairo_move_to(cr, 14, Y(0.3));
+  cairo_rotate(cr, -kHalfTurn / 2);
+  cairo_show_text(cr, "true positive rate");
+  cairo_restore(cr);
+  static const double colors[][3] = {
+      {0.16, 0.42, 0.78}, {0.85, 0.33, 0.10}, {0.2, 0.6, 0.2}, {0.5, 0.2, 0.6}};
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const auto& pts = curves[i].second;
+    const auto* col = colors[i % 4];
+    cairo_set_source_rgb(cr, col[0], col[1], col[2]);
+    cairo_set_line_width(cr, 2);
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      if (k == 0) {
+        cairo_move_to(cr, X(pts[k].first), Y(pts[k].second));
+      } else {
+        cairo_line_to(cr, X(pts[k].first), Y(pts[k].second));
+      }
+    }
+    cairo_stroke(cr);
+    cairo_move_to(cr, X(0.55), Y(0.25 - 0.07 * i));
+    cairo_show_text(cr, ("class " + curves[i].first).c_str());
+  }
+}
+}  // namespace
+
+void WriteRocPicture(
+    const std::string& title,
+    const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& curves,
+    const std::filesystem::path& png, const std::filesystem::path& svg) {
+  const int W = 480, H = 520;
+  if (!png.empty()) {
+    WriteFileAtomicWith(png, [&](const std::filesystem::path& tmp) {
+      cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
+      cairo_t* cr = cairo_create(s);
+      DrawRoc(cr, W, H, title, curves);
+      cairo_destroy(cr);
+      const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
+      cairo_surface_destroy(s);
+      if (st != CAIRO_STATUS_SUCCESS) throw InputError(png.string() + ": cannot write PNG");
+    });
+  }
+  if (!svg.empty()) {
+    WriteFileAtomicWith(svg, [&](const std::filesystem::path& tmp) {
+      cairo_surface_t* s = cairo_svg_surface_create(tmp.c_str(), W, H);
+      cairo_t* cr = cairo_create(s);
+      DrawRoc(cr, W, H, title, curves);
+      cairo_destroy(cr);
+      cairo_surface_finish(s);
+      const cairo_status_t st = cairo_surface_status(s);
+      cairo_surface_destroy(s);
+      if (st != CAIRO_STATUS_SUCCESS) throw InputError(svg.string() + ": cannot write SVG");
+    });
+  }
+}
+
+}  // namespace sv

@@ -1,0 +1,140 @@
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "sim_session.h"
+#include "sonarvision/core/error.h"
+#include "sonarvision/eval/experiment.h"
+#include "sonarvision/viz/plot.h"
+
+namespace sv::cli {
+namespace {
+
+template <typename T>
+std::vector<T> ParseList(const std::string& text, const std::string& flag) {
+  std::vector<T> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t pos = 0;
+      const double v = std::stod(item, &pos);
+      if (pos != item.size()) throw std::invalid_argument(item);
+      out.push_back(static_cast<T>(v));
+    } catch (const std::exception&) {
+      throw InputError(flag + ": expected comma-separated numbers, got '" + text + "'");
+    }
+  }
+  if (out.empty()) throw InputError(flag + ": empty list");
+  return out;
+}
+
+void Report(const ExperimentConfig& c, const std::vector<std::filesystem::path>& dirs,
+            const std::filesystem::path& out) {
+  const ExperimentReport rep = SummariseExperiment(c, dirs);
+  std::filesystem::create_directories(out);
+  WriteExperimentTables(c, rep, out);
+  for (const auto& [dataset, classes] : rep.roc) {
+    std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> curves(
+        classes.begin(), classes.end());
+    WriteRocPicture("ROC, " + dataset + " (run 1, lr " +
+                        std::to_string(c.baseline_lr).substr(0, 4) + ", " +
+                        std::to_string(c.baseline_epochs) + " epochs)",
+                    curves, out / ("roc_" + dataset + ".png"), out / ("roc_" + dataset + ".svg"));
+  }
+  if (rep.missing_units.empty()) {
+    std::cout << "wrote " << (out / "tables.md").string()
+              << ", cells.csv, results.json and ROC pictures\n";
+  } else {
+    std::cout << rep.missing_units.size()
+              << " units still missing (other shards?); partial tables in "
+              << (out / "tables.md").string() << "\n";
+  }
+}
+
+}  // namespace
+
+void AddExperimentCommands(CLI::App& app, Action* action) {
+  CLI::App* ex = app.add_subcommand(
+      "experiment", "The paper's grid: R x k-fold CV over learning rates and epochs");
+  ex->require_subcommand(0, 1);
+  struct Args {
+    std::vector<std::string> data;
+    std::string lr = "0.3,0.9", epochs = "25,50,100,500,10000,200000", baseline = "0.9,25",
+                shard = "0/1";
+    int runs = 10, folds = 10, jobs = 1;
+    double momentum = 0.2;
+    std::string hidden = "a", out = "experiment";
+  };
+  auto a = std::make_shared<Args>();
+  ex->add_option("data", a->data, "ARFF/CSV data files (class = last attribute)");
+  ex->add_option("--lr", a->lr, "Learning rates")->capture_default_str();
+  ex->add_option("--epochs", a->epochs, "Epoch counts (one long run per fold gives them all)")
+      ->capture_default_str();
+  ex->add_option("--runs", a->runs, "Repetitions of the cross-validation (seeds 1..R)")
+      ->capture_default_str();
+  ex->add_option("--folds", a->folds, "Folds")->capture_default_str();
+  ex->add_option("--momentum", a->momentum, "Momentum")->capture_default_str();
+  ex->add_option("--hidden", a->hidden, "Hidden layers (Weka's -H)")->capture_default_str();
+  ex->add_option("--baseline", a->baseline, "Baseline cell for the t-tests: LR,EPOCHS")
+      ->capture_default_str();
+  ex->add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
+  ex->add_option("--shard", a->shard, "Run only shard I of N (I/N)")->capture_default_str();
+  ex->add_option("--out", a->out, "Output directory (cells/, tables, ROC pictures)")
+      ->capture_default_str();
+  ex->callback([=] {
+    if (!ex->get_subcommands().empty()) return;
+    *action = [=] {
+      if (a->data.empty()) throw InputError("experiment: give at least one data file");
+      ExperimentConfig c;
+      for (const auto& d : a->data) c.datasets.push_back(d);
+      c.learning_rates = ParseList<double>(a->lr, "--lr");
+      c.epochs = ParseList<int>(a->epochs, "--epochs");
+      c.runs = a->runs;
+      c.folds = a->folds;
+      c.momentum = a->momentum;
+      c.hidden = a->hidden;
+      const auto b = ParseList<double>(a->baseline, "--baseline");
+      if (b.size() != 2) throw InputError("--baseline: expected LR,EPOCHS");
+      c.baseline_lr = b[0];
+      c.baseline_epochs = static_cast<int>(b[1]);
+      const auto slash = a->shard.find('/');
+      try {
+        if (slash == std::string::npos) throw std::invalid_argument(a->shard);
+        c.shard_index = std::stoi(a->shard.substr(0, slash));
+        c.shard_count = std::stoi(a->shard.substr(slash + 1));
+      } catch (const std::exception&) {
+        throw InputError("--shard: expected I/N, got '" + a->shard + "'");
+      }
+      c.jobs = a->jobs;
+      Progress progress("experiment units", true);
+      const int computed = RunExperiment(c, a->out, [&](int d, int t) { progress.Update(d, t); });
+      progress.Finish();
+      std::cout << "computed " << computed << " units (the rest were already on disk)\n";
+      Report(c, {a->out}, a->out);
+      return 0;
+    };
+  });
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto mout = std::make_shared<std::string>("experiment");
+  CLI::App* merge =
+      ex->add_subcommand("merge", "Join the cell directories of several shards into tables");
+  merge->add_option("dirs", *dirs, "Experiment output directories")->required();
+  merge->add_option("--out", *mout, "Where to write the tables")->capture_default_str();
+  merge->callback([=] {
+    *action = [=] {
+      const std::filesystem::path first = std::filesystem::path(dirs->front()) / "experiment.json";
+      std::ifstream in(first);
+      if (!in) throw InputError(first.string() + ": cannot open (not an experiment directory?)");
+      std::stringstream ss;
+      ss << in.rdbuf();
+      const ExperimentConfig c = ExperimentConfigFromJson(ss.str(), first.string());
+      std::vector<std::filesystem::path> ds(dirs->begin(), dirs->end());
+      Report(c, ds, *mout);
+      return 0;
+    };
+  });
+}
+
+}  // namespace sv::cli
