@@ -64,6 +64,8 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
     std::string lr = "0.3,0.9", epochs = "25,50,100,500,10000,200000", baseline = "0.9,25",
                 shard = "0/1";
     int runs = 10, folds = 10, jobs = 1;
+    double significance = 0.05;
+    std::string test = "corrected";
     double momentum = 0.2;
     std::string hidden = "a", out = "experiment";
   };
@@ -80,6 +82,9 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
   ex->add_option("--baseline", a->baseline, "Baseline cell for the t-tests: LR,EPOCHS")
       ->capture_default_str();
   ex->add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
+  ex->add_option("--significance", a->significance, "Level of the t-tests")->capture_default_str();
+  ex->add_option("--test", a->test, "corrected (Nadeau-Bengio, Weka's default) or standard")
+      ->capture_default_str();
   ex->add_option("--shard", a->shard, "Run only shard I of N (I/N)")->capture_default_str();
   ex->add_option("--out", a->out, "Output directory (cells/, tables, ROC pictures)")
       ->capture_default_str();
@@ -108,6 +113,11 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
         throw InputError("--shard: expected I/N, got '" + a->shard + "'");
       }
       c.jobs = a->jobs;
+      c.significance = a->significance;
+      if (a->test != "corrected" && a->test != "standard") {
+        throw InputError("--test: expected corrected or standard, got '" + a->test + "'");
+      }
+      c.corrected_test = a->test == "corrected";
       Progress progress("experiment units", true);
       const int computed = RunExperiment(c, a->out, [&](int d, int t) { progress.Update(d, t); });
       progress.Finish();

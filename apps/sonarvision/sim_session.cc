@@ -23,7 +23,11 @@ Progress::Progress(std::string label, bool enabled)
 void Progress::Update(double done, double total) {
   if (!enabled_) return;
   const int pct = total > 0 ? static_cast<int>(100.0 * done / total) : 100;
-  std::fprintf(stderr, "\r%s: %.0f / %.0f s simulated (%d%%)", label_.c_str(), done, total, pct);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double eta = done > 0 && total > done ? elapsed * (total - done) / done : 0.0;
+  std::fprintf(stderr, "\r%s: %.0f / %.0f (%d%%), %.0f s elapsed, ETA %.0f s   ", label_.c_str(),
+               done, total, pct, elapsed, eta);
   std::fflush(stderr);
   printed_ = true;
 }

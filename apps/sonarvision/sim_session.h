@@ -1,6 +1,7 @@
 #pragma once
 // What `sim run` and `demo` share: run a controller in a world and write the outputs.
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -25,7 +26,7 @@ struct SimRunRequest {
 /// the summary that run.json holds.
 nlohmann::json RunSimulation(const SimRunRequest& req);
 
-/// Prints a progress line on stderr when it is a terminal.
+/// Prints a progress line (with an estimate of the time left) on stderr when it is a terminal.
 class Progress {
  public:
   explicit Progress(std::string label, bool enabled);
@@ -36,6 +37,7 @@ class Progress {
   std::string label_;
   bool enabled_;
   bool printed_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace sv::cli

@@ -32,6 +32,8 @@ void ExperimentConfig::Validate() const {
   if (runs < 1 || runs > 1000) throw InputError("--runs: must be in [1, 1000]");
   if (folds < 2) throw InputError("--folds: need at least 2");
   if (jobs < 1 || jobs > 256) throw InputError("--jobs: must be in [1, 256]");
+  if (!(significance > 0 && significance < 1))
+    throw InputError("--significance: must be in (0, 1)");
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
     throw InputError("--shard: expected I/N with 0 <= I < N");
   }
@@ -285,7 +287,9 @@ ExperimentReport SummariseExperiment(const ExperimentConfig& c,
         s.test_train_ratio = sizes[key].second > 0 ? sizes[key].first / sizes[key].second : 0;
         if (values.count(base_key) && base.size() == s.percent_correct.size() && base.size() > 1 &&
             key != base_key) {
-          const TTestResult t = CorrectedPairedTTest(s.percent_correct, base, s.test_train_ratio);
+          const TTestResult t =
+              c.corrected_test ? CorrectedPairedTTest(s.percent_correct, base, s.test_train_ratio)
+                               : PairedTTest(s.percent_correct, base);
           s.p_value = t.p_value;
           if (t.p_value <= c.significance) s.mark = t.mean_difference > 0 ? 'v' : '*';
         }
@@ -311,6 +315,7 @@ std::string ExperimentConfigJson(const ExperimentConfig& c) {
   j["hidden"] = c.hidden;
   j["baseline"] = {c.baseline_lr, c.baseline_epochs};
   j["significance"] = c.significance;
+  j["test"] = c.corrected_test ? "corrected" : "standard";
   return j.dump(2) + "\n";
 }
 
@@ -332,6 +337,7 @@ ExperimentConfig ExperimentConfigFromJson(const std::string& text, const std::st
     c.baseline_lr = j.at("baseline").at(0).get<double>();
     c.baseline_epochs = j.at("baseline").at(1).get<int>();
     c.significance = j.at("significance").get<double>();
+    c.corrected_test = j.value("test", "corrected") != "standard";
     c.Validate();
     return c;
   } catch (const nlohmann::json::exception& e) {

@@ -31,6 +31,7 @@ struct ExperimentConfig {
   double baseline_lr = 0.9;
   int baseline_epochs = 25;
   double significance = 0.05;
+  bool corrected_test = true;  ///< false: the standard paired t-test
   int jobs = 1;
   int shard_index = 0, shard_count = 1;
   void Validate() const;

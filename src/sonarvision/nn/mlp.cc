@@ -234,10 +234,18 @@ Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
           const double* a = l == 0 ? X[n].data() : act[l].data();
           const std::size_t fi = fan[l] - 1;
           const bool linear = numeric && l + 1 == L;
-          for (std::size_t j = 0; j < act[l + 1].size(); ++j, w += fan[l]) {
-            double net = w[0];
-            for (std::size_t i = 0; i < fi; ++i) net += a[i] * w[i + 1];
-            act[l + 1][j] = linear ? net : Sigmoid(net);
+          // Every unit's sum keeps Weka's order (bias, then inputs in order); the units are
+          // interleaved so that their independent chains overlap (same bits, more speed).
+          double* net = act[l + 1].data();
+          const std::size_t units = act[l + 1].size();
+          const std::size_t f = fan[l];
+          for (std::size_t j = 0; j < units; ++j) net[j] = w[j * f];
+          for (std::size_t i = 0; i < fi; ++i) {
+            const double ai = a[i];
+            for (std::size_t j = 0; j < units; ++j) net[j] += ai * w[j * f + i + 1];
+          }
+          if (!linear) {
+            for (std::size_t j = 0; j < units; ++j) net[j] = Sigmoid(net[j]);
           }
         }
         const auto& out = act[L];
