@@ -66,6 +66,7 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
     int runs = 10, folds = 10, jobs = 1;
     double significance = 0.05;
     std::string test = "corrected";
+    std::string mode = "weka";
     double momentum = 0.2;
     std::string hidden = "a", out = "experiment";
   };
@@ -83,6 +84,9 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   ex->add_option("--jobs", a->jobs, "Worker threads")->capture_default_str();
   ex->add_option("--significance", a->significance, "Level of the t-tests")->capture_default_str();
+  ex->add_option("--mode", a->mode,
+                 "weka (Weka-exact training) or fast (the folds side by side in SIMD lanes, float)")
+      ->capture_default_str();
   ex->add_option("--test", a->test, "corrected (Nadeau-Bengio, Weka's default) or standard")
       ->capture_default_str();
   ex->add_option("--shard", a->shard, "Run only shard I of N (I/N)")->capture_default_str();
@@ -118,6 +122,10 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
         throw InputError("--test: expected corrected or standard, got '" + a->test + "'");
       }
       c.corrected_test = a->test == "corrected";
+      if (a->mode != "weka" && a->mode != "fast") {
+        throw InputError("--mode: expected weka or fast, got '" + a->mode + "'");
+      }
+      c.fast = a->mode == "fast";
       Progress progress("experiment units", true);
       const int computed = RunExperiment(c, a->out, [&](int d, int t) { progress.Update(d, t); });
       progress.Finish();

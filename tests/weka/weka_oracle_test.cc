@@ -14,6 +14,7 @@
 #include "sonarvision/eval/arff.h"
 #include "sonarvision/eval/experiment.h"
 #include "sonarvision/eval/mlp_cv.h"
+#include "sonarvision/eval/stats.h"
 
 namespace sv {
 namespace {
@@ -152,6 +153,40 @@ TEST(WekaOracle, LiveWekaAgreesWithTheGoldenFile) {
     EXPECT_NEAR(pc, g.pc, 1e-9) << g.file;
     EXPECT_NEAR(mae, g.mae, 1e-9) << g.file;
     EXPECT_NEAR(rae, g.rae, 1e-9) << g.file;
+  }
+}
+
+}  // namespace
+}  // namespace sv
+
+namespace sv {
+namespace {
+
+// The fast mode is not bit-exact; its accuracy must be statistically the same as Weka's.
+TEST(FastMode, AccuracyIsStatisticallyIndistinguishableFromWekaExact) {
+  for (const char* file : {"img100.arff", "us60.arff"}) {
+    ExperimentConfig c;
+    c.datasets = {DataDir() / file};
+    c.learning_rates = {0.3};
+    c.epochs = {100};
+    c.baseline_lr = 0.3;
+    c.baseline_epochs = 100;
+    c.runs = 10;
+    std::vector<double> exact, fast;
+    for (bool f : {false, true}) {
+      c.fast = f;
+      const fs::path out =
+          fs::temp_directory_path() / (std::string("sv_fastmode_") + (f ? "f" : "w"));
+      fs::remove_all(out);
+      RunExperiment(c, out);
+      const auto rep = SummariseExperiment(c, {out});
+      (f ? fast : exact) = rep.cells.at(0).percent_correct;
+      fs::remove_all(out);
+    }
+    ASSERT_EQ(exact.size(), 100u);
+    const TTestResult t = CorrectedPairedTTest(fast, exact, 1.0 / 9);
+    EXPECT_GT(t.p_value, 0.05) << file << ": mean difference " << t.mean_difference;
+    EXPECT_LT(std::abs(t.mean_difference), 3.0) << file;
   }
 }
 

@@ -10,12 +10,14 @@
 #include <sstream>
 #include <thread>
 
+#include <set>
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/eval/arff.h"
 #include "sonarvision/eval/cv.h"
 #include "sonarvision/eval/evaluation.h"
 #include "sonarvision/eval/stats.h"
+#include "sonarvision/nn/fast_mlp.h"
 
 namespace sv {
 
@@ -83,6 +85,19 @@ nlohmann::json Fingerprint(const ExperimentConfig& c, const Unit& u, std::size_t
           {"hidden", c.hidden}};
 }
 
+nlohmann::json FoldRecord(const Evaluation& e, std::size_t train_size, std::size_t test_size) {
+  const double auc0 = e.AreaUnderRoc(0);
+  return {{"percent_correct", e.PercentCorrect()},
+          {"mae", e.MeanAbsoluteError()},
+          {"rae", e.RelativeAbsoluteError()},
+          {"f_first", e.FMeasure(0)},
+          {"f_weighted", e.WeightedFMeasure()},
+          {"auc_first", std::isnan(auc0) ? nlohmann::json(nullptr) : nlohmann::json(auc0)},
+          {"auc_weighted", e.WeightedAreaUnderRoc()},
+          {"train_size", train_size},
+          {"test_size", test_size}};
+}
+
 nlohmann::json ComputeUnit(const ExperimentConfig& c, const Unit& u, const Dataset& data) {
   MlpConfig mc;
   mc.learning_rate = u.lr;
@@ -93,7 +108,34 @@ nlohmann::json ComputeUnit(const ExperimentConfig& c, const Unit& u, const Datas
   nlohmann::json records = nlohmann::json::object();
   std::map<int, Evaluation> pooled;
   for (int e : c.epochs) pooled.emplace(e, Evaluation(K));
-  for (const CvFold& fold : WekaCvFolds(data, c.folds, u.run)) {
+  const std::vector<CvFold> folds = WekaCvFolds(data, c.folds, u.run);
+  if (c.fast) {
+    std::vector<Dataset> trains, tests;
+    for (const CvFold& fold : folds) {
+      trains.push_back(Subset(data, fold.train));
+      tests.push_back(Subset(data, fold.test));
+    }
+    std::vector<const Dataset*> ptrs;
+    for (const auto& t : trains) ptrs.push_back(&t);
+    const std::set<int> snaps(c.epochs.begin(), c.epochs.end());
+    auto score_all = [&](int epochs, const std::vector<Mlp>& nets) {
+      for (std::size_t f = 0; f < nets.size(); ++f) {
+        Evaluation e(K);
+        e.SetPriors(trains[f]);
+        for (std::size_t i = 0; i < tests[f].size(); ++i) {
+          if (!Dataset::IsMissing(tests[f].ClassValue(i))) {
+            e.Add(nets[f].Distribution(tests[f].rows[i]), static_cast<int>(tests[f].ClassValue(i)),
+                  tests[f].weights[i]);
+          }
+        }
+        records[std::to_string(epochs)].push_back(FoldRecord(e, trains[f].size(), tests[f].size()));
+        pooled.at(epochs).Merge(e);
+      }
+    };
+    const auto nets = MlpBatchTrainer::Train(ptrs, mc, snaps, score_all);
+    if (snaps.count(0)) score_all(0, nets);
+  }
+  for (const CvFold& fold : c.fast ? std::vector<CvFold>{} : folds) {
     const Dataset train = Subset(data, fold.train), test = Subset(data, fold.test);
     auto score = [&](int epochs, const Mlp& net) {
       if (!pooled.count(epochs)) return;
@@ -316,6 +358,7 @@ std::string ExperimentConfigJson(const ExperimentConfig& c) {
   j["baseline"] = {c.baseline_lr, c.baseline_epochs};
   j["significance"] = c.significance;
   j["test"] = c.corrected_test ? "corrected" : "standard";
+  j["mode"] = c.fast ? "fast" : "weka";
   return j.dump(2) + "\n";
 }
 
@@ -338,6 +381,7 @@ ExperimentConfig ExperimentConfigFromJson(const std::string& text, const std::st
     c.baseline_epochs = j.at("baseline").at(1).get<int>();
     c.significance = j.at("significance").get<double>();
     c.corrected_test = j.value("test", "corrected") != "standard";
+    c.fast = j.value("mode", "weka") == "fast";
     c.Validate();
     return c;
   } catch (const nlohmann::json::exception& e) {

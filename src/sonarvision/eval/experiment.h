@@ -32,6 +32,7 @@ struct ExperimentConfig {
   int baseline_epochs = 25;
   double significance = 0.05;
   bool corrected_test = true;  ///< false: the standard paired t-test
+  bool fast = false;  ///< train with MlpBatchTrainer (folds side by side) instead of Weka-exact
   int jobs = 1;
   int shard_index = 0, shard_count = 1;
   void Validate() const;

@@ -90,6 +90,96 @@ void Mlp::Forward(const std::vector<double>& input, std::vector<std::vector<doub
   }
 }
 
+Mlp Mlp::Prepare(const Dataset& data, const MlpConfig& config, const std::vector<std::size_t>& idx,
+                 std::vector<std::vector<double>>* Xp, std::vector<double>* Yp,
+                 std::vector<double>* Wp) {
+  Mlp m;
+  m.class_index_ = data.class_index;
+  m.num_attributes_ = static_cast<int>(data.attributes.size());
+  m.numeric_class_ = !data.class_attribute().nominal;
+  // NominalToBinary, then the normalisation ranges.
+  for (int a = 0; a < m.num_attributes_; ++a) {
+    if (a == data.class_index) continue;
+    const Attribute& att = data.attributes[static_cast<std::size_t>(a)];
+    if (att.nominal && config.nominal_to_binary && att.NumValues() > 2) {
+      for (int v = 0; v < att.NumValues(); ++v) m.columns_.push_back({a, v, 0.0, 1.0});
+    } else {
+      m.columns_.push_back({a, -1, 0.0, 1.0});
+    }
+  }
+  auto column_value = [&](const Column& c, std::size_t row) {
+    const double raw = data.rows[row][static_cast<std::size_t>(c.attribute)];
+    if (Dataset::IsMissing(raw) || c.value < 0) return raw;
+    return raw == c.value ? 1.0 : 0.0;
+  };
+  for (Column& c : m.columns_) {
+    if (!config.normalize_attributes) {
+      c.base = 0.0;
+      c.range = 1.0;
+      continue;
+    }
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t r : idx) {
+      const double v = column_value(c, r);
+      if (Dataset::IsMissing(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (lo > hi) lo = hi = 0.0;
+    c.base = (hi + lo) / 2;
+    c.range = (hi - lo) / 2;
+  }
+  const int K = data.NumClasses();
+  if (m.numeric_class_ && config.normalize_numeric_class) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t r : idx) {
+      lo = std::min(lo, data.ClassValue(r));
+      hi = std::max(hi, data.ClassValue(r));
+    }
+    m.class_base_ = (hi + lo) / 2;
+    m.class_range_ = (hi - lo) / 2;
+  }
+  // ZeroR fallback: Laplace-smoothed class frequencies.
+  m.zero_r_.assign(static_cast<std::size_t>(K), 1.0);
+  double total = K;
+  if (!m.numeric_class_) {
+    for (std::size_t r : idx) {
+      m.zero_r_[static_cast<std::size_t>(data.ClassValue(r))] += data.weights[r];
+      total += data.weights[r];
+    }
+    for (double& z : m.zero_r_) z /= total;
+  }
+  // Topology and initial weights, in Weka's order: output biases, hidden biases (layer by
+  // layer), then connections layer by layer (outer: source unit, inner: target unit).
+  const int inputs = static_cast<int>(m.columns_.size());
+  m.layers_.push_back(inputs);
+  for (int h : HiddenSizes(config.hidden, inputs, K)) m.layers_.push_back(h);
+  m.layers_.push_back(K);
+  const std::size_t L = m.layers_.size() - 1;  // weight layers
+  m.weights_.resize(L);
+  for (std::size_t l = 0; l < L; ++l) {
+    m.weights_[l].assign(static_cast<std::size_t>(m.layers_[l + 1]),
+                         std::vector<double>(static_cast<std::size_t>(m.layers_[l]) + 1, 0.0));
+  }
+  // Preprocessed training inputs and targets.
+  auto& X = *Xp;
+  auto& Y = *Yp;
+  auto& Wt = *Wp;
+  X.clear();
+  Y.clear();
+  Wt.clear();
+  for (std::size_t r : idx) {
+    X.push_back(m.Inputs(data.rows[r]));
+    double y = data.ClassValue(r);
+    if (m.numeric_class_ && config.normalize_numeric_class) {
+      y = m.class_range_ != 0.0 ? (y - m.class_base_) / m.class_range_ : y - m.class_base_;
+    }
+    Y.push_back(y);
+    Wt.push_back(data.weights[r]);
+  }
+  return m;
+}
+
 Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
                const std::function<void(int, const Mlp&)>& epoch_callback) {
   config.Validate();
@@ -104,11 +194,6 @@ Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
   if (order.empty()) throw InputError("mlp: no training instance has a class value");
   double rate = config.learning_rate;
   for (;;) {
-    Mlp m;
-    m.class_index_ = data.class_index;
-    m.num_attributes_ = static_cast<int>(data.attributes.size());
-    m.numeric_class_ = !data.class_attribute().nominal;
-    m.learning_rate_used_ = rate;
     // Weka: Random(seed), shuffle once, then the weights from the same stream.
     JavaRandom rnd(config.seed);
     std::vector<std::size_t> idx = order;
@@ -116,70 +201,13 @@ Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
       const auto k = static_cast<std::size_t>(rnd.NextInt(static_cast<std::int32_t>(j + 1)));
       std::swap(idx[j], idx[k]);
     }
-    // NominalToBinary, then the normalisation ranges.
-    for (int a = 0; a < m.num_attributes_; ++a) {
-      if (a == data.class_index) continue;
-      const Attribute& att = data.attributes[static_cast<std::size_t>(a)];
-      if (att.nominal && config.nominal_to_binary && att.NumValues() > 2) {
-        for (int v = 0; v < att.NumValues(); ++v) m.columns_.push_back({a, v, 0.0, 1.0});
-      } else {
-        m.columns_.push_back({a, -1, 0.0, 1.0});
-      }
-    }
-    auto column_value = [&](const Column& c, std::size_t row) {
-      const double raw = data.rows[row][static_cast<std::size_t>(c.attribute)];
-      if (Dataset::IsMissing(raw) || c.value < 0) return raw;
-      return raw == c.value ? 1.0 : 0.0;
-    };
-    for (Column& c : m.columns_) {
-      if (!config.normalize_attributes) {
-        c.base = 0.0;
-        c.range = 1.0;
-        continue;
-      }
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (std::size_t r : idx) {
-        const double v = column_value(c, r);
-        if (Dataset::IsMissing(v)) continue;
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-      if (lo > hi) lo = hi = 0.0;
-      c.base = (hi + lo) / 2;
-      c.range = (hi - lo) / 2;
-    }
+    std::vector<std::vector<double>> X;
+    std::vector<double> Y, Wt;
+    Mlp m = Prepare(data, config, idx, &X, &Y, &Wt);
+    m.learning_rate_used_ = rate;
     const int K = data.NumClasses();
-    if (m.numeric_class_ && config.normalize_numeric_class) {
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (std::size_t r : idx) {
-        lo = std::min(lo, data.ClassValue(r));
-        hi = std::max(hi, data.ClassValue(r));
-      }
-      m.class_base_ = (hi + lo) / 2;
-      m.class_range_ = (hi - lo) / 2;
-    }
-    // ZeroR fallback: Laplace-smoothed class frequencies.
-    m.zero_r_.assign(static_cast<std::size_t>(K), 1.0);
-    double total = K;
-    if (!m.numeric_class_) {
-      for (std::size_t r : idx) {
-        m.zero_r_[static_cast<std::size_t>(data.ClassValue(r))] += data.weights[r];
-        total += data.weights[r];
-      }
-      for (double& z : m.zero_r_) z /= total;
-    }
-    // Topology and initial weights, in Weka's order: output biases, hidden biases (layer by
-    // layer), then connections layer by layer (outer: source unit, inner: target unit).
-    const int inputs = static_cast<int>(m.columns_.size());
-    m.layers_.push_back(inputs);
-    for (int h : HiddenSizes(config.hidden, inputs, K)) m.layers_.push_back(h);
-    m.layers_.push_back(K);
-    const std::size_t L = m.layers_.size() - 1;  // weight layers
-    m.weights_.resize(L);
-    for (std::size_t l = 0; l < L; ++l) {
-      m.weights_[l].assign(static_cast<std::size_t>(m.layers_[l + 1]),
-                           std::vector<double>(static_cast<std::size_t>(m.layers_[l]) + 1, 0.0));
-    }
+    if (m.layers_.size() < 2 || K < 1) throw InternalError("mlp: no output layer");
+    const auto L = static_cast<std::size_t>(std::max(1, static_cast<int>(m.layers_.size()) - 1));
     auto draw = [&] { return rnd.NextDouble() * 0.1 - 0.05; };
     for (auto& unit : m.weights_[L - 1]) unit[0] = draw();
     for (std::size_t l = 0; l + 1 < L; ++l) {
@@ -189,18 +217,6 @@ Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
       for (int i = 0; i < m.layers_[l]; ++i) {
         for (auto& unit : m.weights_[l]) unit[static_cast<std::size_t>(i) + 1] = draw();
       }
-    }
-    // Preprocessed training inputs and targets.
-    std::vector<std::vector<double>> X;
-    std::vector<double> Y, Wt;
-    for (std::size_t r : idx) {
-      X.push_back(m.Inputs(data.rows[r]));
-      double y = data.ClassValue(r);
-      if (m.numeric_class_ && config.normalize_numeric_class) {
-        y = m.class_range_ != 0.0 ? (y - m.class_base_) / m.class_range_ : y - m.class_base_;
-      }
-      Y.push_back(y);
-      Wt.push_back(data.weights[r]);
     }
     // Online backpropagation with momentum, on flat arrays: per weight layer l, unit j's
     // weights are W[l][j * (fan_in + 1) + 0 .. fan_in] (bias first), as Weka orders them.

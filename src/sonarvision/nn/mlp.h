@@ -62,6 +62,12 @@ class Mlp {
   static std::vector<int> HiddenSizes(const std::string& spec, int inputs, int outputs);
 
  private:
+  friend class MlpBatchTrainer;
+  /// Everything of Train but the weights: preprocessing, topology, ZeroR, and the training
+  /// inputs/targets/weights of the instances `idx` (in that order). Weights are zero.
+  static Mlp Prepare(const Dataset& data, const MlpConfig& config,
+                     const std::vector<std::size_t>& idx, std::vector<std::vector<double>>* X,
+                     std::vector<double>* Y, std::vector<double>* W);
   struct Column {       // one network input, after NominalToBinary
     int attribute = 0;  // source attribute
     int value = -1;     // >= 0: 1 when the nominal attribute has this value

@@ -311,15 +311,18 @@ void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, 
       Put(px, kCeilingColor, 1.0);
       continue;
     }
-    const double d_floor = h_cam * k / yv;
-    Rgb c = kFloorColor;
-    const Vec2 p = cam + dir * d_floor;
-    for (const FloorPatch& fp : world_.floor_patches) {
-      const Vec2 l = fp.pose.InverseTransform(p);
-      if (std::abs(l.x) <= fp.length_m / 2 && std::abs(l.y) <= fp.width_m / 2) c = fp.color;
-    }
-    Put(px, c, 1.0 / (1.0 + 0.03 * d_floor));
+    FloorPixel(cam, dir, h_cam * k / yv, px);
   }
+}
+
+void CameraRenderer::FloorPixel(Vec2 cam, Vec2 dir, double d_floor, std::uint8_t* px) const {
+  Rgb c = kFloorColor;
+  const Vec2 p = cam + dir * d_floor;
+  for (const FloorPatch& fp : world_.floor_patches) {
+    const Vec2 l = fp.pose.InverseTransform(p);
+    if (std::abs(l.x) <= fp.length_m / 2 && std::abs(l.y) <= fp.width_m / 2) c = fp.color;
+  }
+  Put(px, c, 1.0 / (1.0 + 0.03 * d_floor));
 }
 
 void CameraRenderer::ShadePixel(const std::vector<Hit>& hits, Vec2 cam, Vec2 dir, double tan_elev,
@@ -354,14 +357,7 @@ void CameraRenderer::ShadePixel(const std::vector<Hit>& hits, Vec2 cam, Vec2 dir
     Put(px, kCeilingColor, 1.0);
     return;
   }
-  const double d_floor = h_cam / -tan_elev;
-  Rgb c = kFloorColor;
-  const Vec2 p = cam + dir * d_floor;
-  for (const FloorPatch& fp : world_.floor_patches) {
-    const Vec2 l = fp.pose.InverseTransform(p);
-    if (std::abs(l.x) <= fp.length_m / 2 && std::abs(l.y) <= fp.width_m / 2) c = fp.color;
-  }
-  Put(px, c, 1.0 / (1.0 + 0.03 * d_floor));
+  FloorPixel(cam, dir, h_cam / -tan_elev, px);
 }
 
 void CameraRenderer::Render(const Pose2& robot_pose, double now_s, const std::vector<Pose2>& others,

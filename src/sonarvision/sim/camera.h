@@ -85,6 +85,8 @@ class CameraRenderer {
                    const std::vector<Pose2>& others, std::vector<Hit>* hits) const;
   void ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, Vec2 dir, double k,
                    ImageBgr* out) const;
+  /// The floor seen at horizontal distance d_floor along dir (patches, distance shading).
+  void FloorPixel(Vec2 cam, Vec2 dir, double d_floor, std::uint8_t* px) const;
   void ShadePixel(const std::vector<Hit>& hits, Vec2 cam, Vec2 dir, double tan_elev,
                   std::uint8_t* px) const;
 

@@ -72,35 +72,9 @@ std::size_t SegmentGrid::MemoryBytes() const {
 
 std::optional<SurfaceHit> SegmentGrid::Cast(Vec2 origin, Vec2 dir, double max_range_m,
                                             double now_s) const {
-  const double inv = 1.0 / cell_m_;
-  const double gx = (origin.x - lo_.x) * inv, gy = (origin.y - lo_.y) * inv;
-  double t_enter = 0.0, t_exit = max_range_m * inv;
-  const double o[2] = {gx, gy}, d[2] = {dir.x, dir.y}, hi[2] = {double(nx_), double(ny_)};
-  for (int a = 0; a < 2; ++a) {
-    if (d[a] == 0.0) {
-      if (o[a] < 0.0 || o[a] >= hi[a]) return std::nullopt;
-    } else {
-      double t0 = -o[a] / d[a], t1 = (hi[a] - o[a]) / d[a];
-      if (t0 > t1) std::swap(t0, t1);
-      t_enter = std::max(t_enter, t0);
-      t_exit = std::min(t_exit, t1);
-    }
-  }
-  if (t_enter > t_exit) return std::nullopt;
-  const double inf = std::numeric_limits<double>::infinity();
-  int ix = std::clamp(int(std::floor(gx + dir.x * t_enter)), 0, nx_ - 1);
-  int iy = std::clamp(int(std::floor(gy + dir.y * t_enter)), 0, ny_ - 1);
-  const int sx = dir.x > 0 ? 1 : -1, sy = dir.y > 0 ? 1 : -1;
-  const double tdx = dir.x != 0.0 ? std::abs(inv / dir.x) * cell_m_ : inf;
-  const double tdy = dir.y != 0.0 ? std::abs(inv / dir.y) * cell_m_ : inf;
-  double tmx = dir.x != 0.0 ? ((sx > 0 ? ix + 1 - gx : ix - gx) / dir.x) : inf;
-  double tmy = dir.y != 0.0 ? ((sy > 0 ? iy + 1 - gy : iy - gy) / dir.y) : inf;
-
   double best = max_range_m;
   int best_i = -1;
-  for (;;) {
-    const std::size_t c =
-        static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
+  WalkCells(origin, dir, max_range_m, [&](std::size_t c, double, double t_out) {
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const std::uint32_t i = cell_items_[k];
       const IndexedSegment& s = segments_[i];
@@ -111,19 +85,9 @@ std::optional<SurfaceHit> SegmentGrid::Cast(Vec2 origin, Vec2 dir, double max_ra
         best_i = static_cast<int>(i);
       }
     }
-    const double t_next = std::min(tmx, tmy);  // in cell units
-    if (best_i >= 0 && best * inv <= t_next) break;
-    if (t_next > t_exit) break;
-    if (tmx < tmy) {
-      ix += sx;
-      tmx += tdx;
-      if (ix < 0 || ix >= nx_) break;
-    } else {
-      iy += sy;
-      tmy += tdy;
-      if (iy < 0 || iy >= ny_) break;
-    }
-  }
+    // A hit within this cell cannot be beaten by a later cell.
+    return best_i >= 0 && best <= t_out;
+  });
   if (best_i < 0) return std::nullopt;
   const Segment& s = segments_[static_cast<std::size_t>(best_i)].segment;
   const Vec2 e = s.b - s.a;

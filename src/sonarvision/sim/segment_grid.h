@@ -56,6 +56,8 @@ class SegmentGrid {
  private:
   template <typename F>
   void ForEachInRect(Vec2 lo, Vec2 hi, F&& f) const;
+  template <typename F>
+  void WalkCells(Vec2 origin, Vec2 dir, double max_range_m, F&& visit) const;
 
   std::vector<IndexedSegment> segments_;
   double cell_m_ = 1.0;
@@ -68,7 +70,8 @@ class SegmentGrid {
 };
 
 template <typename F>
-void SegmentGrid::ForEachHit(Vec2 origin, Vec2 dir, double max_range_m, double now_s, F&& f) const {
+void SegmentGrid::WalkCells(Vec2 origin, Vec2 dir, double max_range_m, F&& visit) const {
+  // Amanatides-Woo traversal in cell units; visit(cell, t_in, t_out) in metres, true = stop.
   const double inv = 1.0 / cell_m_;
   const double gx = (origin.x - lo_.x) * inv, gy = (origin.y - lo_.y) * inv;
   double t_enter = 0.0, t_exit = max_range_m * inv;
@@ -92,33 +95,12 @@ void SegmentGrid::ForEachHit(Vec2 origin, Vec2 dir, double max_range_m, double n
   const double tdy = dir.y != 0.0 ? std::abs(1.0 / dir.y) : inf;
   double tmx = dir.x != 0.0 ? ((sx > 0 ? ix + 1 - gx : ix - gx) / dir.x) : inf;
   double tmy = dir.y != 0.0 ? ((sy > 0 ? iy + 1 - gy : iy - gy) / dir.y) : inf;
-  if (++epoch_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    epoch_ = 1;
-  }
-  // Hits are taken in the cell that holds their point, so cells visited in order give hits in
-  // order once each cell's own hits are sorted.
-  std::pair<double, std::uint32_t> found[64];
   double t_in = t_enter;
   for (;;) {
     const double t_out = std::min({tmx, tmy, t_exit});
     const std::size_t c =
         static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix);
-    int nf = 0;
-    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-      const std::uint32_t i = cell_items_[k];
-      if (stamp_[i] == epoch_ || segments_[i].appear_s > now_s) continue;
-      const double t = RaySegment(origin, dir, segments_[i].segment);
-      if (t < 0.0 || t > max_range_m) continue;
-      const double tc = t * inv;
-      if (tc < t_in - 1e-9 || tc > t_out + 1e-9) continue;
-      stamp_[i] = epoch_;
-      if (nf < 64) found[nf++] = {t, i};
-    }
-    std::sort(found, found + nf);
-    for (int k = 0; k < nf; ++k) {
-      if (f(found[k].first, static_cast<std::size_t>(found[k].second))) return;
-    }
+    if (visit(c, t_in * cell_m_, t_out * cell_m_)) return;
     if (t_out >= t_exit) return;
     if (tmx < tmy) {
       t_in = tmx;
@@ -132,6 +114,33 @@ void SegmentGrid::ForEachHit(Vec2 origin, Vec2 dir, double max_range_m, double n
       if (iy < 0 || iy >= ny_) return;
     }
   }
+}
+
+template <typename F>
+void SegmentGrid::ForEachHit(Vec2 origin, Vec2 dir, double max_range_m, double now_s, F&& f) const {
+  if (++epoch_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  // Hits are taken in the cell that holds their point, so cells visited in order give hits in
+  // order once each cell's own hits are sorted.
+  std::pair<double, std::uint32_t> found[64];
+  WalkCells(origin, dir, max_range_m, [&](std::size_t c, double t_in, double t_out) {
+    int nf = 0;
+    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const std::uint32_t i = cell_items_[k];
+      if (stamp_[i] == epoch_ || segments_[i].appear_s > now_s) continue;
+      const double t = RaySegment(origin, dir, segments_[i].segment);
+      if (t < 0.0 || t > max_range_m || t < t_in - 1e-9 || t > t_out + 1e-9) continue;
+      stamp_[i] = epoch_;
+      if (nf < 64) found[nf++] = {t, i};
+    }
+    std::sort(found, found + nf);
+    for (int k = 0; k < nf; ++k) {
+      if (f(found[k].first, static_cast<std::size_t>(found[k].second))) return true;
+    }
+    return false;
+  });
 }
 
 /// Ray/oriented-box intersection: distance along unit dir, and the face normal; nullopt on miss

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/viz/cairo_io.h"
 
 namespace sv {
 
@@ -17,9 +17,7 @@ void WriteBarChartPng(const BarChart& c, const std::filesystem::path& path) {
   const double bar = 44, gap = 10, left = 60, right = 20, top = 40, bottom = 60, plot_h = 260;
   const int W = static_cast<int>(left + right + std::max(1, n) * (bar + gap));
   const int H = static_cast<int>(top + plot_h + bottom);
-  WriteFileAtomicWith(path, [&](const std::filesystem::path& tmp) {
-    cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-    cairo_t* cr = cairo_create(s);
+  viz_internal::WritePng(path, W, H, [&](cairo_t* cr) {
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -57,18 +55,10 @@ void WriteBarChartPng(const BarChart& c, const std::filesystem::path& path) {
     }
     cairo_move_to(cr, left, H - 14);
     cairo_show_text(cr, c.x_label.c_str());
-    cairo_destroy(cr);
-    const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
-    cairo_surface_destroy(s);
-    if (st != CAIRO_STATUS_SUCCESS) {
-      throw InputError(path.string() + ": cannot write PNG: " + cairo_status_to_string(st));
-    }
   });
 }
 
 }  // namespace sv
-
-#include <cairo-svg.h>
 
 namespace sv {
 namespace {
@@ -146,29 +136,9 @@ void WriteRocPicture(
     const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& curves,
     const std::filesystem::path& png, const std::filesystem::path& svg) {
   const int W = 480, H = 520;
-  if (!png.empty()) {
-    WriteFileAtomicWith(png, [&](const std::filesystem::path& tmp) {
-      cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
-      cairo_t* cr = cairo_create(s);
-      DrawRoc(cr, W, H, title, curves);
-      cairo_destroy(cr);
-      const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
-      cairo_surface_destroy(s);
-      if (st != CAIRO_STATUS_SUCCESS) throw InputError(png.string() + ": cannot write PNG");
-    });
-  }
-  if (!svg.empty()) {
-    WriteFileAtomicWith(svg, [&](const std::filesystem::path& tmp) {
-      cairo_surface_t* s = cairo_svg_surface_create(tmp.c_str(), W, H);
-      cairo_t* cr = cairo_create(s);
-      DrawRoc(cr, W, H, title, curves);
-      cairo_destroy(cr);
-      cairo_surface_finish(s);
-      const cairo_status_t st = cairo_surface_status(s);
-      cairo_surface_destroy(s);
-      if (st != CAIRO_STATUS_SUCCESS) throw InputError(svg.string() + ": cannot write SVG");
-    });
-  }
+  auto draw = [&](cairo_t* cr) { DrawRoc(cr, W, H, title, curves); };
+  if (!png.empty()) viz_internal::WritePng(png, W, H, draw);
+  if (!svg.empty()) viz_internal::WriteSvg(svg, W, H, draw);
 }
 
 }  // namespace sv

@@ -1,14 +1,13 @@
 #include "sonarvision/viz/trajectory.h"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/sonar/ring.h"
+#include "sonarvision/viz/cairo_io.h"
 
 namespace sv {
 
@@ -225,12 +224,6 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
   cairo_show_text(cr, "1 m");
 }
 
-void CheckCairo(cairo_status_t st, const std::filesystem::path& p) {
-  if (st != CAIRO_STATUS_SUCCESS) {
-    throw InputError(p.string() + ": cannot write picture: " + cairo_status_to_string(st));
-  }
-}
-
 }  // namespace
 
 void WriteTrajectoryPictures(const World& world, const RunResult& run,
@@ -239,30 +232,11 @@ void WriteTrajectoryPictures(const World& world, const RunResult& run,
                              const std::filesystem::path& png, const std::filesystem::path& svg) {
   options.Validate();
   const Frame f = MakeFrame(world, run, options.max_side_px);
+  auto draw = [&](cairo_t* cr) { Draw(cr, f, world, run, transducers, options); };
   if (!png.empty()) {
-    WriteFileAtomicWith(png, [&](const std::filesystem::path& tmp) {
-      cairo_surface_t* s = cairo_image_surface_create(
-          CAIRO_FORMAT_RGB24, static_cast<int>(f.width_px), static_cast<int>(f.height_px));
-      cairo_t* cr = cairo_create(s);
-      Draw(cr, f, world, run, transducers, options);
-      cairo_destroy(cr);
-      const cairo_status_t st = cairo_surface_write_to_png(s, tmp.c_str());
-      cairo_surface_destroy(s);
-      CheckCairo(st, png);
-    });
+    viz_internal::WritePng(png, static_cast<int>(f.width_px), static_cast<int>(f.height_px), draw);
   }
-  if (!svg.empty()) {
-    WriteFileAtomicWith(svg, [&](const std::filesystem::path& tmp) {
-      cairo_surface_t* s = cairo_svg_surface_create(tmp.c_str(), f.width_px, f.height_px);
-      cairo_t* cr = cairo_create(s);
-      Draw(cr, f, world, run, transducers, options);
-      cairo_destroy(cr);
-      cairo_surface_finish(s);
-      const cairo_status_t st = cairo_surface_status(s);
-      cairo_surface_destroy(s);
-      CheckCairo(st, svg);
-    });
-  }
+  if (!svg.empty()) viz_internal::WriteSvg(svg, f.width_px, f.height_px, draw);
 }
 
 }  // namespace sv

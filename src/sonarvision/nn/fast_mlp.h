@@ -1,0 +1,33 @@
+#pragma once
+// The fast mode: several networks trained side by side, one per SIMD lane (float arithmetic,
+// a fast sigmoid, each lane shuffled and initialised from its own sv::Rng stream). Same
+// architecture, preprocessing, online update rule and momentum as Mlp, so its accuracy is the
+// same statistically (tested), not bit for bit. Built for cross-validation: the folds of a run
+// train together.
+//
+// @code
+//   std::vector<const Dataset*> folds = {&train0, &train1, ...};
+//   MlpBatchTrainer::Train(folds, config, {25, 100}, [&](int epoch, const std::vector<Mlp>& nets) {
+//     // nets[k] is fold k's network after `epoch` epochs
+//   });
+// @endcode
+
+#include <functional>
+#include <set>
+#include <vector>
+
+#include "sonarvision/nn/mlp.h"
+
+namespace sv {
+
+class MlpBatchTrainer {
+ public:
+  /// Trains one network per data set for config.epochs epochs; `on_epoch(epoch, nets)` is
+  /// called after each epoch in `snapshots` (every epoch when empty) with double-precision
+  /// copies of the networks. config.seed seeds the lanes' streams (lane k: seed + k).
+  static std::vector<Mlp> Train(const std::vector<const Dataset*>& sets, const MlpConfig& config,
+                                const std::set<int>& snapshots,
+                                const std::function<void(int, const std::vector<Mlp>&)>& on_epoch);
+};
+
+}  // namespace sv

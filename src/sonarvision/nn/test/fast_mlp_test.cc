@@ -1,0 +1,47 @@
+#include "sonarvision/nn/fast_mlp.h"
+
+#include <gtest/gtest.h>
+
+#include "sonarvision/core/error.h"
+
+namespace sv {
+namespace {
+
+Dataset Xor(int copies) {
+  Dataset d;
+  d.attributes = {{"a", false, {}}, {"b", false, {}}, {"class", true, {"zero", "one"}}};
+  d.class_index = 2;
+  for (int c = 0; c < copies; ++c) {
+    for (int a = 0; a < 2; ++a) {
+      for (int b = 0; b < 2; ++b) d.Add({double(a), double(b), double(a ^ b)});
+    }
+  }
+  return d;
+}
+
+TEST(MlpBatchTrainer, LanesLearnTheirOwnDataSets) {
+  const Dataset x4 = Xor(4), x3 = Xor(3);
+  MlpConfig c;
+  c.hidden = "4";
+  c.epochs = 3000;
+  int snapshots = 0;
+  const auto nets =
+      MlpBatchTrainer::Train({&x4, &x3, &x4}, c, {100, 3000}, [&](int, const std::vector<Mlp>& n) {
+        EXPECT_EQ(n.size(), 3u);
+        ++snapshots;
+      });
+  EXPECT_EQ(snapshots, 2);
+  ASSERT_EQ(nets.size(), 3u);
+  for (const auto& net : nets) {
+    EXPECT_EQ(net.layers(), (std::vector<int>{2, 4, 2}));
+    for (const auto& row : x4.rows) {
+      EXPECT_GT(net.Distribution(row)[static_cast<std::size_t>(row[2])], 0.7);
+    }
+  }
+  // Lanes 0 and 2 saw the same data from different streams: different weights, same skill.
+  EXPECT_NE(nets[0].ToJson(), nets[2].ToJson());
+  EXPECT_THROW(MlpBatchTrainer::Train({}, c, {}, {}), InputError);
+}
+
+}  // namespace
+}  // namespace sv
