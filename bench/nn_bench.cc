@@ -4,23 +4,6 @@
 #include <benchmark/benchmark.h>
 
 #include "sonarvision/core/rng.h"
-// Fast mode: 10 networks (the folds of a run) side by side, one per lane.
-void BM_Mlp_FastPresentation(benchmark::State& state) {
-  const Dataset d = Synthetic(static_cast<int>(state.range(0)), 200);
-  const std::vector<const Dataset*> sets(10, &d);
-  MlpConfig c;
-  c.epochs = 50;
-  c.learning_rate = 0.3;
-  std::int64_t presentations = 0;
-  for (auto _ : state) {
-    const auto nets = MlpBatchTrainer::Train(sets, c, {}, {});
-    benchmark::DoNotOptimize(nets.data());
-    presentations += 50 * 200 * 10;
-  }
-  state.counters["presentations_per_s"] =
-      benchmark::Counter(double(presentations), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_Mlp_FastPresentation)->Arg(13)->Arg(8)->Unit(benchmark::kMillisecond);
 
 #ifdef SV_HAVE_FANN
 #include <doublefann.h>

@@ -4,27 +4,31 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
 
 namespace sv {
 namespace {
+constexpr std::size_t kLanes = 16;
 
 // 1 / (1 + e^-x) in float: e^-x = 2^(-x log2 e) split into 2^k (built in the exponent bits)
 // and 2^f, f in [0, 1), by a degree-5 polynomial (relative error about 2e-7). Clamped at +-45
 // like the exact unit. Written lane-wise so that the compiler vectorises it.
 inline float FastSigmoid(float x) {
-  x = std::clamp(x, -45.0f, 45.0f);
+  x = std::min(45.0f, std::max(-45.0f, x));
   const float t = -x * 1.44269504f;
-  const float fl = std::floor(t);
+  // floor without a library call (SSE2 has no rounding instruction): truncate, then fix.
+  std::int32_t ki = static_cast<std::int32_t>(t);
+  ki -= t < static_cast<float>(ki) ? 1 : 0;
+  const float fl = static_cast<float>(ki);
   const float f = t - fl;
   const float p =
       1.0f +
       f * (0.693147182f +
            f * (0.240226507f + f * (0.0555041087f + f * (0.00961812911f + f * 0.00133335581f))));
-  const std::int32_t k = static_cast<std::int32_t>(fl);
-  const float two_k = std::bit_cast<float>((k + 127) << 23);
+  const float two_k = std::bit_cast<float>((ki + 127) << 23);
   return 1.0f / (1.0f + two_k * p);
 }
 
@@ -35,12 +39,18 @@ std::vector<Mlp> MlpBatchTrainer::Train(
     const std::set<int>& snapshots,
     const std::function<void(int, const std::vector<Mlp>&)>& on_epoch) {
   config.Validate();
-  const std::size_t S = sets.size();
-  if (S == 0 || S > 64) throw InputError("mlp (fast): between 1 and 64 training sets at once");
+  const std::size_t real = sets.size();
+  if (real == 0 || real > kLanes) {
+    throw InputError("mlp (fast): between 1 and " + std::to_string(kLanes) +
+                     " training sets at once");
+  }
+  // Fixed-width lanes (padded lanes have weight 0 and never move) so every inner loop is a
+  // whole number of SIMD registers.
+  constexpr std::size_t S = kLanes;
   std::vector<Mlp> nets;
-  std::vector<std::vector<std::vector<double>>> Xs(S);
-  std::vector<std::vector<double>> Ys(S), Ws(S);
-  for (std::size_t s = 0; s < S; ++s) {
+  std::vector<std::vector<std::vector<double>>> Xs(real);
+  std::vector<std::vector<double>> Ys(real), Ws(real);
+  for (std::size_t s = 0; s < real; ++s) {
     const Dataset& d = *sets[s];
     if (d.class_index < 0 || !d.class_attribute().nominal) {
       throw InputError("mlp (fast): needs a nominal class");
@@ -70,7 +80,7 @@ std::vector<Mlp> MlpBatchTrainer::Train(
   // Lane-innermost (structure of arrays) float copies: X[n][i][s], weights W[l][j][i][s].
   std::vector<float> X(N * static_cast<std::size_t>(layers[0]) * S, 0.0f), mask(N * S, 0.0f);
   std::vector<int> Y(N * S, 0);
-  for (std::size_t s = 0; s < S; ++s) {
+  for (std::size_t s = 0; s < real; ++s) {
     for (std::size_t n = 0; n < Xs[s].size(); ++n) {
       for (int i = 0; i < layers[0]; ++i) {
         X[(n * static_cast<std::size_t>(layers[0]) + static_cast<std::size_t>(i)) * S + s] =
@@ -80,13 +90,21 @@ std::vector<Mlp> MlpBatchTrainer::Train(
       mask[n * S + s] = static_cast<float>(Ws[s][n]);  // instance weight; 0 past the lane's end
     }
   }
+  // Targets (0/1 per class) and the active flag per instance and lane.
+  std::vector<float> T(N * static_cast<std::size_t>(K) * S, 0.0f), active(N * S, 0.0f);
+  for (std::size_t s = 0; s < real; ++s) {
+    for (std::size_t n = 0; n < Xs[s].size(); ++n) {
+      T[(n * static_cast<std::size_t>(K) + static_cast<std::size_t>(Y[n * S + s])) * S + s] = 1.0f;
+      active[n * S + s] = mask[n * S + s] > 0.0f ? 1.0f : 0.0f;
+    }
+  }
   std::vector<std::vector<float>> W(L), dW(L), act(L + 1), delta(L + 1);
   std::vector<std::size_t> fan(L);
   for (std::size_t l = 0; l < L; ++l) {
     fan[l] = static_cast<std::size_t>(layers[l]) + 1;
     W[l].assign(static_cast<std::size_t>(layers[l + 1]) * fan[l] * S, 0.0f);
     dW[l].assign(W[l].size(), 0.0f);
-    for (std::size_t s = 0; s < S; ++s) {
+    for (std::size_t s = 0; s < real; ++s) {
       for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l + 1]); ++j) {
         for (std::size_t i = 0; i < fan[l]; ++i) {
           W[l][(j * fan[l] + i) * S + s] = static_cast<float>(nets[s].weights_[l][j][i]);
@@ -99,7 +117,7 @@ std::vector<Mlp> MlpBatchTrainer::Train(
     delta[l].assign(static_cast<std::size_t>(layers[l]) * S, 0.0f);
   }
   auto sync = [&] {
-    for (std::size_t s = 0; s < S; ++s) {
+    for (std::size_t s = 0; s < real; ++s) {
       for (std::size_t l = 0; l < L; ++l) {
         for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l + 1]); ++j) {
           for (std::size_t i = 0; i < fan[l]; ++i) {
@@ -118,63 +136,68 @@ std::vector<Mlp> MlpBatchTrainer::Train(
       for (std::size_t l = 0; l < L; ++l) {
         const float* a = l == 0 ? x0 : act[l].data();
         const std::size_t units = static_cast<std::size_t>(layers[l + 1]), f = fan[l];
-        float* out = act[l + 1].data();
-        const float* w = W[l].data();
+        float* __restrict out = act[l + 1].data();
+        const float* __restrict w = W[l].data();
         for (std::size_t j = 0; j < units; ++j) {
-          float* o = out + j * S;
-          const float* wj = w + j * f * S;
-          for (std::size_t s = 0; s < S; ++s) o[s] = wj[s];
+          const float* __restrict wj = w + j * f * S;
+          float acc[S];
+          for (std::size_t s = 0; s < S; ++s) acc[s] = wj[s];
           for (std::size_t i = 0; i + 1 < f; ++i) {
-            const float* ai = a + i * S;
-            const float* wi = wj + (i + 1) * S;
-            for (std::size_t s = 0; s < S; ++s) o[s] += ai[s] * wi[s];
+            const float* __restrict ai = a + i * S;
+            const float* __restrict wi = wj + (i + 1) * S;
+            for (std::size_t s = 0; s < S; ++s) acc[s] += ai[s] * wi[s];
           }
-          for (std::size_t s = 0; s < S; ++s) o[s] = FastSigmoid(o[s]);
+          for (std::size_t s = 0; s < S; ++s) out[j * S + s] = FastSigmoid(acc[s]);
         }
       }
-      // Output deltas (targets 0/1).
-      const int* y = &Y[n * S];
+      // Output deltas against 0/1 targets.
+      const float* __restrict tn = &T[n * static_cast<std::size_t>(K) * S];
       for (int k = 0; k < K; ++k) {
-        const float* o = &act[L][static_cast<std::size_t>(k) * S];
-        float* dk = &delta[L][static_cast<std::size_t>(k) * S];
-        for (std::size_t s = 0; s < S; ++s) {
-          const float t = y[s] == k ? 1.0f : 0.0f;
-          dk[s] = (t - o[s]) * o[s] * (1.0f - o[s]);
-        }
+        const float* __restrict o = &act[L][static_cast<std::size_t>(k) * S];
+        const float* __restrict t = tn + static_cast<std::size_t>(k) * S;
+        float* __restrict dk = &delta[L][static_cast<std::size_t>(k) * S];
+        for (std::size_t s = 0; s < S; ++s) dk[s] = (t[s] - o[s]) * o[s] * (1.0f - o[s]);
       }
       for (std::size_t l = L - 1; l >= 1; --l) {
         const std::size_t units = static_cast<std::size_t>(layers[l + 1]), f = fan[l];
         for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l]); ++j) {
-          float* dj = &delta[l][j * S];
-          const float* aj = &act[l][j * S];
-          for (std::size_t s = 0; s < S; ++s) dj[s] = 0.0f;
+          float acc[S] = {};
           for (std::size_t k = 0; k < units; ++k) {
-            const float* dk = &delta[l + 1][k * S];
-            const float* wk = &W[l][(k * f + j + 1) * S];
-            for (std::size_t s = 0; s < S; ++s) dj[s] += dk[s] * wk[s];
+            const float* __restrict dk = &delta[l + 1][k * S];
+            const float* __restrict wk = &W[l][(k * f + j + 1) * S];
+            for (std::size_t s = 0; s < S; ++s) acc[s] += dk[s] * wk[s];
           }
-          for (std::size_t s = 0; s < S; ++s) dj[s] *= aj[s] * (1.0f - aj[s]);
+          const float* __restrict aj = &act[l][j * S];
+          float* __restrict dj = &delta[l][j * S];
+          for (std::size_t s = 0; s < S; ++s) dj[s] = acc[s] * aj[s] * (1.0f - aj[s]);
         }
       }
-      const float* m = &mask[n * S];
+      const float* __restrict m = &mask[n * S];
+      const float* __restrict on = &active[n * S];
       for (std::size_t l = 0; l < L; ++l) {
         const float* a = l == 0 ? x0 : act[l].data();
         const std::size_t units = static_cast<std::size_t>(layers[l + 1]), f = fan[l];
         for (std::size_t j = 0; j < units; ++j) {
-          const float* dj = &delta[l + 1][j * S];
-          float lt[64];
+          const float* __restrict dj = &delta[l + 1][j * S];
+          float lt[S];
           for (std::size_t s = 0; s < S; ++s) lt[s] = lr * m[s] * dj[s];
+          // Past a lane's last instance (on = 0) its weights and momentum stand still.
           for (std::size_t i = 0; i < f; ++i) {
-            float* w = &W[l][(j * f + i) * S];
-            float* dw = &dW[l][(j * f + i) * S];
-            const float* ai = i == 0 ? nullptr : a + (i - 1) * S;
-            for (std::size_t s = 0; s < S; ++s) {
-              const float in = ai ? ai[s] : 1.0f;
-              // Past a lane's last instance (mask 0) its weights and momentum stand still.
-              const float c = lt[s] * in + mom * dw[s];
-              const float on = m[s] > 0.0f ? 1.0f : 0.0f;
-              w[s] += on * c;
-              dw[s] = on * c + (1.0f - on) * dw[s];
+            float* __restrict w = &W[l][(j * f + i) * S];
+            float* __restrict dw = &dW[l][(j * f + i) * S];
+            if (i == 0) {
+              for (std::size_t s = 0; s < S; ++s) {
+                const float c = lt[s] + mom * dw[s];
+                w[s] += on[s] * c;
+                dw[s] = on[s] * c + (1.0f - on[s]) * dw[s];
+              }
+            } else {
+              const float* __restrict ai = a + (i - 1) * S;
+              for (std::size_t s = 0; s < S; ++s) {
+                const float c = lt[s] * ai[s] + mom * dw[s];
+                w[s] += on[s] * c;
+                dw[s] = on[s] * c + (1.0f - on[s]) * dw[s];
+              }
             }
           }
         }

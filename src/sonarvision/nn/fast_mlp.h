@@ -22,8 +22,8 @@ namespace sv {
 
 class MlpBatchTrainer {
  public:
-  /// Trains one network per data set for config.epochs epochs; `on_epoch(epoch, nets)` is
-  /// called after each epoch in `snapshots` (every epoch when empty) with double-precision
+  /// Trains one network per data set (at most 16) for config.epochs epochs; `on_epoch(epoch, nets)`
+  /// is called after each epoch in `snapshots` (every epoch when empty) with double-precision
   /// copies of the networks. config.seed seeds the lanes' streams (lane k: seed + k).
   static std::vector<Mlp> Train(const std::vector<const Dataset*>& sets, const MlpConfig& config,
                                 const std::set<int>& snapshots,
