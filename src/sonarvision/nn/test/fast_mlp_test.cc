@@ -3,21 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
+#include "xor_data.h"
 
 namespace sv {
 namespace {
 
-Dataset Xor(int copies) {
-  Dataset d;
-  d.attributes = {{"a", false, {}}, {"b", false, {}}, {"class", true, {"zero", "one"}}};
-  d.class_index = 2;
-  for (int c = 0; c < copies; ++c) {
-    for (int a = 0; a < 2; ++a) {
-      for (int b = 0; b < 2; ++b) d.Add({double(a), double(b), double(a ^ b)});
-    }
-  }
-  return d;
-}
+using test::Xor;
 
 TEST(MlpBatchTrainer, LanesLearnTheirOwnDataSets) {
   const Dataset x4 = Xor(4), x3 = Xor(3);

@@ -7,6 +7,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
 #include "sonarvision/nn/java_random.h"
+#include "xor_data.h"
 
 namespace sv {
 namespace {
@@ -23,18 +24,7 @@ TEST(JavaRandom, MatchesJavaUtilRandom) {
   EXPECT_EQ(big.NextInt(1000000007), 569548978);  // the non-power-of-two path
 }
 
-Dataset Xor(int copies) {
-  Dataset d;
-  d.relation = "xor";
-  d.attributes = {{"a", false, {}}, {"b", false, {}}, {"class", true, {"zero", "one"}}};
-  d.class_index = 2;
-  for (int c = 0; c < copies; ++c) {
-    for (int a = 0; a < 2; ++a) {
-      for (int b = 0; b < 2; ++b) d.Add({double(a), double(b), double(a ^ b)});
-    }
-  }
-  return d;
-}
+using test::Xor;
 
 TEST(Mlp, WekaTopologyForHiddenA) {
   EXPECT_EQ(Mlp::HiddenSizes("a", 13, 2), std::vector<int>{7});
