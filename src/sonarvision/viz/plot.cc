@@ -6,9 +6,23 @@
 #include <cstdio>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/geometry.h"
 #include "sonarvision/viz/cairo_io.h"
 
 namespace sv {
+namespace {
+/// White page, the title at the top left, then the 11-pt font for labels.
+void BeginChart(cairo_t* cr, double left, const std::string& title) {
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_font_size(cr, 14);
+  cairo_move_to(cr, left, 24);
+  cairo_show_text(cr, title.c_str());
+  cairo_set_font_size(cr, 11);
+}
+}  // namespace
 
 void WriteBarChartPng(const BarChart& c, const std::filesystem::path& path) {
   if (c.labels.size() != c.values.size())
@@ -18,14 +32,7 @@ void WriteBarChartPng(const BarChart& c, const std::filesystem::path& path) {
   const int W = static_cast<int>(left + right + std::max(1, n) * (bar + gap));
   const int H = static_cast<int>(top + plot_h + bottom);
   viz_internal::WritePng(path, W, H, [&](cairo_t* cr) {
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_font_size(cr, 14);
-    cairo_move_to(cr, left, 24);
-    cairo_show_text(cr, c.title.c_str());
-    cairo_set_font_size(cr, 11);
+    BeginChart(cr, left, c.title);
     // Axes and grid.
     for (int k = 0; k <= 4; ++k) {
       const double y = top + plot_h * (1.0 - k / 4.0);
@@ -62,19 +69,11 @@ void WriteBarChartPng(const BarChart& c, const std::filesystem::path& path) {
 
 namespace sv {
 namespace {
-constexpr double kHalfTurn = 3.14159265358979323846;
 void DrawRoc(
     cairo_t* cr, double W, double H, const std::string& title,
     const std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>>& curves) {
   const double left = 60, top = 40, size = std::min(W - 80, H - 100);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_font_size(cr, 14);
-  cairo_move_to(cr, left, 24);
-  cairo_show_text(cr, title.c_str());
-  cairo_set_font_size(cr, 11);
+  BeginChart(cr, left, title);
   auto X = [&](double x) { return left + x * size; };
   auto Y = [&](double y) { return top + (1 - y) * size; };
   cairo_set_line_width(cr, 1);
@@ -107,7 +106,7 @@ void DrawRoc(
   cairo_show_text(cr, "false positive rate");
   cairo_save(cr);
   cairo_move_to(cr, 14, Y(0.3));
-  cairo_rotate(cr, -kHalfTurn / 2);
+  cairo_rotate(cr, -kPi / 2);
   cairo_show_text(cr, "true positive rate");
   cairo_restore(cr);
   static const double colors[][3] = {
