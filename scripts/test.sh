@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: set up and build (warnings are errors), then
-#   1. the ASan+UBSan build of the unit tests,
+#   1. the ASan+UBSan build of the unit tests, and the TSan build of the threaded ones,
 #   2. a short libFuzzer run of the world parser (clang),
 #   3. every test of the Release build under ctest: unit, end-to-end and the clang-format check.
 set -euo pipefail
@@ -12,6 +12,12 @@ echo "== sanitizer build (ASan + UBSan)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=address \
   -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF -DSONARVISION_WERROR=ON >/dev/null
 cmake --build build-asan -j "$jobs"
+
+echo "== thread sanitizer build (the threaded units)"
+cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=thread \
+  -DSONARVISION_BUILD_TESTS=ON -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF \
+  -DSONARVISION_WERROR=ON >/dev/null
+cmake --build build-tsan -j "$jobs" --target fusion_mailbox_test eval_experiment_test
 
 echo "== fuzz build (clang, libFuzzer)"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
@@ -26,6 +32,10 @@ rm -rf "$corpus"
 echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -L unit --output-on-failure -j "$jobs"
+
+echo "== threaded unit tests under TSan"
+TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan -R 'fusion_mailbox_test|eval_experiment_test' \
+  --output-on-failure
 
 echo "== all tests (Release)"
 ctest --test-dir build --output-on-failure -j "$jobs"
