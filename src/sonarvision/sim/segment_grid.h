@@ -1,6 +1,7 @@
 #pragma once
 // A uniform-grid spatial index over wall segments, for ray casts and footprint queries whose
-// cost grows with the cells a ray crosses, not with the number of walls.
+// cost grows with the cells a ray crosses, not with the number of walls. Queries keep visit
+// marks inside the index, so one index serves one thread at a time.
 
 #include <algorithm>
 #include <cmath>

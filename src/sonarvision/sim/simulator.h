@@ -1,6 +1,8 @@
 #pragma once
 // The 2D simulator: Pioneer 3-AT robots with their front sonar rings in a World, stepped in
 // virtual time. Deterministic: the same world, config and seed give the same run, bit for bit.
+// One thread drives a Simulator (its queries update counters and index marks); real-time runs
+// put the simulator behind the robot interfaces and mailboxes.
 //
 // @code
 //   Simulator sim(LoadWorld("builtin:corridor"), SimConfig{}, /*seed=*/1);
