@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
@@ -30,6 +33,35 @@ inline float FastSigmoid(float x) {
            f * (0.240226507f + f * (0.0555041087f + f * (0.00961812911f + f * 0.00133335581f))));
   const float two_k = std::bit_cast<float>((ki + 127) << 23);
   return 1.0f / (1.0f + two_k * p);
+}
+
+/// FastSigmoid on all lanes at once: the same float operations, four lanes per SSE2 register.
+inline void SigmoidLanes(const float* in, float* out) {
+#if defined(__SSE2__)
+  const __m128 lo = _mm_set1_ps(-45.0f), hi = _mm_set1_ps(45.0f), one = _mm_set1_ps(1.0f);
+  const __m128 nlog2e = _mm_set1_ps(-1.44269504f);
+  const __m128 c1 = _mm_set1_ps(0.693147182f), c2 = _mm_set1_ps(0.240226507f),
+               c3 = _mm_set1_ps(0.0555041087f), c4 = _mm_set1_ps(0.00961812911f),
+               c5 = _mm_set1_ps(0.00133335581f);
+  const __m128i bias = _mm_set1_epi32(127);
+  for (std::size_t s = 0; s < kLanes; s += 4) {
+    __m128 x = _mm_min_ps(hi, _mm_max_ps(lo, _mm_loadu_ps(in + s)));
+    const __m128 t = _mm_mul_ps(x, nlog2e);
+    __m128i ki = _mm_cvttps_epi32(t);
+    const __m128 below = _mm_cmplt_ps(t, _mm_cvtepi32_ps(ki));  // truncation rounded up
+    ki = _mm_add_epi32(ki, _mm_castps_si128(below));            // all-ones = -1
+    const __m128 f = _mm_sub_ps(t, _mm_cvtepi32_ps(ki));
+    __m128 p = _mm_add_ps(c4, _mm_mul_ps(f, c5));
+    p = _mm_add_ps(c3, _mm_mul_ps(f, p));
+    p = _mm_add_ps(c2, _mm_mul_ps(f, p));
+    p = _mm_add_ps(c1, _mm_mul_ps(f, p));
+    p = _mm_add_ps(one, _mm_mul_ps(f, p));
+    const __m128 two_k = _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(ki, bias), 23));
+    _mm_storeu_ps(out + s, _mm_div_ps(one, _mm_add_ps(one, _mm_mul_ps(two_k, p))));
+  }
+#else
+  for (std::size_t s = 0; s < kLanes; ++s) out[s] = FastSigmoid(in[s]);
+#endif
 }
 
 }  // namespace
@@ -147,7 +179,7 @@ std::vector<Mlp> MlpBatchTrainer::Train(
             const float* __restrict wi = wj + (i + 1) * S;
             for (std::size_t s = 0; s < S; ++s) acc[s] += ai[s] * wi[s];
           }
-          for (std::size_t s = 0; s < S; ++s) out[j * S + s] = FastSigmoid(acc[s]);
+          SigmoidLanes(acc, out + j * S);
         }
       }
       // Output deltas against 0/1 targets.
