@@ -42,7 +42,9 @@ DriveCommand WanderController::Step(const SensorSnapshot& snap) {
       return {0.0, turning_ * config_.turn_radps};
     }
   }
-  if (front < config_.stop_m) {
+  // A corner close on a diagonal (+-50 deg) is as much in the way as one ahead.
+  const double diagonal = std::min(range(1), range(6));
+  if (front < config_.stop_m || diagonal < config_.stop_m * 0.7) {
     const double l = range(0) + range(1) + range(2), rr = range(5) + range(6) + range(7);
     turning_ = l >= rr ? 1 : -1;
     return {0.0, turning_ * config_.turn_radps};

@@ -4,7 +4,8 @@
 //
 // Rules (ranges are the latest reading per transducer, a missing one counts as max range):
 //  - front = min of the +-10 and +-30 deg transducers; sides = min of +-50 / +-90 deg;
-//  - front < stop_m: turn in place toward the more open side (larger sum of the three ranges
+//  - front < stop_m (or a +-50 deg reading < 0.7 stop_m): turn in place toward the more open side
+//  (larger sum of the three ranges
 //    on that side), keeping that direction until the
 //    front clears (hysteresis, so it never dithers);
 //  - otherwise drive at cruise speed scaled by front clearance, steer away from the nearer side,
