@@ -115,29 +115,13 @@ struct RowStats {
 const RowStats kRowStats;
 }  // namespace
 
-unsigned OccupancyGrid::RowBits7(int ix0, int iy) const {
-  // Bit k = Occupied(ix0 + k, iy) for k in 0..6, with cells outside the map free.
-  if (iy < 0 || iy >= height_) return 0;
-  unsigned m = 0;
-  if (ix0 >= 0 && ix0 + 7 <= width_) {
-    const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(width_) +
-                          static_cast<std::size_t>(ix0);
-    const std::size_t w = i >> 6, b = i & 63;
-    std::uint64_t v = bits_[w] >> b;
-    if (b > 57 && w + 1 < bits_.size()) v |= bits_[w + 1] << (64 - b);
-    return static_cast<unsigned>(v & 0x7f);
-  }
-  for (int k = 0; k < 7; ++k) m |= static_cast<unsigned>(Occupied(ix0 + k, iy)) << k;
-  return m;
-}
-
 Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
   // The surface direction is the principal axis of the occupied cells in the 7x7 neighbourhood
   // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
   // facing the ray.
   double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
   for (int dy = -3; dy <= 3; ++dy) {
-    const unsigned m = RowBits7(ix - 3, iy + dy);
+    const auto m = static_cast<unsigned>(RowBits(ix - 3, iy + dy, 7));
     if (m == 0) continue;
     const int c = kRowStats.count[m];
     n += c;

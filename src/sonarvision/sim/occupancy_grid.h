@@ -67,7 +67,6 @@ class OccupancyGrid {
   }
   void ComputeBlockDistance() const;
   Vec2 EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
-  unsigned RowBits7(int ix0, int iy) const;
   /// Bit k = Occupied(ix0 + k, iy) for k < n (n <= 57); cells outside the map are free.
   std::uint64_t RowBits(int ix0, int iy, int n) const;
 

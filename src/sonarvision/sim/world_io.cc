@@ -143,6 +143,13 @@ int WallThrough(const std::vector<Wall>& walls, Vec2 p) {
   return best;
 }
 
+/// The unit normal of a wall on the side that `facing` points to.
+Vec2 FaceNormal(const Segment& seg, Vec2 facing) {
+  const Vec2 e = seg.b - seg.a;
+  const Vec2 n = Vec2{-e.y, e.x} * (1.0 / e.Norm());
+  return Dot(n, facing) < 0 ? -n : n;
+}
+
 void ParseWall(const Parser& P, const YAML::Node& n, const std::string& where, Wall& w) {
   w.height_m = P.PositiveOr(n, "height", where, 2.0);
   if (n["color"]) w.color = P.Color(n["color"], where + ".color");
@@ -361,11 +368,8 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
       }
       const int wi = WallThrough(w.walls, lm.center);
       if (wi < 0) P.Fail(n["at"], where + ".at: no wall passes through this point");
-      const Segment& seg = w.walls[static_cast<std::size_t>(wi)].segment;
-      const Vec2 e = seg.b - seg.a;
-      Vec2 normal = Vec2{-e.y, e.x} * (1.0 / e.Norm());
       const Vec2 f = UnitFromAngle(facing);
-      if (Dot(normal, f) < 0) normal = -normal;
+      const Vec2 normal = FaceNormal(w.walls[static_cast<std::size_t>(wi)].segment, f);
       if (Dot(normal, f) < std::cos(Angle::Degrees(30).radians())) {
         P.Fail(n["facing_deg"],
                where + ".facing_deg: must point away from its wall (within 30 deg)");
@@ -422,11 +426,7 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
       if (n["color"]) d.color = P.Color(n["color"], where + ".color");
       const int wi = WallThrough(w.walls, d.center);
       if (wi < 0) P.Fail(n["at"], where + ".at: no wall passes through this point");
-      const Segment& seg = w.walls[static_cast<std::size_t>(wi)].segment;
-      const Vec2 e = seg.b - seg.a;
-      Vec2 normal = Vec2{-e.y, e.x} * (1.0 / e.Norm());
-      if (Dot(normal, UnitFromAngle(facing)) < 0) normal = -normal;
-      d.facing = normal;
+      d.facing = FaceNormal(w.walls[static_cast<std::size_t>(wi)].segment, UnitFromAngle(facing));
       w.decals.push_back(d);
     }
   }
