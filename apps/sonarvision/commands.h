@@ -17,6 +17,8 @@ void AddLandmarkCommands(CLI::App& app, Action* action);
 void AddMlpCommands(CLI::App& app, Action* action);
 /// Registers `experiment` and `experiment merge`.
 void AddExperimentCommands(CLI::App& app, Action* action);
+/// Registers `nav run|collect|train|eval`.
+void AddNavCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

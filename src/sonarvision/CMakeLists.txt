@@ -1,4 +1,5 @@
-# Modules, in dependency order: core <- {robot, sonar} <- {sim, fusion} <- viz <- apps.
+# Modules, in dependency order: core <- {robot, sonar, vision, nn, eval} <- {sim, fusion} <- nav
+# (where the simulator meets the fusion controller) <- viz <- apps.
 add_subdirectory(core)
 add_subdirectory(robot)
 add_subdirectory(sonar)
@@ -7,4 +8,5 @@ add_subdirectory(nn)
 add_subdirectory(eval)
 add_subdirectory(sim)
 add_subdirectory(fusion)
+add_subdirectory(nav)
 add_subdirectory(viz)

@@ -2,10 +2,12 @@
 // The small interfaces every robot implements, simulated or real. Controllers and scenarios see
 // only these and a Clock; apps and end-to-end tests choose the implementation.
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "sonarvision/core/geometry.h"
+#include "sonarvision/core/image.h"
 #include "sonarvision/core/time.h"
 
 namespace sv {
@@ -61,6 +63,21 @@ class DriveSink {
  public:
   virtual ~DriveSink() = default;
   virtual void Drive(const DriveCommand& cmd) = 0;
+};
+
+/// One camera frame with the odometry read when it was captured.
+struct CameraFrame {
+  ImageBgr image;
+  OdometryReading odometry;
+  TimePoint stamp{};
+  std::uint64_t sequence = 0;  ///< 1 for the first frame of a source, then +1
+};
+
+/// Frames from a camera. TakeFrame() returns the newest frame not taken yet, or nullopt.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual std::optional<CameraFrame> TakeFrame() = 0;
 };
 
 /// A robot is the three together.

@@ -89,7 +89,10 @@ std::string BuiltinWorldYaml(const std::string& name) {
   return "";
 }
 
-std::vector<std::string> BuiltinWorldNames() { return {"corridor", "corridor-plain", "office"}; }
+std::vector<std::string> BuiltinWorldNames() {
+  return {"corridor",   "corridor-plain", "office",   "door",
+          "door-plain", "door-obstacle",  "door-fig8"};
+}
 
 std::string RandomWorldYaml(std::uint64_t seed) {
   // A corridor of random length and width ending in a wall; a door in one side wall near the

@@ -10,6 +10,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/sim/builtin_worlds.h"
+#include "sonarvision/sim/nav_worlds.h"
 #include "sonarvision/sonar/ring.h"
 
 namespace sv {
@@ -366,9 +367,19 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
       if (lm.spacing_m < 2 * lm.radius_m) {
         P.Fail(n, where + ": spacing must be at least twice the radius (circles overlap)");
       }
-      const int wi = WallThrough(w.walls, lm.center);
-      if (wi < 0) P.Fail(n["at"], where + ".at: no wall passes through this point");
       const Vec2 f = UnitFromAngle(facing);
+      int wi = WallThrough(w.walls, lm.center);
+      if (wi < 0) {
+        // A landmark may flank a door: then each circle lies on a wall piece beside the gap.
+        const Vec2 side{-f.y * lm.spacing_m / 2, f.x * lm.spacing_m / 2};
+        const int a = WallThrough(w.walls, lm.center + side);
+        const int b = WallThrough(w.walls, lm.center - side);
+        if (a < 0 || b < 0) {
+          P.Fail(n["at"], where + ".at: no wall passes through this point (nor through both " +
+                              "circles, as for a landmark flanking a door)");
+        }
+        wi = a;
+      }
       const Vec2 normal = FaceNormal(w.walls[static_cast<std::size_t>(wi)].segment, f);
       if (Dot(normal, f) < std::cos(Angle::Degrees(30).radians())) {
         P.Fail(n["facing_deg"],
@@ -479,6 +490,7 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
 }
 
 std::string WorldYamlFor(const std::string& spec) {
+  if (const auto nav = NavLayoutForSpec(spec)) return NavWorldYaml(*nav);
   if (spec.rfind("builtin:", 0) == 0) {
     const std::string name = spec.substr(8);
     const std::string yaml = BuiltinWorldYaml(name);
@@ -513,7 +525,8 @@ std::string WorldYamlFor(const std::string& spec) {
 
 World LoadWorld(const std::string& spec) {
   const std::string yaml = WorldYamlFor(spec);
-  const bool generated = spec.rfind("builtin:", 0) == 0 || spec.rfind("random:", 0) == 0;
+  const bool generated =
+      spec.rfind("builtin:", 0) == 0 || spec.rfind("random:", 0) == 0 || spec.rfind("nav-", 0) == 0;
   const std::filesystem::path base =
       generated ? std::filesystem::current_path() : std::filesystem::path(spec).parent_path();
   World w = ParseWorldYaml(yaml, spec, base.empty() ? "." : base);

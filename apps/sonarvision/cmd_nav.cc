@@ -1,0 +1,293 @@
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "sim_session.h"
+#include "sonarvision/core/atomic_file.h"
+#include "sonarvision/core/error.h"
+#include "sonarvision/eval/arff.h"
+#include "sonarvision/fusion/teacher.h"
+#include "sonarvision/nav/nav_eval.h"
+#include "sonarvision/nav/nav_run.h"
+#include "sonarvision/sonar/ring.h"
+#include "sonarvision/viz/trajectory.h"
+
+namespace sv::cli {
+namespace {
+
+struct NavRunRequest {
+  std::string world = "builtin:door";
+  std::string controller = "fusion";
+  std::string model;
+  std::filesystem::path out = "nav-out";
+  std::uint64_t seed = 1;
+  bool no_safety = false;
+  bool no_predict = false;
+  double max_time_s = 0;
+  NavFaults faults;
+};
+
+void AddFaultOptions(CLI::App* c, NavFaults* f) {
+  c->add_option("--sonar-dropout", f->sonar_dropout_prob,
+                "Fault: probability of a missed echo per reading (default: the model's 0.02)");
+  c->add_option("--false-echo-rate", f->false_echo_rate_per_m,
+                "Fault: false short echoes per metre of range (ARNL's figure: 0.02)");
+  c->add_option("--dead-transducer", f->dead_transducer,
+                "Fault: this transducer (0 = +90 deg .. 7 = -90 deg) never echoes");
+  c->add_option("--frame-loss", f->frame_loss_prob, "Fault: probability a camera frame is lost");
+  c->add_option("--frame-delay", f->frame_delay_s, "Fault: extra delay of A's fixes (s)");
+  c->add_option("--hide", f->hide, "Fault: hide the landmark's left, right or both circles");
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+void AddNavCommands(CLI::App& app, Action* action) {
+  CLI::App* nav = app.add_subcommand(
+      "nav", "Fusion navigation: processors A/B/C, the 37-15-1 controller, experiments");
+  nav->require_subcommand(1);
+
+  auto rr = std::make_shared<NavRunRequest>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* run = nav->add_subcommand("run", "One run of a controller in one world");
+  run->add_option("--world", rr->world,
+                  "World: builtin:door, builtin:door-plain, nav-door:SEED, nav-plain:SEED, "
+                  "nav-obstacle:SEED, or any world spec")
+      ->capture_default_str();
+  run->add_option("--controller", rr->controller, "fusion, sonar-only, vision-only or teacher")
+      ->capture_default_str();
+  run->add_option("--model", rr->model, "Model file (default: data/models/nav-VARIANT.json)");
+  run->add_option("--seed", rr->seed, "Seed for every random choice")->capture_default_str();
+  run->add_option("--out", rr->out, "Output directory (trajectory.png/.svg, run.json)")
+      ->capture_default_str();
+  run->add_option("--max-time", rr->max_time_s, "Simulated seconds at most (0: from the world)");
+  run->add_flag("--no-safety", rr->no_safety, "Disable the safety layer");
+  run->add_flag("--no-predict", rr->no_predict,
+                "Processor A reports only what each frame shows (the paper's A)");
+  AddFaultOptions(run, &rr->faults);
+  run->add_flag("--json", *json, "Print the metrics as JSON");
+  run->callback([=] {
+    *action = [=] {
+      NavRunConfig cfg;
+      cfg.seed = rr->seed;
+      cfg.faults = rr->faults;
+      cfg.max_time_s = rr->max_time_s;
+      cfg.vision.predict = !rr->no_predict;
+      cfg.record_ticks = true;
+      const NavController ctl = MakeNavController(rr->controller, rr->model);
+      cfg.fusion = FusionConfigFor(rr->controller, cfg.fusion, !rr->no_safety);
+      auto policy = ctl.make();
+      const NavRunOutput out = RunNavigation(rr->world, *policy, nullptr, cfg);
+      const nlohmann::json j = NavMetricsJson(out.metrics);
+      std::filesystem::create_directories(rr->out);
+      TrajectoryPictureOptions po;
+      po.title = rr->world + " - " + rr->controller;
+      po.cones_every_s = 4.0;
+      WriteTrajectoryPictures(out.world, out.trace, Pioneer3AtFrontRing(), po,
+                              rr->out / "trajectory.png", rr->out / "trajectory.svg");
+      WriteFileAtomic(rr->out / "run.json", j.dump(2) + "\n");
+      WriteFileAtomic(rr->out / "ticks.csv", NavTicksCsv(out.ticks));
+      if (*json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::cout << NavMetricsText(out.metrics) << "wrote "
+                  << (rr->out / "trajectory.png").string() << ", "
+                  << (rr->out / "run.json").string() << "\n";
+      }
+      return 0;
+    };
+  });
+
+  // nav eval
+  auto ev = std::make_shared<NavEvalConfig>();
+  auto ev_out = std::make_shared<std::filesystem::path>("nav-eval");
+  auto ev_scen = std::make_shared<std::string>("all");
+  auto ev_no_safety = std::make_shared<bool>(false);
+  auto ev_no_predict = std::make_shared<bool>(false);
+  auto ev_json = std::make_shared<bool>(false);
+  auto ev_pictures = std::make_shared<int>(3);
+  CLI::App* eval = nav->add_subcommand(
+      "eval", "Evaluate a controller over random navigation worlds (or one world)");
+  eval->add_option("--world", ev->world, "random (nav-SCENARIO:SEED worlds) or one world spec")
+      ->capture_default_str();
+  eval->add_option("--scenario", *ev_scen, "door, plain, obstacle (comma list) or all")
+      ->capture_default_str();
+  eval->add_option("--controller", ev->controller, "fusion, sonar-only, vision-only or teacher")
+      ->capture_default_str();
+  eval->add_option("--model", ev->model, "Model file (default: data/models/nav-VARIANT.json)");
+  eval->add_option("--runs", ev->runs, "Runs per scenario (random) or in all (one world)")
+      ->capture_default_str();
+  eval->add_option("--seed", ev->seed, "First world seed; run seeds derive from it")
+      ->capture_default_str();
+  eval->add_option("--jobs", ev->jobs, "Worker threads")->capture_default_str();
+  eval->add_option("--out", *ev_out, "Output directory (summary.md, summary.json, pictures)")
+      ->capture_default_str();
+  eval->add_option("--pictures", *ev_pictures,
+                   "Trajectory pictures of the first N runs per scenario")
+      ->capture_default_str();
+  eval->add_flag("--no-safety", *ev_no_safety, "Disable the safety layer");
+  eval->add_flag("--no-predict", *ev_no_predict, "Processor A without landmark prediction");
+  AddFaultOptions(eval, &ev->run.faults);
+  eval->add_flag("--json", *ev_json, "Print the summary as JSON");
+  eval->callback([=] {
+    *action = [=] {
+      NavEvalConfig c = *ev;
+      c.scenarios = ParseScenarios(*ev_scen);
+      c.safety = !*ev_no_safety;
+      c.run.vision.predict = !*ev_no_predict;
+      Progress progress("nav eval " + c.controller, !*ev_json);
+      const NavEvalResult r =
+          EvaluateNavigation(c, [&](int done, int total) { progress.Update(done, total); });
+      progress.Finish();
+      std::filesystem::create_directories(*ev_out);
+      const nlohmann::json j = NavEvalJson(r);
+      WriteFileAtomic(*ev_out / "summary.json", j.dump(2) + "\n");
+      WriteFileAtomic(*ev_out / "summary.md", NavEvalMarkdown({r}));
+      // Pictures of the first runs of each scenario (re-run: runs are reproducible).
+      const NavController ctl = MakeNavController(c.controller, c.model);
+      NavRunConfig rc = c.run;
+      rc.fusion = FusionConfigFor(c.controller, rc.fusion, c.safety);
+      const int per = c.world == "random" ? c.runs : static_cast<int>(r.runs.size());
+      for (std::size_t i = 0; i < r.runs.size(); ++i) {
+        if (static_cast<int>(i % static_cast<std::size_t>(per)) >= *ev_pictures) continue;
+        auto policy = ctl.make();
+        rc.seed = r.run_seeds[i];
+        const NavRunOutput o = RunNavigation(r.worlds[i], *policy, nullptr, rc);
+        std::string name = r.worlds[i];
+        for (char& ch : name)
+          if (ch == ':') ch = '-';
+        TrajectoryPictureOptions po;
+        po.title = r.worlds[i] + " - " + r.controller + (o.metrics.door_passed ? " - passed" : "");
+        po.cones_every_s = 4.0;
+        WriteTrajectoryPictures(o.world, o.trace, Pioneer3AtFrontRing(), po,
+                                *ev_out / (name + ".png"), {});
+      }
+      if (*ev_json) {
+        nlohmann::json brief = j;
+        brief.erase("runs_detail");
+        std::cout << brief.dump(2) << "\n";
+      } else {
+        std::cout << NavEvalMarkdown({r}) << "\n"
+                  << r.runs.size() << " runs, " << r.sim_time_s << " s simulated in "
+                  << r.wall_time_s << " s; wrote " << (*ev_out / "summary.md").string() << ", "
+                  << (*ev_out / "summary.json").string() << "\n";
+      }
+      return 0;
+    };
+  });
+
+  // nav collect
+  auto co = std::make_shared<NavCollectConfig>();
+  auto co_out = std::make_shared<std::string>("nav-data.arff");
+  auto co_scen = std::make_shared<std::string>("all");
+  CLI::App* collect = nav->add_subcommand(
+      "collect", "Drive the teacher in random worlds and record (36 inputs, teacher turn)");
+  collect->add_option("--runs", co->runs, "Runs per scenario")->capture_default_str();
+  collect->add_option("--seed", co->seed, "First world seed")->capture_default_str();
+  collect->add_option("--scenario", *co_scen, "door, plain, obstacle (comma list) or all")
+      ->capture_default_str();
+  collect
+      ->add_option("--perturb", co->perturb_sigma_radps,
+                   "Exploration noise on the executed turn (rad/s; labels stay clean)")
+      ->capture_default_str();
+  collect->add_option("--jobs", co->jobs, "Worker threads")->capture_default_str();
+  collect->add_option("--out", *co_out, "Output file: .arff or .csv")->capture_default_str();
+  collect->callback([=] {
+    *action = [=] {
+      NavCollectConfig c = *co;
+      c.scenarios = ParseScenarios(*co_scen);
+      Progress progress("nav collect", true);
+      const Dataset d =
+          CollectNavData(c, nullptr, [&](int done, int total) { progress.Update(done, total); });
+      progress.Finish();
+      if (EndsWith(*co_out, ".csv")) {
+        WriteFileAtomic(*co_out, NavDatasetCsv(d));
+      } else {
+        WriteArff(d, *co_out);
+      }
+      std::cout << "wrote " << *co_out << ": " << d.rows.size() << " rows of "
+                << d.attributes.size() - 1 << " inputs and the teacher's turn\n";
+      return 0;
+    };
+  });
+
+  // nav train
+  auto tr = std::make_shared<NavTrainConfig>();
+  auto tr_out = std::make_shared<std::string>("nav-model.json");
+  auto tr_data = std::make_shared<std::string>();
+  auto tr_save_data = std::make_shared<std::string>();
+  CLI::App* train = nav->add_subcommand(
+      "train", "Fit the 37-15-1 network (backpropagation with momentum) to the teacher");
+  train->add_option("--variant", tr->variant, "fusion, sonar-only or vision-only")
+      ->capture_default_str();
+  train->add_option("--data", *tr_data,
+                    "Train on this dataset (from nav collect) instead of collecting one");
+  train->add_option("--runs", tr->collect.runs, "Teacher runs per scenario to collect")
+      ->capture_default_str();
+  train->add_option("--seed", tr->collect.seed, "First world seed of the collection")
+      ->capture_default_str();
+  train
+      ->add_option("--perturb", tr->collect.perturb_sigma_radps,
+                   "Exploration noise while collecting (rad/s)")
+      ->capture_default_str();
+  train
+      ->add_option("--dagger", tr->dagger_rounds,
+                   "DAgger rounds (the learner drives, the "
+                   "teacher labels, the data grows)")
+      ->capture_default_str();
+  train->add_option("--dagger-runs", tr->dagger_runs, "Runs per scenario and DAgger round")
+      ->capture_default_str();
+  train->add_option("--hidden", tr->mlp.hidden, "Hidden layer sizes (Weka's -H)")
+      ->capture_default_str();
+  train->add_option("--lr", tr->mlp.learning_rate, "Learning rate")->capture_default_str();
+  train->add_option("--momentum", tr->mlp.momentum, "Momentum")->capture_default_str();
+  train->add_option("--epochs", tr->mlp.epochs, "Epochs")->capture_default_str();
+  train->add_option("--mlp-seed", tr->mlp.seed, "Seed of the network's initial weights")
+      ->capture_default_str();
+  train->add_option("--jobs", tr->collect.jobs, "Worker threads")->capture_default_str();
+  train->add_option("--save-data", *tr_save_data, "Also write the training data (ARFF)");
+  train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
+  train->callback([=] {
+    *action = [=] {
+      NavTrainConfig c = *tr;
+      NavTrainResult r;
+      nlohmann::json prov;
+      prov["variant"] = c.variant;
+      prov["mlp"] = {{"hidden", c.mlp.hidden},
+                     {"lr", c.mlp.learning_rate},
+                     {"momentum", c.mlp.momentum},
+                     {"epochs", c.mlp.epochs},
+                     {"seed", c.mlp.seed}};
+      if (!tr_data->empty()) {
+        const Dataset d = ReadDataset(*tr_data);
+        const Dataset train_set = SelectVariant(d, c.variant);
+        r.policy = std::make_unique<MlpPolicy>(Mlp::Train(train_set, c.mlp), c.variant);
+        r.rounds.push_back({0, train_set.rows.size(), 0.0});
+        prov["data"] = *tr_data;
+      } else {
+        r = TrainNavModel(c, [](const std::string& line) { std::cerr << line << "\n"; });
+        prov["collect"] = {{"runs_per_scenario", c.collect.runs},
+                           {"seed", c.collect.seed},
+                           {"perturb_radps", c.collect.perturb_sigma_radps},
+                           {"dagger_rounds", c.dagger_rounds},
+                           {"dagger_runs", c.dagger_runs}};
+        if (!tr_save_data->empty()) WriteArff(r.data, *tr_save_data);
+      }
+      for (const NavTrainRound& k : r.rounds)
+        prov["rounds"].push_back(
+            {{"round", k.round}, {"rows", k.rows}, {"train_rmse_radps", k.train_rmse_radps}});
+      r.policy->Save(*tr_out, prov.dump());
+      std::cout << "wrote " << *tr_out << " (" << c.variant << ", "
+                << r.policy->net().layers().front() << "-" << c.mlp.hidden << "-1, "
+                << r.rounds.back().rows << " rows)\n";
+      return 0;
+    };
+  });
+}
+
+}  // namespace sv::cli

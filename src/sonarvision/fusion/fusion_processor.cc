@@ -1,0 +1,157 @@
+#include "sonarvision/fusion/fusion_processor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/sonar/ring.h"
+
+namespace sv {
+
+void SpeedRule::Validate() const {
+  if (!(max_mps > 0 && max_mps <= 2.0)) throw InputError("speed.max_mps: must be in (0, 2]");
+  if (!(min_mps >= 0 && min_mps <= max_mps)) throw InputError("speed.min_mps: 0..max_mps");
+  if (!(stop_m >= 0 && slow_m > stop_m)) throw InputError("speed: need 0 <= stop_m < slow_m");
+  if (!(turn_slowdown >= 0 && turn_slowdown < 1)) throw InputError("speed.turn_slowdown: [0,1)");
+  if (!(max_turn_radps > 0)) throw InputError("speed.max_turn_radps: must be > 0");
+  if (!(lateral_margin_m >= 0)) throw InputError("speed.lateral_margin_m: must be >= 0");
+}
+
+void SafetyConfig::Validate() const {
+  if (!(stop_path_m >= 0)) throw InputError("safety.stop_path_m: must be >= 0");
+  if (!(turn_margin_m >= 0)) throw InputError("safety.turn_margin_m: must be >= 0");
+  if (!(decel_mps2 > 0)) throw InputError("safety.decel_mps2: must be > 0");
+}
+
+void FusionConfig::Validate() const {
+  speed.Validate();
+  safety.Validate();
+  encoding.Validate();
+  if (max_range_age <= Duration::zero()) throw InputError("fusion.max_range_age: must be > 0");
+  if (max_landmark_age <= Duration::zero())
+    throw InputError("fusion.max_landmark_age: must be > 0");
+  if (!ring.empty() && ring.size() != kRingTransducers)
+    throw InputError("fusion.ring: needs exactly 8 transducers");
+  if (!(half_length_m > 0 && half_width_m > 0)) throw InputError("fusion: robot size must be > 0");
+}
+
+namespace {
+
+const std::vector<TransducerPose>& Ring(const FusionConfig& c) {
+  static const std::vector<TransducerPose> kRing = Pioneer3AtFrontRing();
+  return c.ring.empty() ? kRing : c.ring;
+}
+
+// Echo points of the valid readings, in the robot frame, on each transducer's axis.
+template <typename F>
+void ForEchoPoints(const RangeFix& ranges, const FusionConfig& c, F&& f) {
+  const std::vector<TransducerPose>& ring = Ring(c);
+  for (int i = 0; i < kRingTransducers; ++i) {
+    if (!ranges.valid[static_cast<std::size_t>(i)]) continue;
+    const double r = ranges.range_m[static_cast<std::size_t>(i)];
+    if (!std::isfinite(r)) continue;
+    const TransducerPose& t = ring[static_cast<std::size_t>(i)];
+    f(t.position_m + UnitFromAngle(t.heading_rad) * r);
+  }
+}
+
+}  // namespace
+
+double PathClearance(const RangeFix& ranges, const FusionConfig& c) {
+  double best = std::numeric_limits<double>::infinity();
+  ForEchoPoints(ranges, c, [&](Vec2 p) {
+    if (p.x <= 0.0 || std::abs(p.y) > c.half_width_m + c.speed.lateral_margin_m) return;
+    best = std::min(best, std::max(0.0, p.x - c.half_length_m));
+  });
+  return best;
+}
+
+FusionProcessor::FusionProcessor(FusionConfig config, SteeringPolicy* policy)
+    : config_(std::move(config)), policy_(policy) {
+  config_.Validate();
+  if (policy_ == nullptr) throw InputError("fusion: no steering policy");
+}
+
+void FusionProcessor::Reset() {
+  history_.Clear();
+  acting_ = false;
+  interventions_ = safety_ticks_ = ticks_ = 0;
+}
+
+FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
+                                 const std::optional<LandmarkFix>& landmark, TimePoint now,
+                                 SteeringPolicy* labeler, double turn_perturbation_radps) {
+  ++ticks_;
+  FusionStep s;
+  const RangeFix* r = config_.use_sonar && ranges && now - ranges->stamp <= config_.max_range_age &&
+                              ranges->valid_count() > 0
+                          ? &*ranges
+                          : nullptr;
+  const LandmarkFix* l = config_.use_camera && landmark && landmark->seen() &&
+                                 now - landmark->stamp <= config_.max_landmark_age
+                             ? &*landmark
+                             : nullptr;
+  s.ranges_fresh = r != nullptr;
+  s.landmark_fresh = l != nullptr;
+  history_.Push(Encode(r, l, config_.encoding));
+  s.inputs = history_.inputs();
+  const SpeedRule& sp = config_.speed;
+  double w = policy_->TurnRadps(s.inputs, r, l);
+  if (!std::isfinite(w)) w = 0.0;
+  s.policy_turn_radps = w;
+  if (labeler != nullptr) s.label_radps = labeler->TurnRadps(s.inputs, r, l);
+  if (std::isfinite(turn_perturbation_radps)) w += turn_perturbation_radps;
+  w = std::clamp(w, -sp.max_turn_radps, sp.max_turn_radps);
+  double v = sp.max_mps;
+  if (config_.use_sonar) {
+    s.path_m = r ? PathClearance(*r, config_) : 0.0;
+    if (!std::isinf(s.path_m)) {
+      v = sp.max_mps * std::clamp((s.path_m - sp.stop_m) / (sp.slow_m - sp.stop_m), 0.0, 1.0);
+      if (s.path_m > sp.stop_m) v = std::max(v, sp.min_mps);
+    }
+  } else {
+    // Camera only: slow down as the landmark (the door's wall) comes near.
+    s.path_m = std::numeric_limits<double>::infinity();
+    if (l != nullptr && l->depth_m > 0) {
+      v = std::max(sp.min_mps,
+                   sp.max_mps * std::clamp((l->depth_m - 0.5) / (sp.slow_m + 0.5), 0.0, 1.0));
+    }
+  }
+  v *= 1.0 - sp.turn_slowdown * std::abs(w) / sp.max_turn_radps;
+  s.command = {v, w};
+  if (config_.safety.enabled && config_.use_sonar) {
+    bool act = false;
+    if (r == nullptr) {
+      act = s.command.forward_mps != 0.0 || s.command.turn_radps != 0.0;
+      s.command = {0.0, 0.0};
+    } else {
+      const double brake = v * v / (2 * config_.safety.decel_mps2);
+      if (v > 0 && s.path_m < config_.safety.stop_path_m + brake) {
+        act = true;
+        s.command.forward_mps = 0.0;
+      }
+      // The body's corners sweep a circle when it turns.
+      const double reach =
+          std::hypot(config_.half_length_m, config_.half_width_m) + config_.safety.turn_margin_m;
+      bool left_blocked = false, right_blocked = false;
+      ForEchoPoints(*r, config_, [&](Vec2 p) {
+        if (p.x <= 0.0 || p.Norm() > reach) return;
+        (p.y > 0 ? left_blocked : right_blocked) = true;
+      });
+      if ((w > 0 && left_blocked) || (w < 0 && right_blocked)) {
+        act = true;
+        s.command.turn_radps = 0.0;
+      }
+    }
+    s.safety_acted = act;
+    if (act) {
+      ++safety_ticks_;
+      if (!acting_) ++interventions_;
+    }
+    acting_ = act;
+  }
+  return s;
+}
+
+}  // namespace sv

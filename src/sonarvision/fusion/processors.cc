@@ -1,0 +1,121 @@
+#include "sonarvision/fusion/processors.h"
+
+#include <cmath>
+
+#include "sonarvision/core/error.h"
+
+namespace sv {
+
+LandmarkDetectorConfig DoorLandmarkDetectorConfig() {
+  LandmarkDetectorConfig c;
+  c.min_pixels = 600;
+  c.max_pixels = 12000;
+  c.min_spacing_over_radius = 3.0;
+  c.max_spacing_over_radius = 10.0;
+  return c;
+}
+
+void VisionProcessorConfig::Validate() const {
+  detector.Validate();
+  if (!(intrinsics.focal_px > 0)) throw InputError("vision: intrinsics.focal_px: must be > 0");
+  if (!(landmark_spacing_m > 0)) throw InputError("vision: landmark_spacing_m: must be > 0");
+  if (!(hold_s >= 0)) throw InputError("vision: hold_s: must be >= 0");
+  if (!(min_depth_m > 0)) throw InputError("vision: min_depth_m: must be > 0");
+}
+
+VisionProcessor::VisionProcessor(VisionProcessorConfig config)
+    : config_(config), detector_((config.Validate(), config.detector)) {}
+
+LandmarkFix VisionProcessor::Process(const CameraFrame& frame) {
+  if (frame.image.empty()) throw InputError("vision: empty camera frame");
+  const cv::Mat m(frame.image.height, frame.image.width, CV_8UC3,
+                  const_cast<std::uint8_t*>(frame.image.data.data()));
+  return Process(m, frame.odometry, frame.stamp);
+}
+
+LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& odo,
+                                     TimePoint stamp) {
+  ++frames_;
+  const LandmarkDetection d = detector_.Detect(bgr);
+  const CameraIntrinsics& k = config_.intrinsics;
+  // Scale the intrinsics when the frame is not the size they were given for.
+  const double scale = bgr.cols / (2.0 * k.cx);
+  const double f = k.focal_px * scale, cx = k.cx * scale, cy = k.cy * scale;
+  const Vec2 cam_at = odo.pose.Transform({config_.camera_forward_m, 0.0});
+  const Pose2 cam{cam_at.x, cam_at.y, odo.pose.heading_rad};
+  LandmarkFix fix;
+  fix.stamp = stamp;
+  fix.single_circle = d.found == LandmarkFound::kSingle;
+  if (d.found == LandmarkFound::kPair) {
+    ++detections_;
+    const Vec2 l{(d.circles[0].center_px.x - cx) / f, (d.circles[0].center_px.y - cy) / f};
+    const Vec2 r{(d.circles[1].center_px.x - cx) / f, (d.circles[1].center_px.y - cy) / f};
+    const double du = std::hypot(r.x - l.x, r.y - l.y);
+    if (du > 1e-6) {
+      const double depth = config_.landmark_spacing_m / du;
+      fix.source = LandmarkSource::kDetected;
+      fix.left_uv = l;
+      fix.right_uv = r;
+      fix.depth_m = depth;
+      fix.range_m = depth * std::hypot(1.0, 0.5 * (l.x + r.x));
+      // Camera frame: x ahead, y left; u is right-positive, v down-positive.
+      track_ = Track{cam.Transform({depth, -l.x * depth}), cam.Transform({depth, -r.x * depth}),
+                     -l.y * depth, -r.y * depth, stamp};
+      return fix;
+    }
+  }
+  if (config_.predict && track_ && ToSeconds(stamp - track_->stamp) <= config_.hold_s &&
+      stamp >= track_->stamp) {
+    const Vec2 lc = cam.InverseTransform(track_->left_odo);
+    const Vec2 rc = cam.InverseTransform(track_->right_odo);
+    const double depth = 0.5 * (lc.x + rc.x);
+    if (lc.x > config_.min_depth_m && rc.x > config_.min_depth_m) {
+      fix.source = LandmarkSource::kPredicted;
+      fix.left_uv = {-lc.y / lc.x, -track_->left_dz / lc.x};
+      fix.right_uv = {-rc.y / rc.x, -track_->right_dz / rc.x};
+      fix.depth_m = depth;
+      fix.range_m = ((lc + rc) * 0.5).Norm();
+      return fix;
+    }
+    track_.reset();
+  }
+  return fix;
+}
+
+void SonarProcessorConfig::Validate() const {
+  filter.Validate();
+  if (transducers < 1 || transducers > 64) throw InputError("sonar: transducers: 1..64");
+  if (max_reading_age <= Duration::zero()) throw InputError("sonar: max_reading_age: must be > 0");
+}
+
+SonarProcessor::SonarProcessor(SonarProcessorConfig config)
+    : config_((config.Validate(), config)),
+      filter_(config.transducers, config.filter),
+      last_stamp_(static_cast<std::size_t>(config.transducers)) {}
+
+void SonarProcessor::Add(const RangeReading& r) {
+  const int before = filter_.rejected();
+  filter_.Add(r);
+  if (filter_.rejected() == before) last_stamp_[static_cast<std::size_t>(r.transducer)] = r.stamp;
+}
+
+void SonarProcessor::Add(const std::vector<RangeReading>& readings) {
+  for (const RangeReading& r : readings) Add(r);
+}
+
+RangeFix SonarProcessor::Fix(TimePoint now) const {
+  RangeFix fix;
+  const int n = std::min(config_.transducers, kRingTransducers);
+  for (int i = 0; i < n; ++i) {
+    const auto& s = last_stamp_[static_cast<std::size_t>(i)];
+    const auto v = filter_.Filtered(i);
+    if (!s || !v) continue;
+    if (*s > fix.stamp) fix.stamp = *s;
+    if (now - *s > config_.max_reading_age) continue;
+    fix.range_m[static_cast<std::size_t>(i)] = *v;
+    fix.valid[static_cast<std::size_t>(i)] = true;
+  }
+  return fix;
+}
+
+}  // namespace sv

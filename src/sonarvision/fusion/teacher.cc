@@ -1,0 +1,109 @@
+#include "sonarvision/fusion/teacher.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/sonar/ring.h"
+
+namespace sv {
+
+void TeacherConfig::Validate() const {
+  if (!(max_turn_radps > 0)) throw InputError("teacher.max_turn_radps: must be > 0");
+  if (!(block_m > turn_in_place_m && block_m <= avoid_m))
+    throw InputError("teacher: need turn_in_place_m < block_m <= avoid_m");
+  if (!(avoid_m > turn_in_place_m && turn_in_place_m >= 0))
+    throw InputError("teacher: need 0 <= turn_in_place_m < avoid_m");
+  if (!(side_cap_m > 0)) throw InputError("teacher.side_cap_m: must be > 0");
+}
+
+TeacherPolicy::TeacherPolicy(TeacherConfig config, FusionConfig geometry)
+    : config_(config), geometry_(std::move(geometry)) {
+  config_.Validate();
+  geometry_.Validate();
+  ring_ = geometry_.ring.empty() ? Pioneer3AtFrontRing() : geometry_.ring;
+}
+
+double TeacherPolicy::TurnRadps(const FusionInputs&, const RangeFix* ranges,
+                                const LandmarkFix* landmark) {
+  const TeacherConfig& c = config_;
+  const double max_r = geometry_.encoding.range_norm_m;
+  auto range = [&](int i) {
+    return ranges && ranges->valid[static_cast<std::size_t>(i)]
+               ? ranges->range_m[static_cast<std::size_t>(i)]
+               : max_r;
+  };
+  const double path = ranges ? PathClearance(*ranges, geometry_) : max_r;
+  // Repulsion: every echo point ahead (the +-10, +-30, +-50 transducers) nearer than avoid_m
+  // pushes the heading away from its side, more the nearer it is.
+  double repulsion = 0.0;
+  if (ranges != nullptr) {
+    static const double kWeight[kRingTransducers] = {0, 0.5, 0.8, 1.0, 1.0, 0.8, 0.5, 0};
+    const std::vector<TransducerPose>& ring = ring_;
+    for (int i = 1; i < kRingTransducers - 1; ++i) {
+      if (!ranges->valid[static_cast<std::size_t>(i)]) continue;
+      const TransducerPose& t = ring[static_cast<std::size_t>(i)];
+      const Vec2 p = t.position_m + UnitFromAngle(t.heading_rad) * range(i);
+      const double d = std::max(0.0, p.Norm() - geometry_.half_length_m);
+      if (p.x <= 0.0 || d >= c.avoid_m) continue;
+      repulsion += (p.y > 0 ? -1.0 : 1.0) * kWeight[i] * (c.avoid_m - d) / c.avoid_m;
+    }
+  }
+  // Going round: when the path closes (path < block_m), head for the most open of the four
+  // forward directions (+-50 would look open wherever a wall meets it obliquely: specular),
+  // preferring straight on (score = min(range, gap_cap_m) - gap_turn_cost
+  // * |angle|); the choice moves with the readings, no state is kept.
+  const bool blocked = path < c.block_m;
+  double best_angle = 0.0, best_score = -1e9;
+  for (int i = 2; i < kRingTransducers - 2; ++i) {
+    const double a = ring_[static_cast<std::size_t>(i)].heading_rad;
+    const double score = std::min(range(i), c.gap_cap_m) - c.gap_turn_cost * std::abs(a);
+    if (score > best_score) best_score = score, best_angle = a;
+  }
+  const double side = best_angle >= 0 ? 1.0 : -1.0;
+  auto go_round = [&] { return c.gap_gain * best_angle; };
+  if (landmark != nullptr) {
+    // Circles in the camera frame (x ahead, y left).
+    auto place = [&](Vec2 uv) {
+      const double x = c.circle_height_above_camera_m / std::max(-uv.y, 1e-3);
+      return Vec2{x, -uv.x * x};
+    };
+    const Vec2 L = place(landmark->left_uv), R = place(landmark->right_uv);
+    const Vec2 mid = (L + R) * 0.5;
+    Vec2 along = R - L;
+    const double len = along.Norm();
+    Vec2 normal{1.0, 0.0};
+    if (len > 1e-6) {
+      along = along * (1.0 / len);
+      normal = {-along.y, along.x};  // left-to-right turned a quarter left: into the wall
+      if (normal.x < 0) normal = normal * -1.0;
+    }
+    // Follow the door's axis (the line through the door along its normal): steer to the
+    // axis direction, minus an approach angle that grows with the offset from the axis.
+    const double offset = normal.y * mid.x - normal.x * mid.y;  // > 0: left of the axis
+    const double approach =
+        std::clamp(std::atan(c.axis_gain * offset), -c.max_approach_rad, c.max_approach_rad);
+    const double steer = c.landmark_gain * (std::atan2(normal.y, normal.x) - approach);
+    const double depth = std::max(0.0, mid.x);
+    // Only what is much nearer than the landmark's wall is an obstacle.
+    if (path >= std::min(c.avoid_m, depth - c.wall_margin_m))
+      return std::clamp(steer + c.landmark_repulsion * c.avoid_gain * repulsion, -c.max_turn_radps,
+                        c.max_turn_radps);
+    if (path < c.turn_in_place_m) return side * c.max_turn_radps;
+    return std::clamp(go_round() + 0.3 * steer, -c.max_turn_radps, c.max_turn_radps);
+  }
+  const double left = std::min(range(0), c.side_cap_m);
+  const double right = std::min(range(7), c.side_cap_m);
+  if (path < c.turn_in_place_m) return side * c.max_turn_radps;
+  // Centring only while nothing is ahead: an obstacle in the middle of the corridor would
+  // otherwise pull the robot back into it.
+  double w = std::clamp(c.centre_gain * (left - right), -c.centre_max_radps, c.centre_max_radps);
+  if (blocked) {
+    w = go_round();
+  } else if (repulsion != 0.0) {
+    w = c.avoid_gain * repulsion;
+  }
+  return std::clamp(w, -c.max_turn_radps, c.max_turn_radps);
+}
+
+}  // namespace sv

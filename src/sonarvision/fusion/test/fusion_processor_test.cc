@@ -1,0 +1,174 @@
+#include "sonarvision/fusion/fusion_processor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/fusion/teacher.h"
+
+namespace sv {
+namespace {
+
+TimePoint At(double s) { return TimePoint(FromSeconds(s)); }
+
+class ConstantPolicy final : public SteeringPolicy {
+ public:
+  explicit ConstantPolicy(double w) : w_(w) {}
+  double TurnRadps(const FusionInputs&, const RangeFix* r, const LandmarkFix* l) override {
+    saw_ranges = r != nullptr;
+    saw_landmark = l != nullptr;
+    return w_;
+  }
+  std::string name() const override { return "constant"; }
+  double w_;
+  bool saw_ranges = false, saw_landmark = false;
+};
+
+RangeFix Open(double t) {
+  RangeFix r;
+  r.range_m.fill(5.0);
+  r.valid.fill(true);
+  r.stamp = At(t);
+  return r;
+}
+
+TEST(FusionProcessor, DrivesAtCruiseSpeedWhenThePathIsOpen) {
+  ConstantPolicy p(0.0);
+  FusionProcessor c({}, &p);
+  const FusionStep s = c.Step(Open(0.0), std::nullopt, At(0.05));
+  EXPECT_TRUE(s.ranges_fresh);
+  EXPECT_FALSE(s.landmark_fresh);
+  EXPECT_DOUBLE_EQ(s.command.forward_mps, 0.4);
+  EXPECT_FALSE(s.safety_acted);
+  EXPECT_TRUE(std::isinf(s.path_m));
+}
+
+TEST(FusionProcessor, SlowsForWhatIsInThePathAndStopsWithoutFreshRanges) {
+  ConstantPolicy p(0.2);
+  FusionProcessor c({}, &p);
+  RangeFix r = Open(0.0);
+  r.range_m[3] = 0.9;  // +10 deg transducer at (0.245, 0.027): the point is in the path
+  const FusionStep s = c.Step(r, std::nullopt, At(0.05));
+  EXPECT_NEAR(s.path_m, 0.245 + 0.9 * std::cos(0.1745) - 0.313, 1e-3);
+  EXPECT_GT(s.command.forward_mps, 0.0);
+  EXPECT_LT(s.command.forward_mps, 0.3);
+  // Ranges 0.8 s old are stale: everything stops and the safety layer says so.
+  const FusionStep stale = c.Step(r, std::nullopt, At(0.8));
+  EXPECT_FALSE(stale.ranges_fresh);
+  EXPECT_EQ(stale.command, (DriveCommand{0.0, 0.0}));
+  EXPECT_TRUE(stale.safety_acted);
+  EXPECT_EQ(c.safety_interventions(), 1);
+  c.Step(std::nullopt, std::nullopt, At(0.9));  // still acting: the same intervention
+  EXPECT_EQ(c.safety_interventions(), 1);
+  EXPECT_EQ(c.safety_ticks(), 2);
+  c.Step(Open(1.0), std::nullopt, At(1.0));
+  c.Step(std::nullopt, std::nullopt, At(1.9));  // a new one
+  EXPECT_EQ(c.safety_interventions(), 2);
+}
+
+TEST(FusionProcessor, SafetyRefusesMotionIntoNearThingsWhateverThePolicySays) {
+  FusionConfig cfg;
+  cfg.speed.stop_m = 0.0;  // a careless speed rule: only the safety layer is left
+  cfg.speed.min_mps = 0.3;
+  ConstantPolicy left(0.5);
+  FusionProcessor c(cfg, &left);
+  RangeFix r = Open(0.0);
+  r.range_m[3] = 0.12;  // 0.05 m in front of the bumper
+  r.range_m[0] = 0.2;   // +90 deg: something beside the front-left corner
+  FusionStep s = c.Step(r, std::nullopt, At(0.05));
+  EXPECT_TRUE(s.safety_acted);
+  EXPECT_EQ(s.command.forward_mps, 0.0);
+  EXPECT_EQ(s.command.turn_radps, 0.0);  // the turn toward the corner is refused too
+  ConstantPolicy right(-0.5);
+  FusionProcessor c2(cfg, &right);
+  s = c2.Step(r, std::nullopt, At(0.05));
+  EXPECT_EQ(s.command.forward_mps, 0.0);
+  EXPECT_DOUBLE_EQ(s.command.turn_radps, -0.5);  // turning away is allowed
+  // Without the safety layer the same command goes through.
+  cfg.safety.enabled = false;
+  FusionProcessor c3(cfg, &left);
+  s = c3.Step(r, std::nullopt, At(0.05));
+  EXPECT_FALSE(s.safety_acted);
+  EXPECT_GT(s.command.forward_mps, 0.0);
+}
+
+TEST(FusionProcessor, StaleLandmarksAreMissingAndBadPolicyOutputIsIgnored) {
+  ConstantPolicy p(std::numeric_limits<double>::quiet_NaN());
+  FusionProcessor c({}, &p);
+  LandmarkFix l;
+  l.source = LandmarkSource::kDetected;
+  l.left_uv = {-0.1, -0.1};
+  l.right_uv = {0.1, -0.1};
+  l.stamp = At(0.0);
+  FusionStep s = c.Step(Open(0.5), l, At(0.5));
+  EXPECT_TRUE(s.landmark_fresh);
+  EXPECT_TRUE(p.saw_landmark);
+  EXPECT_DOUBLE_EQ(s.command.turn_radps, 0.0);
+  EXPECT_DOUBLE_EQ(s.inputs[8], -0.1);
+  s = c.Step(Open(0.7), l, At(0.7));  // 0.7 s old > 0.6 s
+  EXPECT_FALSE(s.landmark_fresh);
+  EXPECT_DOUBLE_EQ(s.inputs[9], 1.0);    // not-seen code at t
+  EXPECT_DOUBLE_EQ(s.inputs[21], -0.1);  // seen at t-1
+}
+
+TEST(FusionProcessor, VariantsSeeOnlyTheirSensor) {
+  ConstantPolicy p(0.0);
+  FusionConfig vision;
+  vision.use_sonar = false;
+  FusionProcessor c(vision, &p);
+  RangeFix r = Open(0.0);
+  r.range_m[3] = 0.12;
+  const FusionStep s = c.Step(r, std::nullopt, At(0.05));
+  EXPECT_FALSE(p.saw_ranges);
+  EXPECT_FALSE(s.safety_acted);  // a camera-only robot has no sonar safety
+  EXPECT_GT(s.command.forward_mps, 0.0);
+  EXPECT_DOUBLE_EQ(s.inputs[3], 1.0);
+}
+
+TEST(FusionProcessor, ConfigErrorsNameTheField) {
+  FusionConfig c;
+  c.speed.slow_m = 0.1;
+  ConstantPolicy p(0);
+  try {
+    FusionProcessor f(c, &p);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "speed: need 0 <= stop_m < slow_m");
+  }
+  EXPECT_THROW(FusionProcessor(FusionConfig{}, nullptr), InputError);
+}
+
+TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
+  TeacherPolicy t;
+  FusionInputs x{};
+  RangeFix r = Open(0.0);
+  // A door 3 m ahead, 0.5 m to the left, square to the robot: turn left.
+  auto fix = [](double lateral_m, double depth_m) {
+    LandmarkFix l;
+    l.source = LandmarkSource::kDetected;
+    l.left_uv = {-(lateral_m + 0.6) / depth_m, -0.3 / depth_m};
+    l.right_uv = {-(lateral_m - 0.6) / depth_m, -0.3 / depth_m};
+    return l;
+  };
+  LandmarkFix l = fix(0.5, 3.0);
+  EXPECT_GT(t.TurnRadps(x, &r, &l), 0.1);
+  l = fix(-0.5, 3.0);
+  EXPECT_LT(t.TurnRadps(x, &r, &l), -0.1);
+  l = fix(0.0, 3.0);
+  EXPECT_NEAR(t.TurnRadps(x, &r, &l), 0.0, 1e-9);
+  // An obstacle 0.5 m ahead and open to the right: go round to the right.
+  r.range_m[3] = r.range_m[4] = 0.8;
+  r.range_m[2] = 1.0;
+  EXPECT_LT(t.TurnRadps(x, &r, &l), -0.1);
+  // Centred in an empty corridor: straight on.
+  RangeFix c = Open(0.0);
+  c.range_m[0] = c.range_m[7] = 1.0;
+  EXPECT_NEAR(t.TurnRadps(x, &c, nullptr), 0.0, 1e-9);
+  c.range_m[0] = 0.6;  // nearer the left wall: turn right
+  EXPECT_LT(t.TurnRadps(x, &c, nullptr), 0.0);
+}
+
+}  // namespace
+}  // namespace sv

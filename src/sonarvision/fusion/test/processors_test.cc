@@ -1,0 +1,102 @@
+#include "sonarvision/fusion/processors.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sonarvision/sim/camera.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv {
+namespace {
+
+TimePoint At(double s) { return TimePoint(FromSeconds(s)); }
+
+TEST(SonarProcessor, KeepsTheMinimumOfFiveAndDropsStaleTransducers) {
+  SonarProcessor b({});
+  const double reads[] = {2.0, 5.0, 1.9, 5.0, 2.1, 2.2};  // 5.0: missed echoes
+  for (int k = 0; k < 6; ++k) b.Add({3, reads[k], reads[k] < 5.0, At(0.3 * k)});
+  RangeFix f = b.Fix(At(1.6));
+  EXPECT_TRUE(f.valid[3]);
+  EXPECT_DOUBLE_EQ(f.range_m[3], 1.9);  // min of the last five
+  EXPECT_FALSE(f.valid[0]);             // never read
+  EXPECT_EQ(f.stamp, At(1.5));
+  f = b.Fix(At(2.6));  // newest reading 1.1 s old: stale
+  EXPECT_FALSE(f.valid[3]);
+  b.Add({9, 1.0, true, At(2.6)});  // hostile index: rejected
+  EXPECT_EQ(b.rejected(), 1);
+}
+
+class VisionProcessorTest : public ::testing::Test {
+ protected:
+  VisionProcessorTest() : world_(LoadWorld("builtin:door")), camera_(world_, CameraConfig{}) {}
+  LandmarkFix See(VisionProcessor& a, const Pose2& truth, const Pose2& odo, double t) {
+    ImageBgr img;
+    camera_.Render(truth, t, {}, &img);
+    OdometryReading r;
+    r.pose = odo;
+    const cv::Mat m(img.height, img.width, CV_8UC3, img.data.data());
+    return a.Process(m, r, At(t));
+  }
+  LandmarkFix SeeNothing(VisionProcessor& a, const Pose2& odo, double t) {
+    OdometryReading r;
+    r.pose = odo;
+    const cv::Mat blank(240, 320, CV_8UC3, cv::Scalar(128, 128, 128));
+    return a.Process(blank, r, At(t));
+  }
+  World world_;
+  CameraRenderer camera_;
+};
+
+TEST_F(VisionProcessorTest, DetectsTheDoorLandmarkAndItsDepth) {
+  VisionProcessor a({});
+  // builtin:door: the end wall at x = 12, door centre y = 2.6; camera 0.1 m ahead of centre.
+  const Pose2 p{8.9, 2.6, 0.0};
+  const LandmarkFix f = See(a, p, p, 0.0);
+  ASSERT_EQ(f.source, LandmarkSource::kDetected);
+  EXPECT_NEAR(f.depth_m, 3.0, 0.1);
+  EXPECT_NEAR(0.5 * (f.left_uv.x + f.right_uv.x), 0.0, 0.01);  // straight ahead
+  EXPECT_LT(f.left_uv.x, f.right_uv.x);
+  EXPECT_LT(f.left_uv.y, 0.0);  // above the horizon
+  // Far away it is too small (the paper: detected 3-4 m before it).
+  VisionProcessor far({});
+  EXPECT_EQ(See(far, {4.0, 2.6, 0.0}, {4.0, 2.6, 0.0}, 0.0).source, LandmarkSource::kNone);
+}
+
+TEST_F(VisionProcessorTest, PredictsWithOdometryUntilTheHoldRunsOut) {
+  VisionProcessor a({});
+  const Pose2 p{8.9, 2.6, 0.0};
+  ASSERT_EQ(See(a, p, p, 0.0).source, LandmarkSource::kDetected);
+  // 1 m further and a little to the right, no landmark in the frame: predicted positions
+  // match a real detection from there.
+  const Pose2 q{9.9, 2.5, 0.05};
+  const LandmarkFix pred = SeeNothing(a, q, 1.0);
+  ASSERT_EQ(pred.source, LandmarkSource::kPredicted);
+  VisionProcessor fresh({});
+  const LandmarkFix real = See(fresh, q, q, 1.0);
+  ASSERT_EQ(real.source, LandmarkSource::kDetected);
+  EXPECT_NEAR(pred.left_uv.x, real.left_uv.x, 0.02);
+  EXPECT_NEAR(pred.right_uv.x, real.right_uv.x, 0.02);
+  EXPECT_NEAR(pred.left_uv.y, real.left_uv.y, 0.02);
+  EXPECT_NEAR(pred.depth_m, real.depth_m, 0.08);
+  // After hold_s without a detection the track is gone.
+  EXPECT_EQ(SeeNothing(a, q, 1.0 + a.config().hold_s + 0.1).source, LandmarkSource::kNone);
+  // Without prediction (the paper's A) a frame without the landmark reports nothing.
+  VisionProcessorConfig c;
+  c.predict = false;
+  VisionProcessor plain(c);
+  ASSERT_EQ(See(plain, p, p, 0.0).source, LandmarkSource::kDetected);
+  EXPECT_EQ(SeeNothing(plain, q, 0.1).source, LandmarkSource::kNone);
+}
+
+TEST_F(VisionProcessorTest, DropsTheTrackOnceTheLandmarkIsBehind) {
+  VisionProcessor a({});
+  const Pose2 p{8.9, 2.6, 0.0};
+  ASSERT_EQ(See(a, p, p, 0.0).source, LandmarkSource::kDetected);
+  EXPECT_EQ(SeeNothing(a, {12.3, 2.6, 0.0}, 1.0).source, LandmarkSource::kNone);
+  EXPECT_EQ(a.frames(), 2);
+  EXPECT_EQ(a.detections(), 1);
+}
+
+}  // namespace
+}  // namespace sv

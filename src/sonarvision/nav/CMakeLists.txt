@@ -1,0 +1,6 @@
+sv_add_library(nav SOURCES nav_run.cc nav_eval.cc
+  PUBLIC_DEPS sonarvision::sim sonarvision::fusion sonarvision::nn sonarvision::core
+              nlohmann_json::nlohmann_json
+  PRIVATE_DEPS opencv_core Threads::Threads)
+target_compile_definitions(sonarvision_nav PRIVATE SONARVISION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sv_add_test(nav nav_run)

@@ -1,0 +1,151 @@
+#pragma once
+// The fusion paper's experiments made measurable: evaluation of a controller over many random
+// navigation worlds, imitation data from the teacher, and training of the 37-15-1 network
+// (with optional DAgger rounds).
+//
+// @code
+//   NavEvalConfig c;
+//   c.controller = "fusion";
+//   c.model = "data/models/nav-fusion.json";
+//   c.runs = 200;
+//   NavEvalResult r = EvaluateNavigation(c);
+//   r.overall.door_pass_rate;
+// @endcode
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sonarvision/core/dataset.h"
+#include "sonarvision/fusion/mlp_policy.h"
+#include "sonarvision/nav/nav_run.h"
+#include "sonarvision/nn/mlp.h"
+
+namespace sv {
+
+/// A controller by name: "teacher", or a network variant ("fusion", "sonar-only",
+/// "vision-only") loaded from a model file. make() gives each thread its own policy.
+struct NavController {
+  std::string name;
+  std::function<std::unique_ptr<SteeringPolicy>()> make;
+};
+NavController MakeNavController(const std::string& name, const std::filesystem::path& model);
+/// The model file a variant uses by default: $SV_DATA_DIR/models/nav-VARIANT.json when
+/// SV_DATA_DIR is set, else data/models/nav-VARIANT.json under the source tree of the build.
+std::filesystem::path DefaultNavModelPath(const std::string& variant);
+/// C's configuration for a controller: the camera-only variant gets no sonar, the sonar-only
+/// one no camera; `safety` switches the safety layer.
+FusionConfig FusionConfigFor(const std::string& controller, FusionConfig base, bool safety);
+
+/// Scenario names: "door", "plain", "obstacle"; "all" is the three.
+std::vector<NavWorldKind> ParseScenarios(const std::string& text);
+
+struct NavEvalConfig {
+  std::string world = "random";  ///< "random": nav-KIND:SEED worlds; else one spec for all runs
+  std::vector<NavWorldKind> scenarios = {NavWorldKind::kDoor, NavWorldKind::kPlain,
+                                         NavWorldKind::kObstacle};
+  int runs = 20;  ///< per scenario (random) or in total (one world)
+  std::uint64_t seed = 1;
+  std::string controller = "fusion";
+  std::filesystem::path model;  ///< empty: DefaultNavModelPath
+  bool safety = true;
+  NavRunConfig run;
+  int jobs = 1;
+  void Validate() const;
+};
+
+struct NavSummary {
+  std::string scenario;  ///< "door", "plain", "obstacle", or "all"
+  int runs = 0;
+  int door_runs = 0, doors_passed = 0;
+  double door_pass_rate = 0.0;  ///< over runs whose world has a landmark-marked door
+  int collisions = 0;
+  int runs_with_collision = 0;
+  int safety_interventions = 0;
+  double min_clearance_m = 0.0;        ///< the smallest over the runs
+  double centre_offset_mean_m = -1.0;  ///< plain corridors
+  double first_detection_median_m = -1.0;
+  double first_detection_p10_m = -1.0, first_detection_p90_m = -1.0;
+  double path_length_mean_m = 0.0;
+  double time_mean_s = 0.0;
+  double door_time_mean_s = -1.0;
+  int stuck = 0, timed_out = 0;
+};
+
+struct NavEvalResult {
+  std::string controller;
+  std::string faults;
+  std::vector<NavRunMetrics> runs;
+  std::vector<NavSummary> scenarios;
+  NavSummary overall;
+  std::vector<std::string> worlds;
+  std::vector<std::uint64_t> run_seeds;
+  double sim_time_s = 0.0, wall_time_s = 0.0;
+};
+
+/// Runs the evaluation; `progress(done, total)` after each run. The k-th run of scenario s
+/// uses world nav-s:(seed + k) and a run seed derived from (seed, s, k): every controller
+/// meets the same worlds.
+NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
+                                 const std::function<void(int, int)>& progress = {});
+NavSummary Summarise(const std::string& scenario, const std::vector<NavRunMetrics>& runs);
+
+nlohmann::json NavMetricsJson(const NavRunMetrics& m);
+nlohmann::json NavSummaryJson(const NavSummary& s);
+nlohmann::json NavEvalJson(const NavEvalResult& r);
+std::string NavMetricsText(const NavRunMetrics& m);
+/// A Markdown table: one row per scenario and the overall row.
+std::string NavEvalMarkdown(const std::vector<NavEvalResult>& results);
+
+/// Imitation data: the teacher (or `driver`, labelled by the teacher: DAgger) in random worlds.
+struct NavCollectConfig {
+  int runs = 30;  ///< per scenario
+  std::uint64_t seed = 1000;
+  std::vector<NavWorldKind> scenarios = {NavWorldKind::kDoor, NavWorldKind::kPlain,
+                                         NavWorldKind::kObstacle};
+  double perturb_sigma_radps = 0.25;  ///< exploration noise on the executed turn
+  NavRunConfig run;
+  int jobs = 1;
+  void Validate() const;
+};
+
+/// Rows: the 36 inputs and the teacher's turn ("fusion" header). `driver` null: the teacher
+/// drives; else `driver` drives under `driver_fusion` and the teacher labels.
+Dataset CollectNavData(const NavCollectConfig& config, const NavController* driver,
+                       const std::function<void(int, int)>& progress = {});
+/// A numeric dataset as CSV with a header line (what `nav collect --out X.csv` writes).
+std::string NavDatasetCsv(const Dataset& d);
+/// The columns of a "fusion" dataset that a variant reads.
+Dataset SelectVariant(const Dataset& fusion_data, const std::string& variant);
+
+/// The network settings of `nav train`: 15 hidden units (37-15-1), -L 0.3 -M 0.2, 60 epochs.
+MlpConfig DefaultNavMlpConfig();
+
+struct NavTrainConfig {
+  std::string variant = "fusion";
+  NavCollectConfig collect;
+  int dagger_rounds = 0;
+  int dagger_runs = 15;  ///< per scenario and round
+  MlpConfig mlp = DefaultNavMlpConfig();
+  void Validate() const;
+};
+
+struct NavTrainRound {
+  int round = 0;  ///< 0: the teacher's data; 1..: DAgger rounds
+  std::size_t rows = 0;
+  double train_rmse_radps = 0.0;
+};
+
+struct NavTrainResult {
+  std::unique_ptr<MlpPolicy> policy;
+  std::vector<NavTrainRound> rounds;
+  Dataset data;  ///< everything trained on (fusion header)
+};
+
+NavTrainResult TrainNavModel(const NavTrainConfig& config,
+                             const std::function<void(const std::string&)>& log = {});
+
+}  // namespace sv

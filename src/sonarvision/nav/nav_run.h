@@ -1,0 +1,135 @@
+#pragma once
+// One closed-loop navigation run in virtual time: the simulator, its camera, and processors
+// A, B and C stepped in lock-step by the simulator's clock, exactly reproducible from the
+// seed. The rates and processing latencies of A and B are modelled: B filters the readings
+// every b_period_s and its fix reaches C b_latency_s later; A takes a frame at the camera's
+// rate when it is free, and its fix reaches C a_latency_s (+ the fault's frame delay) after
+// the frame was captured; C runs every c_period_s on the newest fixes it has. So the paper's
+// time-delay effect (camera processing slower than sonar) is part of every run.
+//
+// This is where `sim` meets `fusion`: the only target that depends on both.
+//
+// @code
+//   TeacherPolicy teacher;
+//   NavRunOutput out = RunNavigation("nav-door:3", teacher, nullptr, NavRunConfig{});
+//   out.metrics.door_passed;  // true when the robot went through the landmark's door
+// @endcode
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sonarvision/fusion/fusion_processor.h"
+#include "sonarvision/fusion/processors.h"
+#include "sonarvision/sim/camera.h"
+#include "sonarvision/sim/nav_worlds.h"
+#include "sonarvision/sim/runner.h"
+#include "sonarvision/sim/simulator.h"
+
+namespace sv {
+
+/// Sensor faults, as scenario parameters (all off by default).
+struct NavFaults {
+  double sonar_dropout_prob = -1.0;     ///< < 0: the sonar model's own (2 %)
+  double false_echo_rate_per_m = -1.0;  ///< < 0: none (ARNL's figure is 0.02 /m)
+  int dead_transducer = -1;             ///< this transducer never echoes (reads max range)
+  double frame_loss_prob = 0.0;         ///< camera frames lost before A sees them
+  double frame_delay_s = 0.0;           ///< extra delay of A's fixes
+  std::string hide;                     ///< "", "left", "right" or "both": circles hidden (Fig. 7)
+  void Validate() const;
+  bool any() const;
+  std::string Describe() const;  ///< "none" or e.g. "dead_transducer=3"
+};
+
+struct NavTiming {
+  double camera_rate_hz = 15.0;
+  double a_latency_s = 0.060;  ///< A's processing time per frame
+  double b_period_s = 0.050;
+  double b_latency_s = 0.005;
+  double c_period_s = 0.100;
+  void Validate() const;
+};
+
+/// The simulator settings of navigation runs: the default sonar model, a little odometry noise.
+SimConfig DefaultNavSimConfig();
+
+struct NavRunConfig {
+  NavTiming timing;
+  NavFaults faults;
+  FusionConfig fusion;
+  VisionProcessorConfig vision;
+  SonarProcessorConfig sonar;
+  SimConfig sim = DefaultNavSimConfig();
+  CameraConfig camera;
+  double image_noise_sigma = 2.0;
+  double max_time_s = 0.0;  ///< 0: from the world (corridor length / 0.25 m/s + 20 s)
+  double trace_period_s = 0.2;
+  /// Exploration noise while collecting (a piecewise-constant turn offset, rad/s).
+  double perturb_sigma_radps = 0.0;
+  double perturb_period_s = 1.5;
+  bool record_samples = false;  ///< keep (inputs, label) of every C tick with fresh ranges
+  bool record_ticks = false;    ///< keep a NavTick per C tick
+  std::uint64_t seed = 1;
+  void Validate() const;
+};
+
+struct NavRunMetrics {
+  std::string world;
+  std::string controller;
+  std::string faults = "none";
+  std::uint64_t seed = 0;  ///< the run's seed (`nav run --seed` repeats the run)
+  bool has_door = false;   ///< the world has a door marked by the landmark
+  bool door_passed = false;
+  double door_time_s = -1.0;
+  int collisions = 0;
+  int safety_interventions = 0;
+  double min_clearance_m = 0.0;
+  double centre_offset_mean_m = -1.0;  ///< plain corridors only (< 0: not measured)
+  double first_detection_m = -1.0;     ///< true distance at the first detected frame
+  double obstacle_appear_distance_m = -1.0;
+  double path_length_m = 0.0;
+  double time_s = 0.0;
+  std::string end;  ///< "door", "end", "stuck", "time"
+  int frames = 0, detections = 0;
+};
+
+/// One tick of C, for the run log.
+struct NavTick {
+  double t_s = 0.0;
+  Pose2 pose;  ///< true pose
+  LandmarkSource landmark = LandmarkSource::kNone;
+  Vec2 left_uv, right_uv;
+  double landmark_age_s = -1.0, ranges_age_s = -1.0;
+  double path_m = 0.0;
+  double policy_turn_radps = 0.0;
+  DriveCommand command;
+  bool safety_acted = false;
+};
+
+struct NavSample {
+  FusionInputs inputs;
+  double label_radps = 0.0;
+};
+
+struct NavRunOutput {
+  NavRunMetrics metrics;
+  World world;
+  RunResult trace;  ///< one robot, for trajectory pictures
+  std::vector<NavSample> samples;
+  std::vector<NavTick> ticks;
+};
+
+/// The ticks as CSV (header line first).
+std::string NavTicksCsv(const std::vector<NavTick>& ticks);
+
+/// Runs `driver` (the policy C uses) in the world `world_spec` (any LoadWorld spec; nav-*
+/// specs get the scenario metrics). `labeler`, when given, labels every tick (DAgger).
+NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver,
+                           SteeringPolicy* labeler, const NavRunConfig& config);
+
+/// A world with the landmark's circles hidden as the fault says (the paper's Fig. 7):
+/// "left"/"right" leaves one circle, "both" removes the landmark.
+World HideLandmark(World world, const std::string& hide);
+
+}  // namespace sv
