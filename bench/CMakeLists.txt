@@ -21,3 +21,8 @@ if(DOUBLEFANN_LIB)
   target_link_libraries(nn_bench PRIVATE ${DOUBLEFANN_LIB} m)
   target_compile_definitions(nn_bench PRIVATE SV_HAVE_FANN)
 endif()
+
+add_executable(nav_bench nav_bench.cc)
+target_link_libraries(nav_bench PRIVATE sonarvision::nav sonarvision::fusion sonarvision::sim
+                      benchmark::benchmark opencv_core)
+sv_target_defaults(nav_bench)

@@ -1,40 +1,63 @@
+#include <chrono>
+#include <iomanip>
 #include <iostream>
 
 #include "commands.h"
-#include "sim_session.h"
+#include "nav_figures.h"
 
 namespace sv::cli {
 
 void AddDemoCommand(CLI::App& app, Action* action) {
-  auto out = std::make_shared<std::string>("demo-out");
+  auto req = std::make_shared<NavFiguresRequest>();
   auto json = std::make_shared<bool>(false);
   CLI::App* demo = app.add_subcommand(
-      "demo", "The main job on built-in defaults: the corridor world with its door and landmark");
-  demo->add_option("--out", *out, "Output directory")->capture_default_str();
+      "demo",
+      "The main job on built-in defaults: the fusion controller passes the landmark's door, "
+      "keeps to the corridor centre without it, and avoids a box (Figs. 8 and 10)");
+  demo->add_option("--out", req->out, "Output directory")->capture_default_str();
+  demo->add_option("--controller", req->controller, "fusion, sonar-only, vision-only or teacher")
+      ->capture_default_str();
+  demo->add_option("--model", req->model, "Model file (default: data/models/nav-VARIANT.json)");
+  demo->add_option("--seed", req->seed, "Seed of the runs")->capture_default_str();
   demo->add_flag("--json", *json, "Print the summary as JSON");
   demo->callback([=] {
     *action = [=] {
-      SimRunRequest req;
-      req.world = "builtin:corridor";
-      req.controller = "wander";
-      req.duration_s = 60;
-      req.seed = 1;
-      req.out = *out;
-      const auto j = RunSimulation(req);
+      const auto t0 = std::chrono::steady_clock::now();
+      const nlohmann::json j = MakeNavFigures(*req);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (*json) {
-        std::cout << j.dump(2) << "\n";
+        nlohmann::json out = j;
+        out["wall_time_s"] = wall;
+        std::cout << out.dump(2) << "\n";
         return 0;
       }
-      std::cout << "sonarvision demo: a Pioneer 3-AT wandering the built-in corridor for 60 s\n"
-                << "  (the fusion controller replaces the wanderer once navigation lands)\n"
-                << "  distance        " << j["distance_m"].get<double>() << " m\n"
-                << "  collisions      " << j["collisions"].get<int>() << "\n"
-                << "  min clearance   " << j["min_clearance_m"].get<double>() << " m\n"
-                << "  simulated       " << j["sim_time_s"].get<double>() << " s in "
-                << j["wall_time_s"].get<double>() << " s wall time\n"
-                << "  pictures        " << *out << "/trajectory.png, " << *out
-                << "/trajectory.svg\n"
-                << "  summary         " << *out << "/run.json\n";
+      const auto& door = j["runs"]["builtin:door"];
+      const auto& plain = j["runs"]["builtin:door-plain"];
+      const auto& fig8 = j["runs"]["builtin:door-fig8"];
+      std::cout << std::fixed << std::setprecision(2) << "sonarvision demo: the " << req->controller
+                << " controller (37-15-1 MLP over sonar + camera) on a Pioneer 3-AT\n"
+                << "  corridor with a 0.75 m door marked by the landmark (builtin:door):\n"
+                << "    door            "
+                << (door["door_passed"].get<bool>() ? "passed" : "NOT passed") << " after "
+                << door["time_s"].get<double>() << " s\n"
+                << "    landmark seen   " << door["first_detection_m"].get<double>()
+                << " m ahead (the paper: 3-4 m)\n"
+                << "    collisions      " << door["collisions"].get<int>() << "\n"
+                << "    safety acted    " << door["safety_interventions"].get<int>() << " times\n"
+                << "    min clearance   " << door["min_clearance_m"].get<double>() << " m\n"
+                << "  the same corridor without the landmark (builtin:door-plain):\n"
+                << "    off centre      " << plain["centre_offset_mean_m"].get<double>()
+                << " m on average\n"
+                << "    collisions      " << plain["collisions"].get<int>() << "\n"
+                << "  two landmarks and a box (builtin:door-fig8):\n"
+                << "    door            "
+                << (fig8["door_passed"].get<bool>() ? "passed" : "NOT passed") << ", collisions "
+                << fig8["collisions"].get<int>() << "\n"
+                << "  pictures          " << (req->out / "fig8.png").string() << ", "
+                << (req->out / "fig10.png").string() << " (and .svg)\n"
+                << "  summary           " << (req->out / "summary.json").string() << "\n"
+                << "  wall time         " << wall << " s\n";
       return 0;
     };
   });

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "nav_figures.h"
 #include "sim_session.h"
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
@@ -10,6 +11,7 @@
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/nav/nav_run.h"
+#include "sonarvision/nav/realtime_run.h"
 #include "sonarvision/sonar/ring.h"
 #include "sonarvision/viz/trajectory.h"
 
@@ -247,6 +249,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
   train->add_option("--lr", tr->mlp.learning_rate, "Learning rate")->capture_default_str();
   train->add_option("--momentum", tr->mlp.momentum, "Momentum")->capture_default_str();
   train->add_option("--epochs", tr->mlp.epochs, "Epochs")->capture_default_str();
+  train->add_flag("--decay,!--no-decay", tr->mlp.decay,
+                  "Learning rate divided by the epoch number (Weka's -D)");
   train->add_option("--mlp-seed", tr->mlp.seed, "Seed of the network's initial weights")
       ->capture_default_str();
   train->add_option("--jobs", tr->collect.jobs, "Worker threads")->capture_default_str();
@@ -285,6 +289,78 @@ void AddNavCommands(CLI::App& app, Action* action) {
       std::cout << "wrote " << *tr_out << " (" << c.variant << ", "
                 << r.policy->net().layers().front() << "-" << c.mlp.hidden << "-1, "
                 << r.rounds.back().rows << " rows)\n";
+      return 0;
+    };
+  });
+
+  // nav figures
+  auto fr = std::make_shared<NavFiguresRequest>();
+  fr->out = "nav-figures";
+  CLI::App* figures = nav->add_subcommand("figures", "Remake the paper's Figs. 8 and 10");
+  figures->add_option("--controller", fr->controller, "fusion, sonar-only, vision-only or teacher")
+      ->capture_default_str();
+  figures->add_option("--model", fr->model, "Model file (default: data/models/nav-VARIANT.json)");
+  figures->add_option("--seed", fr->seed, "Seed of the runs")->capture_default_str();
+  figures->add_option("--out", fr->out, "Output directory")->capture_default_str();
+  figures->callback([=] {
+    *action = [=] {
+      const nlohmann::json j = MakeNavFigures(*fr);
+      for (const auto& p : j["pictures"]) std::cout << "wrote " << p.get<std::string>() << "\n";
+      return 0;
+    };
+  });
+
+  // nav soak
+  auto sk = std::make_shared<RealtimeNavConfig>();
+  sk->duration_s = 3600;
+  sk->time_scale = 30;
+  auto sk_world = std::make_shared<std::string>("builtin:office");
+  auto sk_controller = std::make_shared<std::string>("fusion");
+  auto sk_model = std::make_shared<std::string>();
+  auto sk_json = std::make_shared<bool>(false);
+  CLI::App* soak = nav->add_subcommand(
+      "soak", "Run the real-time mode (a thread per processor) for a long time at top speed");
+  soak->add_option("--world", *sk_world, "World spec")->capture_default_str();
+  soak->add_option("--controller", *sk_controller, "fusion, sonar-only, vision-only or teacher")
+      ->capture_default_str();
+  soak->add_option("--model", *sk_model, "Model file (default: data/models/nav-VARIANT.json)");
+  soak->add_option("--duration", sk->duration_s, "Robot seconds")->capture_default_str();
+  soak->add_option("--time-scale", sk->time_scale, "Robot seconds per wall second")
+      ->capture_default_str();
+  soak->add_option("--seed", sk->run.seed, "Seed")->capture_default_str();
+  AddFaultOptions(soak, &sk->run.faults);
+  soak->add_flag("--json", *sk_json, "Print the result as JSON");
+  soak->callback([=] {
+    *action = [=] {
+      RealtimeNavConfig c = *sk;
+      const NavController ctl = MakeNavController(*sk_controller, *sk_model);
+      c.run.fusion = FusionConfigFor(*sk_controller, c.run.fusion, true);
+      auto policy = ctl.make();
+      const RealtimeNavResult r = RunNavigationRealtime(*sk_world, *policy, c);
+      nlohmann::json j = NavMetricsJson(r.metrics);
+      j["wall_time_s"] = r.wall_time_s;
+      j["sim_time_s"] = r.sim_time_s;
+      j["time_scale"] = c.time_scale;
+      j["max_lag_s"] = r.max_lag_s;
+      j["a_frames"] = r.stats.a_frames;
+      j["b_cycles"] = r.stats.b_cycles;
+      j["c_cycles"] = r.stats.c_cycles;
+      j["c_deadline_misses"] = r.stats.c_deadline_misses;
+      j["c_max_cycle_s"] = r.stats.c_max_cycle_s;
+      j["c_stale_landmark"] = r.stats.c_stale_landmark;
+      j["rss_start_kb"] = r.rss_start_kb;
+      j["rss_end_kb"] = r.rss_end_kb;
+      j["rss_growth_kb"] = r.rss_growth_kb();
+      if (*sk_json) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::cout << "soak: " << r.sim_time_s << " s of robot time in " << r.wall_time_s << " s (x"
+                  << c.time_scale << "), C " << r.stats.c_cycles << " cycles, "
+                  << r.stats.c_deadline_misses << " late, longest " << r.stats.c_max_cycle_s * 1e6
+                  << " us; A " << r.stats.a_frames << " frames; B " << r.stats.b_cycles
+                  << " cycles; max lag " << r.max_lag_s << " s; memory " << r.rss_start_kb << " -> "
+                  << r.rss_end_kb << " KiB; collisions " << r.metrics.collisions << "\n";
+      }
       return 0;
     };
   });

@@ -56,7 +56,8 @@ nlohmann::json WithoutWallKeys(nlohmann::json j) {
 
 TEST(Cli, HelpEverywhere) {
   for (const char* sub : {"", "sim", "sim run", "sim world", "sim render", "landmark",
-                          "landmark detect", "landmark eval", "demo"}) {
+                          "landmark detect", "landmark eval", "demo", "nav", "nav run", "nav eval",
+                          "nav collect", "nav train", "nav figures"}) {
     const Result r = RunCli(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -250,13 +251,65 @@ TEST(Cli, ExperimentShardsResumeAndMerge) {
   EXPECT_EQ(bad.code, 2);
 }
 
-TEST(Cli, DemoRuns) {
+TEST(Cli, DemoRunsTheFusionControllerThroughTheDoor) {
   const fs::path d = TempDir("demo");
   const Result r = RunCli("demo --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("collisions"), std::string::npos);
-  EXPECT_TRUE(fs::exists(d / "trajectory.png"));
-  EXPECT_TRUE(fs::exists(d / "run.json"));
+  EXPECT_NE(r.out.find("door            passed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("collisions      0"), std::string::npos) << r.out;
+  for (const char* f : {"fig8.png", "fig10.png"}) EXPECT_EQ(Slurp(d / f).substr(1, 3), "PNG");
+  for (const char* f : {"fig8.svg", "fig10.svg"})
+    EXPECT_NE(Slurp(d / f).find("<svg"), std::string::npos);
+  const auto j = nlohmann::json::parse(Slurp(d / "summary.json"));
+  EXPECT_TRUE(j["runs"]["builtin:door"]["door_passed"].get<bool>());
+  EXPECT_LT(j["runs"]["builtin:door-plain"]["centre_offset_mean_m"].get<double>(), 0.2);
+}
+
+TEST(Cli, NavEvalReportsTheContractKeys) {
+  const fs::path d = TempDir("nav_eval");
+  const Result r = RunCli(
+      "nav eval --world random --scenario door --runs 2 --controller fusion "
+      "--seed 3 --pictures 1 --out " +
+      d.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("door_pass_rate"));
+  ASSERT_TRUE(j.contains("collisions"));
+  EXPECT_GE(j["door_pass_rate"].get<double>(), 0.0);
+  EXPECT_LE(j["door_pass_rate"].get<double>(), 1.0);
+  EXPECT_EQ(j["door_runs"].get<int>(), 2);
+  EXPECT_TRUE(fs::exists(d / "summary.md"));
+  EXPECT_TRUE(fs::exists(d / "nav-door-3.png"));
+  const auto full = nlohmann::json::parse(Slurp(d / "summary.json"));
+  EXPECT_EQ(full["runs_detail"].size(), 2u);
+}
+
+TEST(Cli, NavRunCollectTrainAndUseAModel) {
+  const fs::path d = TempDir("nav_train");
+  Result r = RunCli("nav run --controller teacher --world builtin:door --json --out " +
+                    (d / "run").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["door_passed"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["door_pass_rate"].get<double>(), 1.0);
+  EXPECT_NE(Slurp(d / "run" / "ticks.csv").find("t_s,x_m,y_m"), std::string::npos);
+  r = RunCli("nav collect --runs 1 --scenario door --out " + (d / "data.arff").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(Slurp(d / "data.arff").find("@attribute vr_t2 numeric"), std::string::npos);
+  r = RunCli("nav train --data " + (d / "data.arff").string() +
+             " --variant sonar-only --epochs 3 --out " + (d / "m.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = RunCli("nav run --controller sonar-only --model " + (d / "m.json").string() +
+             " --world builtin:door --max-time 5 --json --out " + (d / "run2").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  // A model of one variant is refused for another.
+  r = RunCli("nav run --controller fusion --model " + (d / "m.json").string() +
+             " --world builtin:door --max-time 5 --out " + (d / "run3").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("a 'sonar-only' model, not 'fusion'"), std::string::npos) << r.out;
+  r = RunCli("nav run --controller teacher --dead-transducer 9 --out " + (d / "x").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--dead-transducer"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -16,6 +16,9 @@ void SpeedRule::Validate() const {
   if (!(turn_slowdown >= 0 && turn_slowdown < 1)) throw InputError("speed.turn_slowdown: [0,1)");
   if (!(max_turn_radps > 0)) throw InputError("speed.max_turn_radps: must be > 0");
   if (!(lateral_margin_m >= 0)) throw InputError("speed.lateral_margin_m: must be >= 0");
+  if (!(door_slow_m > 0)) throw InputError("speed.door_slow_m: must be > 0");
+  if (!(door_min_mps > 0 && door_min_mps <= max_mps))
+    throw InputError("speed.door_min_mps: must be in (0, max_mps]");
 }
 
 void SafetyConfig::Validate() const {
@@ -76,6 +79,7 @@ FusionProcessor::FusionProcessor(FusionConfig config, SteeringPolicy* policy)
 void FusionProcessor::Reset() {
   history_.Clear();
   acting_ = false;
+  warmed_up_ = false;
   interventions_ = safety_ticks_ = ticks_ = 0;
 }
 
@@ -119,6 +123,9 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
     }
   }
   v *= 1.0 - sp.turn_slowdown * std::abs(w) / sp.max_turn_radps;
+  if (l != nullptr && l->depth_m >= 0 && l->depth_m < sp.door_slow_m) {
+    v = std::min(v, sp.door_min_mps + (sp.max_mps - sp.door_min_mps) * l->depth_m / sp.door_slow_m);
+  }
   s.command = {v, w};
   if (config_.safety.enabled && config_.use_sonar) {
     bool act = false;
@@ -144,6 +151,10 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         s.command.turn_radps = 0.0;
       }
     }
+    if (r != nullptr) warmed_up_ = true;
+    // Before the first fresh ranges (the sonar warming up) the robot is held still but
+    // nothing is counted: only stops after the sensors came up are interventions.
+    if (!warmed_up_) act = false;
     s.safety_acted = act;
     if (act) {
       ++safety_ticks_;

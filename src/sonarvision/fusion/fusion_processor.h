@@ -11,7 +11,9 @@
 // transducer's axis, as ARIA places sonar readings) that lies in the robot's path (within its
 // half-width plus lateral_margin_m); then
 //   v = max_mps * clamp((path_m - stop_m) / (slow_m - stop_m), 0, 1), at least min_mps,
-//   times (1 - turn_slowdown * |w| / max_turn_radps).
+//   times (1 - turn_slowdown * |w| / max_turn_radps), and at most
+//   door_min_mps + (max_mps - door_min_mps) * depth / door_slow_m while a landmark (a door)
+//   is seen nearer than door_slow_m: the robot threads a narrow door slowly.
 // Safety layer: forward motion is refused while path_m < safety stop_path_m (plus the braking
 // distance at the current command); a turn toward a side is refused while an echo point on
 // that side, ahead of the axle, lies within the body's turning radius (plus turn_margin_m);
@@ -57,6 +59,8 @@ struct SpeedRule {
   double turn_slowdown = 0.6;
   double max_turn_radps = 0.75;
   double lateral_margin_m = 0.06;
+  double door_slow_m = 2.0;
+  double door_min_mps = 0.15;
   void Validate() const;
 };
 
@@ -106,7 +110,8 @@ class FusionProcessor {
   FusionStep Step(const std::optional<RangeFix>& ranges, const std::optional<LandmarkFix>& landmark,
                   TimePoint now, SteeringPolicy* labeler = nullptr,
                   double turn_perturbation_radps = 0.0);
-  /// Times the safety layer started acting (a run of consecutive ticks counts once).
+  /// Times the safety layer started acting (a run of consecutive ticks counts once; the
+  /// hold before the first fresh ranges is not counted).
   int safety_interventions() const { return interventions_; }
   int safety_ticks() const { return safety_ticks_; }
   int ticks() const { return ticks_; }
@@ -118,6 +123,7 @@ class FusionProcessor {
   SteeringPolicy* policy_;
   InputHistory history_;
   bool acting_ = false;
+  bool warmed_up_ = false;  // fresh ranges have arrived at least once
   int interventions_ = 0, safety_ticks_ = 0, ticks_ = 0;
 };
 

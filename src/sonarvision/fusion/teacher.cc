@@ -24,8 +24,23 @@ TeacherPolicy::TeacherPolicy(TeacherConfig config, FusionConfig geometry)
   ring_ = geometry_.ring.empty() ? Pioneer3AtFrontRing() : geometry_.ring;
 }
 
-double TeacherPolicy::TurnRadps(const FusionInputs&, const RangeFix* ranges,
+double TeacherPolicy::TurnRadps(const FusionInputs& inputs, const RangeFix* ranges,
                                 const LandmarkFix* landmark) {
+  const double w = Steer(inputs, ranges, landmark);
+  if (ranges == nullptr) return w;
+  // Side guard: never turn toward something close beside the body (the +-50 / +-90 readings);
+  // go straight until it is passed.
+  auto near = [&](int i) {
+    return ranges->valid[static_cast<std::size_t>(i)] &&
+           ranges->range_m[static_cast<std::size_t>(i)] < config_.side_guard_m;
+  };
+  if (w > 0 && (near(0) || near(1))) return 0.0;
+  if (w < 0 && (near(6) || near(7))) return 0.0;
+  return w;
+}
+
+double TeacherPolicy::Steer(const FusionInputs&, const RangeFix* ranges,
+                            const LandmarkFix* landmark) {
   const TeacherConfig& c = config_;
   const double max_r = geometry_.encoding.range_norm_m;
   auto range = [&](int i) {
@@ -57,7 +72,11 @@ double TeacherPolicy::TurnRadps(const FusionInputs&, const RangeFix* ranges,
   double best_angle = 0.0, best_score = -1e9;
   for (int i = 2; i < kRingTransducers - 2; ++i) {
     const double a = ring_[static_cast<std::size_t>(i)].heading_rad;
-    const double score = std::min(range(i), c.gap_cap_m) - c.gap_turn_cost * std::abs(a);
+    // The +-90 and +-50 readings on the side of the direction say how much room there is
+    // beside the obstacle (the beam itself may read open by specular reflection).
+    const double room = a > 0 ? std::min(range(0), range(1)) : std::min(range(6), range(7));
+    const double score = std::min(range(i), c.gap_cap_m) - c.gap_turn_cost * std::abs(a) +
+                         c.gap_room_weight * std::min(room, c.gap_cap_m);
     if (score > best_score) best_score = score, best_angle = a;
   }
   const double side = best_angle >= 0 ? 1.0 : -1.0;

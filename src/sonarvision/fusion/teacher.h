@@ -25,9 +25,13 @@
 //     When the path itself closes (path < block_m) the robot goes round: it heads for the
 //     most open of the four forward directions (+-10, +-30; a +-50 beam meets walls obliquely
 //     and reads open by specular reflection), preferring straight on:
-//       score = min(range, gap_cap_m) - gap_turn_cost * |angle|,  w = gap_gain * angle(best);
+//       score = min(range, gap_cap_m) - gap_turn_cost * |angle|
+//               + gap_room_weight * min(room on that side (+-90, +-50), gap_cap_m),
+//       w = gap_gain * angle(best);
 //     below turn_in_place_m it turns at the full rate toward that side.
-// The turn is clamped to max_turn_radps; the forward speed is C's rule, not the teacher's.
+// Last, the side guard: no turn toward a +-50 / +-90 reading shorter than side_guard_m (the
+// robot goes straight until it has passed what is beside it). The turn is clamped to
+// max_turn_radps; the forward speed is C's rule, not the teacher's.
 
 #include <string>
 #include <vector>
@@ -50,9 +54,11 @@ struct TeacherConfig {
   double gap_cap_m = 2.0;
   double gap_turn_cost = 0.6;  ///< metres of range one radian of turning is worth
   double gap_gain = 1.2;
+  double gap_room_weight = 1.0;  ///< bonus per metre of room beside (+-90/+-50) on that side
   double avoid_gain = 2.0;
   double turn_in_place_m = 0.25;
   double wall_margin_m = 0.6;
+  double side_guard_m = 0.4;  ///< no turn toward a +-50/+-90 reading shorter than this
   double max_turn_radps = 0.75;
   void Validate() const;
 };
@@ -63,6 +69,7 @@ class TeacherPolicy final : public SteeringPolicy {
   double TurnRadps(const FusionInputs& inputs, const RangeFix* ranges,
                    const LandmarkFix* landmark) override;
   std::string name() const override { return "teacher"; }
+  double Steer(const FusionInputs& inputs, const RangeFix* ranges, const LandmarkFix* landmark);
   const TeacherConfig& config() const { return config_; }
 
  private:

@@ -1,4 +1,4 @@
-sv_add_library(nav SOURCES nav_run.cc nav_eval.cc
+sv_add_library(nav SOURCES nav_run.cc nav_eval.cc realtime_run.cc
   PUBLIC_DEPS sonarvision::sim sonarvision::fusion sonarvision::nn sonarvision::core
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS opencv_core Threads::Threads)

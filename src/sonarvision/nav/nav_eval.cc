@@ -438,7 +438,8 @@ MlpConfig DefaultNavMlpConfig() {
   c.hidden = "15";
   c.learning_rate = 0.3;
   c.momentum = 0.2;
-  c.epochs = 60;
+  c.epochs = 100;
+  c.decay = true;
   c.seed = 1;
   return c;
 }

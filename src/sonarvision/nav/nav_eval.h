@@ -121,7 +121,8 @@ std::string NavDatasetCsv(const Dataset& d);
 /// The columns of a "fusion" dataset that a variant reads.
 Dataset SelectVariant(const Dataset& fusion_data, const std::string& variant);
 
-/// The network settings of `nav train`: 15 hidden units (37-15-1), -L 0.3 -M 0.2, 60 epochs.
+/// The network settings of `nav train`: 15 hidden units (37-15-1), -L 0.3 -M 0.2, 100 epochs,
+/// learning rate decay (-D: the rate divided by the epoch number).
 MlpConfig DefaultNavMlpConfig();
 
 struct NavTrainConfig {

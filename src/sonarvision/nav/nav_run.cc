@@ -270,7 +270,7 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
         k.safety_acted = s.safety_acted;
         out.ticks.push_back(k);
       }
-      if (cfg.record_samples && s.ranges_fresh)
+      if (cfg.record_samples && (s.ranges_fresh || !cfg.fusion.use_sonar))
         out.samples.push_back({s.inputs, labeler ? s.label_radps : s.policy_turn_radps});
       next_c += c_period;
       if (layout && !layout->landmark) {

@@ -68,7 +68,7 @@ struct NavRunConfig {
   /// Exploration noise while collecting (a piecewise-constant turn offset, rad/s).
   double perturb_sigma_radps = 0.0;
   double perturb_period_s = 1.5;
-  bool record_samples = false;  ///< keep (inputs, label) of every C tick with fresh ranges
+  bool record_samples = false;  ///< keep (inputs, label) of every C tick with its inputs
   bool record_ticks = false;    ///< keep a NavTick per C tick
   std::uint64_t seed = 1;
   void Validate() const;

@@ -1,6 +1,7 @@
 #include "sonarvision/sim/camera.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -462,6 +463,23 @@ void CameraRenderer::ApplyEffects(const ImageEffects& e, Rng& rng, ImageBgr* img
     }();
     std::uint64_t bits = 0;
     int left = 0;
+    if (e.illumination == 1.0 && e.noise_sigma > 0.0) {
+      // The common case, in integers: for an integer v, floor(v + s + 0.5) = v + floor(s + 0.5),
+      // so the rounded offsets can be tabulated once per frame (same values as below).
+      std::array<int, 4096> offset;
+      for (std::size_t i = 0; i < offset.size(); ++i)
+        offset[i] = static_cast<int>(std::floor(e.noise_sigma * kNormals[i] + 0.5));
+      for (auto& v : data) {
+        if (left == 0) {
+          bits = rng.NextU64();
+          left = 5;
+        }
+        v = static_cast<std::uint8_t>(std::clamp(v + offset[bits & 4095], 0, 255));
+        bits >>= 12;
+        --left;
+      }
+      return;
+    }
     for (auto& v : data) {
       double x = v * e.illumination;
       if (e.noise_sigma > 0.0) {

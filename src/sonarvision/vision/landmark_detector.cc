@@ -1,8 +1,12 @@
 #include "sonarvision/vision/landmark_detector.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -42,13 +46,22 @@ void LandmarkDetectorConfig::Validate() const {
   if (!(min_spacing_over_radius <= max_spacing_over_radius)) bad("spacing", "min must be <= max");
 }
 
-LandmarkDetector::LandmarkDetector(LandmarkDetectorConfig config) : config_(config) {
-  config_.Validate();
-  // The colour table, built with cvtColor itself so that it is exact by construction.
-  lut_.assign((std::size_t{1} << 24) / 64, 0);
+namespace {
+
+// The colour table, built with cvtColor itself so that it is exact by construction (2 MiB,
+// about 60 ms). Tables are a pure function of the thresholds, so detectors with the same
+// thresholds share one (a memo; every run of an evaluation builds a detector).
+std::shared_ptr<const std::vector<std::uint64_t>> ColourTable(const LandmarkDetectorConfig& c) {
+  using Key = std::array<int, 5>;
+  static std::mutex mu;
+  static std::map<Key, std::weak_ptr<const std::vector<std::uint64_t>>> memo;  // guarded by mu
+  const Key key{c.h_min, c.h_max, c.s_min, c.v_min, c.v_max};
+  std::lock_guard<std::mutex> lock(mu);
+  if (auto hit = memo[key].lock()) return hit;
+  auto lut = std::make_shared<std::vector<std::uint64_t>>((std::size_t{1} << 24) / 64, 0);
   cv::Mat bgr(256, 256, CV_8UC3), hsv, mask;
-  const cv::Scalar lo(config_.h_min, config_.s_min, config_.v_min);
-  const cv::Scalar hi(config_.h_max, 255, config_.v_max);
+  const cv::Scalar lo(c.h_min, c.s_min, c.v_min);
+  const cv::Scalar hi(c.h_max, 255, c.v_max);
   for (int r = 0; r < 256; ++r) {
     for (int g = 0; g < 256; ++g) {
       auto* row = bgr.ptr<cv::Vec3b>(g);
@@ -60,12 +73,21 @@ LandmarkDetector::LandmarkDetector(LandmarkDetectorConfig config) : config_(conf
       const uchar* m = mask.ptr<uchar>(g);
       for (int b = 0; b < 256; ++b) {
         if (m[b]) {
-          const std::size_t key = std::size_t(b) | (std::size_t(g) << 8) | (std::size_t(r) << 16);
-          lut_[key >> 6] |= std::uint64_t{1} << (key & 63);
+          const std::size_t k = std::size_t(b) | (std::size_t(g) << 8) | (std::size_t(r) << 16);
+          (*lut)[k >> 6] |= std::uint64_t{1} << (k & 63);
         }
       }
     }
   }
+  memo[key] = lut;
+  return lut;
+}
+
+}  // namespace
+
+LandmarkDetector::LandmarkDetector(LandmarkDetectorConfig config) : config_(config) {
+  config_.Validate();
+  lut_ = ColourTable(config_);
 }
 
 LandmarkDetector::~LandmarkDetector() = default;
@@ -191,7 +213,7 @@ LandmarkDetection LandmarkDetector::Detect(const cv::Mat& bgr) const {
     return i;
   };
   int prev_begin = 0, prev_end = 0;
-  const std::uint64_t* lut = lut_.data();
+  const std::uint64_t* lut = lut_->data();
   for (int y = top; y <= bottom; ++y) {
     const uchar* p = bgr.ptr<uchar>(y);
     const int row_begin = static_cast<int>(runs.size());

@@ -109,7 +109,8 @@ class LandmarkDetector {
  private:
   void Band(int rows, int* top, int* bottom) const;
   LandmarkDetectorConfig config_;
-  std::vector<std::uint64_t> lut_;  // bit (b | g << 8 | r << 16): inside the HSV thresholds
+  // bit (b | g << 8 | r << 16): inside the HSV thresholds; shared by equal detectors
+  std::shared_ptr<const std::vector<std::uint64_t>> lut_;
 };
 
 /// Bearing and rough range from the circles' positions and the landmark's true size.

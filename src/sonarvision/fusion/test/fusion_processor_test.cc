@@ -48,6 +48,10 @@ TEST(FusionProcessor, DrivesAtCruiseSpeedWhenThePathIsOpen) {
 TEST(FusionProcessor, SlowsForWhatIsInThePathAndStopsWithoutFreshRanges) {
   ConstantPolicy p(0.2);
   FusionProcessor c({}, &p);
+  // Before any ranges: held still, not counted (the sonar warming up).
+  FusionStep warm = c.Step(std::nullopt, std::nullopt, At(0.0));
+  EXPECT_EQ(warm.command, (DriveCommand{0.0, 0.0}));
+  EXPECT_FALSE(warm.safety_acted);
   RangeFix r = Open(0.0);
   r.range_m[3] = 0.9;  // +10 deg transducer at (0.245, 0.027): the point is in the path
   const FusionStep s = c.Step(r, std::nullopt, At(0.05));

@@ -5,6 +5,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_eval.h"
+#include "sonarvision/nav/realtime_run.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -134,6 +135,25 @@ TEST(NavEval, SummaryCountsDoorsOnlyWhereTheLandmarkMarksOne) {
   EXPECT_EQ(s.collisions, 2);
   EXPECT_EQ(s.runs_with_collision, 1);
   EXPECT_DOUBLE_EQ(s.centre_offset_mean_m, 0.1);
+}
+
+TEST(NavRealtime, ThreadsDriveTheSimulatedRobotAndStopCleanly) {
+  // 20 s of robot time at 10x: the processors run in their own threads, stamped by the
+  // scaled wall clock; under a sanitizer the simulator may lag, which the result reports.
+  RealtimeNavConfig c;
+  c.duration_s = 20;
+  c.time_scale = 10;
+  TeacherPolicy t;
+  const RealtimeNavResult r = RunNavigationRealtime("builtin:door", t, c);
+  EXPECT_GE(r.sim_time_s, 20.0);
+  EXPECT_GT(r.stats.c_cycles, 20u);
+  EXPECT_GT(r.stats.a_frames, 10u);
+  EXPECT_GT(r.stats.b_cycles, 20u);
+  EXPECT_EQ(r.metrics.collisions, 0);
+  EXPECT_GT(r.metrics.path_length_m, 1.0);  // it drove
+  RealtimeNavConfig bad;
+  bad.time_scale = 0;
+  EXPECT_THROW(bad.Validate(), InputError);
 }
 
 }  // namespace

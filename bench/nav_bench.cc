@@ -1,0 +1,194 @@
+// Processor C's cycle (p50/p99 latency), A's time per frame, B's per ring, and closed-loop
+// navigation runs in virtual time (x real time per core), each beside its baseline.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "sonarvision/core/rng.h"
+#include "sonarvision/fusion/mlp_policy.h"
+#include "sonarvision/fusion/processors.h"
+#include "sonarvision/fusion/teacher.h"
+#include "sonarvision/nav/nav_eval.h"
+#include "sonarvision/nav/nav_run.h"
+#include "sonarvision/sim/camera.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv::bench {
+namespace {
+
+// A 36-15-1 network of the default model's shape, trained briefly on random inputs (the
+// cycle's cost does not depend on the weights).
+const MlpPolicy& Network() {
+  static const MlpPolicy p = [] {
+    Dataset d = NavDatasetHeader("fusion");
+    Rng rng(1);
+    const std::vector<int> all = InputSubset("fusion");
+    for (int i = 0; i < 200; ++i) {
+      FusionInputs x{};
+      for (double& v : x) v = rng.Uniform(-1, 1);
+      d.rows.push_back(NavDatasetRow(all, x, x[0] - x[8]));
+      d.weights.push_back(1.0);
+    }
+    MlpConfig c = DefaultNavMlpConfig();
+    c.epochs = 2;
+    return MlpPolicy(Mlp::Train(d, c), "fusion");
+  }();
+  return p;
+}
+
+std::vector<RangeFix> Rings(int n) {
+  Rng rng(4);
+  std::vector<RangeFix> v(static_cast<std::size_t>(n));
+  for (RangeFix& r : v) {
+    for (int i = 0; i < 8; ++i) {
+      r.range_m[static_cast<std::size_t>(i)] = rng.Uniform(0.3, 5.0);
+      r.valid[static_cast<std::size_t>(i)] = true;
+    }
+  }
+  return v;
+}
+
+// One C cycle: encode, history, policy, speed rule, safety. Counters: p50/p99 in microseconds.
+void CycleBench(benchmark::State& state, SteeringPolicy& policy) {
+  FusionProcessor c({}, &policy);
+  const auto rings = Rings(256);
+  LandmarkFix l;
+  l.source = LandmarkSource::kDetected;
+  l.left_uv = {-0.2, -0.1};
+  l.right_uv = {0.2, -0.1};
+  l.depth_m = 3.0;
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    RangeFix r = rings[i & 255];
+    const TimePoint now = TimePoint(std::chrono::milliseconds(100 * static_cast<int>(i)));
+    r.stamp = now;
+    l.stamp = now;
+    const auto t0 = std::chrono::steady_clock::now();
+    const FusionStep s = c.Step(r, (i & 1) ? std::optional<LandmarkFix>(l) : std::nullopt, now);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(s.command);
+    if (us.size() < us.capacity())
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    ++i;
+  }
+  std::sort(us.begin(), us.end());
+  if (!us.empty()) {
+    state.counters["p50_us"] = us[us.size() / 2];
+    state.counters["p99_us"] = us[us.size() * 99 / 100];
+  }
+}
+
+void BM_FusionCycle_Mlp(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p);
+}
+BENCHMARK(BM_FusionCycle_Mlp);
+
+// Baseline: the same cycle with the rule-based teacher as the policy.
+void BM_FusionCycle_Teacher(benchmark::State& state) {
+  TeacherPolicy t;
+  CycleBench(state, t);
+}
+BENCHMARK(BM_FusionCycle_Teacher);
+
+// B: eight readings in, one fix out (a ring's worth of work).
+void BM_SonarProcessor_Ring(benchmark::State& state) {
+  SonarProcessor b({});
+  const auto rings = Rings(256);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const RangeFix& r = rings[i & 255];
+    const TimePoint now = TimePoint(std::chrono::milliseconds(40 * static_cast<int>(i)));
+    for (int k = 0; k < 8; ++k) b.Add({k, r.range_m[static_cast<std::size_t>(k)], true, now});
+    benchmark::DoNotOptimize(b.Fix(now));
+    ++i;
+  }
+}
+BENCHMARK(BM_SonarProcessor_Ring);
+
+struct Approach {
+  std::vector<ImageBgr> images;
+  std::vector<Pose2> poses;
+};
+const Approach& DoorFrames() {
+  static const Approach a = [] {
+    Approach out;
+    static const World w = LoadWorld("builtin:door");
+    const CameraRenderer cam(w, CameraConfig{});
+    Rng rng(3);
+    for (int i = 0; i < 100; ++i) {
+      const Pose2 p{4.0 + 7.0 * i / 100.0, 2.6 + rng.Uniform(-0.2, 0.2), rng.Uniform(-0.1, 0.1)};
+      ImageBgr img;
+      cam.Render(p, 0.0, {}, &img);
+      cam.ApplyEffects({1.0, 2.0, 0}, rng, &img);
+      out.images.push_back(std::move(img));
+      out.poses.push_back(p);
+    }
+    return out;
+  }();
+  return a;
+}
+
+// A: one frame (detection, placing the circles, prediction when not detected).
+void BM_VisionProcessor_Frame(benchmark::State& state) {
+  const Approach& a = DoorFrames();
+  VisionProcessor v({});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    CameraFrame f;
+    const std::size_t k = i % a.images.size();
+    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
+    OdometryReading o;
+    o.pose = a.poses[k];
+    benchmark::DoNotOptimize(v.Process(m, o, TimePoint(std::chrono::milliseconds(66 * i))));
+    ++i;
+  }
+}
+BENCHMARK(BM_VisionProcessor_Frame);
+
+// Baseline for A: the plain OpenCV detector composition on the same frames.
+void BM_VisionProcessor_FrameOpenCvBaseline(benchmark::State& state) {
+  const Approach& a = DoorFrames();
+  const LandmarkDetector d(DoorLandmarkDetectorConfig());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i % a.images.size();
+    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
+    benchmark::DoNotOptimize(d.DetectReference(m));
+    ++i;
+  }
+}
+BENCHMARK(BM_VisionProcessor_FrameOpenCvBaseline);
+
+// Closed loop in virtual time: whole runs of the teacher in builtin:door. Counter
+// x_real_time: simulated seconds per wall second, one core. Arg 1: without camera noise
+// (ImageEffects off); arg 0: the default run.
+void BM_Nav_ClosedLoop(benchmark::State& state) {
+  NavRunConfig c;
+  if (state.range(0) == 1) c.image_noise_sigma = 0.0;
+  double sim_s = 0;
+  for (auto _ : state) {
+    TeacherPolicy t;
+    const NavRunOutput o = RunNavigation("builtin:door", t, nullptr, c);
+    sim_s += o.metrics.time_s;
+  }
+  state.counters["x_real_time"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Nav_ClosedLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace sv::bench
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The fusion paper's claims as numbers (docs/experiments.md, "Navigation"): every controller
+# on the same random worlds, the fusion controller under each sensor fault, DAgger against
+# pure imitation, and processor A with and without landmark prediction. Deterministic.
+# About 25 minutes on 2 cores with RUNS=200.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${BIN:-build/bin/sonarvision}
+RUNS=${RUNS:-200}
+FAULT_RUNS=${FAULT_RUNS:-100}
+OUT=${OUT:-nav-experiments}
+JOBS=${JOBS:-2}
+mkdir -p "$OUT"
+ev() { local name=$1; shift; "$BIN" nav eval --jobs "$JOBS" --pictures 2 --out "$OUT/$name" "$@" >/dev/null; echo "$OUT/$name"; }
+for c in fusion sonar-only vision-only teacher; do
+  ev "$c" --controller "$c" --runs "$RUNS" --seed 1
+done
+ev fusion-no-safety --controller fusion --runs "$RUNS" --seed 1 --no-safety
+ev fusion-no-predict --controller fusion --runs "$RUNS" --seed 1 --no-predict
+ev fault-dead-10deg --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-transducer 3
+ev fault-dropout-20 --controller fusion --runs "$FAULT_RUNS" --seed 1 --sonar-dropout 0.2
+ev fault-false-echo --controller fusion --runs "$FAULT_RUNS" --seed 1 --false-echo-rate 0.02
+ev fault-frame-loss-50 --controller fusion --runs "$FAULT_RUNS" --seed 1 --frame-loss 0.5
+ev fault-frame-delay-300ms --controller fusion --runs "$FAULT_RUNS" --seed 1 --frame-delay 0.3
+ev fault-hide-right --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide right
+ev fault-hide-both --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both
+# Pure imitation (no DAgger rounds) against the default (3 rounds), the same data seed.
+if [ ! -f "$OUT/nav-fusion-nodagger.json" ]; then
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 0 --epochs 100 --decay --mlp-seed 1 \
+    --jobs "$JOBS" --out "$OUT/nav-fusion-nodagger.json" 2>/dev/null
+fi
+ev fusion-nodagger --controller fusion --model "$OUT/nav-fusion-nodagger.json" --runs "$RUNS" --seed 1
+# One table of everything.
+python3 - "$OUT" <<'PY'
+import json, sys, pathlib
+out = pathlib.Path(sys.argv[1])
+rows = []
+for d in sorted(p for p in out.iterdir() if (p / "summary.md").exists()):
+    lines = (d / "summary.md").read_text().splitlines()
+    rows.append((d.name, lines[2:]))
+head = (out / rows[0][0] / "summary.md").read_text().splitlines()[:2]
+with open(out / "all.md", "w") as f:
+    f.write("| run " + head[0] + "\n|---" + head[1] + "\n")
+    for name, lines in rows:
+        for l in lines:
+            f.write("| " + name + " " + l + "\n")
+print(out / "all.md")
+PY
