@@ -106,6 +106,27 @@ World HideLandmark(World w, const std::string& hide) {
   return w;
 }
 
+SimConfig NavSimConfig(const NavRunConfig& cfg) {
+  SimConfig c = cfg.sim;
+  if (cfg.faults.sonar_dropout_prob >= 0) c.sonar.dropout_prob = cfg.faults.sonar_dropout_prob;
+  if (cfg.faults.false_echo_rate_per_m >= 0)
+    c.sonar.false_echo_rate_per_m = cfg.faults.false_echo_rate_per_m;
+  return c;
+}
+
+VisionProcessorConfig NavVisionConfig(const NavRunConfig& cfg) {
+  VisionProcessorConfig v = cfg.vision;
+  v.intrinsics = {cfg.camera.focal_px(), cfg.camera.cx(), cfg.camera.cy()};
+  v.camera_forward_m = cfg.camera.forward_m;
+  return v;
+}
+
+void ApplyTransducerFault(const NavFaults& f, double max_range_m, RangeReading* r) {
+  if (r->transducer != f.dead_transducer) return;
+  r->range_m = max_range_m;
+  r->echo = false;
+}
+
 namespace {
 
 // The door a run should pass: the landmark's door of a nav world, else the door nearest to
@@ -150,22 +171,13 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
   world = HideLandmark(std::move(world), cfg.faults.hide);
   if (world.robots.empty()) throw InputError(world_spec + ": the world has no robot");
 
-  SimConfig sim_cfg = cfg.sim;
-  if (cfg.faults.sonar_dropout_prob >= 0)
-    sim_cfg.sonar.dropout_prob = cfg.faults.sonar_dropout_prob;
-  if (cfg.faults.false_echo_rate_per_m >= 0)
-    sim_cfg.sonar.false_echo_rate_per_m = cfg.faults.false_echo_rate_per_m;
   Rng rng(cfg.seed);
   Rng fault_rng = rng.Fork(11), image_rng = rng.Fork(12), perturb_rng = rng.Fork(13);
-  Simulator sim(world, sim_cfg, rng.Fork(10).NextU64());
+  Simulator sim(world, NavSimConfig(cfg), rng.Fork(10).NextU64());
   CameraRenderer camera(sim.world(), cfg.camera);
   ImageEffects effects;
   effects.noise_sigma = cfg.image_noise_sigma;
-
-  VisionProcessorConfig vcfg = cfg.vision;
-  vcfg.intrinsics = {cfg.camera.focal_px(), cfg.camera.cx(), cfg.camera.cy()};
-  vcfg.camera_forward_m = cfg.camera.forward_m;
-  VisionProcessor a(vcfg);
+  VisionProcessor a(NavVisionConfig(cfg));
   SonarProcessor b(cfg.sonar);
   FusionProcessor c(cfg.fusion, &driver);
 
@@ -209,10 +221,7 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
     const RobotTruth& truth = sim.truth(0);
     // Sonar readings, through the faults, to B.
     for (RangeReading r : sim.robot(0).TakeRanges()) {
-      if (r.transducer == cfg.faults.dead_transducer) {
-        r.range_m = cfg.sim.sonar.max_range_m;
-        r.echo = false;
-      }
+      ApplyTransducerFault(cfg.faults, cfg.sim.sonar.max_range_m, &r);
       latest.Add(r);
       b.Add(r);
     }

@@ -128,6 +128,13 @@ std::string NavTicksCsv(const std::vector<NavTick>& ticks);
 NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver,
                            SteeringPolicy* labeler, const NavRunConfig& config);
 
+/// What both run modes build the same way from a config: the simulator settings with the
+/// sonar faults applied, A's settings matched to the camera, and a reading through the dead
+/// transducer fault.
+SimConfig NavSimConfig(const NavRunConfig& config);
+VisionProcessorConfig NavVisionConfig(const NavRunConfig& config);
+void ApplyTransducerFault(const NavFaults& faults, double max_range_m, RangeReading* reading);
+
 /// A world with the landmark's circles hidden as the fault says (the paper's Fig. 7):
 /// "left"/"right" leaves one circle, "both" removes the landmark.
 World HideLandmark(World world, const std::string& hide);

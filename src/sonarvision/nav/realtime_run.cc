@@ -95,21 +95,14 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
   const NavRunConfig& cfg = config.run;
   World world = HideLandmark(LoadWorld(world_spec), cfg.faults.hide);
   if (world.robots.empty()) throw InputError(world_spec + ": the world has no robot");
-  SimConfig sim_cfg = cfg.sim;
-  if (cfg.faults.sonar_dropout_prob >= 0)
-    sim_cfg.sonar.dropout_prob = cfg.faults.sonar_dropout_prob;
-  if (cfg.faults.false_echo_rate_per_m >= 0)
-    sim_cfg.sonar.false_echo_rate_per_m = cfg.faults.false_echo_rate_per_m;
+  const SimConfig sim_cfg = NavSimConfig(cfg);
   Rng rng(cfg.seed);
   Rng image_rng = rng.Fork(12), fault_rng = rng.Fork(11);
   Simulator sim(world, sim_cfg, rng.Fork(10).NextU64());
   CameraRenderer camera(sim.world(), cfg.camera);
   ImageEffects effects;
   effects.noise_sigma = cfg.image_noise_sigma;
-  VisionProcessorConfig vcfg = cfg.vision;
-  vcfg.intrinsics = {cfg.camera.focal_px(), cfg.camera.cx(), cfg.camera.cy()};
-  vcfg.camera_forward_m = cfg.camera.forward_m;
-  VisionProcessor a(vcfg);
+  VisionProcessor a(NavVisionConfig(cfg));
   SonarProcessor b(cfg.sonar);
   FusionProcessor c(cfg.fusion, &policy);
   SimLink link(sim.transducers(), sim_cfg.sonar.max_range_m);
@@ -140,13 +133,7 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
       sim.robot(0).Drive(link.command());
       sim.Step();
       std::vector<RangeReading> r = sim.robot(0).TakeRanges();
-      for (RangeReading& x : r) {
-        if (x.transducer == cfg.faults.dead_transducer) {
-          x.range_m = sim_cfg.sonar.max_range_m;
-          x.echo = false;
-        }
-        x.stamp = sim.now();
-      }
+      for (RangeReading& x : r) ApplyTransducerFault(cfg.faults, sim_cfg.sonar.max_range_m, &x);
       link.PutRanges(r);
       if (sim.now() >= next_frame) {
         next_frame = sim.now() + frame_period;

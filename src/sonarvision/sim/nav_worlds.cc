@@ -121,6 +121,20 @@ std::string NavWorldYaml(const NavLayout& l) {
   return y.str();
 }
 
+std::uint64_t WorldSpecSeed(const std::string& spec, const std::string& prefix) {
+  const std::string s = spec.substr(prefix.size());
+  std::size_t pos = 0;
+  std::uint64_t seed = 0;
+  try {
+    seed = std::stoull(s, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (s.empty() || pos != s.size() || s[0] == '-')
+    throw InputError("--world: '" + spec + "' needs a whole-number seed, e.g. " + prefix + "7");
+  return seed;
+}
+
 std::optional<NavLayout> NavLayoutForSpec(const std::string& spec) {
   if (spec == "builtin:door") return MakeNavLayout(NavWorldKind::kDoor, 0);
   if (spec == "builtin:door-plain") return MakeNavLayout(NavWorldKind::kPlain, 0);
@@ -139,17 +153,7 @@ std::optional<NavLayout> NavLayoutForSpec(const std::string& spec) {
   for (const auto& k : kKinds) {
     const std::string prefix = k.prefix;
     if (spec.rfind(prefix, 0) != 0) continue;
-    const std::string s = spec.substr(prefix.size());
-    std::size_t pos = 0;
-    std::uint64_t seed = 0;
-    try {
-      seed = std::stoull(s, &pos);
-    } catch (const std::exception&) {
-      pos = 0;
-    }
-    if (s.empty() || pos != s.size() || s[0] == '-')
-      throw InputError("--world: '" + spec + "' needs a whole-number seed, e.g. " + prefix + "7");
-    return MakeNavLayout(k.kind, seed);
+    return MakeNavLayout(k.kind, WorldSpecSeed(spec, prefix));
   }
   return std::nullopt;
 }

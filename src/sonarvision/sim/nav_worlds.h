@@ -58,6 +58,9 @@ struct NavLayout {
 NavLayout MakeNavLayout(NavWorldKind kind, std::uint64_t seed);
 /// World YAML for a layout.
 std::string NavWorldYaml(const NavLayout& layout);
+/// The seed of a "PREFIX:SEED" world spec (`prefix` includes the colon); InputError naming
+/// the spec unless SEED is a whole number.
+std::uint64_t WorldSpecSeed(const std::string& spec, const std::string& prefix);
 /// Parses "nav-door:SEED" / "nav-plain:SEED" / "nav-obstacle:SEED" / "builtin:door" /
 /// "builtin:door-plain"; nullopt for any other spec. Throws InputError on a bad seed.
 std::optional<NavLayout> NavLayoutForSpec(const std::string& spec);

@@ -502,17 +502,7 @@ std::string WorldYamlFor(const std::string& spec) {
     return yaml;
   }
   if (spec.rfind("random:", 0) == 0) {
-    const std::string s = spec.substr(7);
-    std::uint64_t seed = 0;
-    std::size_t pos = 0;
-    try {
-      seed = std::stoull(s, &pos);
-    } catch (const std::exception&) {
-      pos = 0;
-    }
-    if (s.empty() || pos != s.size()) {
-      throw InputError("--world: 'random:" + s + "' needs a whole-number seed, e.g. random:7");
-    }
+    const std::uint64_t seed = WorldSpecSeed(spec, "random:");
     return RandomWorldYaml(seed);
   }
   std::ifstream in(spec, std::ios::binary);

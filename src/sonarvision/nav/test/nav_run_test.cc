@@ -156,5 +156,23 @@ TEST(NavRealtime, ThreadsDriveTheSimulatedRobotAndStopCleanly) {
   EXPECT_THROW(bad.Validate(), InputError);
 }
 
+TEST(NavTrain, TheModelIsAPureFunctionOfItsSeeds) {
+  NavTrainConfig c;
+  c.collect.runs = 1;
+  c.collect.scenarios = {NavWorldKind::kDoor};
+  c.collect.run.max_time_s = 12;
+  c.collect.jobs = 2;
+  c.dagger_rounds = 1;
+  c.dagger_runs = 1;
+  c.mlp.epochs = 2;
+  const NavTrainResult a = TrainNavModel(c);
+  const NavTrainResult b = TrainNavModel(c);
+  ASSERT_EQ(a.rounds.size(), 2u);  // the teacher's data, then one DAgger round
+  EXPECT_GT(a.rounds[1].rows, a.rounds[0].rows);
+  EXPECT_EQ(a.policy->ToJson(), b.policy->ToJson());
+  c.mlp.seed = 2;
+  EXPECT_NE(TrainNavModel(c).policy->ToJson(), a.policy->ToJson());
+}
+
 }  // namespace
 }  // namespace sv
