@@ -255,10 +255,14 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   train->add_option("--jobs", tr->collect.jobs, "Worker threads")->capture_default_str();
   train->add_option("--save-data", *tr_save_data, "Also write the training data (ARFF)");
+  auto tr_no_predict = std::make_shared<bool>(false);
+  train->add_flag("--no-predict", *tr_no_predict,
+                  "Collect with processor A as in the paper (no landmark prediction)");
   train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
   train->callback([=] {
     *action = [=] {
       NavTrainConfig c = *tr;
+      c.collect.run.vision.predict = !*tr_no_predict;
       NavTrainResult r;
       nlohmann::json prov;
       prov["variant"] = c.variant;
@@ -280,6 +284,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
                            {"perturb_radps", c.collect.perturb_sigma_radps},
                            {"dagger_rounds", c.dagger_rounds},
                            {"dagger_runs", c.dagger_runs}};
+        if (*tr_no_predict) prov["collect"]["predict"] = false;
         if (!tr_save_data->empty()) WriteArff(r.data, *tr_save_data);
       }
       for (const NavTrainRound& k : r.rounds)

@@ -159,6 +159,7 @@ NavSummary Summarise(const std::string& scenario, const std::vector<NavRunMetric
   for (const NavRunMetrics& m : runs) {
     if (m.has_door) {
       ++s.door_runs;
+      if (m.door_reached) ++s.doors_reached;
       if (m.door_passed) {
         ++s.doors_passed;
         door_time += m.door_time_s;
@@ -243,6 +244,7 @@ nlohmann::json NavMetricsJson(const NavRunMetrics& m) {
   j["faults"] = m.faults;
   j["seed"] = m.seed;
   j["has_door"] = m.has_door;
+  j["door_reached"] = m.door_reached;
   j["door_passed"] = m.door_passed;
   j["door_pass_rate"] = m.has_door ? (m.door_passed ? 1.0 : 0.0) : 0.0;
   j["door_time_s"] = m.door_time_s;
@@ -265,6 +267,7 @@ nlohmann::json NavSummaryJson(const NavSummary& s) {
   j["scenario"] = s.scenario;
   j["runs"] = s.runs;
   j["door_runs"] = s.door_runs;
+  j["doors_reached"] = s.doors_reached;
   j["doors_passed"] = s.doors_passed;
   j["door_pass_rate"] = s.door_pass_rate;
   j["collisions"] = s.collisions;

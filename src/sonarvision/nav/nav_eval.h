@@ -60,7 +60,7 @@ struct NavEvalConfig {
 struct NavSummary {
   std::string scenario;  ///< "door", "plain", "obstacle", or "all"
   int runs = 0;
-  int door_runs = 0, doors_passed = 0;
+  int door_runs = 0, doors_reached = 0, doors_passed = 0;
   double door_pass_rate = 0.0;  ///< over runs whose world has a landmark-marked door
   int collisions = 0;
   int runs_with_collision = 0;

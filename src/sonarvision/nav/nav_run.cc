@@ -309,6 +309,7 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
     if (door.present) {
       const Vec2 rel = truth.pose.position() - door.center;
       const double depth = Dot(rel, door.normal), lateral = Dot(rel, door.along);
+      if (rel.Norm() < 1.0) m.door_reached = true;
       if (!passed_plane && depth > 0 && std::abs(lateral) < door.width_m / 2) passed_plane = true;
       if (passed_plane && depth > 0.55 && !m.door_passed) {
         m.door_passed = true;

@@ -78,8 +78,9 @@ struct NavRunMetrics {
   std::string world;
   std::string controller;
   std::string faults = "none";
-  std::uint64_t seed = 0;  ///< the run's seed (`nav run --seed` repeats the run)
-  bool has_door = false;   ///< the world has a door marked by the landmark
+  std::uint64_t seed = 0;     ///< the run's seed (`nav run --seed` repeats the run)
+  bool has_door = false;      ///< the world has a door marked by the landmark
+  bool door_reached = false;  ///< the robot's centre came within 1 m of the door's centre
   bool door_passed = false;
   double door_time_s = -1.0;
   int collisions = 0;
