@@ -2,7 +2,7 @@
 # The fusion paper's claims as numbers (docs/experiments.md, "Navigation"): every controller
 # on the same random worlds, the fusion controller under each sensor fault, DAgger against
 # pure imitation, and processor A with and without landmark prediction. Deterministic.
-# About 25 minutes on 2 cores with RUNS=200.
+# About 30 minutes on 2 cores with RUNS=200.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-build/bin/sonarvision}
@@ -30,6 +30,13 @@ if [ ! -f "$OUT/nav-fusion-nodagger.json" ]; then
     --jobs "$JOBS" --out "$OUT/nav-fusion-nodagger.json" 2>/dev/null
 fi
 ev fusion-nodagger --controller fusion --model "$OUT/nav-fusion-nodagger.json" --runs "$RUNS" --seed 1
+# Processor A as in the paper (no prediction), for training and evaluation alike.
+if [ ! -f "$OUT/nav-fusion-nopredict.json" ]; then
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 3 --dagger-runs 20 --epochs 100 \
+    --decay --mlp-seed 1 --jobs "$JOBS" --no-predict --out "$OUT/nav-fusion-nopredict.json" 2>/dev/null
+fi
+ev fusion-trained-no-predict --controller fusion --model "$OUT/nav-fusion-nopredict.json" \
+  --no-predict --runs "$RUNS" --seed 1
 # One table of everything.
 python3 - "$OUT" <<'PY'
 import json, sys, pathlib
