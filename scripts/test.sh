@@ -17,7 +17,7 @@ echo "== thread sanitizer build (the threaded units)"
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=thread \
   -DSONARVISION_BUILD_TESTS=ON -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_WERROR=ON >/dev/null
-cmake --build build-tsan -j "$jobs" --target fusion_mailbox_test fusion_realtime_test nav_nav_run_test eval_experiment_test
+cmake --build build-tsan -j "$jobs" --target fusion_mailbox_test fusion_realtime_test nav_realtime_run_test eval_experiment_test
 
 echo "== fuzz build (clang, libFuzzer)"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
@@ -34,7 +34,7 @@ ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" U
   ctest --test-dir build-asan -L unit --output-on-failure -j "$jobs"
 
 echo "== threaded unit tests under TSan"
-TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan -R 'fusion_mailbox_test|fusion_realtime_test|nav_nav_run_test|eval_experiment_test' \
+TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan -R 'fusion_mailbox_test|fusion_realtime_test|nav_realtime_run_test|eval_experiment_test' \
   --output-on-failure
 
 echo "== all tests (Release)"

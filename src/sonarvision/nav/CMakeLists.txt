@@ -4,3 +4,4 @@ sv_add_library(nav SOURCES nav_run.cc nav_eval.cc realtime_run.cc
   PRIVATE_DEPS opencv_core Threads::Threads)
 target_compile_definitions(sonarvision_nav PRIVATE SONARVISION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sv_add_test(nav nav_run)
+sv_add_test(nav realtime_run)

@@ -1,0 +1,66 @@
+// The threaded parts of nav: the real-time runner and the parallel evaluation (run under
+// ThreadSanitizer by scripts/test.sh).
+
+#include "sonarvision/nav/realtime_run.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/fusion/teacher.h"
+#include "sonarvision/nav/nav_eval.h"
+
+namespace sv {
+namespace {
+
+TEST(NavRealtime, ThreadsDriveTheSimulatedRobotAndStopCleanly) {
+  // 20 s of robot time at 10x: the processors run in their own threads, stamped by the
+  // scaled wall clock; under a sanitizer the simulator may lag, which the result reports.
+  RealtimeNavConfig c;
+  c.duration_s = 20;
+  c.time_scale = 10;
+  TeacherPolicy t;
+  const RealtimeNavResult r = RunNavigationRealtime("builtin:door", t, c);
+  EXPECT_GE(r.sim_time_s, 20.0);
+  EXPECT_GT(r.stats.c_cycles, 20u);
+  EXPECT_GT(r.stats.a_frames, 10u);
+  EXPECT_GT(r.stats.b_cycles, 20u);
+  EXPECT_EQ(r.metrics.collisions, 0);
+  if (r.max_lag_s < 0.5) {
+    EXPECT_GT(r.metrics.path_length_m, 1.0);  // the simulator kept pace: the robot drove
+  } else {
+    // Too slow a machine or a sanitizer: the sonar fixes go stale and C holds the robot
+    // (what the real-time mode must do); only say how far behind it was.
+    std::printf("simulator lagged %.2f s behind the clock; path %.2f m\n", r.max_lag_s,
+                r.metrics.path_length_m);
+  }
+  RealtimeNavConfig bad;
+  bad.time_scale = 0;
+  EXPECT_THROW(bad.Validate(), InputError);
+}
+
+TEST(NavEval, ParallelEvaluationEqualsSerial) {
+  NavEvalConfig c;
+  c.controller = "teacher";
+  c.runs = 2;
+  c.scenarios = {NavWorldKind::kDoor};
+  c.run.max_time_s = 15;
+  const NavEvalResult one = EvaluateNavigation(c);
+  c.jobs = 2;
+  const NavEvalResult two = EvaluateNavigation(c);
+  ASSERT_EQ(one.runs.size(), 2u);
+  for (std::size_t i = 0; i < one.runs.size(); ++i) {
+    EXPECT_EQ(one.runs[i].path_length_m, two.runs[i].path_length_m);
+    EXPECT_EQ(one.runs[i].seed, two.runs[i].seed);
+  }
+  EXPECT_EQ(one.worlds[1], "nav-door:2");
+  EXPECT_EQ(one.overall.door_runs, 2);
+  const std::string md = NavEvalMarkdown({one});
+  EXPECT_NE(md.find("| teacher | none | door | 2 |"), std::string::npos) << md;
+  EXPECT_THROW(ParseScenarios("door,attic"), InputError);
+  EXPECT_EQ(ParseScenarios("all").size(), 3u);
+}
+
+}  // namespace
+}  // namespace sv
