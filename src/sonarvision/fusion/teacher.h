@@ -69,10 +69,12 @@ class TeacherPolicy final : public SteeringPolicy {
   double TurnRadps(const FusionInputs& inputs, const RangeFix* ranges,
                    const LandmarkFix* landmark) override;
   std::string name() const override { return "teacher"; }
-  double Steer(const FusionInputs& inputs, const RangeFix* ranges, const LandmarkFix* landmark);
   const TeacherConfig& config() const { return config_; }
 
  private:
+  // Rules 1 and 2, before the side guard.
+  double Steer(const FusionInputs& inputs, const RangeFix* ranges, const LandmarkFix* landmark);
+
   TeacherConfig config_;
   FusionConfig geometry_;
   std::vector<TransducerPose> ring_;
