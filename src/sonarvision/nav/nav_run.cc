@@ -127,6 +127,28 @@ void ApplyTransducerFault(const NavFaults& f, double max_range_m, RangeReading* 
   r->echo = false;
 }
 
+NavRig::NavRig(const World& world, const NavRunConfig& cfg, SteeringPolicy& policy)
+    : config(cfg),
+      rng(cfg.seed),
+      fault_rng(rng.Fork(11)),
+      image_rng(rng.Fork(12)),
+      perturb_rng(rng.Fork(13)),
+      sim(world, NavSimConfig(cfg), rng.Fork(10).NextU64()),
+      camera(sim.world(), cfg.camera),
+      a(NavVisionConfig(cfg)),
+      b(cfg.sonar),
+      c(cfg.fusion, &policy) {
+  effects.noise_sigma = cfg.image_noise_sigma;
+}
+
+bool NavRig::Capture(ImageBgr* frame) {
+  if (config.faults.frame_loss_prob > 0 && fault_rng.Bernoulli(config.faults.frame_loss_prob))
+    return false;
+  camera.Render(sim.truth(0).pose, ToSeconds(sim.now()), {}, frame);
+  camera.ApplyEffects(effects, image_rng, frame);
+  return true;
+}
+
 namespace {
 
 // The door a run should pass: the landmark's door of a nav world, else the door nearest to
@@ -171,15 +193,11 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
   world = HideLandmark(std::move(world), cfg.faults.hide);
   if (world.robots.empty()) throw InputError(world_spec + ": the world has no robot");
 
-  Rng rng(cfg.seed);
-  Rng fault_rng = rng.Fork(11), image_rng = rng.Fork(12), perturb_rng = rng.Fork(13);
-  Simulator sim(world, NavSimConfig(cfg), rng.Fork(10).NextU64());
-  CameraRenderer camera(sim.world(), cfg.camera);
-  ImageEffects effects;
-  effects.noise_sigma = cfg.image_noise_sigma;
-  VisionProcessor a(NavVisionConfig(cfg));
-  SonarProcessor b(cfg.sonar);
-  FusionProcessor c(cfg.fusion, &driver);
+  NavRig rig(world, cfg, driver);
+  Simulator& sim = rig.sim;
+  VisionProcessor& a = rig.a;
+  SonarProcessor& b = rig.b;
+  FusionProcessor& c = rig.c;
 
   NavRunMetrics& m = out.metrics;
   m.world = world_spec;
@@ -236,15 +254,14 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
     // Camera frames to A, when A is free.
     if (now >= next_frame && now >= a_free) {
       next_frame = now + frame_period;
-      if (!(cfg.faults.frame_loss_prob > 0 && fault_rng.Bernoulli(cfg.faults.frame_loss_prob))) {
-        camera.Render(truth.pose, t, {}, &frame);
-        camera.ApplyEffects(effects, image_rng, &frame);
+      if (rig.Capture(&frame)) {
         const cv::Mat mat(frame.height, frame.width, CV_8UC3, frame.data.data());
         const LandmarkFix fix = a.Process(mat, sim.robot(0).Odometry(), now);
         if (fix.source == LandmarkSource::kDetected && m.first_detection_m < 0 &&
             !sim.world().landmarks.empty()) {
           m.first_detection_m =
-              (camera.CameraPose(truth.pose).position() - sim.world().landmarks[0].center).Norm();
+              (rig.camera.CameraPose(truth.pose).position() - sim.world().landmarks[0].center)
+                  .Norm();
         }
         a_pending.emplace_back(now + a_delay, fix);
         a_free = now + a_latency;
@@ -257,7 +274,7 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
     // C.
     if (now >= next_c) {
       if (cfg.perturb_sigma_radps > 0 && now >= next_perturb) {
-        perturb = perturb_rng.Normal(0.0, cfg.perturb_sigma_radps);
+        perturb = rig.perturb_rng.Normal(0.0, cfg.perturb_sigma_radps);
         next_perturb = now + FromSeconds(cfg.perturb_period_s);
       }
       const FusionStep s = c.Step(b_out, a_out, now, labeler, perturb);

@@ -136,6 +136,24 @@ SimConfig NavSimConfig(const NavRunConfig& config);
 VisionProcessorConfig NavVisionConfig(const NavRunConfig& config);
 void ApplyTransducerFault(const NavFaults& faults, double max_range_m, RangeReading* reading);
 
+/// The parts both run modes build the same way from a world and a config: the random streams,
+/// the simulator, its camera, and processors A, B and C. `config` and `policy` must outlive it.
+struct NavRig {
+  NavRig(const World& world, const NavRunConfig& config, SteeringPolicy& policy);
+  /// Renders robot 0's camera frame now (with the image noise), or returns false when the
+  /// frame-loss fault drops it.
+  bool Capture(ImageBgr* frame);
+
+  const NavRunConfig& config;
+  Rng rng, fault_rng, image_rng, perturb_rng;
+  Simulator sim;
+  CameraRenderer camera;
+  ImageEffects effects;
+  VisionProcessor a;
+  SonarProcessor b;
+  FusionProcessor c;
+};
+
 /// A world with the landmark's circles hidden as the fault says (the paper's Fig. 7):
 /// "left"/"right" leaves one circle, "both" removes the landmark.
 World HideLandmark(World world, const std::string& hide);

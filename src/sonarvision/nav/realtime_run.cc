@@ -95,23 +95,16 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
   const NavRunConfig& cfg = config.run;
   World world = HideLandmark(LoadWorld(world_spec), cfg.faults.hide);
   if (world.robots.empty()) throw InputError(world_spec + ": the world has no robot");
-  const SimConfig sim_cfg = NavSimConfig(cfg);
-  Rng rng(cfg.seed);
-  Rng image_rng = rng.Fork(12), fault_rng = rng.Fork(11);
-  Simulator sim(world, sim_cfg, rng.Fork(10).NextU64());
-  CameraRenderer camera(sim.world(), cfg.camera);
-  ImageEffects effects;
-  effects.noise_sigma = cfg.image_noise_sigma;
-  VisionProcessor a(NavVisionConfig(cfg));
-  SonarProcessor b(cfg.sonar);
-  FusionProcessor c(cfg.fusion, &policy);
-  SimLink link(sim.transducers(), sim_cfg.sonar.max_range_m);
+  NavRig rig(world, cfg, policy);
+  Simulator& sim = rig.sim;
+  const double max_range_m = sim.config().sonar.max_range_m;
+  SimLink link(sim.transducers(), max_range_m);
   ScaledWallClock clock(config.time_scale);
   RealtimeConfig rc;
   rc.b_period = FromSeconds(cfg.timing.b_period_s);
   rc.c_period = FromSeconds(cfg.timing.c_period_s);
   rc.time_scale = config.time_scale;
-  RealtimeFusion rt(clock, link, link, link, a, b, c, rc);
+  RealtimeFusion rt(clock, link, link, link, rig.a, rig.b, rig.c, rc);
 
   RealtimeNavResult res;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -133,14 +126,12 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
       sim.robot(0).Drive(link.command());
       sim.Step();
       std::vector<RangeReading> r = sim.robot(0).TakeRanges();
-      for (RangeReading& x : r) ApplyTransducerFault(cfg.faults, sim_cfg.sonar.max_range_m, &x);
+      for (RangeReading& x : r) ApplyTransducerFault(cfg.faults, max_range_m, &x);
       link.PutRanges(r);
       if (sim.now() >= next_frame) {
         next_frame = sim.now() + frame_period;
-        if (!(cfg.faults.frame_loss_prob > 0 && fault_rng.Bernoulli(cfg.faults.frame_loss_prob))) {
-          CameraFrame f;
-          camera.Render(sim.truth(0).pose, ToSeconds(sim.now()), {}, &f.image);
-          camera.ApplyEffects(effects, image_rng, &f.image);
+        CameraFrame f;
+        if (rig.Capture(&f.image)) {
           f.odometry = sim.robot(0).Odometry();
           f.stamp = sim.now();
           f.sequence = ++seq;
@@ -169,8 +160,8 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
   m.path_length_m = t.distance_m;
   m.time_s = res.sim_time_s;
   m.safety_interventions = res.stats.safety_interventions;
-  m.frames = a.frames();
-  m.detections = a.detections();
+  m.frames = rig.a.frames();
+  m.detections = rig.a.detections();
   m.end = "time";
   return res;
 }
