@@ -26,3 +26,8 @@ add_executable(nav_bench nav_bench.cc)
 target_link_libraries(nav_bench PRIVATE sonarvision::nav sonarvision::fusion sonarvision::sim
                       benchmark::benchmark opencv_core)
 sv_target_defaults(nav_bench)
+
+add_executable(vision_shape_bench vision_shape_bench.cc)
+target_link_libraries(vision_shape_bench PRIVATE sonarvision::vision sonarvision::core
+                      benchmark::benchmark opencv_core opencv_imgproc)
+sv_target_defaults(vision_shape_bench)

@@ -40,6 +40,8 @@ void AddFaultOptions(CLI::App* c, NavFaults* f) {
   c->add_option("--frame-loss", f->frame_loss_prob, "Fault: probability a camera frame is lost");
   c->add_option("--frame-delay", f->frame_delay_s, "Fault: extra delay of A's fixes (s)");
   c->add_option("--hide", f->hide, "Fault: hide the landmark's left, right or both circles");
+  c->add_flag("--edge-echoes", f->edge_echoes,
+              "Sonar hears wall ends and corners (door jambs, box corners) as point reflectors");
 }
 
 bool EndsWith(const std::string& s, const std::string& suffix) {

@@ -19,6 +19,8 @@ void AddMlpCommands(CLI::App& app, Action* action);
 void AddExperimentCommands(CLI::App& app, Action* action);
 /// Registers `nav run|collect|train|eval`.
 void AddNavCommands(CLI::App& app, Action* action);
+/// Registers `shapes features` (and the recognition scenarios).
+void AddShapesCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

@@ -1,6 +1,8 @@
 # End-to-end tests: run the sonarvision CLI on small built-in worlds.
 add_executable(e2e_cli_test cli_test.cc)
-target_link_libraries(e2e_cli_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(e2e_cli_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main
+                      opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(e2e_cli_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(e2e_cli_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>"
                            SV_DATA="${PROJECT_SOURCE_DIR}/data")
 sv_target_defaults(e2e_cli_test)

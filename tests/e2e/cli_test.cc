@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 
@@ -57,7 +59,7 @@ nlohmann::json WithoutWallKeys(nlohmann::json j) {
 TEST(Cli, HelpEverywhere) {
   for (const char* sub : {"", "sim", "sim run", "sim world", "sim render", "landmark",
                           "landmark detect", "landmark eval", "demo", "nav", "nav run", "nav eval",
-                          "nav collect", "nav train", "nav figures"}) {
+                          "nav collect", "nav train", "nav figures", "shapes", "shapes features"}) {
     const Result r = RunCli(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -310,6 +312,49 @@ TEST(Cli, NavRunCollectTrainAndUseAModel) {
   r = RunCli("nav run --controller teacher --dead-transducer 9 --out " + (d / "x").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--dead-transducer"), std::string::npos) << r.out;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, ShapesFeaturesOfPhotosBothImplementationsAgree) {
+  const fs::path d = TempDir("shapes");
+  // A dark triangle and a dark box on a light floor, 640x480 (resized to 320x240).
+  cv::Mat tri(480, 640, CV_8UC3, cv::Scalar(225, 230, 235));
+  const std::vector<cv::Point> pts{{320, 80}, {150, 400}, {490, 400}};
+  cv::fillConvexPoly(tri, pts, cv::Scalar(40, 30, 140));
+  cv::imwrite((d / "tri.png").string(), tri);
+  cv::Mat box(240, 320, CV_8UC3, cv::Scalar(225, 230, 235));
+  cv::rectangle(box, cv::Point(100, 70), cv::Point(220, 190), cv::Scalar(140, 60, 20), cv::FILLED);
+  cv::imwrite((d / "box.png").string(), box);
+  const std::string imgs = (d / "tri.png").string() + " " + (d / "box.png").string();
+  const Result fast =
+      RunCli("shapes features " + imgs + " --json --stages " + (d / "stages").string());
+  ASSERT_EQ(fast.code, 0) << fast.out;
+  const Result ref = RunCli("shapes features " + imgs + " --json --impl reference");
+  ASSERT_EQ(ref.code, 0) << ref.out;
+  const auto jf = nlohmann::json::parse(fast.out), jr = nlohmann::json::parse(ref.out);
+  ASSERT_EQ(jf.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(jf[i]["features"].size(), 13u);
+    EXPECT_EQ(jf[i]["features"], jr[i]["features"]);
+    EXPECT_EQ(jf[i]["cells"], jr[i]["cells"]);
+    EXPECT_EQ(jf[i]["object"], "dark");
+  }
+  EXPECT_EQ(jf[0]["resized"], true);
+  // The box: every row difference but its top and bottom edges is 0; the triangle widens.
+  EXPECT_EQ(jf[1]["features"][11].get<int>(), 9);
+  EXPECT_LT(jf[0]["features"][11].get<int>(), 9);
+  for (const char* stage : {"a_colour", "b_gray", "c_kmeans", "d_binary", "e_dilated", "f_cells"}) {
+    EXPECT_TRUE(fs::exists(d / "stages" / (std::string("tri_") + stage + ".png"))) << stage;
+  }
+  std::ofstream(d / "bad.png") << "not a png";
+  const Result bad = RunCli("shapes features " + (d / "bad.png").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out,
+            "sonarvision: error: " + (d / "bad.png").string() + ": not a readable image\n");
+  EXPECT_EQ(RunCli("shapes features " + imgs + " --impl slow").code, 2);
 }
 
 }  // namespace

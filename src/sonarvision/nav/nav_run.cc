@@ -24,7 +24,7 @@ void NavFaults::Validate() const {
 
 bool NavFaults::any() const {
   return sonar_dropout_prob >= 0 || false_echo_rate_per_m >= 0 || dead_transducer >= 0 ||
-         frame_loss_prob > 0 || frame_delay_s > 0 || !hide.empty();
+         frame_loss_prob > 0 || frame_delay_s > 0 || !hide.empty() || edge_echoes;
 }
 
 std::string NavFaults::Describe() const {
@@ -49,6 +49,7 @@ std::string NavFaults::Describe() const {
     add(buf);
   }
   if (!hide.empty()) add("hide=" + hide);
+  if (edge_echoes) add("edge_echoes");
   return s.empty() ? "none" : s;
 }
 
@@ -70,6 +71,11 @@ SimConfig DefaultNavSimConfig() {
   // ~10 % of the 5 m no-echo readings down a corridor, each held by the min-of-5 filter for
   // five readings. Stage and MobileSim generate none by default.
   c.sonar.false_echo_rate_per_m = 0.0;
+  // Edge and corner echoes are a scenario too (NavFaults::edge_echoes): with them the front
+  // sonars hear a door's jambs inside their 30 deg cones from 3 m down to 0.75 m, and the
+  // speed rule and safety layer, which place each echo on its transducer's axis, read a
+  // 0.75 m door as blocked (docs/experiments.md, "Edge echoes").
+  c.sonar.edge_echoes = false;
   return c;
 }
 
@@ -111,6 +117,7 @@ SimConfig NavSimConfig(const NavRunConfig& cfg) {
   if (cfg.faults.sonar_dropout_prob >= 0) c.sonar.dropout_prob = cfg.faults.sonar_dropout_prob;
   if (cfg.faults.false_echo_rate_per_m >= 0)
     c.sonar.false_echo_rate_per_m = cfg.faults.false_echo_rate_per_m;
+  if (cfg.faults.edge_echoes) c.sonar.edge_echoes = true;
   return c;
 }
 

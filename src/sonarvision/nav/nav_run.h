@@ -37,6 +37,9 @@ struct NavFaults {
   double frame_loss_prob = 0.0;         ///< camera frames lost before A sees them
   double frame_delay_s = 0.0;           ///< extra delay of A's fixes
   std::string hide;                     ///< "", "left", "right" or "both": circles hidden (Fig. 7)
+  /// The sonar hears wall ends and corners (door jambs, box corners) as point reflectors
+  /// (SonarModelConfig::edge_echoes); off in the default navigation runs, see docs.
+  bool edge_echoes = false;
   void Validate() const;
   bool any() const;
   std::string Describe() const;  ///< "none" or e.g. "dead_transducer=3"

@@ -82,6 +82,21 @@ Simulator::Simulator(World world, SimConfig config, std::uint64_t seed)
   segs.reserve(world_.walls.size());
   for (const Wall& w : world_.walls) segs.push_back({w.segment, w.appear_s});
   walls_ = std::make_unique<SegmentGrid>(std::move(segs));
+  // Every wall end is a point reflector; ends shared by two walls (corners) count once.
+  for (const Wall& w : world_.walls) {
+    edges_.push_back({w.segment.a, w.appear_s});
+    edges_.push_back({w.segment.b, w.appear_s});
+  }
+  std::sort(edges_.begin(), edges_.end(), [](const EdgePoint& l, const EdgePoint& r) {
+    return l.p.x != r.p.x ? l.p.x < r.p.x
+                          : (l.p.y != r.p.y ? l.p.y < r.p.y : l.appear_s < r.appear_s);
+  });
+  edges_.erase(std::unique(edges_.begin(), edges_.end(),
+                           [](const EdgePoint& l, const EdgePoint& r) {
+                             return std::abs(l.p.x - r.p.x) < 1e-9 &&
+                                    std::abs(l.p.y - r.p.y) < 1e-9;
+                           }),
+               edges_.end());
   // Robot index covers the world's extent (and the map's); positions outside are clamped.
   robot_lo_ = {0, 0};
   Vec2 hi = world_.size_m;
@@ -377,8 +392,22 @@ void Simulator::MoveRobot(Robot& r, double dt) {
   r.odom_w = hit ? 0.0 : ow;
 }
 
+void Simulator::UpdateActiveEdges(double now_s) {
+  if (now_s < next_edge_appear_s_) return;
+  active_edges_.clear();
+  next_edge_appear_s_ = std::numeric_limits<double>::infinity();
+  for (const EdgePoint& e : edges_) {
+    if (e.appear_s <= now_s) {
+      active_edges_.push_back(e.p);
+    } else {
+      next_edge_appear_s_ = std::min(next_edge_appear_s_, e.appear_s);
+    }
+  }
+}
+
 void Simulator::FireSonars(Robot& r) {
   const TimePoint t_now = now();
+  if (config_.sonar.edge_echoes) UpdateActiveEdges(ToSeconds(t_now));
   while (r.next_fire <= t_now) {
     const int k = r.next_transducer;
     const TransducerPose& tp = transducers_[static_cast<std::size_t>(k)];
@@ -388,7 +417,7 @@ void Simulator::FireSonars(Robot& r) {
     const int self = r.index_;
     const SonarMeasurement m = sonar_.Fire(
         world_pose, [&](Vec2 o, Vec2 d, double max_m) { return CastRay(o, d, max_m, self); },
-        r.sonar_rng_);
+        std::span<const Vec2>(active_edges_), r.sonar_rng_);
     r.last_[static_cast<std::size_t>(k)] = m;
     r.pending.push_back({k, m.range_m, m.echo, r.next_fire});
     if (r.pending.size() > 4096) r.pending.erase(r.pending.begin());  // nobody reads: bound it

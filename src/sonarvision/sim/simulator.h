@@ -12,6 +12,7 @@
 // @endcode
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -102,6 +103,8 @@ class Simulator {
   /// The first time after `after_s` at which a box appears (+inf if none).
   double NextAppearance(double after_s) const;
   void FireSonars(Robot& r);
+  /// Brings active_edges_ up to date with the boxes that have appeared by `now_s`.
+  void UpdateActiveEdges(double now_s);
 
   World world_;
   SimConfig config_;
@@ -117,6 +120,14 @@ class Simulator {
   int robot_nx_ = 1, robot_ny_ = 1;
   std::vector<std::uint32_t> robot_cell_start_, robot_cell_items_;
   double next_appear_s_ = 0.0;
+  // Wall ends and corners (the sonar's point reflectors), with the time each appears.
+  struct EdgePoint {
+    Vec2 p;
+    double appear_s;
+  };
+  std::vector<EdgePoint> edges_;
+  std::vector<Vec2> active_edges_;
+  double next_edge_appear_s_ = -std::numeric_limits<double>::infinity();
   mutable std::uint64_t rays_cast_ = 0;
   std::uint64_t robot_steps_ = 0;
 };

@@ -23,6 +23,8 @@ void SonarModelConfig::Validate() const {
   if (!(noise_sigma_m >= 0.0)) bad("noise_sigma_m", "must be >= 0");
   if (!(false_echo_rate_per_m >= 0.0)) bad("false_echo_rate_per_m", "must be >= 0");
   if (firing_interval <= Duration::zero()) bad("firing_interval", "must be > 0");
+  if (!(edge_range_m >= 0.0)) bad("edge_range_m", "must be >= 0");
+  if (!(edge_echo_prob >= 0.0 && edge_echo_prob <= 1.0)) bad("edge_echo_prob", "must be in [0, 1]");
 }
 
 SonarModel::SonarModel(SonarModelConfig config) : config_(config) {
@@ -37,6 +39,7 @@ SonarModel::SonarModel(SonarModelConfig config) : config_(config) {
   const double band = 14.0 * config_.incidence_softness.radians();
   cos_always_ = std::cos(std::max(0.0, crit - band));
   cos_never_ = crit + band >= kPi / 2 ? -1.0 : std::cos(crit + band);
+  cos_half_cone_ = std::cos(config_.cone.radians() / 2);
 }
 
 double SonarModel::EchoProbability(double incidence_rad) const {

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "sonarvision/core/geometry.h"
@@ -31,6 +32,14 @@ struct SonarModelConfig {
   /// [min, r] before the true range r (ARNL SonarLambdaF 2e-5 /mm = 0.02 /m).
   double false_echo_rate_per_m = 0.02;
   Duration firing_interval = std::chrono::milliseconds(40);  ///< one transducer after another
+  /// Edge and corner echoes: a wall end or corner inside the cone and in line of sight acts as
+  /// a point reflector that echoes whatever the incidence on the walls meeting there (the
+  /// diffraction "edges" and retro-reflecting corners of Kuc & Siegel and Leonard &
+  /// Durrant-Whyte). Weaker than a plane's echo, so heard only up to `edge_range_m`, and with
+  /// probability `edge_echo_prob` per firing.
+  bool edge_echoes = true;
+  double edge_range_m = 3.0;
+  double edge_echo_prob = 0.8;
 
   void Validate() const;
 };
@@ -54,7 +63,13 @@ class SonarModel {
   /// Fires one transducer at `pose` (world frame) through `cast`, using `rng` for every random
   /// choice.
   template <typename Cast>
-  SonarMeasurement Fire(const Pose2& pose, Cast&& cast, Rng& rng) const;
+  SonarMeasurement Fire(const Pose2& pose, Cast&& cast, Rng& rng) const {
+    return Fire(pose, cast, std::span<const Vec2>{}, rng);
+  }
+  /// As above, with the world's edge and corner points (wall ends) as point reflectors.
+  template <typename Cast>
+  SonarMeasurement Fire(const Pose2& pose, Cast&& cast, std::span<const Vec2> edges,
+                        Rng& rng) const;
 
   /// Probability that a surface seen at `incidence_rad` returns an echo.
   double EchoProbability(double incidence_rad) const;
@@ -64,10 +79,12 @@ class SonarModel {
   std::vector<Vec2> ray_offsets_;  // unit vectors of the rays relative to the beam axis
   double cos_always_ = 1.0;        // cos of the incidence below which an echo is certain
   double cos_never_ = 0.0;         // cos of the incidence beyond which it is impossible
+  double cos_half_cone_ = 1.0;     // an edge is inside the beam when cos(angle) >= this
 };
 
 template <typename Cast>
-SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, Rng& rng) const {
+SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, std::span<const Vec2> edges,
+                                  Rng& rng) const {
   const SonarModelConfig& c = config_;
   const Vec2 origin = pose.position();
   double best = c.max_range_m;
@@ -89,6 +106,25 @@ SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, Rng& rng) cons
     }
     any_echo = true;
     best = std::min(best, hit->distance_m);
+  }
+  if (c.edge_echoes) {
+    const double reach2 = c.edge_range_m * c.edge_range_m;
+    for (const Vec2& e : edges) {
+      const Vec2 d = e - origin;
+      const double r2 = Dot(d, d);
+      if (r2 > reach2 || r2 < 1e-12) continue;
+      const double r = std::sqrt(r2);
+      if (r >= best || Dot(d, axis) < cos_half_cone_ * r) continue;  // farther, or off the beam
+      const Vec2 dir = d * (1.0 / r);
+      // In line of sight: nothing nearer than the edge itself along the way (the walls that
+      // meet at it end there, so they stop the ray at about r).
+      const std::optional<SurfaceHit> hit = cast(origin, dir, r);
+      if (hit && hit->distance_m < r - 0.02) continue;
+      any_surface = true;
+      if (!rng.Bernoulli(c.edge_echo_prob)) continue;
+      any_echo = true;
+      best = r;
+    }
   }
   SonarMeasurement m;
   m.true_range_m = any_echo ? std::max(best, c.min_range_m) : c.max_range_m;

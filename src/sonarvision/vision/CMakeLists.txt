@@ -1,4 +1,5 @@
-sv_add_library(vision SOURCES landmark_detector.cc
+sv_add_library(vision SOURCES landmark_detector.cc shape_pipeline.cc
   PUBLIC_DEPS sonarvision::core opencv_core PRIVATE_DEPS opencv_imgproc opencv_imgcodecs)
 target_include_directories(sonarvision_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 sv_add_test(vision landmark_detector DEPS sonarvision::sim opencv_imgproc)
+sv_add_test(vision shape_pipeline DEPS opencv_imgproc)

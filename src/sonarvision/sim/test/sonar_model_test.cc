@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/sonar/filter.h"
@@ -66,6 +67,59 @@ TEST(SonarModel, SteepIncidenceIsSpecularAndReadsMax) {
   SonarModelConfig off = Ideal();
   off.incidence_model = false;
   EXPECT_TRUE(SonarModel(off).Fire({0, 0, 0}, Plane({2, 0}, n), rng).echo);
+}
+
+// A half-plane wall ending at `end`: the part of the Plane() on the far side of `end` along
+// `along` only.
+auto HalfWall(Vec2 end, Vec2 n, Vec2 along) {
+  return [=](Vec2 o, Vec2 d, double max_m) -> std::optional<SurfaceHit> {
+    auto h = Plane(end, n)(o, d, max_m + 1e-9);
+    if (!h || Dot(o + d * h->distance_m - end, along) < -1e-9) return std::nullopt;
+    return h;
+  };
+}
+
+TEST(SonarModel, AWallEndEchoesWhereTheWallFaceIsSpecular) {
+  // A door jamb seen obliquely: the wall's face is 60 deg off the beam (specular, silent) but
+  // its end at (2, 0) is inside the cone.
+  SonarModelConfig c = Ideal();
+  c.edge_echo_prob = 1.0;
+  const SonarModel m(c);
+  Rng rng(1);
+  const Vec2 n = UnitFromAngle(kPi - Angle::Degrees(60).radians());
+  const Vec2 along{-n.y, n.x};
+  const auto cast = HalfWall({2, 0}, n, along);
+  const std::vector<Vec2> edges{{2, 0}};
+  EXPECT_FALSE(m.Fire({0, 0, 0}, cast, rng).echo);  // no edges given: the face alone is silent
+  const auto r = m.Fire({0, 0, 0}, cast, edges, rng);
+  EXPECT_TRUE(r.echo);
+  EXPECT_NEAR(r.range_m, 2.0, 1e-9);
+  // Outside the cone (20 deg off the axis of a 30 deg beam), beyond edge_range_m, or hidden
+  // behind a nearer wall: no edge echo.
+  EXPECT_FALSE(m.Fire({0, 0, Angle::Degrees(20).radians()}, cast, edges, rng).echo);
+  const std::vector<Vec2> far{{4, 0}};
+  EXPECT_FALSE(m.Fire({0, 0, 0}, HalfWall({4, 0}, n, along), far, rng).echo);
+  const auto blocked = [&](Vec2 o, Vec2 d, double max_m) -> std::optional<SurfaceHit> {
+    if (max_m >= 1.0 && Dot(d, {1, 0}) > 0.9) return SurfaceHit{1.0, {-1, 0}};
+    return cast(o, d, max_m);
+  };
+  EXPECT_NEAR(m.Fire({0, 0, 0}, blocked, edges, rng).range_m, 1.0, 1e-9);  // the nearer wall
+  // Off, as in Stage: silent again.
+  c.edge_echoes = false;
+  EXPECT_FALSE(SonarModel(c).Fire({0, 0, 0}, cast, edges, rng).echo);
+}
+
+TEST(SonarModel, EdgeEchoesComeAtTheirProbability) {
+  SonarModelConfig c = Ideal();
+  c.edge_echo_prob = 0.3;
+  const SonarModel m(c);
+  Rng rng(7);
+  const auto none = [](Vec2, Vec2, double) -> std::optional<SurfaceHit> { return std::nullopt; };
+  const std::vector<Vec2> edges{{1.5, 0.1}};
+  int echoes = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) echoes += m.Fire({0, 0, 0}, none, edges, rng).echo ? 1 : 0;
+  EXPECT_NEAR(double(echoes) / n, 0.3, 0.015);
 }
 
 TEST(SonarModel, EchoProbabilitySwitchesAtTheCriticalAngle) {
