@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "sonarvision/core/error.h"
@@ -32,7 +33,71 @@ struct CameraRenderer::Hit {
   Rgb color;
   int wall = -1;         // world wall index, for texture and decals
   double s_along = 0.0;  // metres from the wall's `from` end
+  // A shaped object (pyramid, prism): its height along the ray is piecewise linear, with
+  // these (distance, height) knots from entry to exit.
+  int knots = 0;
+  std::array<double, 4> knot_t{}, knot_h{};
 };
+
+namespace {
+
+// The knots of a shaped box's height along a horizontal ray that crosses its footprint
+// between d_in and d_out, and the shade of the face the ray enters by.
+void ShapeProfile(const Box& b, Vec2 origin, Vec2 dir, double d_in, double d_out,
+                  CameraRenderer::Hit* h) {
+  const double c = std::cos(b.pose.heading_rad), s = std::sin(b.pose.heading_rad);
+  auto local = [&](Vec2 p) {
+    const Vec2 d = p - b.pose.position();
+    return Vec2{c * d.x + s * d.y, -s * d.x + c * d.y};
+  };
+  const Vec2 o = local(origin);
+  const Vec2 v{c * dir.x + s * dir.y, -s * dir.x + c * dir.y};
+  std::array<double, 4> ts{d_in, d_out, -1, -1};
+  int n = 2;
+  const double a = b.length_m / 2, w = b.width_m / 2;
+  // Break lines of the height field through the centre: the diagonals x/a = +-y/w of a
+  // pyramid, the ridge y = 0 of a prism.
+  auto cross = [&](Vec2 normal) {
+    const double den = Dot(normal, v);
+    if (std::abs(den) < 1e-12) return;
+    const double t = -Dot(normal, o) / den;
+    if (t > d_in && t < d_out) ts[static_cast<std::size_t>(n++)] = t;
+  };
+  if (b.shape == BoxShape::kPyramid) {
+    cross({1.0 / a, -1.0 / w});
+    cross({1.0 / a, 1.0 / w});
+  } else {
+    cross({0.0, 1.0});
+  }
+  for (int i = 1; i < n; ++i) {  // insertion sort of at most 4
+    for (int j = i; j > 0 && ts[static_cast<std::size_t>(j)] < ts[static_cast<std::size_t>(j - 1)];
+         --j) {
+      std::swap(ts[static_cast<std::size_t>(j)], ts[static_cast<std::size_t>(j - 1)]);
+    }
+  }
+  h->knots = n;
+  for (int i = 0; i < n; ++i) {
+    h->knot_t[static_cast<std::size_t>(i)] = ts[static_cast<std::size_t>(i)];
+    // Evaluate just inside the footprint at the ends so rounding cannot put it outside.
+    const double t = std::clamp(ts[static_cast<std::size_t>(i)], d_in + 1e-9, d_out - 1e-9);
+    Vec2 p = o + v * t;
+    p.x = std::clamp(p.x, -a, a);
+    p.y = std::clamp(p.y, -w, w);
+    h->knot_h[static_cast<std::size_t>(i)] = b.HeightAt(p);
+  }
+  // The face entered: its outward normal in the box frame.
+  const Vec2 pin = o + v * d_in;
+  const bool x_face = std::abs(pin.x) / a > std::abs(pin.y) / w;
+  const Vec2 e = x_face ? Vec2{pin.x > 0 ? 1.0 : -1.0, 0.0} : Vec2{0.0, pin.y > 0 ? 1.0 : -1.0};
+  double run = x_face ? a : w, rise = b.height_m;         // sloped: rises `rise` over `run`
+  if (b.shape == BoxShape::kPrism && x_face) rise = 0.0;  // the triangular end is vertical
+  const double len = rise == 0.0 ? 1.0 : std::hypot(rise, run);
+  const double nh = rise == 0.0 ? 1.0 : rise / len, nz = rise == 0.0 ? 0.0 : run / len;
+  const Vec2 e_world{c * e.x - s * e.y, s * e.x + c * e.y};
+  h->shade = 0.5 + 0.4 * std::abs(Dot(dir, e_world)) * nh + 0.25 * nz;
+}
+
+}  // namespace
 
 void CameraConfig::Validate() const {
   auto bad = [](const std::string& f, const std::string& rule) {
@@ -199,7 +264,13 @@ void CameraRenderer::CollectHits(Vec2 origin, Vec2 dir, double max_tan, double n
     hits->push_back(h);
   };
   for (const Box& b : world_.boxes) {
-    if (b.appear_s <= now_s) add_box(b.Footprint(), b.height_m, b.color);
+    if (b.appear_s > now_s) continue;
+    const std::size_t before = hits->size();
+    add_box(b.Footprint(), b.height_m, b.color);
+    if (b.shape != BoxShape::kBox && hits->size() > before) {
+      Hit& h = hits->back();
+      ShapeProfile(b, origin, dir, h.d_in, std::max(h.d_out, h.d_in), &h);
+    }
   }
   for (const Pose2& p : others) {
     add_box({p, kP3atLength_m / 2, kP3atWidth_m / 2}, kRobotHeight_m, kRobotColor);
@@ -266,6 +337,27 @@ void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, 
             ? &decals_of_wall_[static_cast<std::size_t>(h.wall)]
             : nullptr;
     int v0, v1;
+    if (h.knots > 0) {
+      // A shaped object: from its floor contact up to the highest knot as seen from here.
+      double y_top = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < h.knots; ++i) {
+        const double t = std::max(h.knot_t[static_cast<std::size_t>(i)], 1e-3);
+        y_top = std::min(y_top, k * (h_cam - h.knot_h[static_cast<std::size_t>(i)]) / t);
+      }
+      rows(y_top, k * h_cam / d, &v0, &v1);
+      std::uint8_t flat[3];
+      Put(flat, h.color, h.shade);
+      for (int v = v0; v <= v1; ++v) {
+        if (filled[v]) continue;
+        filled[v] = true;
+        --remaining;
+        std::uint8_t* px = out->pixel(u, v);
+        px[0] = flat[0];
+        px[1] = flat[1];
+        px[2] = flat[2];
+      }
+      continue;
+    }
     rows(k * (h_cam - h.height_m) / d, k * h_cam / d, &v0, &v1);
     const bool plain = h.kind != Hit::Kind::kWall || (decals == nullptr && wall->texture.empty());
     std::uint8_t flat[3];
@@ -333,6 +425,19 @@ void CameraRenderer::ShadePixel(const std::vector<Hit>& hits, Vec2 cam, Vec2 dir
     const double d = std::max(h.d_in, 1e-3);
     const double z = h_cam + d * tan_elev;
     if (z < 0.0) break;  // the ray met the floor first
+    if (h.knots > 0) {
+      // Shaped: the ray is inside where it passes under the height profile at some knot.
+      bool in = false;
+      for (int i = 0; i < h.knots && !in; ++i) {
+        const double t = h.knot_t[static_cast<std::size_t>(i)];
+        in = h_cam + t * tan_elev <= h.knot_h[static_cast<std::size_t>(i)];
+      }
+      if (in) {
+        Put(px, h.color, h.shade);
+        return;
+      }
+      continue;
+    }
     if (z <= h.height_m) {
       if (h.kind == Hit::Kind::kBox) {
         Put(px, h.color, h.shade);

@@ -37,10 +37,20 @@ struct Door {
   Vec2 along;  ///< unit vector along the wall the door is cut in
 };
 
-/// A box obstacle (a rectangle in plan, extruded to its height).
+/// The solid standing on a box's footprint. Seen from the side, a box is a rectangle and a
+/// pyramid a triangle from every direction; a prism (a ridge along the length) is a triangle
+/// seen along its length and a rectangle across it.
+enum class BoxShape { kBox, kPyramid, kPrism };
+const char* ToString(BoxShape s);
+
+/// A box obstacle (a rectangle in plan, extruded to its height) or a shaped object on the
+/// same footprint.
 struct Box {
   Pose2 pose;  ///< centre and heading
   double length_m = 0.5, width_m = 0.5, height_m = 0.5;
+  BoxShape shape = BoxShape::kBox;
+  /// Height of the solid above the footprint point `local` (box frame: x along the length).
+  double HeightAt(Vec2 local) const;
   Rgb color{139, 90, 43};
   double appear_s = -std::numeric_limits<double>::infinity();
   OrientedBox Footprint() const { return {pose, length_m / 2, width_m / 2}; }

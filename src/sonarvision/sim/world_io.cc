@@ -15,6 +15,32 @@
 
 namespace sv {
 
+const char* ToString(BoxShape s) {
+  switch (s) {
+    case BoxShape::kBox:
+      return "box";
+    case BoxShape::kPyramid:
+      return "pyramid";
+    case BoxShape::kPrism:
+      return "prism";
+  }
+  return "?";
+}
+
+double Box::HeightAt(Vec2 local) const {
+  const double fx = std::abs(local.x) / (length_m / 2), fy = std::abs(local.y) / (width_m / 2);
+  if (fx > 1.0 || fy > 1.0) return 0.0;
+  switch (shape) {
+    case BoxShape::kBox:
+      return height_m;
+    case BoxShape::kPyramid:
+      return height_m * (1.0 - std::max(fx, fy));
+    case BoxShape::kPrism:
+      return height_m * (1.0 - fy);
+  }
+  return 0.0;
+}
+
 Vec2 Landmark::LeftCircle() const {
   // A viewer facing the landmark looks along -facing; its left is facing rotated by -90 deg.
   const Vec2 left = Rotate(facing, -kPi / 2);
@@ -319,8 +345,21 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
     for (std::size_t i = 0; i < boxes.size(); ++i) {
       const std::string where = "boxes[" + std::to_string(i) + "]";
       const YAML::Node n = boxes[i];
-      P.CheckKeys(n, where, {"center", "size", "heading_deg", "height", "color", "appear_at_s"});
+      P.CheckKeys(n, where,
+                  {"center", "size", "heading_deg", "height", "color", "appear_at_s", "shape"});
       Box b;
+      if (n["shape"]) {
+        const std::string sh = P.String(n["shape"], where + ".shape");
+        if (sh == "box") {
+          b.shape = BoxShape::kBox;
+        } else if (sh == "pyramid") {
+          b.shape = BoxShape::kPyramid;
+        } else if (sh == "prism") {
+          b.shape = BoxShape::kPrism;
+        } else {
+          P.Fail(n["shape"], where + ".shape: must be box, pyramid or prism, not '" + sh + "'");
+        }
+      }
       const Vec2 c = P.Point(P.Require(n, where, "center"), where + ".center");
       const YAML::Node sz = P.Require(n, where, "size");
       const Vec2 size = P.Point(sz, where + ".size");
