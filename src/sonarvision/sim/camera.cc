@@ -15,7 +15,6 @@ namespace {
 constexpr double kRobotHeight_m = 0.25;  // a Pioneer 3-AT stands about 24-28 cm
 constexpr Rgb kRobotColor{150, 30, 30};
 constexpr Rgb kMapColor{150, 150, 150};
-constexpr Rgb kFloorColor{120, 114, 104};
 constexpr Rgb kCeilingColor{228, 228, 232};
 
 void Put(std::uint8_t* px, Rgb c, double f) {
@@ -149,7 +148,8 @@ CameraRenderer::CameraRenderer(const World& world, CameraConfig config)
         if (yv <= 0.0) {
           Put(background_.pixel(u, v), kCeilingColor, 1.0);
         } else {
-          Put(background_.pixel(u, v), kFloorColor, 1.0 / (1.0 + 0.03 * config_.height_m * k / yv));
+          Put(background_.pixel(u, v), world_.floor_color,
+              1.0 / (1.0 + 0.03 * config_.height_m * k / yv));
         }
       }
     }
@@ -409,7 +409,7 @@ void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, 
 }
 
 void CameraRenderer::FloorPixel(Vec2 cam, Vec2 dir, double d_floor, std::uint8_t* px) const {
-  Rgb c = kFloorColor;
+  Rgb c = world_.floor_color;
   const Vec2 p = cam + dir * d_floor;
   for (const FloorPatch& fp : world_.floor_patches) {
     const Vec2 l = fp.pose.InverseTransform(p);

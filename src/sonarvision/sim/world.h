@@ -98,6 +98,7 @@ struct RobotSpec {
 struct World {
   std::string name;
   Vec2 size_m{10, 10};  ///< extent from (0,0); used for pictures and random placement
+  Rgb floor_color{120, 114, 104};
   std::vector<Wall> walls;
   std::vector<Door> doors;
   std::vector<Box> boxes;

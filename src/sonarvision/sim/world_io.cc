@@ -11,6 +11,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/sim/builtin_worlds.h"
 #include "sonarvision/sim/nav_worlds.h"
+#include "sonarvision/sim/shape_worlds.h"
 #include "sonarvision/sonar/ring.h"
 
 namespace sv {
@@ -253,9 +254,10 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
   if (!root || root.IsNull()) throw InputError(filename + ": empty world file");
   P.CheckKeys(root, "world",
               {"name", "size", "walls", "polygons", "doors", "boxes", "landmarks", "distractors",
-               "robots", "map"});
+               "robots", "map", "floor_color"});
   World w;
   w.source = filename;
+  if (root["floor_color"]) w.floor_color = P.Color(root["floor_color"], "floor_color");
   w.name = root["name"] ? P.String(root["name"], "name")
                         : std::filesystem::path(filename).stem().string();
   w.size_m = P.Point(P.Require(root, "world", "size"), "size");
@@ -530,6 +532,7 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
 
 std::string WorldYamlFor(const std::string& spec) {
   if (const auto nav = NavLayoutForSpec(spec)) return NavWorldYaml(*nav);
+  if (const auto arena = ShapeArenaForSpec(spec)) return ShapeArenaYaml(*arena);
   if (spec.rfind("builtin:", 0) == 0) {
     const std::string name = spec.substr(8);
     const std::string yaml = BuiltinWorldYaml(name);
@@ -554,8 +557,8 @@ std::string WorldYamlFor(const std::string& spec) {
 
 World LoadWorld(const std::string& spec) {
   const std::string yaml = WorldYamlFor(spec);
-  const bool generated =
-      spec.rfind("builtin:", 0) == 0 || spec.rfind("random:", 0) == 0 || spec.rfind("nav-", 0) == 0;
+  const bool generated = spec.rfind("builtin:", 0) == 0 || spec.rfind("random:", 0) == 0 ||
+                         spec.rfind("nav-", 0) == 0 || spec.rfind("shapes:", 0) == 0;
   const std::filesystem::path base =
       generated ? std::filesystem::current_path() : std::filesystem::path(spec).parent_path();
   World w = ParseWorldYaml(yaml, spec, base.empty() ? "." : base);

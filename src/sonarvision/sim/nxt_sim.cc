@@ -1,0 +1,331 @@
+#include "sonarvision/sim/nxt_sim.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/sim/kinematics.h"
+
+namespace sv {
+namespace {
+
+double Dot3(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3 Scale(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+Vec3 Normalised(Vec3 a) {
+  const double n = std::sqrt(Dot3(a, a));
+  return Scale(a, 1.0 / n);
+}
+
+}  // namespace
+
+void UltrasonicModelConfig::Validate() const {
+  auto bad = [](const std::string& f, const std::string& rule) {
+    throw InputError("ultrasonic: " + f + ": " + rule);
+  };
+  if (!(max_range_m > 0 && max_range_m <= 10)) bad("max_range_m", "must be in (0, 10]");
+  if (!(cone.radians() >= 0 && cone.radians() < kPi)) bad("cone", "must be in [0, 180) deg");
+  if (rays_per_axis < 1 || rays_per_axis > 15) bad("rays_per_axis", "must be in [1, 15]");
+  if (!(critical_incidence.radians() > 0 && critical_incidence.radians() <= kPi / 2))
+    bad("critical_incidence", "must be in (0, 90] deg");
+  if (!(noise_sigma_m >= 0)) bad("noise_sigma_m", "must be >= 0");
+  if (!(dropout_prob >= 0 && dropout_prob <= 1)) bad("dropout_prob", "must be in [0, 1]");
+  if (ping_time < Duration::zero()) bad("ping_time", "must be >= 0");
+}
+
+void ServoConfig::Validate() const {
+  if (!(frac_sigma >= 0 && abs_sigma.radians() >= 0))
+    throw InputError("servo: sigmas must be >= 0");
+  if (!(speed_degps > 0)) throw InputError("servo: speed_degps must be > 0");
+  if (!(tilt_min.radians() < tilt_max.radians())) throw InputError("servo: tilt_min < tilt_max");
+}
+
+CameraConfig NxtSimConfig::DefaultNxtCamera() {
+  CameraConfig c;
+  c.hfov = Angle::Degrees(60);
+  c.height_m = 0.10;
+  c.forward_m = 0.05;
+  c.max_range_m = 10.0;
+  return c;
+}
+
+void NxtSimConfig::Validate() const {
+  if (!(half_length_m > 0 && half_width_m > 0)) throw InputError("nxt: footprint must be > 0");
+  if (!(sensor_height_m > 0)) throw InputError("nxt: sensor_height_m must be > 0");
+  camera.Validate();
+  ultrasonic.Validate();
+  servo.Validate();
+  image.Validate();
+  if (step <= Duration::zero()) throw InputError("nxt: step must be > 0");
+  if (!(max_mps > 0 && max_turn_radps > 0)) throw InputError("nxt: speed limits must be > 0");
+  if (!(odometry_frac_sigma >= 0)) throw InputError("nxt: odometry_frac_sigma must be >= 0");
+  if (!(trace_period_s > 0)) throw InputError("nxt: trace_period_s must be > 0");
+}
+
+NxtSim::NxtSim(World world, Pose2 start, NxtSimConfig config, std::uint64_t seed)
+    : world_(std::move(world)),
+      config_(config),
+      rng_(seed),
+      pose_(start),
+      odom_{0, 0, 0},
+      camera_(world_, config_.camera) {
+  config_.Validate();
+  // Each object as a convex solid: the planes that bound it (inside: n . p <= c).
+  for (const Box& b : world_.boxes) {
+    Solid s;
+    const double a = b.length_m / 2, w = b.width_m / 2, H = b.height_m;
+    const double ch = std::cos(b.pose.heading_rad), sh = std::sin(b.pose.heading_rad);
+    std::vector<std::pair<Vec3, double>> local;  // in the box frame, centred
+    local.push_back({{0, 0, -1}, 0.0});          // the floor it stands on
+    if (b.shape == BoxShape::kBox) {
+      local.push_back({{1, 0, 0}, a});
+      local.push_back({{-1, 0, 0}, a});
+      local.push_back({{0, 1, 0}, w});
+      local.push_back({{0, -1, 0}, w});
+      local.push_back({{0, 0, 1}, H});
+    } else if (b.shape == BoxShape::kPyramid) {
+      for (double sgn : {1.0, -1.0}) {
+        local.push_back({{sgn * H, 0, a}, a * H});
+        local.push_back({{0, sgn * H, w}, w * H});
+      }
+    } else {
+      local.push_back({{1, 0, 0}, a});
+      local.push_back({{-1, 0, 0}, a});
+      for (double sgn : {1.0, -1.0}) local.push_back({{0, sgn * H, w}, w * H});
+    }
+    for (auto [n, c] : local) {
+      const double len = std::sqrt(Dot3(n, n));
+      n = Scale(n, 1.0 / len);
+      c /= len;
+      const Vec3 nw{ch * n.x - sh * n.y, sh * n.x + ch * n.y, n.z};
+      // Shift from the box frame to the world: c' = c + n . centre.
+      s.planes.push_back({nw, c + nw.x * b.pose.x_m + nw.y * b.pose.y_m});
+    }
+    s.center = b.pose.position();
+    s.radius = std::hypot(a, w);
+    solids_.push_back(std::move(s));
+  }
+  // The cone's rays: an angular grid clipped to the cone's circle.
+  const int n = config_.ultrasonic.rays_per_axis;
+  const double half = config_.ultrasonic.cone.radians() / 2;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double az = n == 1 ? 0.0 : half * (2.0 * i / (n - 1) - 1.0);
+      const double el = n == 1 ? 0.0 : half * (2.0 * j / (n - 1) - 1.0);
+      if (az * az + el * el <= half * half * (1 + 1e-9)) cone_offsets_.push_back({az, el});
+    }
+  }
+  if (Collides(pose_)) throw InputError("nxt: the start pose overlaps a wall or an object");
+  trajectory_.push_back(pose_);
+  next_trace_s_ = config_.trace_period_s;
+}
+
+bool NxtSim::Collides(const Pose2& p) const {
+  const OrientedBox fp{p, config_.half_length_m, config_.half_width_m};
+  for (const Wall& w : world_.walls) {
+    if (w.box >= 0) continue;  // object faces: tested as boxes below
+    if (fp.IntersectsSegment(w.segment)) return true;
+  }
+  for (const Box& b : world_.boxes) {
+    if (fp.Intersects(b.Footprint())) return true;
+  }
+  return false;
+}
+
+void NxtSim::Drive(const DriveCommand& cmd) {
+  cmd_.forward_mps = std::clamp(std::isfinite(cmd.forward_mps) ? cmd.forward_mps : 0.0,
+                                -config_.max_mps, config_.max_mps);
+  cmd_.turn_radps = std::clamp(std::isfinite(cmd.turn_radps) ? cmd.turn_radps : 0.0,
+                               -config_.max_turn_radps, config_.max_turn_radps);
+}
+
+OdometryReading NxtSim::Odometry() const {
+  return {odom_, cmd_.forward_mps, cmd_.turn_radps, in_contact_, now_};
+}
+
+void NxtSim::Wait(Duration d) {
+  if (d < Duration::zero()) throw InputError("nxt: Wait: negative duration");
+  const Duration end = now_.time_since_epoch() + d;
+  while (now_.time_since_epoch() < end) {
+    const Duration step = std::min(config_.step, end - now_.time_since_epoch());
+    const double dt = ToSeconds(step);
+    const Pose2 next = IntegrateUnicycle(pose_, cmd_.forward_mps, cmd_.turn_radps, dt);
+    if (Collides(next)) {
+      if (!in_contact_) ++collisions_;
+      in_contact_ = true;
+    } else {
+      in_contact_ = false;
+      pose_ = next;
+      double v = cmd_.forward_mps, w = cmd_.turn_radps;
+      if (config_.odometry_frac_sigma > 0) {
+        v *= 1.0 + rng_.Normal(0.0, config_.odometry_frac_sigma);
+        w *= 1.0 + rng_.Normal(0.0, config_.odometry_frac_sigma);
+      }
+      odom_ = IntegrateUnicycle(odom_, v, w, dt);
+    }
+    now_ += step;
+    if (ToSeconds(now_) >= next_trace_s_) {
+      trajectory_.push_back(pose_);
+      next_trace_s_ += config_.trace_period_s;
+    }
+  }
+}
+
+void NxtSim::MoveMount(Angle d_pan, Angle d_tilt) {
+  const ServoConfig& s = config_.servo;
+  auto move = [&](double commanded) {
+    if (commanded == 0.0) return 0.0;
+    return commanded * (1.0 + rng_.Normal(0.0, s.frac_sigma)) +
+           rng_.Normal(0.0, s.abs_sigma.radians());
+  };
+  const double pan = std::clamp(commanded_.pan.radians() + d_pan.radians(), -s.pan_limit.radians(),
+                                s.pan_limit.radians());
+  const double tilt = std::clamp(commanded_.tilt.radians() + d_tilt.radians(), s.tilt_min.radians(),
+                                 s.tilt_max.radians());
+  const double dp = pan - commanded_.pan.radians(), dt = tilt - commanded_.tilt.radians();
+  commanded_ = {Angle::Radians(pan), Angle::Radians(tilt)};
+  actual_.pan = Angle::Radians(actual_.pan.radians() + move(dp));
+  actual_.tilt = Angle::Radians(actual_.tilt.radians() + move(dt));
+  const double deg = std::max(std::abs(dp), std::abs(dt)) * 180.0 / kPi;
+  Wait(FromSeconds(deg / s.speed_degps));
+}
+
+Vec3 NxtSim::SensorOrigin() const {
+  const Vec2 p = pose_.Transform(config_.sensor_position_m);
+  return {p.x, p.y, config_.sensor_height_m};
+}
+
+std::optional<Hit3> NxtSim::Cast(Vec3 o, Vec3 d, double max_m) const {
+  std::optional<Hit3> best;
+  double reach = max_m;
+  // The floor.
+  if (d.z < 0) {
+    const double t = -o.z / d.z;
+    if (t >= 0 && t < reach) {
+      best = Hit3{t, {0, 0, 1}, -1};
+      reach = t;
+    }
+  }
+  // Walls (not object faces): vertical rectangles.
+  const Vec2 o2{o.x, o.y}, d2{d.x, d.y};
+  for (const Wall& w : world_.walls) {
+    if (w.box >= 0) continue;
+    const Vec2 e = w.segment.b - w.segment.a;
+    const Vec2 n{-e.y, e.x};
+    const double den = Dot(d2, n);
+    if (std::abs(den) < 1e-12) continue;
+    const double t = Dot(w.segment.a - o2, n) / den;
+    if (t < 0 || t >= reach) continue;
+    const Vec2 p = o2 + d2 * t;
+    const double s = Dot(p - w.segment.a, e) / Dot(e, e);
+    const double z = o.z + d.z * t;
+    if (s < 0 || s > 1 || z < 0 || z > w.height_m) continue;
+    const double len = n.Norm();
+    Vec3 nn{n.x / len, n.y / len, 0};
+    if (Dot3(nn, d) > 0) nn = Scale(nn, -1);
+    best = Hit3{t, nn, -1};
+    reach = t;
+  }
+  // Objects: clip the ray by each solid's planes.
+  for (std::size_t k = 0; k < solids_.size(); ++k) {
+    const Solid& s = solids_[k];
+    // Quick reject: the ray's horizontal line misses the footprint's circle.
+    const Vec2 rel = s.center - o2;
+    const double dd = Dot(d2, d2);
+    if (dd > 1e-12) {
+      const double along = Dot(rel, d2) / dd;
+      const Vec2 closest = o2 + d2 * std::max(0.0, along);
+      if ((closest - s.center).Norm() > s.radius + 1e-6) continue;
+    }
+    double t_in = 0.0, t_out = reach;
+    Vec3 n_in{0, 0, 0};
+    bool miss = false;
+    for (const Plane& p : s.planes) {
+      const double den = Dot3(p.n, d), dist = p.c - Dot3(p.n, o);
+      if (std::abs(den) < 1e-12) {
+        if (dist < 0) miss = true;  // parallel and outside
+        continue;
+      }
+      const double t = dist / den;
+      if (den < 0) {
+        if (t > t_in) {
+          t_in = t;
+          n_in = p.n;
+        }
+      } else {
+        t_out = std::min(t_out, t);
+      }
+      if (t_in > t_out) {
+        miss = true;
+        break;
+      }
+    }
+    if (miss || t_in <= 0.0 || t_in >= reach) continue;  // inside or behind: no echo from it
+    best = Hit3{t_in, n_in, static_cast<int>(k)};
+    reach = t_in;
+  }
+  return best;
+}
+
+UltrasonicReading NxtSim::Ping() {
+  const UltrasonicModelConfig& u = config_.ultrasonic;
+  const Vec3 o = SensorOrigin();
+  const double yaw0 = pose_.heading_rad + actual_.pan.radians(), pitch0 = actual_.tilt.radians();
+  const double cos_crit = std::cos(u.critical_incidence.radians());
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [az, el] : cone_offsets_) {
+    const double yaw = yaw0 + az, pitch = pitch0 + el;
+    const Vec3 d = Normalised(
+        {std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch)});
+    const auto hit = Cast(o, d, u.max_range_m);
+    if (!hit) continue;
+    if (std::abs(Dot3(d, hit->normal)) < cos_crit) continue;  // specular: reflected away
+    best = std::min(best, hit->distance_m);
+  }
+  UltrasonicReading r;
+  Wait(u.ping_time);
+  r.stamp = now_;
+  if (!std::isfinite(best) || rng_.Bernoulli(u.dropout_prob)) return r;  // 255, no echo
+  const double cm = std::round(100.0 * (best + rng_.Normal(0.0, u.noise_sigma_m)));
+  r.range_cm = static_cast<int>(std::clamp(cm, 0.0, 254.0));
+  r.echo = true;
+  return r;
+}
+
+CameraFrame NxtSim::Grab() {
+  CameraFrame f;
+  camera_.Render(pose_, ToSeconds(now_), {}, &f.image);
+  camera_.ApplyEffects(config_.image, rng_, &f.image);
+  f.odometry = Odometry();
+  f.stamp = now_;
+  f.sequence = ++frames_;
+  return f;
+}
+
+int NxtSim::ObjectAhead(double max_m) const {
+  const Vec2 o = pose_.Transform(config_.sensor_position_m);
+  const Vec2 dir = UnitFromAngle(pose_.heading_rad + actual_.pan.radians());
+  int best = -1;
+  double best_d = max_m;
+  for (std::size_t k = 0; k < world_.boxes.size(); ++k) {
+    const BoxTester bt(world_.boxes[k].Footprint());
+    double d;
+    Vec2 n;
+    // Widen the test to the beam: the object's centre within 20 deg of the axis also counts.
+    const Vec2 rel = world_.boxes[k].pose.position() - o;
+    const bool on_axis = bt.Ray(o, dir, max_m, &d, &n);
+    const double ang = std::abs(WrapAngle(std::atan2(rel.y, rel.x) - std::atan2(dir.y, dir.x)));
+    if (!on_axis) {
+      if (ang > Angle::Degrees(20).radians()) continue;
+      d = rel.Norm() - std::hypot(world_.boxes[k].length_m, world_.boxes[k].width_m) / 2;
+    }
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(k);
+    }
+  }
+  return best;
+}
+
+}  // namespace sv
