@@ -1,14 +1,24 @@
 // `sonarvision shapes ...`: the recognition paper's shape pipeline and scenarios.
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+#include <optional>
+#include <sstream>
 
 #include "commands.h"
+#include "sim_session.h"
+#include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/eval/arff.h"
+#include "sonarvision/shapes/shape_runs.h"
 #include "sonarvision/vision/landmark_detector.h"
 #include "sonarvision/vision/shape_pipeline.h"
+#include "sonarvision/viz/trajectory.h"
 
 namespace sv::cli {
 namespace {
@@ -44,6 +54,59 @@ void WriteStages(const std::filesystem::path& dir, const std::string& stem, cons
   cv::Mat big;
   cv::resize(s.cells * 255, big, {}, 20, 20, cv::INTER_NEAREST);
   out("f_cells", big);
+}
+
+struct ScenarioArgs {
+  std::string scenario = "ruc";
+  int runs = 10;
+  std::uint64_t seed = 1;
+  std::string out = "shapes-out";
+  std::string model;
+  std::string cascade;
+  int jobs = 2;
+  int pictures = 10;
+  bool json = false;
+};
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::filesystem::path DefaultShapeModel(Scenario s) {
+  const char* env = std::getenv("SV_DATA_DIR");
+  const std::filesystem::path data = env != nullptr ? env : SONARVISION_DATA_DIR;
+  return data / "models" / (s == Scenario::kRu ? "shapes-ultrasonic.json" : "shapes-image.json");
+}
+
+std::filesystem::path DefaultCascade() {
+  const char* env = std::getenv("SV_DATA_DIR");
+  const std::filesystem::path data = env != nullptr ? env : SONARVISION_DATA_DIR;
+  return data / "cascades" / "shapes.xml";
+}
+
+void WriteRunPicture(const ShapeRunResult& r, const std::filesystem::path& png) {
+  RunResult run;
+  RobotRunResult robot;
+  robot.name = "nxt";
+  double t = 0;
+  for (const Pose2& p : r.trajectory) {
+    robot.trace.push_back({t, p, {}, {}});
+    t += 0.1;
+  }
+  run.robots.push_back(robot);
+  TrajectoryPictureOptions po;
+  po.cones_every_s = 0;
+  po.max_side_px = 600;
+  po.title = std::string(ToString(r.scenario)) + " seed " + std::to_string(r.seed) + ": " +
+             (r.acquisition.acquired ? (r.object_found ? std::string("at a ") + ToString(r.truth)
+                                                       : std::string("not at an object"))
+                                     : r.acquisition.failure) +
+             (r.predicted >= 0 ? (r.correct ? ", classified right" : ", classified wrong") : "");
+  WriteTrajectoryPictures(r.world, run, {}, po, png, {});
 }
 
 }  // namespace
@@ -120,6 +183,118 @@ void AddShapesCommands(CLI::App& app, Action* action) {
       }
       if (fa->json) std::cout << (all.size() == 1 ? all[0] : all).dump(2) << "\n";
       if (!fa->stages.empty() && !fa->json) std::cout << "stages in " << fa->stages << "/\n";
+      return 0;
+    };
+  });
+
+  auto sa = std::make_shared<ScenarioArgs>();
+  CLI::App* sc = sh->add_subcommand(
+      "scenario", "Run a sensing scenario (ru, rc, ruc) in random arenas, end to end");
+  sc->add_option("scenario", sa->scenario, "ru (ultrasonic), rc (camera), ruc (both)")->required();
+  sc->add_option("--runs", sa->runs, "Runs (arenas shapes:SEED .. SEED+RUNS-1)")
+      ->capture_default_str();
+  sc->add_option("--seed", sa->seed, "First arena and seed")->capture_default_str();
+  sc->add_option("--out", sa->out, "Output directory (summary JSON, one picture per run)")
+      ->capture_default_str();
+  sc->add_option("--model", sa->model,
+                 "Classifier model (default: data/models/shapes-ultrasonic.json for ru, "
+                 "shapes-image.json otherwise; none if absent)");
+  sc->add_option("--cascade", sa->cascade, "Rc's detector (default: data/cascades/shapes.xml)");
+  sc->add_option("--jobs", sa->jobs, "Runs in parallel")->capture_default_str();
+  sc->add_option("--pictures", sa->pictures, "Trajectory pictures of the first N runs")
+      ->capture_default_str();
+  sc->add_flag("--json", sa->json, "Print the summary as JSON");
+  sc->callback([=] {
+    *action = [=] {
+      const Scenario s = ParseScenario(sa->scenario);
+      ShapeRunConfig cfg;
+      cfg.scenario = s;
+      std::optional<Mlp> model;
+      const std::filesystem::path mp =
+          sa->model.empty() ? DefaultShapeModel(s) : std::filesystem::path(sa->model);
+      if (!sa->model.empty() || std::filesystem::exists(mp)) {
+        model = Mlp::FromJson(ReadTextFile(mp.string()), mp.string());
+        cfg.model = &*model;
+      }
+      cv::CascadeClassifier cascade;
+      if (s == Scenario::kRc) {
+        const std::filesystem::path cp =
+            sa->cascade.empty() ? DefaultCascade() : std::filesystem::path(sa->cascade);
+        if (!std::filesystem::exists(cp) || !cascade.load(cp.string()))
+          throw InputError(cp.string() +
+                           ": not a loadable cascade (train one with `cascade train`)");
+        cfg.cascade = &cascade;
+      }
+      Progress progress("shapes scenario " + sa->scenario, !sa->json);
+      const auto runs = RunShapeScenarios(cfg, sa->runs, sa->seed, sa->jobs,
+                                          [&](int done) { progress.Update(done, sa->runs); });
+      progress.Finish();
+      const ShapeScenarioSummary sum = Summarise(s, runs);
+      nlohmann::json j = ToJson(sum);
+      j["model"] = cfg.model ? mp.string() : "";
+      nlohmann::json per = nlohmann::json::array();
+      for (const auto& r : runs) per.push_back(ToJson(r));
+      j["per_run"] = per;
+      std::filesystem::create_directories(sa->out);
+      for (int i = 0; i < std::min<int>(sa->pictures, static_cast<int>(runs.size())); ++i) {
+        WriteRunPicture(
+            runs[static_cast<std::size_t>(i)],
+            std::filesystem::path(sa->out) /
+                ("run-" + std::to_string(runs[static_cast<std::size_t>(i)].seed) + ".png"));
+      }
+      WriteFileAtomic(std::filesystem::path(sa->out) / "summary.json", j.dump(2) + "\n");
+      if (sa->json) {
+        j.erase("per_run");
+        std::cout << j.dump(2) << "\n";
+      } else {
+        std::cout << "scenario " << sa->scenario << ": " << sum.runs << " runs, objects found "
+                  << sum.objects_found << ", stopped at 20 +- 5 cm " << sum.stops_ok
+                  << ", representations " << sum.acquired << ", correct "
+                  << (cfg.model ? std::to_string(sum.correct) : std::string("(no model)"))
+                  << ", collisions " << sum.collisions << ", mean time " << sum.time_mean_s
+                  << " s\n"
+                  << "pictures and summary.json in " << sa->out << "/\n";
+      }
+      return 0;
+    };
+  });
+
+  struct DatasetArgs {
+    std::string scenario = "ru";
+    int samples = 60;
+    std::uint64_t seed = 1000;
+    std::string out;
+    int jobs = 2;
+    bool unbalanced = false;
+  };
+  auto da = std::make_shared<DatasetArgs>();
+  CLI::App* ds = sh->add_subcommand(
+      "dataset", "Collect a dataset by running a scenario in random arenas (ARFF)");
+  ds->add_option("--scenario", da->scenario, "ru (8 ultrasonic features), rc or ruc (13 image)")
+      ->capture_default_str();
+  ds->add_option("--samples", da->samples, "Samples (the paper: 60 ultrasonic, 222 image)")
+      ->capture_default_str();
+  ds->add_option("--seed", da->seed, "First arena and seed")->capture_default_str();
+  ds->add_option("--out", da->out, "ARFF file to write")->required();
+  ds->add_option("--jobs", da->jobs, "Runs in parallel")->capture_default_str();
+  ds->add_flag("--unbalanced", da->unbalanced, "Keep every sample (default: half of each class)");
+  ds->callback([=] {
+    *action = [=] {
+      const Scenario s = ParseScenario(da->scenario);
+      ShapeRunConfig cfg;
+      cv::CascadeClassifier cascade;
+      if (s == Scenario::kRc) {
+        if (!cascade.load(DefaultCascade().string()))
+          throw InputError(DefaultCascade().string() + ": not a loadable cascade");
+        cfg.cascade = &cascade;
+      }
+      Progress progress("shapes dataset " + da->scenario, true);
+      const Dataset d =
+          CollectShapeDataset(s, da->samples, da->seed, !da->unbalanced, cfg, da->jobs,
+                              [&](int kept, int) { progress.Update(kept, da->samples); });
+      progress.Finish();
+      WriteArff(d, da->out);
+      std::cout << "wrote " << d.size() << " samples to " << da->out << "\n";
       return 0;
     };
   });

@@ -1,5 +1,6 @@
-# Modules, in dependency order: core <- {robot, sonar, vision, nn, eval} <- {sim, fusion} <- nav
-# (where the simulator meets the fusion controller) <- viz <- apps.
+# Modules, in dependency order: core <- {robot, sonar, vision, nn, eval} <- {sim, fusion,
+# recognition} <- {nav (where the simulator meets the fusion controller), shapes (where it
+# meets the recognition scenarios)} <- viz <- apps.
 add_subdirectory(core)
 add_subdirectory(robot)
 add_subdirectory(sonar)
@@ -8,5 +9,7 @@ add_subdirectory(nn)
 add_subdirectory(eval)
 add_subdirectory(sim)
 add_subdirectory(fusion)
+add_subdirectory(recognition)
 add_subdirectory(nav)
+add_subdirectory(shapes)
 add_subdirectory(viz)

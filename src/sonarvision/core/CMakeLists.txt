@@ -1,4 +1,4 @@
-sv_add_library(core SOURCES rng.cc atomic_file.cc geometry.cc)
+sv_add_library(core SOURCES rng.cc atomic_file.cc geometry.cc row_features.cc)
 sv_add_test(core geometry)
 sv_add_test(core rng)
 sv_add_test(core atomic_file)

@@ -1,6 +1,7 @@
 #include "sonarvision/sim/nxt_sim.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -32,6 +33,8 @@ void UltrasonicModelConfig::Validate() const {
   if (!(noise_sigma_m >= 0)) bad("noise_sigma_m", "must be >= 0");
   if (!(dropout_prob >= 0 && dropout_prob <= 1)) bad("dropout_prob", "must be in [0, 1]");
   if (ping_time < Duration::zero()) bad("ping_time", "must be >= 0");
+  if (!(edge_echo_prob >= 0 && edge_echo_prob <= 1)) bad("edge_echo_prob", "must be in [0, 1]");
+  if (!(edge_range_m >= 0)) bad("edge_range_m", "must be >= 0");
 }
 
 void ServoConfig::Validate() const {
@@ -101,6 +104,30 @@ NxtSim::NxtSim(World world, Pose2 start, NxtSimConfig config, std::uint64_t seed
       const Vec3 nw{ch * n.x - sh * n.y, sh * n.x + ch * n.y, n.z};
       // Shift from the box frame to the world: c' = c + n . centre.
       s.planes.push_back({nw, c + nw.x * b.pose.x_m + nw.y * b.pose.y_m});
+    }
+    // Its edges, in the box frame: a box's four vertical edges and four top edges, a
+    // pyramid's four edges up to the apex, a prism's ridge and the four edges up to it.
+    std::vector<std::pair<Vec3, Vec3>> edges;
+    const Vec3 corner[4] = {{a, w, 0}, {-a, w, 0}, {-a, -w, 0}, {a, -w, 0}};
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 c0 = corner[i], c1 = corner[(i + 1) % 4];
+      if (b.shape == BoxShape::kBox) {
+        edges.push_back({c0, {c0.x, c0.y, H}});
+        edges.push_back({{c0.x, c0.y, H}, {c1.x, c1.y, H}});
+      } else if (b.shape == BoxShape::kPyramid) {
+        edges.push_back({c0, {0, 0, H}});
+      } else {
+        edges.push_back({c0, {c0.x, 0, H}});
+      }
+    }
+    if (b.shape == BoxShape::kPrism) edges.push_back({{a, 0, H}, {-a, 0, H}});
+    for (const auto& [p0, p1] : edges) {
+      for (int k = 0; k <= 5; ++k) {
+        const double t = k / 5.0;
+        const double lx = p0.x + (p1.x - p0.x) * t, ly = p0.y + (p1.y - p0.y) * t;
+        s.edge_points.push_back({b.pose.x_m + ch * lx - sh * ly, b.pose.y_m + sh * lx + ch * ly,
+                                 p0.z + (p1.z - p0.z) * t});
+      }
     }
     s.center = b.pose.position();
     s.radius = std::hypot(a, w);
@@ -283,6 +310,25 @@ UltrasonicReading NxtSim::Ping() {
     if (std::abs(Dot3(d, hit->normal)) < cos_crit) continue;  // specular: reflected away
     best = std::min(best, hit->distance_m);
   }
+  // Edges and corners in the cone and in sight.
+  if (u.edge_echo_prob > 0) {
+    const Vec3 axis{std::cos(pitch0) * std::cos(yaw0), std::cos(pitch0) * std::sin(yaw0),
+                    std::sin(pitch0)};
+    const double cos_half = std::cos(u.cone.radians() / 2);
+    for (const Solid& s : solids_) {
+      if ((s.center - Vec2{o.x, o.y}).Norm() > u.edge_range_m + s.radius) continue;
+      for (const Vec3& e : s.edge_points) {
+        const Vec3 d{e.x - o.x, e.y - o.y, e.z - o.z};
+        const double r = std::sqrt(Dot3(d, d));
+        if (r < 1e-6 || r > u.edge_range_m || r >= best) continue;
+        if (Dot3(d, axis) < cos_half * r) continue;
+        const auto hit = Cast(o, Scale(d, 1.0 / r), r);
+        if (hit && hit->distance_m < r - 0.01) continue;  // hidden
+        if (!rng_.Bernoulli(u.edge_echo_prob)) continue;
+        best = r;
+      }
+    }
+  }
   UltrasonicReading r;
   Wait(u.ping_time);
   r.stamp = now_;
@@ -296,7 +342,17 @@ UltrasonicReading NxtSim::Ping() {
 CameraFrame NxtSim::Grab() {
   CameraFrame f;
   camera_.Render(pose_, ToSeconds(now_), {}, &f.image);
-  camera_.ApplyEffects(config_.image, rng_, &f.image);
+  // The lighting gain through a table, then the noise on the integer path.
+  ImageEffects e = config_.image;
+  if (e.illumination != 1.0) {
+    std::array<std::uint8_t, 256> gain;
+    for (int v = 0; v < 256; ++v)
+      gain[static_cast<std::size_t>(v)] =
+          static_cast<std::uint8_t>(std::clamp(v * e.illumination + 0.5, 0.0, 255.0));
+    for (auto& v : f.image.data) v = gain[v];
+    e.illumination = 1.0;
+  }
+  camera_.ApplyEffects(e, rng_, &f.image);
   f.odometry = Odometry();
   f.stamp = now_;
   f.sequence = ++frames_;

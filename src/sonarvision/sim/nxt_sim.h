@@ -35,6 +35,11 @@ struct UltrasonicModelConfig {
   double noise_sigma_m = 0.015;                   ///< "+-3 cm" as two sigma
   double dropout_prob = 0.01;                     ///< a missed echo (reads 255)
   Duration ping_time = std::chrono::milliseconds(30);
+  /// Object edges and corners diffract: points along them inside the cone and in sight echo
+  /// with this probability, up to edge_range_m, whatever the faces' incidence (as the Pioneer
+  /// model's edge echoes, docs/sonar-model.md).
+  double edge_echo_prob = 0.8;
+  double edge_range_m = 1.0;
   void Validate() const;
 };
 
@@ -109,6 +114,7 @@ class NxtSim final : public NxtInterface {
   };
   struct Solid {
     std::vector<Plane> planes;
+    std::vector<Vec3> edge_points;  // samples along the solid's edges
     Vec2 center;
     double radius = 0.0;
   };

@@ -37,6 +37,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "sonarvision/core/row_features.h"
+
 namespace sv {
 
 struct ShapePipelineConfig {
@@ -124,11 +126,6 @@ class FastShapePipeline final : public ShapePipeline {
   ShapeStages RunImpl(const cv::Mat& bgr, bool keep_images) const;
 };
 
-/// The paper's features of a binary matrix (rows top to bottom, each value 0 or 1): for
-/// each row L after the first, (ones in L) - (ones in L-1); then how many of those
-/// differences are 0, and how many are 1. 12 rows give the image's 13 attributes, 7 rows
-/// the ultrasonic scan's 8.
-std::vector<int> RowDifferenceFeatures(const std::vector<std::vector<int>>& rows);
 /// RowDifferenceFeatures of a CV_8U 0/1 matrix (ShapeStages::cells).
 std::vector<int> ImageShapeFeatures(const cv::Mat& cells);
 

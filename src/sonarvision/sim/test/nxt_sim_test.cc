@@ -58,8 +58,10 @@ TEST(NxtSim, SlopedPyramidFacesEchoOnlyNearTheirNormal) {
   // The pyramid's faces rise at atan(0.18 / 0.08) = 66 deg: their normals point 24 deg above
   // the horizon, toward the sensor. Tilted down 24 deg the beam meets the face head on; tilted
   // up 24 deg every ray of the +-15 deg cone meets it at 33 deg or more, beyond the 25 deg
-  // critical angle, and the beam passes over the low walls: no echo.
-  NxtSim nxt(OneObject("pyramid"), {1.1, 1.5, 0.0}, Ideal(), 1);
+  // critical angle, and the beam passes over the low walls: no echo (faces only here).
+  NxtSimConfig c = Ideal();
+  c.ultrasonic.edge_echo_prob = 0;
+  NxtSim nxt(OneObject("pyramid"), {1.1, 1.5, 0.0}, c, 1);
   nxt.MoveMount(Angle::Degrees(0), Angle::Degrees(-24));
   const UltrasonicReading down = nxt.Ping();
   EXPECT_TRUE(down.echo);
@@ -68,6 +70,21 @@ TEST(NxtSim, SlopedPyramidFacesEchoOnlyNearTheirNormal) {
   EXPECT_FALSE(nxt.Ping().echo);
   nxt.MoveMount(Angle::Degrees(0), Angle::Degrees(-120));  // clamped at the mount's -50 deg
   EXPECT_NEAR(nxt.Mount().tilt.degrees(), -50.0, 1e-9);
+}
+
+TEST(NxtSim, ABoxCornerEchoesThroughItsEdge) {
+  // Approached corner first (box turned 45 deg), both faces meet the beam at 45 deg: silent
+  // but for the vertical edge nearest the sensor.
+  NxtSimConfig c = Ideal();
+  c.ultrasonic.edge_echo_prob = 0;
+  NxtSim faces(OneObject("box", 45), {1.0, 1.5, 0.0}, c, 1);
+  EXPECT_FALSE(faces.Ping().echo);
+  c.ultrasonic.edge_echo_prob = 1;
+  NxtSim edges(OneObject("box", 45), {1.0, 1.5, 0.0}, c, 1);
+  const UltrasonicReading r = edges.Ping();
+  EXPECT_TRUE(r.echo);
+  // The corner is 0.08 * sqrt(2) = 0.113 m before the centre: 1.5 - 0.113 - 1.09 = 0.297 m.
+  EXPECT_NEAR(r.range_cm, 30, 1);
 }
 
 TEST(NxtSim, CastMeetsTheSolidsOwnFaces) {

@@ -1,0 +1,198 @@
+#include "sonarvision/shapes/shape_runs.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv {
+
+ShapeRunResult RunShapeScenario(const ShapeRunConfig& cfg) {
+  const ShapeArena arena = MakeShapeArena(cfg.seed);
+  ShapeRunResult r;
+  r.seed = cfg.seed;
+  r.scenario = cfg.scenario;
+  r.world = ParseWorldYaml(ShapeArenaYaml(arena), "shapes:" + std::to_string(cfg.seed), ".");
+  NxtSimConfig sc = cfg.sim;
+  sc.image.illumination *= arena.illumination;
+  NxtSim nxt(r.world, arena.start, sc, cfg.seed * 2 + 1);
+  Rng rng(cfg.seed * 2 + 2);
+  r.acquisition = RunScenario(cfg.scenario, nxt, cfg.scenario_config, rng, cfg.cascade);
+  r.collisions = nxt.collisions();
+  r.trajectory = nxt.trajectory();
+  if (r.acquisition.acquired) {
+    r.object = nxt.ObjectAhead(0.6);
+    if (r.object >= 0) {
+      r.object_found = true;
+      r.truth = arena.objects[static_cast<std::size_t>(r.object)].shape;
+      const Vec3 o = nxt.SensorOrigin();
+      const BoxTester bt(r.world.boxes[static_cast<std::size_t>(r.object)].Footprint());
+      r.stop_distance_m = bt.DistanceToSegment({{o.x, o.y}, {o.x, o.y}});
+      r.stop_ok =
+          std::abs(r.stop_distance_m - cfg.scenario_config.stop_cm / 100.0) <= cfg.stop_tolerance_m;
+    }
+    if (cfg.model != nullptr) {
+      std::vector<double> row(r.acquisition.features.begin(), r.acquisition.features.end());
+      row.push_back(Dataset::Missing());
+      const std::vector<double> p = cfg.model->Distribution(row);
+      r.predicted = static_cast<int>(std::max_element(p.begin(), p.end()) - p.begin());
+      const int truth_index = r.truth == ShapeClass::kTriangle ? 0 : 1;
+      r.correct = r.object_found && r.predicted == truth_index;
+    }
+  }
+  return r;
+}
+
+ShapeScenarioSummary Summarise(Scenario s, const std::vector<ShapeRunResult>& runs) {
+  ShapeScenarioSummary m;
+  m.scenario = s;
+  double t = 0;
+  for (const ShapeRunResult& r : runs) {
+    ++m.runs;
+    m.objects_found += r.object_found;
+    m.stops_ok += r.stop_ok;
+    m.acquired += r.acquisition.acquired;
+    m.classified += r.predicted >= 0;
+    m.correct += r.correct;
+    m.collisions += r.collisions;
+    m.walls_rejected += r.acquisition.walls_rejected;
+    t += r.acquisition.time_s;
+  }
+  m.time_mean_s = runs.empty() ? 0.0 : t / double(runs.size());
+  return m;
+}
+
+nlohmann::json ToJson(const ShapeScenarioSummary& s) {
+  auto rate = [&](int k) { return s.runs ? double(k) / s.runs : 0.0; };
+  return {{"scenario", ToString(s.scenario)},
+          {"runs", s.runs},
+          {"objects_found", s.objects_found},
+          {"stops_at_distance", s.stops_ok},
+          {"representations_acquired", s.acquired},
+          {"classified", s.classified},
+          {"correct", s.correct},
+          {"correct_rate", rate(s.correct)},
+          {"found_rate", rate(s.objects_found)},
+          {"collisions", s.collisions},
+          {"walls_rejected", s.walls_rejected},
+          {"time_mean_s", s.time_mean_s}};
+}
+
+nlohmann::json ToJson(const ShapeRunResult& r) {
+  nlohmann::json j = {{"seed", r.seed},
+                      {"scenario", ToString(r.scenario)},
+                      {"acquired", r.acquisition.acquired},
+                      {"features", r.acquisition.features},
+                      {"object_found", r.object_found},
+                      {"stop_distance_m", r.stop_distance_m},
+                      {"stop_ok", r.stop_ok},
+                      {"collisions", r.collisions},
+                      {"time_s", r.acquisition.time_s}};
+  if (r.object_found) j["truth"] = ToString(r.truth);
+  if (r.predicted >= 0) {
+    j["predicted"] = r.predicted == 0 ? "triangle" : "rectangle";
+    j["correct"] = r.correct;
+  }
+  if (!r.acquisition.failure.empty()) j["failure"] = r.acquisition.failure;
+  return j;
+}
+
+Dataset ShapeDatasetHeader(Scenario s) {
+  Dataset d;
+  const bool us = s == Scenario::kRu;
+  d.relation = us ? "ultrasonic" : "image";
+  const int diffs = us ? 6 : 11;
+  for (int i = 1; i <= diffs; ++i) d.attributes.push_back({"a" + std::to_string(i), false, {}});
+  d.attributes.push_back({"zeros", false, {}});
+  d.attributes.push_back({"ones", false, {}});
+  d.attributes.push_back({"class", true, {"triangle", "rectangle"}});
+  d.class_index = static_cast<int>(d.attributes.size()) - 1;
+  return d;
+}
+
+namespace {
+
+// Runs f(seed) for seeds [from, from + n) on `jobs` threads; results in seed order.
+std::vector<ShapeRunResult> ParallelRuns(const ShapeRunConfig& base, std::uint64_t from, int n,
+                                         int jobs) {
+  std::vector<ShapeRunResult> out(static_cast<std::size_t>(n));
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mu;
+  auto work = [&] {
+    for (int i = next++; i < n; i = next++) {
+      try {
+        ShapeRunConfig c = base;
+        c.seed = from + static_cast<std::uint64_t>(i);
+        out[static_cast<std::size_t>(i)] = RunShapeScenario(c);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mu);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  return out;
+}
+
+}  // namespace
+
+std::vector<ShapeRunResult> RunShapeScenarios(const ShapeRunConfig& base, int runs,
+                                              std::uint64_t seed, int jobs,
+                                              const std::function<void(int)>& progress) {
+  if (runs < 1) throw InputError("--runs: must be >= 1");
+  std::vector<ShapeRunResult> all;
+  const int batch = std::max(1, jobs) * 4;
+  for (int done = 0; done < runs; done += batch) {
+    const int n = std::min(batch, runs - done);
+    auto part = ParallelRuns(base, seed + static_cast<std::uint64_t>(done), n, jobs);
+    for (auto& r : part) all.push_back(std::move(r));
+    if (progress) progress(static_cast<int>(all.size()));
+  }
+  return all;
+}
+
+Dataset CollectShapeDataset(Scenario s, int samples, std::uint64_t seed, bool balanced,
+                            const ShapeRunConfig& base, int jobs,
+                            const std::function<void(int, int)>& progress) {
+  if (samples < 2) throw InputError("--samples: must be >= 2");
+  if (balanced && samples % 2 != 0) throw InputError("--samples: must be even when balanced");
+  Dataset d = ShapeDatasetHeader(s);
+  ShapeRunConfig c = base;
+  c.scenario = s;
+  c.model = nullptr;
+  int per_class[2] = {0, 0};
+  const int max_runs = 40 * samples;
+  int runs = 0;
+  const int batch = std::max(1, jobs) * 4;
+  while (static_cast<int>(d.size()) < samples) {
+    if (runs >= max_runs) {
+      throw InputError("shapes dataset: only " + std::to_string(d.size()) + " samples in " +
+                       std::to_string(runs) + " runs");
+    }
+    const auto part = ParallelRuns(c, seed + static_cast<std::uint64_t>(runs), batch, jobs);
+    runs += batch;
+    for (const ShapeRunResult& r : part) {
+      if (static_cast<int>(d.size()) >= samples) break;
+      if (!r.acquisition.acquired || !r.object_found) continue;
+      const int k = r.truth == ShapeClass::kTriangle ? 0 : 1;
+      if (balanced && per_class[k] >= samples / 2) continue;
+      ++per_class[k];
+      std::vector<double> row(r.acquisition.features.begin(), r.acquisition.features.end());
+      row.push_back(k);
+      d.rows.push_back(std::move(row));
+      d.weights.push_back(1.0);
+    }
+    if (progress) progress(static_cast<int>(d.size()), runs);
+  }
+  return d;
+}
+
+}  // namespace sv
