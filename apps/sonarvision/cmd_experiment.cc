@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "experiment_report.h"
 #include "sim_session.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/eval/experiment.h"
@@ -28,29 +29,6 @@ std::vector<T> ParseList(const std::string& text, const std::string& flag) {
   }
   if (out.empty()) throw InputError(flag + ": empty list");
   return out;
-}
-
-void Report(const ExperimentConfig& c, const std::vector<std::filesystem::path>& dirs,
-            const std::filesystem::path& out) {
-  const ExperimentReport rep = SummariseExperiment(c, dirs);
-  std::filesystem::create_directories(out);
-  WriteExperimentTables(c, rep, out);
-  for (const auto& [dataset, classes] : rep.roc) {
-    std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> curves(
-        classes.begin(), classes.end());
-    WriteRocPicture("ROC, " + dataset + " (run 1, lr " +
-                        std::to_string(c.baseline_lr).substr(0, 4) + ", " +
-                        std::to_string(c.baseline_epochs) + " epochs)",
-                    curves, out / ("roc_" + dataset + ".png"), out / ("roc_" + dataset + ".svg"));
-  }
-  if (rep.missing_units.empty()) {
-    std::cout << "wrote " << (out / "tables.md").string()
-              << ", cells.csv, results.json and ROC pictures\n";
-  } else {
-    std::cout << rep.missing_units.size()
-              << " units still missing (other shards?); partial tables in "
-              << (out / "tables.md").string() << "\n";
-  }
 }
 
 }  // namespace
@@ -130,7 +108,7 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
       const int computed = RunExperiment(c, a->out, [&](int d, int t) { progress.Update(d, t); });
       progress.Finish();
       std::cout << "computed " << computed << " units (the rest were already on disk)\n";
-      Report(c, {a->out}, a->out);
+      WriteExperimentReport(c, {a->out}, a->out);
       return 0;
     };
   });
@@ -149,7 +127,7 @@ void AddExperimentCommands(CLI::App& app, Action* action) {
       ss << in.rdbuf();
       const ExperimentConfig c = ExperimentConfigFromJson(ss.str(), first.string());
       std::vector<std::filesystem::path> ds(dirs->begin(), dirs->end());
-      Report(c, ds, *mout);
+      WriteExperimentReport(c, ds, *mout);
       return 0;
     };
   });

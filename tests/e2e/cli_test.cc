@@ -57,9 +57,26 @@ nlohmann::json WithoutWallKeys(nlohmann::json j) {
 }
 
 TEST(Cli, HelpEverywhere) {
-  for (const char* sub : {"", "sim", "sim run", "sim world", "sim render", "landmark",
-                          "landmark detect", "landmark eval", "demo", "nav", "nav run", "nav eval",
-                          "nav collect", "nav train", "nav figures", "shapes", "shapes features"}) {
+  for (const char* sub : {"",
+                          "sim",
+                          "sim run",
+                          "sim world",
+                          "sim render",
+                          "landmark",
+                          "landmark detect",
+                          "landmark eval",
+                          "demo",
+                          "nav",
+                          "nav run",
+                          "nav eval",
+                          "nav collect",
+                          "nav train",
+                          "nav figures",
+                          "shapes",
+                          "shapes features",
+                          "shapes scenario",
+                          "shapes dataset",
+                          "shapes tables"}) {
     const Result r = RunCli(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -355,6 +372,49 @@ TEST(Cli, ShapesFeaturesOfPhotosBothImplementationsAgree) {
   EXPECT_EQ(bad.out,
             "sonarvision: error: " + (d / "bad.png").string() + ": not a readable image\n");
   EXPECT_EQ(RunCli("shapes features " + imgs + " --impl slow").code, 2);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Cli, ShapesScenariosDatasetsAndTables) {
+  const fs::path d = TempDir("shapes_scenarios");
+  const Result ruc =
+      RunCli("shapes scenario ruc --runs 4 --seed 1 --json --out " + (d / "ruc").string());
+  ASSERT_EQ(ruc.code, 0) << ruc.out;
+  const auto j = nlohmann::json::parse(ruc.out);
+  for (const char* key : {"runs", "objects_found", "stops_at_distance", "representations_acquired",
+                          "correct", "collisions"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["runs"], 4);
+  EXPECT_GE(j["objects_found"].get<int>(), 2);
+  EXPECT_NE(j["model"], "");  // the shipped 13-7-2 classifier
+  EXPECT_TRUE(fs::exists(d / "ruc" / "summary.json"));
+  EXPECT_TRUE(fs::exists(d / "ruc" / "run-1.png"));
+  const Result ru =
+      RunCli("shapes scenario ru --runs 3 --seed 1 --json --out " + (d / "ru").string());
+  ASSERT_EQ(ru.code, 0) << ru.out;
+  // A dataset from runs, then the tables from it (a tiny grid).
+  const Result ds = RunCli("shapes dataset --scenario ruc --samples 10 --seed 7 --out " +
+                           (d / "img.arff").string());
+  ASSERT_EQ(ds.code, 0) << ds.out;
+  const std::string arff = Slurp(d / "img.arff");
+  EXPECT_NE(arff.find("@attribute class {triangle,rectangle}"), std::string::npos) << arff;
+  const Result tb =
+      RunCli("shapes tables --image " + (d / "img.arff").string() + " --ultrasonic " +
+             std::string(SV_DATA) + "/shapes/ultrasonic.arff --epochs 25,50 --runs 2 --out " +
+             (d / "tables").string());
+  ASSERT_EQ(tb.code, 0) << tb.out;
+  const std::string paper = Slurp(d / "tables" / "paper.md");
+  EXPECT_NE(paper.find("Table 6"), std::string::npos);
+  EXPECT_NE(paper.find("(91.10)"), std::string::npos);  // the paper's value beside ours
+  EXPECT_EQ(RunCli("shapes scenario rx --out " + (d / "x").string()).code, 2);
+  const Result rc = RunCli("shapes scenario rc --cascade " + (d / "none.xml").string() + " --out " +
+                           (d / "rc").string());
+  EXPECT_EQ(rc.code, 2);
+  EXPECT_NE(rc.out.find("not a loadable cascade"), std::string::npos) << rc.out;
 }
 
 }  // namespace
