@@ -21,6 +21,8 @@ void AddExperimentCommands(CLI::App& app, Action* action);
 void AddNavCommands(CLI::App& app, Action* action);
 /// Registers `shapes features` (and the recognition scenarios).
 void AddShapesCommands(CLI::App& app, Action* action);
+/// Registers `cascade samples|train|detect|eval`.
+void AddCascadeCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   sv::cli::AddExperimentCommands(app, &action);
   sv::cli::AddNavCommands(app, &action);
   sv::cli::AddShapesCommands(app, &action);
+  sv::cli::AddCascadeCommands(app, &action);
   sv::cli::AddDemoCommand(app, &action);
   try {
     app.parse(argc, argv);

@@ -182,22 +182,26 @@ Acquisition RunScenario(Scenario s, NxtInterface& robot, const ScenarioConfig& c
       cv::Mat gray;
       cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
       cv::equalizeHist(gray, gray);
-      std::vector<cv::Rect> raw;
-      cascade->detectMultiScale(gray, raw, c.rc_scale_factor, 0);
-      if (static_cast<int>(raw.size()) >= c.rc_min_detections) {
-        robot.Drive({});
-        a.rc_detections = static_cast<int>(raw.size());
-        TakePicture(robot, c, &a);
-        break;
+      // Detections grouped as OpenCV groups them, with how many raw hits each group holds.
+      std::vector<cv::Rect> groups;
+      std::vector<int> hits;
+      cascade->detectMultiScale(gray, groups, hits, c.rc_scale_factor, 3);
+      int best = -1;
+      for (std::size_t i = 0; i < groups.size(); ++i) {
+        if (best < 0 || groups[i].area() > groups[static_cast<std::size_t>(best)].area())
+          best = static_cast<int>(i);
       }
-      std::vector<cv::Rect> grouped = raw;
-      cv::groupRectangles(grouped, 1, 0.2);
-      if (!grouped.empty() && now >= ignore_camera_until_s) {
-        const cv::Rect* best = &grouped[0];
-        for (const cv::Rect& r : grouped) {
-          if (r.area() > best->area()) best = &r;
+      if (best >= 0 && now >= ignore_camera_until_s) {
+        const cv::Rect& r = groups[static_cast<std::size_t>(best)];
+        // "More than 5 positive patterns detected simultaneously": the raw hits on the
+        // tracked object, which multiply as it grows in the frame.
+        if (hits[static_cast<std::size_t>(best)] >= c.rc_min_detections) {
+          robot.Drive({});
+          a.rc_detections = hits[static_cast<std::size_t>(best)];
+          TakePicture(robot, c, &a);
+          break;
         }
-        const double x = (best->x + best->width / 2.0) / frame.cols * 2.0 - 1.0;
+        const double x = (r.x + r.width / 2.0) / frame.cols * 2.0 - 1.0;
         cmd = {c.approach_mps, -c.track_gain_radps * x};
       }
     }

@@ -1,5 +1,5 @@
-sv_add_library(shapes SOURCES shape_runs.cc
+sv_add_library(shapes SOURCES shape_runs.cc cascade_samples.cc
   PUBLIC_DEPS sonarvision::sim sonarvision::recognition sonarvision::nn sonarvision::core
               nlohmann_json::nlohmann_json
-  PRIVATE_DEPS Threads::Threads)
+  PRIVATE_DEPS Threads::Threads opencv_imgproc)
 sv_add_test(shapes shape_runs)
