@@ -29,5 +29,6 @@ sv_target_defaults(nav_bench)
 
 add_executable(vision_shape_bench vision_shape_bench.cc)
 target_link_libraries(vision_shape_bench PRIVATE sonarvision::vision sonarvision::core
-                      benchmark::benchmark opencv_core opencv_imgproc)
+                      benchmark::benchmark opencv_core opencv_imgproc opencv_objdetect)
+target_compile_definitions(vision_shape_bench PRIVATE SV_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 sv_target_defaults(vision_shape_bench)

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+#include <string>
 #include <vector>
 
 #include "sonarvision/core/rng.h"
@@ -136,6 +138,32 @@ void BM_ShapeStage_Resize(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ShapeStage_Resize)->Unit(benchmark::kMicrosecond);
+
+// The Rc detector through OpenCV's CascadeClassifier on a 320x240 frame (grey, equalised,
+// scale factor 1.1, minNeighbors 3), the shipped cascade.
+void BM_Cascade_Detect(benchmark::State& state) {
+  cv::CascadeClassifier det;
+  if (!det.load(std::string(SV_DATA_DIR) + "/cascades/shapes.xml")) {
+    state.SkipWithError("no data/cascades/shapes.xml");
+    return;
+  }
+  std::vector<cv::Mat> grays;
+  for (const cv::Mat& f : Frames()) {
+    cv::Mat g;
+    cv::cvtColor(f, g, cv::COLOR_BGR2GRAY);
+    cv::equalizeHist(g, g);
+    grays.push_back(g);
+  }
+  std::size_t i = 0, n = 0;
+  std::vector<cv::Rect> hits;
+  for (auto _ : state) {
+    det.detectMultiScale(grays[i++ % 32], hits, 1.1, 3);
+    n += hits.size();
+  }
+  benchmark::DoNotOptimize(n);
+  state.counters["frames_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Cascade_Detect)->Unit(benchmark::kMicrosecond);
 
 // Both pipelines over the same 32 frames, alternating, with the ratio as a counter.
 void BM_Shape_Speedup(benchmark::State& state) {

@@ -418,3 +418,42 @@ TEST(Cli, ShapesScenariosDatasetsAndTables) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, CascadeSamplesTrainDetectEvalAndRc) {
+  const fs::path d = TempDir("cascade");
+  const Result s = RunCli(
+      "cascade samples --per-class 30 --negatives 30 --seed 3 --width 16 --height 12 --out " +
+      (d / "samples").string());
+  ASSERT_EQ(s.code, 0) << s.out;
+  EXPECT_NE(s.out.find("wrote 120 positives"), std::string::npos) << s.out;
+  const Result t = RunCli("cascade train --pos " + (d / "samples" / "pos").string() + " --neg " +
+                          (d / "samples" / "neg").string() +
+                          " --stages 3 --width 16 --height 12 --out " + (d / "c.xml").string());
+  ASSERT_EQ(t.code, 0) << t.out;
+  EXPECT_NE(t.out.find("stage  1:"), std::string::npos) << t.out;
+  ASSERT_EQ(
+      RunCli("sim render --world shapes:3 --pose 1.5,1.5,0 --out " + (d / "f.png").string()).code,
+      0);
+  const Result det = RunCli("cascade detect --cascade " + (d / "c.xml").string() + " " +
+                            (d / "f.png").string() + " --json --annotate " + (d / "ann").string());
+  ASSERT_EQ(det.code, 0) << det.out;
+  EXPECT_TRUE(nlohmann::json::parse(det.out).contains("detections"));
+  const Result ev = RunCli("cascade eval --cascade " + (d / "c.xml").string() +
+                           " --scenes 5 --json --out " + (d / "eval").string());
+  ASSERT_EQ(ev.code, 0) << ev.out;
+  EXPECT_EQ(nlohmann::json::parse(ev.out)["curve"].size(), 11u);
+  // A positive of the wrong size is one clear line naming the file.
+  const Result bad = RunCli("cascade train --pos " + (d / "samples" / "neg").string() + " --neg " +
+                            (d / "samples" / "neg").string() + " --out " + (d / "x.xml").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("0000.png: 320x240, expected 32x24"), std::string::npos) << bad.out;
+  // Rc with the shipped cascade.
+  const Result rc =
+      RunCli("shapes scenario rc --runs 2 --seed 1 --json --out " + (d / "rc").string());
+  ASSERT_EQ(rc.code, 0) << rc.out;
+  EXPECT_EQ(nlohmann::json::parse(rc.out)["runs"], 2);
+}
+
+}  // namespace

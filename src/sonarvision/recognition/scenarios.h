@@ -54,7 +54,7 @@ struct ScenarioConfig {
   ShapePipelineConfig pipeline;
   double track_gain_radps = 1.2;  ///< turn per unit of horizontal image offset (-1..1)
   int min_contrast = 40;          ///< grey levels between the clusters for a tracked blob
-  int rc_min_detections = 20;     ///< "more than 5 positive patterns ... simultaneously"
+  int rc_min_detections = 60;     ///< raw hits on the tracked object (see docs/recognition.md)
   double rc_scale_factor = 1.1;
   void Validate() const;
 };

@@ -24,7 +24,7 @@ ShapeRunResult RunShapeScenario(const ShapeRunConfig& cfg) {
   r.collisions = nxt.collisions();
   r.trajectory = nxt.trajectory();
   if (r.acquisition.acquired) {
-    r.object = nxt.ObjectAhead(0.6);
+    r.object = nxt.ObjectAhead(3.0);
     if (r.object >= 0) {
       r.object_found = true;
       r.truth = arena.objects[static_cast<std::size_t>(r.object)].shape;

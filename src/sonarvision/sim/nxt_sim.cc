@@ -362,8 +362,19 @@ CameraFrame NxtSim::Grab() {
 int NxtSim::ObjectAhead(double max_m) const {
   const Vec2 o = pose_.Transform(config_.sensor_position_m);
   const Vec2 dir = UnitFromAngle(pose_.heading_rad + actual_.pan.radians());
+  // Nothing beyond the nearest wall along the axis counts.
+  double wall_m = max_m;
+  for (const Wall& w : world_.walls) {
+    if (w.box >= 0) continue;
+    const Vec2 e = w.segment.b - w.segment.a;
+    const double den = dir.x * e.y - dir.y * e.x;
+    if (std::abs(den) < 1e-12) continue;
+    const Vec2 q = w.segment.a - o;
+    const double t = (q.x * e.y - q.y * e.x) / den, u = (q.x * dir.y - q.y * dir.x) / den;
+    if (t > 0 && u >= 0 && u <= 1) wall_m = std::min(wall_m, t);
+  }
   int best = -1;
-  double best_d = max_m;
+  double best_d = wall_m;
   for (std::size_t k = 0; k < world_.boxes.size(); ++k) {
     const BoxTester bt(world_.boxes[k].Footprint());
     double d;

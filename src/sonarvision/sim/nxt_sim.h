@@ -102,8 +102,8 @@ class NxtSim final : public NxtInterface {
   std::optional<Hit3> Cast(Vec3 origin, Vec3 dir, double max_m) const;
   /// Where the sensor is and where it points, in the world, for the true mount angles.
   Vec3 SensorOrigin() const;
-  /// Index of the object whose footprint is nearest to the sensor's axis point at `range_m`
-  /// (the object a reading most likely came from), or -1.
+  /// Index of the nearest object on the sensor's axis (or within 20 deg of it) and nearer than
+  /// max_m and than the nearest wall on the axis: the object the robot is facing; -1 if none.
   int ObjectAhead(double max_m) const;
 
  private:

@@ -124,6 +124,20 @@ std::string ShapeArenaYaml(const ShapeArena& a) {
   return y.str();
 }
 
+std::string OneObjectArenaYaml(const std::string& shape, double heading_deg) {
+  std::string y =
+      "size: [3, 3]\nfloor_color: \"#e0e0d8\"\nwalls:\n"
+      "  - {from: [0, 0], to: [3, 0], height: 0.35, color: white}\n"
+      "  - {from: [3, 0], to: [3, 3], height: 0.35, color: white}\n"
+      "  - {from: [3, 3], to: [0, 3], height: 0.35, color: white}\n"
+      "  - {from: [0, 3], to: [0, 0], height: 0.35, color: white}\n";
+  if (!shape.empty()) {
+    y += "boxes:\n  - {center: [1.5, 1.5], size: [0.16, 0.16], height: 0.18, shape: " + shape +
+         ", heading_deg: " + F(heading_deg) + ", color: \"#303070\"}\n";
+  }
+  return y;
+}
+
 std::optional<ShapeArena> ShapeArenaForSpec(const std::string& spec) {
   if (spec.rfind("shapes:", 0) != 0) return std::nullopt;
   return MakeShapeArena(WorldSpecSeed(spec, "shapes:"));

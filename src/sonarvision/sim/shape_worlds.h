@@ -37,6 +37,10 @@ struct ShapeArena {
 /// starts at least 0.5 m from every object and 0.3 m from the walls.
 ShapeArena MakeShapeArena(std::uint64_t seed);
 std::string ShapeArenaYaml(const ShapeArena& arena);
+/// A bare 3 m arena (white walls 0.35 m high, a light floor) with one object at (1.5, 1.5):
+/// `shape` "box", "pyramid" or "prism", 0.16 m across, 0.18 m tall, turned by heading_deg;
+/// an empty `shape` leaves the arena empty. For tests and first experiments.
+std::string OneObjectArenaYaml(const std::string& shape, double heading_deg);
 /// The arena for a "shapes:SEED" spec, or nullopt for any other spec.
 std::optional<ShapeArena> ShapeArenaForSpec(const std::string& spec);
 

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cfloat>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -363,6 +364,15 @@ void DilateRow(const std::uint64_t* in, std::uint64_t* out, int words, int radiu
   if (tail != 0) out[words - 1] &= (std::uint64_t{1} << tail) - 1;
 }
 
+// std::popcount, with the POPCNT instruction where the CPU has it (the baseline x86-64 build
+// otherwise calls a library routine).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("popcnt", "default")))
+#endif
+int PopCount(std::uint64_t v) {
+  return std::popcount(v);
+}
+
 // True when lut[v] is 0 below `at` and 1 from it (up) or the reverse (down), including the
 // constant cases (at = 0 or 256).
 bool IsStep(const std::array<unsigned char, 256>& lut, int* at, bool* up) {
@@ -423,15 +433,23 @@ ShapeStages FastShapePipeline::RunImpl(const cv::Mat& bgr, bool keep_images) con
   // 1. Gray (cv::cvtColor's SIMD code is exact and fast), then its histogram.
   cv::Mat gray;
   cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  // Eight pixels per 64-bit load, into four sub-histograms (fewer loads, no store-to-load
+  // stalls on runs of equal pixels).
   std::array<std::array<std::uint32_t, 256>, 4> sub{};
   for (int y = 0; y < h; ++y) {
     const unsigned char* q = gray.ptr<unsigned char>(y);
     int x = 0;
-    for (; x + 4 <= w; x += 4) {
-      ++sub[0][q[x]];
-      ++sub[1][q[x + 1]];
-      ++sub[2][q[x + 2]];
-      ++sub[3][q[x + 3]];
+    for (; x + 8 <= w; x += 8) {
+      std::uint64_t v;
+      std::memcpy(&v, q + x, 8);
+      ++sub[0][v & 0xff];
+      ++sub[1][(v >> 8) & 0xff];
+      ++sub[2][(v >> 16) & 0xff];
+      ++sub[3][(v >> 24) & 0xff];
+      ++sub[0][(v >> 32) & 0xff];
+      ++sub[1][(v >> 40) & 0xff];
+      ++sub[2][(v >> 48) & 0xff];
+      ++sub[3][v >> 56];
     }
     for (; x < w; ++x) ++sub[0][q[x]];
   }
@@ -539,7 +557,7 @@ ShapeStages FastShapePipeline::RunImpl(const cv::Mat& bgr, bool keep_images) con
           const int lo = std::max(x0 - wd * 64, 0), hi = std::min(x1 - wd * 64, 64);
           const std::uint64_t mask = (hi == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << hi) - 1) &
                                      ~((std::uint64_t{1} << lo) - 1);
-          count += std::popcount(row[wd] & mask);
+          count += PopCount(row[wd] & mask);
         }
       }
       s.cells.at<unsigned char>(cy, cx) = (255L * count + area / 2) / area > 127 ? 1 : 0;

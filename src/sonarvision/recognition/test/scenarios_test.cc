@@ -6,6 +6,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/sim/nxt_sim.h"
+#include "sonarvision/sim/shape_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -13,15 +14,7 @@ namespace {
 
 // One object straight ahead of the robot in an otherwise empty arena.
 World Ahead(const std::string& shape) {
-  return ParseWorldYaml(
-      "size: [3, 3]\nfloor_color: \"#e0e0d8\"\nwalls:\n"
-      "  - {from: [0, 0], to: [3, 0], height: 0.35, color: white}\n"
-      "  - {from: [3, 0], to: [3, 3], height: 0.35, color: white}\n"
-      "  - {from: [3, 3], to: [0, 3], height: 0.35, color: white}\n"
-      "  - {from: [0, 3], to: [0, 0], height: 0.35, color: white}\n"
-      "boxes:\n  - {center: [1.5, 1.5], size: [0.16, 0.16], height: 0.18, shape: " +
-          shape + ", heading_deg: 10, color: \"#303070\"}\n",
-      "test.yaml", ".");
+  return ParseWorldYaml(OneObjectArenaYaml(shape, 10), "test.yaml", ".");
 }
 
 ScenarioConfig Straight() {
@@ -66,13 +59,7 @@ TEST(Scenarios, RuStopsAtAWallWithoutTouchingIt) {
   // The paper's footnote: in Ru the sonar alone cannot always tell an object from the
   // background. A wall met head on stops the robot at 20 cm like an object; its scan loses the
   // echo where the beam turns specular, so it looks like a wide object.
-  const World empty = ParseWorldYaml(
-      "size: [3, 3]\nwalls:\n"
-      "  - {from: [0, 0], to: [3, 0], height: 0.35, color: white}\n"
-      "  - {from: [3, 0], to: [3, 3], height: 0.35, color: white}\n"
-      "  - {from: [3, 3], to: [0, 3], height: 0.35, color: white}\n"
-      "  - {from: [0, 3], to: [0, 0], height: 0.35, color: white}\n",
-      "empty.yaml", ".");
+  const World empty = ParseWorldYaml(OneObjectArenaYaml("", 0), "empty.yaml", ".");
   NxtSim nxt(empty, {1.5, 1.5, 0.0}, NxtSimConfig{}, 1);
   Rng rng(3);
   const Acquisition a = RunScenario(Scenario::kRu, nxt, Straight(), rng);

@@ -15,15 +15,7 @@ namespace {
 
 // A 3 m arena with one object of `shape` at (1.5, 1.5), 0.16 m across, 0.18 m tall.
 World OneObject(const std::string& shape, double heading_deg = 0) {
-  return ParseWorldYaml(
-      "size: [3, 3]\nfloor_color: \"#e0e0d8\"\nwalls:\n"
-      "  - {from: [0, 0], to: [3, 0], height: 0.35, color: white}\n"
-      "  - {from: [3, 0], to: [3, 3], height: 0.35, color: white}\n"
-      "  - {from: [3, 3], to: [0, 3], height: 0.35, color: white}\n"
-      "  - {from: [0, 3], to: [0, 0], height: 0.35, color: white}\n"
-      "boxes:\n  - {center: [1.5, 1.5], size: [0.16, 0.16], height: 0.18, shape: " +
-          shape + ", heading_deg: " + std::to_string(heading_deg) + ", color: \"#303070\"}\n",
-      "test.yaml", ".");
+  return ParseWorldYaml(OneObjectArenaYaml(shape, heading_deg), "test.yaml", ".");
 }
 
 NxtSimConfig Ideal() {
