@@ -143,7 +143,7 @@ void AddCascadeCommands(CLI::App& app, Action* action) {
   });
 
   struct TrainArgs {
-    std::string pos, neg, out = "cascade.xml";
+    std::string pos, neg, out = "cascade.xml", boost = "GAB", mode = "BASIC";
     bool resume = false;
     CascadeTrainConfig cfg;
   };
@@ -161,6 +161,10 @@ void AddCascadeCommands(CLI::App& app, Action* action) {
   train->add_option("--max-weak-count", ta->cfg.max_weak_count, "Stumps per stage at most")
       ->capture_default_str();
   train->add_option("--threads", ta->cfg.threads, "Threads")->capture_default_str();
+  train->add_option("--mode", ta->mode, "BASIC (upright features) or ALL (also the 45-degree ones)")
+      ->capture_default_str();
+  train->add_option("--boost", ta->boost, "GAB (Gentle), RAB (Real) or DAB (Discrete AdaBoost)")
+      ->capture_default_str();
   train
       ->add_option("--neg-step", ta->cfg.negative_step,
                    "Negative windows this fraction of the window apart")
@@ -176,6 +180,18 @@ void AddCascadeCommands(CLI::App& app, Action* action) {
   train->add_flag("--resume", ta->resume, "Keep the stages already in --out and go on");
   train->callback([=] {
     *action = [=] {
+      if (ta->boost == "GAB") {
+        ta->cfg.boost = BoostType::kGentle;
+      } else if (ta->boost == "RAB") {
+        ta->cfg.boost = BoostType::kReal;
+      } else if (ta->boost == "DAB") {
+        ta->cfg.boost = BoostType::kDiscrete;
+      } else {
+        throw InputError("--boost: must be GAB, RAB or DAB, not '" + ta->boost + "'");
+      }
+      if (ta->mode != "BASIC" && ta->mode != "ALL")
+        throw InputError("--mode: must be BASIC or ALL, not '" + ta->mode + "'");
+      ta->cfg.extended = ta->mode == "ALL";
       std::vector<cv::Mat> pos, neg;
       for (const fs::path& p : PngsIn(ta->pos)) {
         cv::Mat g = ReadGray(p);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -16,6 +17,35 @@
 #include "sonarvision/core/rng.h"
 
 namespace sv {
+
+std::vector<HaarFeature> TiltedHaarFeatures(int W, int H) {
+  std::vector<HaarFeature> out;
+  auto add = [&](std::initializer_list<HaarRect> rs) {
+    HaarFeature f;
+    f.count = 0;
+    f.tilted = true;
+    for (const HaarRect& r : rs) {
+      // The four corners the detector reads: (x, y), (x - h, y + h), (x + w, y + w) and
+      // (x + w - h, y + w + h) must lie in the window's tilted integral image.
+      if (r.x - r.h < 0 || r.x + r.w > W || r.y + r.w + r.h > H) return;
+      f.rects[static_cast<std::size_t>(f.count++)] = r;
+    }
+    out.push_back(f);
+  };
+  for (int x = 0; x < W; ++x) {
+    for (int y = 0; y < H; ++y) {
+      for (int dx = 1; dx <= W; ++dx) {
+        for (int dy = 1; dy <= H; ++dy) {
+          add({{x, y, dx * 2, dy, -1.f}, {x, y, dx, dy, 2.f}});
+          add({{x, y, dx, dy * 2, -1.f}, {x, y, dx, dy, 2.f}});
+          add({{x, y, dx * 3, dy, -1.f}, {x + dx, y + dx, dx, dy, 3.f}});
+          add({{x, y, dx, dy * 3, -1.f}, {x - dy, y + dy, dx, dy, 3.f}});
+        }
+      }
+    }
+  }
+  return out;
+}
 
 std::vector<HaarFeature> BasicHaarFeatures(int W, int H) {
   std::vector<HaarFeature> out;
@@ -46,6 +76,18 @@ std::vector<HaarFeature> BasicHaarFeatures(int W, int H) {
   return out;
 }
 
+const char* ToString(BoostType b) {
+  switch (b) {
+    case BoostType::kGentle:
+      return "GAB";
+    case BoostType::kReal:
+      return "RAB";
+    case BoostType::kDiscrete:
+      return "DAB";
+  }
+  return "?";
+}
+
 void CascadeTrainConfig::Validate() const {
   auto bad = [](const std::string& f, const std::string& rule) {
     throw InputError("cascade: " + f + ": " + rule);
@@ -73,10 +115,17 @@ struct IntegralView {
   const int* sum = nullptr;
   int stride = 0;  // ints per row
   int x0 = 0, y0 = 0;
+  const int* tilted = nullptr;  // the tilted integral, same layout
   int Rect(int x, int y, int w, int h) const {
     const int* p = sum + static_cast<std::ptrdiff_t>(y0 + y) * stride + (x0 + x);
     const int* q = p + static_cast<std::ptrdiff_t>(h) * stride;
     return p[0] - p[w] - q[0] + q[w];
+  }
+  int TiltedRect(int x, int y, int w, int h) const {
+    auto at = [&](int xx, int yy) {
+      return tilted[static_cast<std::ptrdiff_t>(y0 + yy) * stride + (x0 + xx)];
+    };
+    return at(x, y) - at(x - h, y + h) - at(x + w, y + w) + at(x + w - h, y + w + h);
   }
 };
 
@@ -84,7 +133,8 @@ float FeatureValue(const HaarFeature& f, const IntegralView& v, float inv_nf) {
   float s = 0.f;
   for (int k = 0; k < f.count; ++k) {
     const HaarRect& r = f.rects[static_cast<std::size_t>(k)];
-    s += r.weight * static_cast<float>(v.Rect(r.x, r.y, r.w, r.h));
+    const int sum = f.tilted ? v.TiltedRect(r.x, r.y, r.w, r.h) : v.Rect(r.x, r.y, r.w, r.h);
+    s += r.weight * static_cast<float>(sum);
   }
   return s * inv_nf;
 }
@@ -119,19 +169,32 @@ struct Stage {
 
 // A training sample: its own integral image and norm factor.
 struct Sample {
-  std::vector<int> sum;  // (W + 1) x (H + 1)
+  std::vector<int> sum, tilted;  // (W + 1) x (H + 1) each
   float inv_nf = 1.f;
+  IntegralView View(int W) const { return {sum.data(), W + 1, 0, 0, tilted.data()}; }
 };
 
 Sample MakeSample(const cv::Mat& win, int W, int H) {
-  cv::Mat s, sq;
-  cv::integral(win, s, sq, CV_32S, CV_64F);
+  cv::Mat s, sq, t;
+  cv::integral(win, s, sq, t, CV_32S, CV_64F);
   Sample out;
   out.sum.assign(s.ptr<int>(), s.ptr<int>() + s.total());
+  out.tilted.assign(t.ptr<int>(), t.ptr<int>() + t.total());
   const IntegralView v{out.sum.data(), W + 1, 0, 0};
   NormFactor(v, sq.ptr<double>(), W + 1, W, H, &out.inv_nf);
   return out;
 }
+
+}  // namespace
+
+float HaarFeatureValue(const HaarFeature& f, const cv::Mat& window) {
+  if (window.type() != CV_8UC1 || window.cols < 4 || window.rows < 4)
+    throw InputError("HaarFeatureValue: need an 8-bit grey window");
+  const Sample s = MakeSample(window, window.cols, window.rows);
+  return FeatureValue(f, s.View(window.cols), s.inv_nf);
+}
+
+namespace {
 
 template <typename F>
 void ParallelFor(int n, int threads, F&& f) {
@@ -163,7 +226,7 @@ struct CascadeTrainer::Impl {
   int cur_scale = 0, cur_x = 0, cur_y = 0;
   std::uint64_t windows_tried = 0;
   // The current image at the current scale.
-  cv::Mat cur_sum, cur_sq;
+  cv::Mat cur_img, cur_sum, cur_sq, cur_tilted;
   bool cur_valid = false;
 
   bool Accepts(const IntegralView& v, float inv_nf) const {
@@ -178,9 +241,7 @@ struct CascadeTrainer::Impl {
     }
     return true;
   }
-  bool Accepts(const Sample& s) const {
-    return Accepts({s.sum.data(), cfg.width + 1, 0, 0}, s.inv_nf);
-  }
+  bool Accepts(const Sample& s) const { return Accepts(s.View(cfg.width), s.inv_nf); }
 
   // Loads the cursor's image at its scale; false when the scale is past the last.
   bool LoadScale() {
@@ -195,7 +256,8 @@ struct CascadeTrainer::Impl {
     } else {
       cv::resize(img, scaled, {w, h}, 0, 0, cv::INTER_AREA);
     }
-    cv::integral(scaled, cur_sum, cur_sq, CV_32S, CV_64F);
+    cur_img = scaled;
+    cv::integral(scaled, cur_sum, cur_sq, cur_tilted, CV_32S, CV_64F);
     cur_valid = true;
     return true;
   }
@@ -219,7 +281,8 @@ struct CascadeTrainer::Impl {
       const int step_y = std::max(1, static_cast<int>(std::lround(H * cfg.negative_step)));
       while (cur_y + H <= ih) {
         while (cur_x + W <= iw) {
-          const IntegralView v{cur_sum.ptr<int>(), cur_sum.cols, cur_x, cur_y};
+          const IntegralView v{cur_sum.ptr<int>(), cur_sum.cols, cur_x, cur_y,
+                               cur_tilted.ptr<int>()};
           float inv_nf;
           const bool evaluated = NormFactor(v, cur_sq.ptr<double>(), cur_sq.cols, W, H, &inv_nf);
           const int x = cur_x, y = cur_y;
@@ -227,15 +290,7 @@ struct CascadeTrainer::Impl {
           if (!evaluated) continue;  // the detector skips flat windows
           ++windows_tried;
           if (!Accepts(v, inv_nf)) continue;
-          out->sum.resize(static_cast<std::size_t>((W + 1) * (H + 1)));
-          for (int yy = 0; yy <= H; ++yy) {
-            const int* row = cur_sum.ptr<int>(y + yy);
-            const int* top = cur_sum.ptr<int>(y);
-            for (int xx = 0; xx <= W; ++xx) {
-              out->sum[static_cast<std::size_t>(yy * (W + 1) + xx)] =
-                  row[x + xx] - row[x] - top[x + xx] + top[x];
-            }
-          }
+          *out = MakeSample(cur_img(cv::Rect(x, y, W, H)), W, H);
           out->inv_nf = inv_nf;
           return true;
         }
@@ -297,8 +352,8 @@ struct CascadeTrainer::Impl {
       float mn = std::numeric_limits<float>::infinity(), mx = -mn;
       for (int i = 0; i < n; ++i) {
         const Sample& sm = sample(i);
-        const float x = FeatureValue(features[static_cast<std::size_t>(f)],
-                                     {sm.sum.data(), cfg.width + 1, 0, 0}, sm.inv_nf);
+        const float x =
+            FeatureValue(features[static_cast<std::size_t>(f)], sm.View(cfg.width), sm.inv_nf);
         v[static_cast<std::size_t>(i)] = x;
         mn = std::min(mn, x);
         mx = std::max(mx, x);
@@ -336,7 +391,7 @@ struct CascadeTrainer::Impl {
             w[static_cast<std::size_t>(i)] * y[static_cast<std::size_t>(i)];
       // The best split of every feature (Gentle AdaBoost: the stump whose leaf means reduce
       // the weighted squared error most).
-      std::vector<double> best_score(F, -1.0);
+      std::vector<double> best_score(F, -std::numeric_limits<double>::infinity());
       std::vector<int> best_bin(F, 0);
       ParallelFor(static_cast<int>(F), cfg.threads, [&](int f) {
         std::array<double, 256> hw{}, hs{};
@@ -351,14 +406,23 @@ struct CascadeTrainer::Impl {
           tw += hw[static_cast<std::size_t>(k)];
           ts += hs[static_cast<std::size_t>(k)];
         }
-        double lw = 0, ls = 0, bs = -1.0;
+        double lw = 0, ls = 0, bs = -std::numeric_limits<double>::infinity();
         int bb = 0;
         for (int k = 1; k < 256; ++k) {
           lw += hw[static_cast<std::size_t>(k - 1)];
           ls += hs[static_cast<std::size_t>(k - 1)];
           const double rw = tw - lw, rs = ts - ls;
           if (lw <= 0 || rw <= 0) continue;
-          const double sc = ls * ls / lw + rs * rs / rw;
+          double sc;
+          if (cfg.boost == BoostType::kGentle) {
+            sc = ls * ls / lw + rs * rs / rw;  // the squared error removed
+          } else {
+            // Each leaf's positive and negative weight.
+            const double lp = std::max(0.0, (lw + ls) / 2), ln = std::max(0.0, (lw - ls) / 2);
+            const double rp = std::max(0.0, (rw + rs) / 2), rn = std::max(0.0, (rw - rs) / 2);
+            sc = cfg.boost == BoostType::kReal ? -2.0 * (std::sqrt(lp * ln) + std::sqrt(rp * rn))
+                                               : -(std::min(lp, ln) + std::min(rp, rn));
+          }
           if (sc > bs) {
             bs = sc;
             bb = k;
@@ -371,7 +435,7 @@ struct CascadeTrainer::Impl {
       for (std::size_t f = 1; f < F; ++f) {
         if (best_score[f] > best_score[bf]) bf = f;
       }
-      if (best_score[bf] < 0) break;  // nothing separates anything
+      if (!std::isfinite(best_score[bf])) break;  // nothing separates anything
       Stump t;
       t.feature = static_cast<int>(bf);
       t.threshold = lo[bf] + step[bf] * static_cast<float>(best_bin[bf]);
@@ -379,7 +443,7 @@ struct CascadeTrainer::Impl {
       double lw = 0, ls = 0, rw = 0, rs = 0;
       for (int i = 0; i < n; ++i) {
         const Sample& sm = sample(i);
-        const float x = FeatureValue(features[bf], {sm.sum.data(), cfg.width + 1, 0, 0}, sm.inv_nf);
+        const float x = FeatureValue(features[bf], sm.View(cfg.width), sm.inv_nf);
         exact[static_cast<std::size_t>(i)] = x;
         if (x < t.threshold) {
           lw += w[static_cast<std::size_t>(i)];
@@ -389,8 +453,24 @@ struct CascadeTrainer::Impl {
           rs += wy[static_cast<std::size_t>(i)];
         }
       }
-      t.left = static_cast<float>(lw > 0 ? ls / lw : 0.0);
-      t.right = static_cast<float>(rw > 0 ? rs / rw : 0.0);
+      if (cfg.boost == BoostType::kGentle) {
+        t.left = static_cast<float>(lw > 0 ? ls / lw : 0.0);
+        t.right = static_cast<float>(rw > 0 ? rs / rw : 0.0);
+      } else {
+        const double lp = std::max(0.0, (lw + ls) / 2), ln = std::max(0.0, (lw - ls) / 2);
+        const double rp = std::max(0.0, (rw + rs) / 2), rn = std::max(0.0, (rw - rs) / 2);
+        const double eps = 1e-10;
+        if (cfg.boost == BoostType::kReal) {
+          t.left = static_cast<float>(0.5 * std::log((lp + eps) / (ln + eps)));
+          t.right = static_cast<float>(0.5 * std::log((rp + eps) / (rn + eps)));
+        } else {
+          const double err =
+              std::clamp((std::min(lp, ln) + std::min(rp, rn)) / (lw + rw), eps, 1 - eps);
+          const double alpha = 0.5 * std::log((1 - err) / err);
+          t.left = static_cast<float>(lp >= ln ? alpha : -alpha);
+          t.right = static_cast<float>(rp >= rn ? alpha : -alpha);
+        }
+      }
       stage.stumps.push_back(t);
       double total = 0;
       for (int i = 0; i < n; ++i) {
@@ -450,8 +530,7 @@ struct CascadeTrainer::Impl {
        << cfg.max_weak_count << "}";
     fs << "featureParams"
        << "{"
-       << "maxCatCount" << 0 << "featSize" << 1 << "mode"
-       << "BASIC"
+       << "maxCatCount" << 0 << "featSize" << 1 << "mode" << (cfg.extended ? "ALL" : "BASIC")
        << "}";
     fs << "stageNum" << static_cast<int>(stages.size());
     fs << "stages"
@@ -505,6 +584,7 @@ struct CascadeTrainer::Impl {
     for (const cv::FileNode& fn : root["features"]) {
       HaarFeature hf;
       hf.count = 0;
+      hf.tilted = !fn["tilted"].empty() && static_cast<int>(fn["tilted"]) != 0;
       for (const cv::FileNode& r : fn["rects"]) {
         std::vector<float> v;
         r >> v;
@@ -515,7 +595,7 @@ struct CascadeTrainer::Impl {
       int found = -1;
       for (std::size_t i = 0; i < features.size() && found < 0; ++i) {
         const HaarFeature& g = features[i];
-        if (g.count != hf.count) continue;
+        if (g.count != hf.count || g.tilted != hf.tilted) continue;
         bool same = true;
         for (int k = 0; k < g.count; ++k) {
           const HaarRect &a = g.rects[static_cast<std::size_t>(k)],
@@ -555,6 +635,10 @@ CascadeTrainer::CascadeTrainer(CascadeTrainConfig config, std::vector<cv::Mat> p
   config.Validate();
   impl_->cfg = config;
   impl_->features = BasicHaarFeatures(config.width, config.height);
+  if (config.extended) {
+    const auto t = TiltedHaarFeatures(config.width, config.height);
+    impl_->features.insert(impl_->features.end(), t.begin(), t.end());
+  }
   if (positives.empty()) throw InputError("cascade: no positive samples");
   if (negatives.empty()) throw InputError("cascade: no negative images");
   for (std::size_t i = 0; i < positives.size(); ++i) {

@@ -10,8 +10,9 @@
 //      wrongly accepts ("bootstrapping"), as many as there are positives; when the windows
 //      accepted become rarer than max_false_alarm^stages the required false-alarm rate is
 //      reached and training stops early;
-//   3. Gentle AdaBoost over decision stumps on Haar-like features (the basic upright set; the
-//      45-degree set is not implemented), each feature's values normalised by the window's
+//   3. Gentle (default), Real or Discrete AdaBoost over decision stumps on Haar-like features (the
+//   basic upright set; the
+//      45-degree set as an option), each feature's values normalised by the window's
 //      standard deviation as the detector does; weight trimming; after each stump the stage
 //      threshold keeps min_hit_rate of the positives; the stage ends when its false-alarm rate
 //      is at most max_false_alarm or it has max_weak_count stumps.
@@ -43,13 +44,29 @@ struct HaarRect {
 struct HaarFeature {
   std::array<HaarRect, 3> rects{};
   int count = 2;
+  /// Rectangles turned by 45 degrees (OpenCV's tilted features): a rect (x, y, w, h) runs w
+  /// pixels down-right and h pixels down-left from (x, y), summed through the tilted integral
+  /// image.
+  bool tilted = false;
 };
 /// The basic upright Haar-like features of a w x h window, as traincascade's BASIC mode
 /// enumerates them (two- and three-rectangle edges and lines, the four-rectangle diagonal).
 std::vector<HaarFeature> BasicHaarFeatures(int width, int height);
+/// The 45-degree two- and three-rectangle edges and lines whose corners lie in the window
+/// (the tilted half of traincascade's ALL mode).
+std::vector<HaarFeature> TiltedHaarFeatures(int width, int height);
+/// A feature's value on a width x height grey window, normalised as the detector does.
+float HaarFeatureValue(const HaarFeature& f, const cv::Mat& window);
+
+/// The boosting of each stage's stumps (traincascade's -bt): Gentle (leaves are the weighted
+/// mean label), Real (half the log-ratio of the weights), Discrete (+-alpha).
+enum class BoostType { kGentle, kReal, kDiscrete };
+const char* ToString(BoostType b);  ///< "GAB", "RAB", "DAB"
 
 struct CascadeTrainConfig {
   int width = 32, height = 24;
+  BoostType boost = BoostType::kGentle;
+  bool extended = false;  ///< also the 45-degree features
   int stages = 20;
   double min_hit_rate = 0.995;
   double max_false_alarm = 0.5;

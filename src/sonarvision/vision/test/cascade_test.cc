@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
@@ -132,6 +133,42 @@ TEST(Cascade, OpenCvLoadsOurCascadeAndFindsHeldOutShapes) {
   EXPECT_LE(false_pos, scenes) << false_pos << " false positives in " << 2 * scenes << " images";
 }
 
+TEST(Cascade, RealAndDiscreteAdaBoostTrainLoadableCascades) {
+  const int W = 16, H = 12;
+  const Data d = MakeData(W, H);
+  const fs::path dir = fs::temp_directory_path() / "sv_cascade_boost";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (BoostType b : {BoostType::kReal, BoostType::kDiscrete}) {
+    SCOPED_TRACE(ToString(b));
+    CascadeTrainConfig c;
+    c.width = W;
+    c.height = H;
+    c.stages = 4;
+    c.boost = b;
+    const fs::path out = dir / (std::string(ToString(b)) + ".xml");
+    int stages = 0;
+    CascadeTrainer(c, d.pos, d.neg).Train(out, false, [&](const StageReport& r) {
+      ++stages;
+      EXPECT_GE(r.hit_rate, 0.995);
+      EXPECT_LE(r.false_alarm, 0.5);
+    });
+    EXPECT_GE(stages, 2);
+    cv::CascadeClassifier det;
+    ASSERT_TRUE(det.load(out.string()));
+    // It still accepts most training positives, as the stage thresholds promised.
+    int kept = 0;
+    for (const cv::Mat& p : d.pos) {
+      cv::Mat big;
+      cv::copyMakeBorder(p, big, 4, 4, 4, 4, cv::BORDER_REPLICATE);
+      std::vector<cv::Rect> hits;
+      det.detectMultiScale(big, hits, 1.1, 0, 0, {W, H}, {W + 2, H + 2});
+      kept += !hits.empty();
+    }
+    EXPECT_GT(kept, static_cast<int>(d.pos.size()) * 9 / 10);
+  }
+}
+
 TEST(Cascade, ResumingGivesTheSameCascade) {
   const int W = 16, H = 12;
   const Data d = MakeData(W, H);
@@ -153,6 +190,98 @@ TEST(Cascade, ResumingGivesTheSameCascade) {
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   EXPECT_EQ(slurp(dir / "full.xml"), slurp(dir / "part.xml"));
+}
+
+// A one-stump cascade on feature `f` with threshold `thr`: a window passes iff value >= thr.
+std::string OneStumpXml(int W, int H, const HaarFeature& f, float thr) {
+  cv::FileStorage fs(".xml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs << "cascade"
+     << "{"
+     << "stageType"
+     << "BOOST"
+     << "featureType"
+     << "HAAR"
+     << "height" << H << "width" << W << "stageParams"
+     << "{"
+     << "maxWeakCount" << 1 << "}"
+     << "featureParams"
+     << "{"
+     << "maxCatCount" << 0 << "featSize" << 1 << "}"
+     << "stageNum" << 1 << "stages"
+     << "["
+     << "{"
+     << "maxWeakCount" << 1 << "stageThreshold" << 0.0 << "weakClassifiers"
+     << "["
+     << "{"
+     << "internalNodes"
+     << "[:" << 0 << -1 << 0 << thr << "]"
+     << "leafValues"
+     << "[:" << -1.0 << 1.0 << "]"
+     << "}"
+     << "]"
+     << "}"
+     << "]"
+     << "features"
+     << "["
+     << "{"
+     << "rects"
+     << "[";
+  for (int k = 0; k < f.count; ++k) {
+    const HaarRect& r = f.rects[static_cast<std::size_t>(k)];
+    fs << "[:" << r.x << r.y << r.w << r.h << r.weight << "]";
+  }
+  fs << "]"
+     << "tilted" << (f.tilted ? 1 : 0) << "}"
+     << "]"
+     << "}";
+  return fs.releaseAndGetString();
+}
+
+TEST(Cascade, FeatureValuesAgreeWithOpenCvsDetectorUprightAndTilted) {
+  const int W = 20, H = 15;
+  const auto upright = BasicHaarFeatures(W, H);
+  const auto tilted = TiltedHaarFeatures(W, H);
+  ASSERT_GT(tilted.size(), 1000u);
+  Rng rng(5);
+  const fs::path xml = fs::temp_directory_path() / "sv_one_stump.xml";
+  int checks = 0;
+  for (int i = 0; i < 40; ++i) {
+    const cv::Mat win = Background(rng, W, H);
+    for (int k = 0; k < 4; ++k) {
+      const auto& set = k % 2 ? tilted : upright;
+      const HaarFeature& f = set[rng.UniformInt(set.size())];
+      const float v = HaarFeatureValue(f, win);
+      for (int side : {-1, 1}) {
+        const float thr = v + side * (1e-3f * std::abs(v) + 1e-4f);
+        std::ofstream(xml) << OneStumpXml(W, H, f, thr);
+        cv::CascadeClassifier det;
+        ASSERT_TRUE(det.load(xml.string()));
+        std::vector<cv::Rect> hits;
+        det.detectMultiScale(win, hits, 1.1, 0, 0, {W, H}, {W, H});
+        EXPECT_EQ(!hits.empty(), side < 0) << "tilted " << f.tilted << " value " << v;
+        ++checks;
+      }
+    }
+  }
+  EXPECT_EQ(checks, 320);
+}
+
+TEST(Cascade, ExtendedFeaturesTrainALoadableCascade) {
+  const int W = 16, H = 12;
+  const Data d = MakeData(W, H);
+  CascadeTrainConfig c;
+  c.width = W;
+  c.height = H;
+  c.stages = 3;
+  c.extended = true;
+  const fs::path out = fs::temp_directory_path() / "sv_cascade_all.xml";
+  const TrainSummary s = CascadeTrainer(c, d.pos, d.neg).Train(out, false);
+  EXPECT_GE(s.stages, 1);  // the 45-degree lines separate these shapes fast: early stop
+  cv::CascadeClassifier det;
+  EXPECT_TRUE(det.load(out.string()));
+  std::ifstream in(out);
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(text.find("<mode>ALL</mode>"), std::string::npos);
 }
 
 TEST(Cascade, BadInputsAreClearErrors) {
