@@ -23,10 +23,14 @@ echo "== fuzz build (clang, libFuzzer)"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DSONARVISION_FUZZ=ON -DSONARVISION_BUILD_TESTS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz
+cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz
 corpus=$(mktemp -d)
 ./build-fuzz/fuzz/world_parser_fuzz -max_total_time="${SV_FUZZ_SECONDS:-20}" -timeout=5 \
   -rss_limit_mb=2048 -print_final_stats=1 "$corpus" fuzz/corpus/world 2>&1 | tail -n 3
+rm -rf "$corpus"
+corpus=$(mktemp -d)
+./build-fuzz/fuzz/arcos_fuzz -max_total_time="${SV_ARCOS_FUZZ_SECONDS:-10}" -timeout=5 \
+  -rss_limit_mb=2048 -print_final_stats=1 "$corpus" 2>&1 | tail -n 3
 rm -rf "$corpus"
 
 echo "== unit tests under ASan + UBSan"

@@ -68,7 +68,7 @@ struct ScenarioArgs {
   std::string model;
   std::string cascade;
   int jobs = 2;
-  int pictures = 10;
+  int pictures = -1;
   bool json = false;
 };
 
@@ -345,8 +345,8 @@ void AddShapesCommands(CLI::App& app, Action* action) {
                  "shapes-image.json otherwise; none if absent)");
   sc->add_option("--cascade", sa->cascade, "Rc's detector (default: data/cascades/shapes.xml)");
   sc->add_option("--jobs", sa->jobs, "Runs in parallel")->capture_default_str();
-  sc->add_option("--pictures", sa->pictures, "Trajectory pictures of the first N runs")
-      ->capture_default_str();
+  sc->add_option("--pictures", sa->pictures,
+                 "Trajectory pictures of the first N runs (default: every run)");
   sc->add_flag("--json", sa->json, "Print the summary as JSON");
   sc->callback([=] {
     *action = [=] {
@@ -380,7 +380,8 @@ void AddShapesCommands(CLI::App& app, Action* action) {
       for (const auto& r : runs) per.push_back(ToJson(r));
       j["per_run"] = per;
       std::filesystem::create_directories(sa->out);
-      for (int i = 0; i < std::min<int>(sa->pictures, static_cast<int>(runs.size())); ++i) {
+      const int pictures = sa->pictures < 0 ? static_cast<int>(runs.size()) : sa->pictures;
+      for (int i = 0; i < std::min<int>(pictures, static_cast<int>(runs.size())); ++i) {
         WriteRunPicture(
             runs[static_cast<std::size_t>(i)],
             std::filesystem::path(sa->out) /

@@ -1,0 +1,228 @@
+#include "sonarvision/drivers/arcos.h"
+
+#include <algorithm>
+
+namespace sv {
+
+std::uint16_t ArcosChecksum(std::span<const std::uint8_t> body) {
+  std::uint32_t c = 0;
+  std::size_t i = 0;
+  for (; i + 1 < body.size(); i += 2) {
+    c += (static_cast<std::uint32_t>(body[i]) << 8) | body[i + 1];
+    c &= 0xffff;
+  }
+  if (i < body.size()) c ^= body[i];
+  return static_cast<std::uint16_t>(c);
+}
+
+std::vector<std::uint8_t> EncodePacket(std::span<const std::uint8_t> body) {
+  if (body.empty()) throw ArcosError("arcos: empty packet body");
+  if (body.size() > arcos::kMaxBody)
+    throw ArcosError("arcos: packet body of " + std::to_string(body.size()) + " bytes (max " +
+                     std::to_string(arcos::kMaxBody) + ")");
+  std::vector<std::uint8_t> p(body.size() + 5);
+  p[0] = 0xFA;
+  p[1] = 0xFB;
+  p[2] = static_cast<std::uint8_t>(body.size() + 2);
+  for (std::size_t i = 0; i < body.size(); ++i) p[3 + i] = body[i];
+  const std::uint16_t c = ArcosChecksum(body);
+  p[3 + body.size()] = static_cast<std::uint8_t>(c >> 8);
+  p[4 + body.size()] = static_cast<std::uint8_t>(c & 0xff);
+  return p;
+}
+
+std::vector<std::uint8_t> EncodeCommand(std::uint8_t id) {
+  const std::uint8_t b[1] = {id};
+  return EncodePacket(b);
+}
+
+std::vector<std::uint8_t> EncodeCommand(std::uint8_t id, int value) {
+  if (value < -65535 || value > 65535)
+    throw ArcosError("arcos: integer argument " + std::to_string(value) + " beyond +-65535");
+  const unsigned mag = static_cast<unsigned>(value < 0 ? -value : value);
+  const std::uint8_t b[4] = {id, value < 0 ? arcos::kArgNegInt : arcos::kArgInt,
+                             static_cast<std::uint8_t>(mag & 0xff),
+                             static_cast<std::uint8_t>(mag >> 8)};
+  return EncodePacket(b);
+}
+
+std::vector<std::uint8_t> EncodeCommand(std::uint8_t id, const std::string& text) {
+  if (text.size() > 199) throw ArcosError("arcos: string argument longer than 199 bytes");
+  std::vector<std::uint8_t> b(3 + text.size());
+  b[0] = id;
+  b[1] = arcos::kArgString;
+  b[2] = static_cast<std::uint8_t>(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) b[3 + i] = static_cast<std::uint8_t>(text[i]);
+  return EncodePacket(b);
+}
+
+ArcosCommand DecodeCommand(std::span<const std::uint8_t> body) {
+  if (body.empty()) throw ArcosError("arcos: empty command");
+  ArcosCommand c;
+  c.id = body[0];
+  const auto data = body.subspan(1);
+  if (data.empty()) return c;
+  const std::string where = "arcos: command " + std::to_string(c.id) + ": ";
+  if (data[0] == arcos::kArgInt || data[0] == arcos::kArgNegInt) {
+    if (data.size() < 3) throw ArcosError(where + "integer argument truncated");
+    const int mag = data[1] | (data[2] << 8);
+    c.arg = ArcosCommand::Arg::kInt;
+    c.value = data[0] == arcos::kArgNegInt ? -mag : mag;
+    return c;
+  }
+  if (data[0] == arcos::kArgString) {
+    if (data.size() < 2) throw ArcosError(where + "string length missing");
+    const std::size_t n = data[1];
+    if (data.size() < 2 + n) throw ArcosError(where + "string argument truncated");
+    c.arg = ArcosCommand::Arg::kString;
+    c.text.assign(data.begin() + 2, data.begin() + 2 + static_cast<std::ptrdiff_t>(n));
+    return c;
+  }
+  c.arg = ArcosCommand::Arg::kRaw;
+  c.raw.assign(data.begin(), data.end());
+  return c;
+}
+
+void PacketReader::Feed(std::span<const std::uint8_t> bytes) {
+  buf_.insert(buf_.end(), bytes.begin(), bytes.end());
+}
+
+std::optional<std::vector<std::uint8_t>> PacketReader::Next() {
+  while (true) {
+    // Hunt for the header.
+    std::size_t i = 0;
+    while (i + 1 < buf_.size() && !(buf_[i] == 0xFA && buf_[i + 1] == 0xFB)) ++i;
+    if (i > 0) {
+      skipped_bytes_ += i;
+      buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+    if (buf_.size() < 3) return std::nullopt;
+    const std::size_t n = buf_[2];
+    if (n < 3) {  // not even an ID and a checksum: a false header
+      ++bad_lengths_;
+      buf_.erase(buf_.begin(), buf_.begin() + 2);
+      skipped_bytes_ += 2;
+      continue;
+    }
+    if (buf_.size() < 3 + n) return std::nullopt;
+    const std::span<const std::uint8_t> body(buf_.data() + 3, n - 2);
+    const std::uint16_t want = static_cast<std::uint16_t>((buf_[1 + n] << 8) | buf_[2 + n]);
+    if (ArcosChecksum(body) != want) {
+      ++bad_checksums_;
+      // Resynchronise after this header: the next FA FB may lie inside the bad packet.
+      buf_.erase(buf_.begin(), buf_.begin() + 2);
+      skipped_bytes_ += 2;
+      continue;
+    }
+    std::vector<std::uint8_t> out(body.begin(), body.end());
+    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(3 + n));
+    return out;
+  }
+}
+
+namespace {
+
+void Put16(std::vector<std::uint8_t>& b, std::uint16_t v) {
+  b.push_back(static_cast<std::uint8_t>(v & 0xff));
+  b.push_back(static_cast<std::uint8_t>(v >> 8));
+}
+
+class Cursor {
+ public:
+  explicit Cursor(std::span<const std::uint8_t> b) : b_(b) {}
+  std::uint8_t U8(const char* field) {
+    Need(1, field);
+    return b_[pos_++];
+  }
+  std::uint16_t U16(const char* field) {
+    Need(2, field);
+    const std::uint16_t v = static_cast<std::uint16_t>(b_[pos_] | (b_[pos_ + 1] << 8));
+    pos_ += 2;
+    return v;
+  }
+  std::int16_t I16(const char* field) { return static_cast<std::int16_t>(U16(field)); }
+  std::size_t left() const { return b_.size() - pos_; }
+
+ private:
+  void Need(std::size_t n, const char* field) {
+    if (pos_ + n > b_.size())
+      throw ArcosError(std::string("arcos: SIP truncated at ") + field + " (byte " +
+                       std::to_string(pos_) + " of " + std::to_string(b_.size()) + ")");
+  }
+  std::span<const std::uint8_t> b_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+std::vector<std::uint8_t> EncodeSipBody(const Sip& s) {
+  if (s.sonar.size() > 32) throw ArcosError("arcos: more than 32 sonar readings in one SIP");
+  std::vector<std::uint8_t> b{s.moving ? arcos::kSipMoving : arcos::kSipStopped};
+  Put16(b, s.x & 0x7fff);
+  Put16(b, s.y & 0x7fff);
+  Put16(b, static_cast<std::uint16_t>(s.th));
+  Put16(b, static_cast<std::uint16_t>(s.left_vel));
+  Put16(b, static_cast<std::uint16_t>(s.right_vel));
+  b.push_back(s.battery_dv);
+  Put16(b, s.stall_bump);
+  Put16(b, static_cast<std::uint16_t>(s.control));
+  Put16(b, s.flags);
+  b.push_back(s.compass);
+  b.push_back(static_cast<std::uint8_t>(s.sonar.size()));
+  for (const auto& [i, r] : s.sonar) {
+    b.push_back(i);
+    Put16(b, r);
+  }
+  if (s.rot_vel) {
+    // The optional tail up to ROTVEL: grip, anport, analog, digin, digout; battery x10; charge.
+    for (int k = 0; k < 5; ++k) b.push_back(0);
+    Put16(b, s.battery_dv);  // BATTERY_X10, also in 0.1 V
+    b.push_back(0);
+    Put16(b, static_cast<std::uint16_t>(*s.rot_vel));
+  }
+  return b;
+}
+
+Sip DecodeSip(std::span<const std::uint8_t> body) {
+  if (body.empty() || (body[0] != arcos::kSipStopped && body[0] != arcos::kSipMoving))
+    throw ArcosError("arcos: not a standard SIP");
+  Sip s;
+  s.moving = body[0] == arcos::kSipMoving;
+  Cursor c(body.subspan(1));
+  s.x = c.U16("XPOS") & 0x7fff;
+  s.y = c.U16("YPOS") & 0x7fff;
+  s.th = c.I16("THPOS");
+  s.left_vel = c.I16("L_VEL");
+  s.right_vel = c.I16("R_VEL");
+  s.battery_dv = c.U8("BATTERY");
+  s.stall_bump = c.U16("STALL_BUMP");
+  s.control = c.I16("CONTROL");
+  s.flags = c.U16("FLAGS");
+  s.compass = c.U8("COMPASS");
+  const int n = c.U8("SONAR_COUNT");
+  for (int k = 0; k < n; ++k) {
+    const std::uint8_t i = c.U8("SONAR index");
+    s.sonar.push_back({i, c.U16("SONAR range")});
+  }
+  if (c.left() >= 5 + 2 + 1 + 2) {
+    for (int k = 0; k < 5; ++k) c.U8("IO");
+    c.U16("BATTERY_X10");
+    c.U8("CHARGE_STATE");
+    s.rot_vel = c.I16("ROTVEL");
+  }
+  return s;
+}
+
+std::vector<std::uint8_t> EncodeSync2Body(const std::string& name, const std::string& cls,
+                                          const std::string& subclass) {
+  std::vector<std::uint8_t> b{arcos::kSync2};
+  for (const std::string* s : {&name, &cls, &subclass}) {
+    if (s->find('\0') != std::string::npos) throw ArcosError("arcos: NUL inside a SYNC2 string");
+    for (char ch : *s) b.push_back(static_cast<std::uint8_t>(ch));
+    b.push_back(0);
+  }
+  if (b.size() > arcos::kMaxBody) throw ArcosError("arcos: SYNC2 strings too long");
+  return b;
+}
+
+}  // namespace sv

@@ -1,0 +1,105 @@
+#pragma once
+// The Pioneer's ARCOS protocol (../shared/reference/arcos.md): packet framing and checksum,
+// client commands with their integer and string arguments, the standard SIP, and the SYNC2
+// reply. Pure functions over bytes, tested against the documented byte sequences and fuzzed.
+//
+// @code
+//   const auto pkt = EncodeCommand(arcos::kVel, 200);   // FA FB 06 0B 3B C8 00 D3 3B
+//   PacketReader r;
+//   r.Feed(bytes);
+//   while (auto body = r.Next()) Handle(DecodeCommand(*body));
+// @endcode
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sonarvision/core/error.h"
+
+namespace sv {
+
+namespace arcos {
+inline constexpr std::uint8_t kSync0 = 0, kSync1 = 1, kSync2 = 2;
+inline constexpr std::uint8_t kPulse = 0, kOpen = 1, kClose = 2, kPolling = 3, kEnable = 4,
+                              kSetA = 5, kSetV = 6, kSetO = 7, kMove = 8, kRotate = 9, kSetRV = 10,
+                              kVel = 11, kHead = 12, kDHead = 13, kConfig = 18, kRVel = 21,
+                              kSetRA = 23, kSonar = 28, kStop = 29, kVel2 = 32, kBumpStall = 44,
+                              kHostBaud = 50, kEStop = 55, kBatteryInfo = 62;
+inline constexpr std::uint8_t kSimSetPose = 224, kSimReset = 225, kSimStat = 237, kSimMessage = 238,
+                              kSimExit = 239;
+inline constexpr std::uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPac = 0x20;
+inline constexpr std::uint8_t kArgInt = 0x3B, kArgNegInt = 0x1B, kArgString = 0x2B;
+inline constexpr std::size_t kMaxBody = 252;  ///< N <= 255 counts the body and 2 checksum bytes
+}  // namespace arcos
+
+/// A malformed packet or argument; the message names the field.
+class ArcosError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+/// The checksum of a body (ID byte + data): big-endian 16-bit words summed in 16 bits, an odd
+/// last byte XORed into the low byte.
+std::uint16_t ArcosChecksum(std::span<const std::uint8_t> body);
+/// FA FB N body CK_hi CK_lo. Throws ArcosError if the body is empty or too long.
+std::vector<std::uint8_t> EncodePacket(std::span<const std::uint8_t> body);
+
+std::vector<std::uint8_t> EncodeCommand(std::uint8_t id);
+/// An integer argument: 0x3B (>= 0) or 0x1B (< 0) and the magnitude as uint16 LE.
+std::vector<std::uint8_t> EncodeCommand(std::uint8_t id, int value);
+/// A string argument: 0x2B, a length byte, the characters (at most 199).
+std::vector<std::uint8_t> EncodeCommand(std::uint8_t id, const std::string& text);
+
+struct ArcosCommand {
+  std::uint8_t id = 0;
+  enum class Arg { kNone, kInt, kString, kRaw } arg = Arg::kNone;
+  int value = 0;
+  std::string text;
+  std::vector<std::uint8_t>
+      raw;  ///< the data bytes of an argument that is neither (e.g. SIM_SET_POSE)
+};
+/// Decodes a client command's body. Throws ArcosError on a truncated or inconsistent argument.
+ArcosCommand DecodeCommand(std::span<const std::uint8_t> body);
+
+/// Splits a byte stream into packet bodies: hunts for FA FB, checks N and the checksum, drops
+/// bad packets (counted) and resynchronises on the next header.
+class PacketReader {
+ public:
+  void Feed(std::span<const std::uint8_t> bytes);
+  /// The next complete, valid body, or nullopt until more bytes arrive.
+  std::optional<std::vector<std::uint8_t>> Next();
+  std::uint64_t bad_checksums() const { return bad_checksums_; }
+  std::uint64_t skipped_bytes() const { return skipped_bytes_; }
+  std::uint64_t bad_lengths() const { return bad_lengths_; }
+  std::size_t buffered() const { return buf_.size(); }
+
+ private:
+  std::vector<std::uint8_t> buf_;
+  std::uint64_t bad_checksums_ = 0, skipped_bytes_ = 0, bad_lengths_ = 0;
+};
+
+/// The standard server information packet (fields of arcos.md section 5; units as sent).
+struct Sip {
+  bool moving = false;
+  std::uint16_t x = 0, y = 0;  ///< 15-bit wrapping counters
+  std::int16_t th = 0;         ///< 4096 per revolution
+  std::int16_t left_vel = 0, right_vel = 0;
+  std::uint8_t battery_dv = 130;
+  std::uint16_t stall_bump = 0;
+  std::int16_t control = 0;
+  std::uint16_t flags = 0;
+  std::uint8_t compass = 0;
+  std::vector<std::pair<std::uint8_t, std::uint16_t>> sonar;  ///< (index, range) new readings
+  std::optional<std::int16_t> rot_vel;  ///< the optional tail's ROTVEL (0.1 deg/s), if sent
+};
+std::vector<std::uint8_t> EncodeSipBody(const Sip& sip);
+/// Throws ArcosError naming the field a truncated SIP ends in.
+Sip DecodeSip(std::span<const std::uint8_t> body);
+
+/// The SYNC2 reply body: ID 2, then name, class and subclass, each NUL-terminated.
+std::vector<std::uint8_t> EncodeSync2Body(const std::string& name, const std::string& cls,
+                                          const std::string& subclass);
+
+}  // namespace sv
