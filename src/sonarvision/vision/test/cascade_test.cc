@@ -73,6 +73,21 @@ Data MakeData(int W, int H) {
   return d;
 }
 
+CascadeTrainConfig Config(int w, int h, int stages) {
+  CascadeTrainConfig c;
+  c.width = w;
+  c.height = h;
+  c.stages = stages;
+  return c;
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
 TEST(Cascade, BasicFeatureCountsMatchTraincascade) {
   EXPECT_EQ(BasicHaarFeatures(24, 24).size(), 162336u);
   EXPECT_EQ(BasicHaarFeatures(32, 24).size(), 287772u);
@@ -81,15 +96,10 @@ TEST(Cascade, BasicFeatureCountsMatchTraincascade) {
 TEST(Cascade, OpenCvLoadsOurCascadeAndFindsHeldOutShapes) {
   const int W = 20, H = 15;
   const Data d = MakeData(W, H);
-  CascadeTrainConfig c;
-  c.width = W;
-  c.height = H;
-  c.stages = 14;
+  CascadeTrainConfig c = Config(W, H, 14);
   c.negative_step = 0.25;  // as scripts/make_cascade.sh: more, more varied negatives
   c.negative_scale_step = 1.19;
-  const fs::path dir = fs::temp_directory_path() / "sv_cascade_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = FreshDir("sv_cascade_test");
   CascadeTrainer t(c, d.pos, d.neg);
   int reports = 0;
   const TrainSummary s = t.Train(dir / "c.xml", false, [&](const StageReport& r) {
@@ -136,15 +146,10 @@ TEST(Cascade, OpenCvLoadsOurCascadeAndFindsHeldOutShapes) {
 TEST(Cascade, RealAndDiscreteAdaBoostTrainLoadableCascades) {
   const int W = 16, H = 12;
   const Data d = MakeData(W, H);
-  const fs::path dir = fs::temp_directory_path() / "sv_cascade_boost";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = FreshDir("sv_cascade_boost");
   for (BoostType b : {BoostType::kReal, BoostType::kDiscrete}) {
     SCOPED_TRACE(ToString(b));
-    CascadeTrainConfig c;
-    c.width = W;
-    c.height = H;
-    c.stages = 4;
+    CascadeTrainConfig c = Config(W, H, 4);
     c.boost = b;
     const fs::path out = dir / (std::string(ToString(b)) + ".xml");
     int stages = 0;
@@ -172,13 +177,8 @@ TEST(Cascade, RealAndDiscreteAdaBoostTrainLoadableCascades) {
 TEST(Cascade, ResumingGivesTheSameCascade) {
   const int W = 16, H = 12;
   const Data d = MakeData(W, H);
-  CascadeTrainConfig c;
-  c.width = W;
-  c.height = H;
-  c.stages = 4;
-  const fs::path dir = fs::temp_directory_path() / "sv_cascade_resume";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  CascadeTrainConfig c = Config(W, H, 4);
+  const fs::path dir = FreshDir("sv_cascade_resume");
   CascadeTrainer(c, d.pos, d.neg).Train(dir / "full.xml", false);
   CascadeTrainConfig two = c;
   two.stages = 2;
@@ -269,10 +269,7 @@ TEST(Cascade, FeatureValuesAgreeWithOpenCvsDetectorUprightAndTilted) {
 TEST(Cascade, ExtendedFeaturesTrainALoadableCascade) {
   const int W = 16, H = 12;
   const Data d = MakeData(W, H);
-  CascadeTrainConfig c;
-  c.width = W;
-  c.height = H;
-  c.stages = 3;
+  CascadeTrainConfig c = Config(W, H, 3);
   c.extended = true;
   const fs::path out = fs::temp_directory_path() / "sv_cascade_all.xml";
   const TrainSummary s = CascadeTrainer(c, d.pos, d.neg).Train(out, false);
