@@ -1,4 +1,6 @@
+#include <atomic>
 #include <iostream>
+#include <thread>
 
 #include <cmath>
 #include "commands.h"
@@ -6,6 +8,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/world_io.h"
+#include "sonarvision/sim_server/arcos_server.h"
 #include "sonarvision/viz/image_png.h"
 
 namespace sv::cli {
@@ -158,6 +161,62 @@ void AddSimCommands(CLI::App& app, Action* action) {
                   << wd.boxes.size() << " boxes, " << wd.landmarks.size() << " landmarks, "
                   << wd.robots.size() << " robots" << (wd.grid ? ", occupancy map" : "") << "\n";
       }
+      return 0;
+    };
+  });
+
+  struct ServeArgs {
+    std::string world = "builtin:door", address = "127.0.0.1", subclass = "p3at";
+    int port = 8101;
+    double duration_s = 0;
+    double time_scale = 1.0;
+    std::uint64_t seed = 1;
+  };
+  auto sv_args = std::make_shared<ServeArgs>();
+  CLI::App* serve = sim->add_subcommand(
+      "serve", "Serve the simulator's robots over ARCOS/TCP, as MobileSim does (ARIA clients)");
+  serve->add_option("--world", sv_args->world, "World spec (its robots are served)")
+      ->capture_default_str();
+  serve->add_option("--port", sv_args->port, "First robot's TCP port (robot i: port + i)")
+      ->capture_default_str();
+  serve
+      ->add_option("--address", sv_args->address,
+                   "Address to listen on (default loopback only; another only if you mean it)")
+      ->capture_default_str();
+  serve->add_option("--subclass", sv_args->subclass, "p3at (DistConvFactor 0.465) or p3at-sh (1.0)")
+      ->capture_default_str();
+  serve->add_option("--duration", sv_args->duration_s, "Seconds to serve (0: until interrupted)")
+      ->capture_default_str();
+  serve->add_option("--time-scale", sv_args->time_scale, "Simulated seconds per wall second")
+      ->capture_default_str();
+  serve->add_option("--seed", sv_args->seed, "Seed of the sonar noise")->capture_default_str();
+  serve->callback([=] {
+    *action = [=] {
+      Simulator simulator(LoadWorld(sv_args->world), SimConfig{}, sv_args->seed);
+      ArcosServerConfig c;
+      c.address = sv_args->address;
+      c.port = sv_args->port;
+      c.subclass = sv_args->subclass;
+      c.time_scale = sv_args->time_scale;
+      ArcosServer server(simulator, c);
+      for (int i = 0; i < simulator.robot_count(); ++i) {
+        std::cout << "robot " << simulator.truth(i).name << " on " << c.address << ":"
+                  << server.port(i) << "\n";
+      }
+      std::cout.flush();
+      std::atomic<bool> stop{false};
+      std::thread timer;
+      if (sv_args->duration_s > 0) {
+        timer = std::thread([&] {
+          std::this_thread::sleep_for(std::chrono::duration<double>(sv_args->duration_s));
+          stop = true;
+        });
+      }
+      server.Run(stop);
+      if (timer.joinable()) timer.join();
+      const ArcosServerStats st = server.stats();
+      std::cout << "served " << st.sessions << " sessions, " << st.sips_sent << " SIPs, "
+                << st.commands << " commands, " << st.bad_packets << " bad packets\n";
       return 0;
     };
   });

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <mutex>
-#include <cmath>
 #include <thread>
 
 #include "sonarvision/core/error.h"

@@ -35,6 +35,7 @@ class Simulator::Robot final : public RobotInterface {
         last_(sim.transducers_.size()) {
     truth.name = spec.name;
     truth.pose = spec.start;
+    start = spec.start;
     footprint = BoxTester(sim.Footprint(spec.start));
     truth.min_clearance_m = sim.config_.clearance_radius_m;
     odom_pose = {0, 0, 0};  // like ARIA: odometry starts at the origin
@@ -66,6 +67,7 @@ class Simulator::Robot final : public RobotInterface {
   Pose2 odom_pose;
   double odom_v = 0.0, odom_w = 0.0;
   TimePoint next_fire;
+  Pose2 start;
   int next_transducer = 0;
   std::vector<RangeReading> pending;
   std::vector<std::optional<SonarMeasurement>> last_;
@@ -423,6 +425,29 @@ void Simulator::FireSonars(Robot& r) {
     if (r.pending.size() > 4096) r.pending.erase(r.pending.begin());  // nobody reads: bound it
     r.next_transducer = (k + 1) % static_cast<int>(transducers_.size());
     r.next_fire += config_.sonar.firing_interval;
+  }
+}
+
+bool Simulator::Teleport(int i, const Pose2& pose) {
+  Robot& r = *robots_.at(static_cast<std::size_t>(i));
+  if (Collides(Footprint(pose), i)) return false;
+  r.truth.pose = pose;
+  r.footprint = BoxTester(Footprint(pose));
+  r.static_free_m = 0.0;
+  r.free_travel_m = 0.0;
+  RebuildRobotIndex();
+  return true;
+}
+
+void Simulator::ResetRobot(int i) {
+  Robot& r = *robots_.at(static_cast<std::size_t>(i));
+  r.command = {};
+  r.truth.drive = {};
+  r.odom_pose = {0, 0, 0};
+  r.odom_v = r.odom_w = 0.0;
+  if (!Teleport(i, r.start)) {
+    // Something stands on the start now: stay where it is, but stopped and re-zeroed.
+    r.static_free_m = 0.0;
   }
 }
 

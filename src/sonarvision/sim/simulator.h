@@ -70,6 +70,12 @@ class Simulator {
   /// The last firing of transducer k of robot i, with ground truth (for pictures and tests).
   const std::optional<SonarMeasurement>& last_sonar(int i, int k) const;
 
+  /// Moves robot i to `pose`, odometry unchanged (MobileSim's SIM_SET_POSE). Returns false,
+  /// moving nothing, when the pose overlaps a wall, box, map or robot.
+  bool Teleport(int i, const Pose2& pose);
+  /// Robot i back at its start pose, standing, with its odometry at the origin (SIM_RESET).
+  void ResetRobot(int i);
+
   /// Advances virtual time by one step: motion with collisions, then the sonars due.
   void Step();
   TimePoint now() const { return clock_.Now(); }

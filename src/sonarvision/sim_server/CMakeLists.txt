@@ -1,0 +1,4 @@
+# The simulator as an ARCOS server: the one target where drivers meets sim.
+sv_add_library(sim_server SOURCES arcos_server.cc
+  PUBLIC_DEPS sonarvision::drivers sonarvision::sim sonarvision::core)
+sv_add_test(sim_server arcos_server DEPS Threads::Threads)

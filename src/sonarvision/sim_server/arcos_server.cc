@@ -1,0 +1,252 @@
+#include "sonarvision/sim_server/arcos_server.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <thread>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/drivers/arcos.h"
+
+namespace sv {
+namespace {
+
+using WallTime = std::chrono::steady_clock::time_point;
+constexpr double kHalfTrack_m = 0.2;  // wheel speeds reported in SIPs: v -+ w * half track
+constexpr double kPi2 = 6.283185307179586;
+
+}  // namespace
+
+void ArcosServerConfig::Validate() const {
+  if (port < 0 || port > 65535) throw InputError("sim serve: --port must be in [0, 65535]");
+  if (subclass != "p3at" && subclass != "p3at-sh")
+    throw InputError("sim serve: subclass must be p3at or p3at-sh");
+  if (sip_period.count() < 10) throw InputError("sim serve: SIP period must be >= 10 ms");
+  if (watchdog.count() < 100) throw InputError("sim serve: watchdog must be >= 100 ms");
+  if (!(time_scale > 0 && time_scale <= 100)) throw InputError("sim serve: time scale in (0, 100]");
+}
+
+struct ArcosServer::Session {
+  std::unique_ptr<ByteStream> link;
+  PacketReader reader;
+  enum class Stage { kSync0, kSync1, kSync2, kReady, kOpen } stage = Stage::kSync0;
+  bool enabled = false, sonar_on = true;
+  double v_mps = 0.0, w_radps = 0.0;
+  double max_v_mps = 1.2, max_w_radps = 300.0 * kPi2 / 360.0;
+  WallTime last_command, next_sip;
+  Pose2 odom_origin;                      // SETO: odometry is reported relative to this
+  std::map<int, double> pending_sonar_m;  // transducer -> latest range since the last SIP
+  std::uint64_t bad_seen = 0;
+};
+
+ArcosServer::ArcosServer(Simulator& sim, ArcosServerConfig config) : sim_(sim), config_(config) {
+  config_.Validate();
+  if (sim_.robot_count() == 0) throw InputError("sim serve: the world has no robot to serve");
+  for (int i = 0; i < sim_.robot_count(); ++i) {
+    listeners_.push_back(
+        std::make_unique<TcpListener>(config_.address, config_.port == 0 ? 0 : config_.port + i));
+    sessions_.push_back(std::make_unique<Session>());
+  }
+}
+
+ArcosServer::~ArcosServer() = default;
+
+int ArcosServer::port(int robot) const {
+  return listeners_.at(static_cast<std::size_t>(robot))->port();
+}
+
+ArcosServerStats ArcosServer::stats() const {
+  return {sessions_count_.load(), sips_.load(), commands_.load(), bad_.load(), dropped_.load()};
+}
+
+void ArcosServer::Run(const std::atomic<bool>& stop) {
+  const WallTime wall0 = std::chrono::steady_clock::now();
+  const TimePoint sim0 = sim_.now();
+  while (!stop.load()) {
+    const WallTime now = std::chrono::steady_clock::now();
+    for (int i = 0; i < sim_.robot_count(); ++i) {
+      Session& s = *sessions_[static_cast<std::size_t>(i)];
+      if (!s.link) {
+        if (auto link =
+                listeners_[static_cast<std::size_t>(i)]->Accept(std::chrono::milliseconds(0))) {
+          s = Session{};
+          s.link = std::move(link);
+          s.last_command = now;
+          ++sessions_count_;
+        }
+      }
+      if (s.link) Serve(i, s);
+    }
+    // Keep simulated time in step with the wall clock.
+    const double target_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() *
+        config_.time_scale;
+    while (ToSeconds(sim_.now() - sim0) < target_s) sim_.Step();
+    for (int i = 0; i < sim_.robot_count(); ++i) {
+      Session& s = *sessions_[static_cast<std::size_t>(i)];
+      for (const RangeReading& r : sim_.robot(i).TakeRanges()) {
+        if (s.link && s.stage == Session::Stage::kOpen && s.sonar_on)
+          s.pending_sonar_m[r.transducer] = r.range_m;
+      }
+      if (s.link && s.stage == Session::Stage::kOpen &&
+          std::chrono::steady_clock::now() >= s.next_sip) {
+        SendSip(i, s);
+        s.next_sip += config_.sip_period;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  for (int i = 0; i < sim_.robot_count(); ++i) sim_.robot(i).Drive({});
+}
+
+void ArcosServer::Serve(int robot, Session& s) {
+  try {
+    const auto bytes = s.link->Read(4096, std::chrono::milliseconds(0));
+    s.reader.Feed(bytes);
+    while (auto body = s.reader.Next()) {
+      ++commands_;
+      s.last_command = std::chrono::steady_clock::now();
+      Handle(robot, s, *body);
+      if (!s.link) return;
+    }
+    const std::uint64_t bad = s.reader.bad_checksums() + s.reader.bad_lengths();
+    bad_ += bad - s.bad_seen;
+    s.bad_seen = bad;
+    if (s.reader.buffered() > 4096) throw IoError("input buffer overflow");
+  } catch (const std::exception&) {
+    // The peer vanished, the link failed or it sent something we refuse: end its session only.
+    s.link.reset();
+    ++dropped_;
+  }
+  if (!s.link) {
+    sim_.robot(robot).Drive({});
+    return;
+  }
+  // The watchdog: a client silent this long stops its robot.
+  if (s.enabled && std::chrono::steady_clock::now() - s.last_command > config_.watchdog) {
+    s.v_mps = s.w_radps = 0.0;
+  }
+  sim_.robot(robot).Drive(s.enabled ? DriveCommand{s.v_mps, s.w_radps} : DriveCommand{});
+}
+
+void ArcosServer::Handle(int robot, Session& s, const std::vector<std::uint8_t>& body) {
+  using Stage = Session::Stage;
+  const std::uint8_t id = body[0];
+  auto send = [&](const std::vector<std::uint8_t>& b) { s.link->Write(EncodePacket(b)); };
+  if (id == arcos::kSimSetPose) {
+    // A type byte, then x, y (mm) and th (deg) as int32 LE.
+    if (body.size() < 14) throw ArcosError("SIM_SET_POSE: truncated");
+    auto i32 = [&](std::size_t at) {
+      std::int32_t v;
+      std::memcpy(&v, body.data() + at, 4);
+      return v;
+    };
+    sim_.Teleport(robot, {i32(2) / 1000.0, i32(6) / 1000.0, i32(10) * kPi2 / 360.0});
+    return;
+  }
+  const ArcosCommand c = DecodeCommand(body);
+  const bool has_arg = c.arg != ArcosCommand::Arg::kNone;
+  // The handshake: ID 0/1/2 without an argument are SYNC0/1/2 until the robot is open.
+  if (s.stage != Stage::kOpen && !has_arg && id <= arcos::kSync2) {
+    if (id == arcos::kSync0) {
+      send({arcos::kSync0});
+      s.stage = Stage::kSync1;
+    } else if (id == arcos::kSync1 && s.stage == Stage::kSync1) {
+      send({arcos::kSync1});
+      s.stage = Stage::kSync2;
+    } else if (id == arcos::kSync2 && s.stage == Stage::kSync2) {
+      send(EncodeSync2Body("sonarvision", "Pioneer", config_.subclass));
+      s.stage = Stage::kReady;
+    }
+    return;
+  }
+  const double value = c.arg == ArcosCommand::Arg::kInt ? c.value : 0.0;
+  switch (id) {
+    case arcos::kOpen:
+      if (s.stage == Stage::kReady || s.stage == Stage::kOpen) {
+        s.stage = Stage::kOpen;
+        s.next_sip = std::chrono::steady_clock::now();
+        sim_.ResetRobot(robot);  // a new session: odometry from the origin
+        s.odom_origin = {0, 0, 0};
+      }
+      break;
+    case arcos::kClose:
+      s.enabled = false;
+      s.v_mps = s.w_radps = 0.0;
+      sim_.robot(robot).Drive({});
+      s.link.reset();  // stops SIPs and disconnects
+      break;
+    case arcos::kEnable:
+      s.enabled = value != 0;
+      if (!s.enabled) s.v_mps = s.w_radps = 0.0;
+      break;
+    case arcos::kSetV:
+      if (value > 0) s.max_v_mps = value / 1000.0;
+      break;
+    case arcos::kSetRV:
+      if (value > 0) s.max_w_radps = value * kPi2 / 360.0;
+      break;
+    case arcos::kVel:
+      s.v_mps = std::clamp(value / 1000.0, -s.max_v_mps, s.max_v_mps);
+      break;
+    case arcos::kRVel:
+    case arcos::kRotate:
+      s.w_radps = std::clamp(value * kPi2 / 360.0, -s.max_w_radps, s.max_w_radps);
+      break;
+    case arcos::kVel2: {
+      const auto packed = static_cast<std::int16_t>(static_cast<std::uint16_t>(c.value & 0xffff));
+      const double left = static_cast<std::int8_t>(static_cast<std::uint16_t>(packed) >> 8) * 0.020;
+      const double right = static_cast<std::int8_t>(packed & 0xff) * 0.020;
+      s.v_mps = std::clamp((left + right) / 2, -s.max_v_mps, s.max_v_mps);
+      s.w_radps = std::clamp((right - left) / (2 * kHalfTrack_m), -s.max_w_radps, s.max_w_radps);
+      break;
+    }
+    case arcos::kStop:
+    case arcos::kEStop:
+      s.v_mps = s.w_radps = 0.0;
+      break;
+    case arcos::kSetO:
+      s.odom_origin = sim_.robot(robot).Odometry().pose;
+      break;
+    case arcos::kSonar:
+      s.sonar_on = value != 0;
+      break;
+    case arcos::kSimReset:
+      sim_.ResetRobot(robot);
+      s.odom_origin = {0, 0, 0};
+      s.v_mps = s.w_radps = 0.0;
+      break;
+    default:
+      break;  // PULSE, SETA, SETRA, CONFIG (answering is optional), BATTERYINFO, ...: accepted
+  }
+}
+
+void ArcosServer::SendSip(int robot, Session& s) {
+  const OdometryReading o = sim_.robot(robot).Odometry();
+  const Vec2 p = s.odom_origin.InverseTransform(o.pose.position());
+  const Pose2 rel{p.x, p.y, o.pose.heading_rad - s.odom_origin.heading_rad};
+  const double f = config_.DistConvFactor();
+  Sip sip;
+  sip.moving = std::abs(o.forward_mps) > 1e-3 || std::abs(o.turn_radps) > 1e-3;
+  sip.x = static_cast<std::uint16_t>(static_cast<long>(std::lround(rel.x_m * 1000.0 / f)) & 0x7fff);
+  sip.y = static_cast<std::uint16_t>(static_cast<long>(std::lround(rel.y_m * 1000.0 / f)) & 0x7fff);
+  sip.th = static_cast<std::int16_t>(std::lround(WrapAngle(rel.heading_rad) * 4096.0 / kPi2));
+  sip.left_vel =
+      static_cast<std::int16_t>(std::lround((o.forward_mps - o.turn_radps * kHalfTrack_m) * 1000));
+  sip.right_vel =
+      static_cast<std::int16_t>(std::lround((o.forward_mps + o.turn_radps * kHalfTrack_m) * 1000));
+  sip.stall_bump = o.stalled ? 0x0101 : 0;
+  sip.flags = static_cast<std::uint16_t>((s.enabled ? 1 : 0) | (s.sonar_on ? 0x2 : 0));
+  for (const auto& [k, r] : s.pending_sonar_m) {
+    if (sip.sonar.size() >= 32) break;
+    sip.sonar.push_back({static_cast<std::uint8_t>(k), static_cast<std::uint16_t>(std::clamp(
+                                                           std::lround(r * 1000.0), 0L, 5000L))});
+  }
+  s.pending_sonar_m.clear();
+  sip.rot_vel = static_cast<std::int16_t>(std::lround(o.turn_radps * 360.0 / kPi2 * 10.0));
+  s.link->Write(EncodePacket(EncodeSipBody(sip)));
+  ++sips_;
+}
+
+}  // namespace sv

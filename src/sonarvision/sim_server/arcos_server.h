@@ -1,0 +1,74 @@
+#pragma once
+// The simulator as a Pioneer, the way MobileSim serves it (../shared/reference/arcos.md):
+// each simulated robot is a TCP server speaking ARCOS — the SYNC0/1/2 handshake (name
+// "sonarvision", class "Pioneer", the announced subclass), OPEN, a standard SIP every 100 ms
+// with odometry in the subclass's units and the sonar readings that came in since the last
+// one, motion commands (VEL, RVEL, VEL2, ROTATE, STOP, E_STOP, ENABLE, SETV, SETRV, SETO),
+// SIM_SET_POSE and SIM_RESET, a 2 s watchdog, and CLOSE. The one place where `drivers` meets
+// `sim`.
+//
+// One thread serves every robot: it paces the simulator against the wall clock, accepts one
+// client per robot, and reads only well-formed packets (a garbage-sending or vanishing client
+// loses its own session, no one else's).
+//
+// @code
+//   Simulator sim(LoadWorld("builtin:door"), DefaultNavSimConfig(), 1);
+//   ArcosServer server(sim, ArcosServerConfig{});  // robot i on port 8101 + i
+//   std::atomic<bool> stop{false};
+//   server.Run(stop);
+// @endcode
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sonarvision/drivers/byte_stream.h"
+#include "sonarvision/sim/simulator.h"
+
+namespace sv {
+
+struct ArcosServerConfig {
+  std::string address = "127.0.0.1";  ///< another address only by explicit choice
+  int port = 8101;                    ///< robot i listens on port + i (0: any free ports)
+  std::string subclass = "p3at";      ///< "p3at" (DistConvFactor 0.465) or "p3at-sh" (1.0)
+  std::chrono::milliseconds sip_period{100};
+  std::chrono::milliseconds watchdog{2000};  ///< no command this long: the robot stops
+  double time_scale = 1.0;                   ///< simulated seconds per wall second
+  void Validate() const;
+  double DistConvFactor() const { return subclass == "p3at" ? 0.465 : 1.0; }
+};
+
+struct ArcosServerStats {
+  std::uint64_t sessions = 0, sips_sent = 0, commands = 0;
+  std::uint64_t bad_packets = 0;      ///< bad checksums and false headers
+  std::uint64_t dropped_clients = 0;  ///< closed by the peer or by a link error
+};
+
+class ArcosServer {
+ public:
+  ArcosServer(Simulator& sim, ArcosServerConfig config);
+  ~ArcosServer();
+  /// The port robot i listens on.
+  int port(int robot) const;
+  /// Serves until `stop` is set (checked every 10 ms).
+  void Run(const std::atomic<bool>& stop);
+  ArcosServerStats stats() const;
+
+ private:
+  struct Session;
+  void Serve(int robot, Session& s);
+  void Handle(int robot, Session& s, const std::vector<std::uint8_t>& body);
+  void SendSip(int robot, Session& s);
+
+  Simulator& sim_;
+  ArcosServerConfig config_;
+  std::vector<std::unique_ptr<TcpListener>> listeners_;
+  std::vector<std::unique_ptr<Session>> sessions_;
+  mutable std::atomic<std::uint64_t> sessions_count_{0}, sips_{0}, commands_{0}, bad_{0},
+      dropped_{0};
+};
+
+}  // namespace sv

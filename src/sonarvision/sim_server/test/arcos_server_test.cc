@@ -1,0 +1,148 @@
+#include "sonarvision/sim_server/arcos_server.h"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "sonarvision/drivers/arcos.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv {
+namespace {
+
+using namespace std::chrono_literals;
+
+// An ARIA-like client over the codec: reads packets with a deadline.
+class Client {
+ public:
+  explicit Client(int port) : link_(ConnectTcp("127.0.0.1", port, 2000ms)) {}
+  void Send(const std::vector<std::uint8_t>& pkt) { link_->Write(pkt); }
+  std::optional<std::vector<std::uint8_t>> Next(std::chrono::milliseconds within) {
+    const auto end = std::chrono::steady_clock::now() + within;
+    while (true) {
+      if (auto b = reader_.Next()) return b;
+      if (std::chrono::steady_clock::now() >= end) return std::nullopt;
+      reader_.Feed(link_->Read(4096, 20ms));
+    }
+  }
+  // The packets of the next `d` of wall time.
+  std::vector<std::vector<std::uint8_t>> During(std::chrono::milliseconds d) {
+    std::vector<std::vector<std::uint8_t>> out;
+    const auto end = std::chrono::steady_clock::now() + d;
+    while (std::chrono::steady_clock::now() < end) {
+      if (auto b = Next(20ms)) out.push_back(*b);
+    }
+    return out;
+  }
+  void Sync() {
+    Send(EncodeCommand(arcos::kSync0));
+    ASSERT_EQ(Next(1000ms), (std::vector<std::uint8_t>{0}));
+    Send(EncodeCommand(arcos::kSync1));
+    ASSERT_EQ(Next(1000ms), (std::vector<std::uint8_t>{1}));
+    Send(EncodeCommand(arcos::kSync2));
+    const auto id = Next(1000ms);
+    ASSERT_TRUE(id.has_value());
+    const std::string s(id->begin(), id->end());
+    EXPECT_EQ((*id)[0], 2);
+    EXPECT_NE(s.find("Pioneer"), std::string::npos);
+    EXPECT_NE(s.find("p3at"), std::string::npos);
+  }
+  ByteStream& link() { return *link_; }
+
+ private:
+  std::unique_ptr<ByteStream> link_;
+  PacketReader reader_;
+};
+
+struct Served {
+  Simulator sim{LoadWorld("builtin:door"), SimConfig{}, 1};
+  ArcosServerConfig cfg;
+  std::unique_ptr<ArcosServer> server;
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  explicit Served(std::chrono::milliseconds watchdog = 2000ms) {
+    cfg.port = 0;
+    cfg.watchdog = watchdog;
+    server = std::make_unique<ArcosServer>(sim, cfg);
+    thread = std::thread([this] { server->Run(stop); });
+  }
+  ~Served() {
+    stop = true;
+    thread.join();
+  }
+};
+
+std::vector<Sip> Sips(const std::vector<std::vector<std::uint8_t>>& pkts) {
+  std::vector<Sip> out;
+  for (const auto& p : pkts) {
+    if (p[0] == arcos::kSipStopped || p[0] == arcos::kSipMoving) out.push_back(DecodeSip(p));
+  }
+  return out;
+}
+
+TEST(ArcosServer, AnAriaStyleSessionDrivesTheRobotAndReadsSonar) {
+  Served s;
+  Client c(s.server->port(0));
+  c.Sync();
+  c.Send(EncodeCommand(arcos::kOpen, 1));
+  c.Send(EncodeCommand(arcos::kEnable, 1));
+  c.Send(EncodeCommand(arcos::kVel, 300));
+  std::vector<std::vector<std::uint8_t>> pkts;
+  for (int k = 0; k < 5; ++k) {  // a PULSE every 200 ms, as ARIA keeps the link alive
+    auto part = c.During(200ms);
+    pkts.insert(pkts.end(), part.begin(), part.end());
+    c.Send(EncodeCommand(arcos::kPulse));
+  }
+  const std::vector<Sip> sips = Sips(pkts);
+  ASSERT_GE(sips.size(), 7u);  // about 10 per second
+  ASSERT_LE(sips.size(), 13u);
+  // Moving forward: x in p3at units (mm / 0.465) grows; the front ring reports ranges.
+  EXPECT_GT(sips.back().x * 0.465, 150.0);
+  EXPECT_TRUE(sips.back().flags & 1);
+  int sonar = 0;
+  for (const Sip& p : sips) {
+    for (const auto& [i, r] : p.sonar) {
+      EXPECT_LT(i, 8);
+      EXPECT_LE(r, 5000);
+      ++sonar;
+    }
+  }
+  EXPECT_GT(sonar, 10);
+  EXPECT_GT(s.sim.truth(0).pose.x_m, 1.1);
+  // CLOSE: the server stops the robot and hangs up; a new session works.
+  c.Send(EncodeCommand(arcos::kClose, 1));
+  EXPECT_THROW(c.During(300ms), IoError);
+  Client again(s.server->port(0));
+  again.Sync();
+  EXPECT_EQ(s.server->stats().sessions, 2u);
+}
+
+TEST(ArcosServer, GarbageIsSkippedAndTheWatchdogStopsASilentClient) {
+  Served s(300ms);
+  Client c(s.server->port(0));
+  c.Send({'W', 'M', 'S', '2', '\r', 0xFA, 0xFB, 0x01, 0x13, 0x37});  // a serial greeting, junk
+  std::vector<std::uint8_t> bad = EncodeCommand(arcos::kVel, 500);
+  bad.back() ^= 1;
+  c.Send(bad);
+  c.Sync();
+  c.Send(EncodeCommand(arcos::kOpen, 1));
+  c.Send(EncodeCommand(arcos::kEnable, 1));
+  c.Send(EncodeCommand(arcos::kVel, 300));
+  c.During(200ms);
+  EXPECT_GT(s.sim.truth(0).drive.forward_mps, 0.05);
+  c.During(900ms);  // silence beyond the 300 ms watchdog
+  EXPECT_LT(s.sim.truth(0).drive.forward_mps, 0.01);
+  EXPECT_GE(s.server->stats().bad_packets, 1u);
+  // SIM_SET_POSE moves the robot, odometry untouched.
+  std::vector<std::uint8_t> body{arcos::kSimSetPose, 0x3B};
+  for (std::int32_t v : {4000, 2500, 0}) {
+    for (int b = 0; b < 4; ++b) body.push_back(static_cast<std::uint8_t>((v >> (8 * b)) & 0xff));
+  }
+  c.Send(EncodePacket(body));
+  c.During(200ms);
+  EXPECT_NEAR(s.sim.truth(0).pose.x_m, 4.0, 0.05);
+  EXPECT_NEAR(s.sim.truth(0).pose.y_m, 2.5, 0.05);
+}
+
+}  // namespace
+}  // namespace sv
