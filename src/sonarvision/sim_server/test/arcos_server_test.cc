@@ -144,5 +144,27 @@ TEST(ArcosServer, GarbageIsSkippedAndTheWatchdogStopsASilentClient) {
   EXPECT_NEAR(s.sim.truth(0).pose.y_m, 2.5, 0.05);
 }
 
+TEST(ArcosServer, HundredSessionsComeAndGo) {
+  // Connect, sync, open, close, a hundred times: each ends cleanly and the next is served
+  // (run under ASan by the test command: nothing leaks).
+  Served s;
+  for (int k = 0; k < 100; ++k) {
+    Client c(s.server->port(0));
+    c.Sync();
+    if (k % 2 == 0) {
+      c.Send(EncodeCommand(arcos::kOpen, 1));
+      c.Send(EncodeCommand(arcos::kClose, 1));
+      EXPECT_THROW(c.During(2000ms), IoError);  // the server hangs up
+    }
+    // Odd rounds vanish without a word: the server notices and drops the session.
+  }
+  // The last client vanished without CLOSE: wait until the server has noticed.
+  for (int i = 0; i < 100 && s.server->stats().dropped_clients + 50 < 100; ++i)
+    std::this_thread::sleep_for(20ms);
+  const ArcosServerStats st = s.server->stats();
+  EXPECT_EQ(st.sessions, 100u);
+  EXPECT_EQ(st.bad_packets, 0u);
+}
+
 }  // namespace
 }  // namespace sv
