@@ -80,17 +80,18 @@ std::string ReadTextFile(const std::string& path) {
   return ss.str();
 }
 
-std::filesystem::path DefaultShapeModel(Scenario s) {
+// The shipped data: $SV_DATA_DIR, else the source tree's data/.
+std::filesystem::path DataDir() {
   const char* env = std::getenv("SV_DATA_DIR");
-  const std::filesystem::path data = env != nullptr ? env : SONARVISION_DATA_DIR;
-  return data / "models" / (s == Scenario::kRu ? "shapes-ultrasonic.json" : "shapes-image.json");
+  return env != nullptr ? std::filesystem::path(env) : std::filesystem::path(SONARVISION_DATA_DIR);
 }
 
-std::filesystem::path DefaultCascade() {
-  const char* env = std::getenv("SV_DATA_DIR");
-  const std::filesystem::path data = env != nullptr ? env : SONARVISION_DATA_DIR;
-  return data / "cascades" / "shapes.xml";
+std::filesystem::path DefaultShapeModel(Scenario s) {
+  return DataDir() / "models" /
+         (s == Scenario::kRu ? "shapes-ultrasonic.json" : "shapes-image.json");
 }
+
+std::filesystem::path DefaultCascade() { return DataDir() / "cascades" / "shapes.xml"; }
 
 void WriteRunPicture(const ShapeRunResult& r, const std::filesystem::path& png) {
   RunResult run;
@@ -452,12 +453,8 @@ void AddShapesCommands(CLI::App& app, Action* action) {
   auto ta = std::make_shared<TablesArgs>();
   CLI::App* tb = sh->add_subcommand(
       "tables", "Tables 1-6 and Fig. 5 (ROC) from the datasets, with the paper's values beside");
-  ta->ultrasonic =
-      (DefaultShapeModel(Scenario::kRu).parent_path().parent_path() / "shapes" / "ultrasonic.arff")
-          .string();
-  ta->image =
-      (DefaultShapeModel(Scenario::kRu).parent_path().parent_path() / "shapes" / "image.arff")
-          .string();
+  ta->ultrasonic = (DataDir() / "shapes" / "ultrasonic.arff").string();
+  ta->image = (DataDir() / "shapes" / "image.arff").string();
   tb->add_option("--ultrasonic", ta->ultrasonic,
                  "Ultrasonic dataset (shapes dataset --scenario ru)")
       ->capture_default_str();
