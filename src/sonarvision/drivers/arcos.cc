@@ -129,7 +129,7 @@ void Put16(std::vector<std::uint8_t>& b, std::uint16_t v) {
 
 class Cursor {
  public:
-  explicit Cursor(std::span<const std::uint8_t> b) : b_(b) {}
+  Cursor(std::span<const std::uint8_t> b, const char* packet) : b_(b), packet_(packet) {}
   std::uint8_t U8(const char* field) {
     Need(1, field);
     return b_[pos_++];
@@ -141,17 +141,34 @@ class Cursor {
     return v;
   }
   std::int16_t I16(const char* field) { return static_cast<std::int16_t>(U16(field)); }
+  /// A NUL-terminated string (the NUL must be there).
+  std::string Str(const char* field) {
+    std::string out;
+    while (true) {
+      const std::uint8_t ch = U8(field);
+      if (ch == 0) return out;
+      out.push_back(static_cast<char>(ch));
+    }
+  }
   std::size_t left() const { return b_.size() - pos_; }
 
  private:
   void Need(std::size_t n, const char* field) {
     if (pos_ + n > b_.size())
-      throw ArcosError(std::string("arcos: SIP truncated at ") + field + " (byte " +
+      throw ArcosError(std::string("arcos: ") + packet_ + " truncated at " + field + " (byte " +
                        std::to_string(pos_) + " of " + std::to_string(b_.size()) + ")");
   }
   std::span<const std::uint8_t> b_;
+  const char* packet_;
   std::size_t pos_ = 0;
 };
+
+void PutString(std::vector<std::uint8_t>& b, const std::string& s, const char* field) {
+  if (s.find('\0') != std::string::npos)
+    throw ArcosError(std::string("arcos: NUL inside the string ") + field);
+  for (char ch : s) b.push_back(static_cast<std::uint8_t>(ch));
+  b.push_back(0);
+}
 
 }  // namespace
 
@@ -188,7 +205,7 @@ Sip DecodeSip(std::span<const std::uint8_t> body) {
     throw ArcosError("arcos: not a standard SIP");
   Sip s;
   s.moving = body[0] == arcos::kSipMoving;
-  Cursor c(body.subspan(1));
+  Cursor c(body.subspan(1), "SIP");
   s.x = c.U16("XPOS") & 0x7fff;
   s.y = c.U16("YPOS") & 0x7fff;
   s.th = c.I16("THPOS");
@@ -216,13 +233,118 @@ Sip DecodeSip(std::span<const std::uint8_t> body) {
 std::vector<std::uint8_t> EncodeSync2Body(const std::string& name, const std::string& cls,
                                           const std::string& subclass) {
   std::vector<std::uint8_t> b{arcos::kSync2};
-  for (const std::string* s : {&name, &cls, &subclass}) {
-    if (s->find('\0') != std::string::npos) throw ArcosError("arcos: NUL inside a SYNC2 string");
-    for (char ch : *s) b.push_back(static_cast<std::uint8_t>(ch));
-    b.push_back(0);
-  }
+  PutString(b, name, "name");
+  PutString(b, cls, "class");
+  PutString(b, subclass, "subclass");
   if (b.size() > arcos::kMaxBody) throw ArcosError("arcos: SYNC2 strings too long");
   return b;
+}
+
+RobotIdentity DecodeSync2Body(std::span<const std::uint8_t> body) {
+  if (body.empty() || body[0] != arcos::kSync2) throw ArcosError("arcos: not a SYNC2 reply");
+  // Some firmware ends the last string at the packet's end instead of a NUL: accept both.
+  std::vector<std::string> parts(1);
+  for (std::size_t i = 1; i < body.size(); ++i) {
+    if (body[i] == 0) {
+      if (parts.size() == 3) break;
+      parts.emplace_back();
+    } else {
+      parts.back().push_back(static_cast<char>(body[i]));
+    }
+  }
+  if (parts.size() < 3 || parts[0].empty() || parts[1].empty() || parts[2].empty())
+    throw ArcosError("arcos: SYNC2 reply without name, class and subclass");
+  return {parts[0], parts[1], parts[2]};
+}
+
+std::vector<std::uint8_t> EncodeConfigBody(const RobotConfigPacket& p) {
+  std::vector<std::uint8_t> b{arcos::kConfigPac};
+  PutString(b, p.type, "type");
+  PutString(b, p.subtype, "subtype");
+  PutString(b, p.serial, "serial");
+  b.push_back(p.four_motors);
+  for (std::uint16_t v :
+       {p.rot_vel_top, p.trans_vel_top, p.rot_accel_top, p.trans_accel_top, p.pwm_max})
+    Put16(b, v);
+  PutString(b, p.name, "name");
+  b.push_back(p.sip_cycle_ms);
+  b.push_back(p.host_baud);
+  b.push_back(p.aux1_baud);
+  Put16(b, p.has_gripper);
+  Put16(b, p.front_sonar);
+  b.push_back(p.rear_sonar);
+  Put16(b, p.low_battery_dv);
+  Put16(b, p.rev_count);
+  Put16(b, p.watchdog_ms);
+  b.push_back(p.normal_motor_packets);
+  for (std::uint16_t v : {p.stall_val, p.stall_count, p.joy_vel, p.joy_rot_vel, p.rot_vel_max,
+                          p.trans_vel_max, p.rot_accel, p.rot_decel, p.rot_kp, p.rot_kv, p.rot_ki,
+                          p.trans_accel, p.trans_decel, p.trans_kp, p.trans_kv, p.trans_ki})
+    Put16(b, v);
+  for (std::uint8_t v :
+       {p.front_bumps, p.rear_bumps, p.has_charger, p.sonar_cycle_ms, p.reset_baud, p.gyro_type})
+    b.push_back(v);
+  Put16(b, p.drift_factor);
+  b.push_back(p.aux2_baud);
+  b.push_back(p.aux3_baud);
+  Put16(b, p.ticks_mm);
+  Put16(b, p.shutdown_voltage_dv);
+  if (b.size() > arcos::kMaxBody) throw ArcosError("arcos: CONFIG packet strings too long");
+  return b;
+}
+
+RobotConfigPacket DecodeConfigBody(std::span<const std::uint8_t> body) {
+  if (body.empty() || body[0] != arcos::kConfigPac) throw ArcosError("arcos: not a CONFIG packet");
+  Cursor c(body.subspan(1), "CONFIG packet");
+  RobotConfigPacket p;
+  p.type = c.Str("type");
+  p.subtype = c.Str("subtype");
+  p.serial = c.Str("serial");
+  p.four_motors = c.U8("four_motors");
+  p.rot_vel_top = c.U16("rot_vel_top");
+  p.trans_vel_top = c.U16("trans_vel_top");
+  p.rot_accel_top = c.U16("rot_accel_top");
+  p.trans_accel_top = c.U16("trans_accel_top");
+  p.pwm_max = c.U16("pwm_max");
+  p.name = c.Str("name");
+  p.sip_cycle_ms = c.U8("sip_cycle");
+  p.host_baud = c.U8("host_baud");
+  p.aux1_baud = c.U8("aux1_baud");
+  p.has_gripper = c.U16("has_gripper");
+  p.front_sonar = c.U16("front_sonar");
+  p.rear_sonar = c.U8("rear_sonar");
+  p.low_battery_dv = c.U16("low_battery");
+  p.rev_count = c.U16("rev_count");
+  p.watchdog_ms = c.U16("watchdog");
+  p.normal_motor_packets = c.U8("normal_motor_packets");
+  p.stall_val = c.U16("stall_val");
+  p.stall_count = c.U16("stall_count");
+  p.joy_vel = c.U16("joy_vel");
+  p.joy_rot_vel = c.U16("joy_rot_vel");
+  p.rot_vel_max = c.U16("rot_vel_max");
+  p.trans_vel_max = c.U16("trans_vel_max");
+  p.rot_accel = c.U16("rot_accel");
+  p.rot_decel = c.U16("rot_decel");
+  p.rot_kp = c.U16("rot_kp");
+  p.rot_kv = c.U16("rot_kv");
+  p.rot_ki = c.U16("rot_ki");
+  p.trans_accel = c.U16("trans_accel");
+  p.trans_decel = c.U16("trans_decel");
+  p.trans_kp = c.U16("trans_kp");
+  p.trans_kv = c.U16("trans_kv");
+  p.trans_ki = c.U16("trans_ki");
+  p.front_bumps = c.U8("front_bumps");
+  p.rear_bumps = c.U8("rear_bumps");
+  p.has_charger = c.U8("has_charger");
+  p.sonar_cycle_ms = c.U8("sonar_cycle");
+  p.reset_baud = c.U8("reset_baud");
+  p.gyro_type = c.U8("gyro_type");
+  p.drift_factor = c.U16("drift_factor");
+  p.aux2_baud = c.U8("aux2_baud");
+  p.aux3_baud = c.U8("aux3_baud");
+  p.ticks_mm = c.U16("ticks_mm");
+  p.shutdown_voltage_dv = c.U16("shutdown_voltage");
+  return p;
 }
 
 }  // namespace sv

@@ -102,4 +102,39 @@ Sip DecodeSip(std::span<const std::uint8_t> body);
 std::vector<std::uint8_t> EncodeSync2Body(const std::string& name, const std::string& cls,
                                           const std::string& subclass);
 
+struct RobotIdentity {
+  std::string name, cls, subclass;
+};
+/// Throws ArcosError when the three strings are not all there.
+RobotIdentity DecodeSync2Body(std::span<const std::uint8_t> body);
+
+/// The CONFIG packet (ID 0x20), fields in the order ARIA's config packet reader takes them:
+/// the robot's intrinsic tops, its current maxima and settings. Speeds in mm/s and deg/s,
+/// accelerations in mm/s^2 and deg/s^2.
+struct RobotConfigPacket {
+  std::string type = "Pioneer", subtype = "p3at", serial = "SIM";
+  std::uint8_t four_motors = 1;
+  std::uint16_t rot_vel_top = 300, trans_vel_top = 1200, rot_accel_top = 300,
+                trans_accel_top = 1000, pwm_max = 1000;
+  std::string name = "sonarvision";
+  std::uint8_t sip_cycle_ms = 100, host_baud = 0, aux1_baud = 0;
+  std::uint16_t has_gripper = 0, front_sonar = 1;
+  std::uint8_t rear_sonar = 1;
+  std::uint16_t low_battery_dv = 110, rev_count = 16570, watchdog_ms = 2000;
+  std::uint8_t normal_motor_packets = 0;
+  std::uint16_t stall_val = 200, stall_count = 10, joy_vel = 300, joy_rot_vel = 50,
+                rot_vel_max = 300, trans_vel_max = 1200, rot_accel = 100, rot_decel = 100,
+                rot_kp = 40, rot_kv = 20, rot_ki = 0, trans_accel = 300, trans_decel = 300,
+                trans_kp = 40, trans_kv = 30, trans_ki = 0;
+  std::uint8_t front_bumps = 0, rear_bumps = 0, has_charger = 0, sonar_cycle_ms = 40,
+               reset_baud = 0, gyro_type = 0;
+  std::uint16_t drift_factor = 0;
+  std::uint8_t aux2_baud = 0, aux3_baud = 0;
+  std::uint16_t ticks_mm = 0, shutdown_voltage_dv = 0;
+  bool operator==(const RobotConfigPacket&) const = default;
+};
+std::vector<std::uint8_t> EncodeConfigBody(const RobotConfigPacket& p);
+/// Throws ArcosError naming the field a truncated packet ends in.
+RobotConfigPacket DecodeConfigBody(std::span<const std::uint8_t> body);
+
 }  // namespace sv

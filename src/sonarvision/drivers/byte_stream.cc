@@ -116,6 +116,7 @@ class Fd final : public ByteStream {
     fd_ = -1;
   }
   std::string Describe() const override { return name_; }
+  void SetBaud(int baud) override;
 
  private:
   int fd_;
@@ -148,6 +149,16 @@ void MakeRaw(int fd, speed_t speed, const std::string& name) {
   ::cfsetispeed(&t, speed);
   ::cfsetospeed(&t, speed);
   if (::tcsetattr(fd, TCSANOW, &t) != 0) throw IoError(Errno(name + ": tcsetattr"));
+}
+
+void Fd::SetBaud(int baud) {
+  const speed_t speed = BaudConstant(baud, name_);
+  if (fd_ < 0 || ::isatty(fd_) != 1) ByteStream::SetBaud(baud);
+  termios t{};
+  if (::tcgetattr(fd_, &t) != 0) throw IoError(Errno(name_ + ": tcgetattr"));
+  ::cfsetispeed(&t, speed);
+  ::cfsetospeed(&t, speed);
+  if (::tcsetattr(fd_, TCSADRAIN, &t) != 0) throw IoError(Errno(name_ + ": tcsetattr"));
 }
 
 }  // namespace

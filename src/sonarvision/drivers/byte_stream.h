@@ -19,6 +19,12 @@
 
 namespace sv {
 
+/// A link failed: closed by the peer, a system call failed, a port missing.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class ByteStream {
  public:
   virtual ~ByteStream() = default;
@@ -29,12 +35,11 @@ class ByteStream {
   virtual std::vector<std::uint8_t> Read(std::size_t max, std::chrono::milliseconds timeout) = 0;
   virtual void Close() = 0;
   virtual std::string Describe() const = 0;  ///< e.g. "tcp:127.0.0.1:8101", "pty:/dev/pts/3"
-};
-
-/// A link failed: closed by the peer, a system call failed, a port missing.
-class IoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
+  /// Changes a serial line's speed (9600 ... 115200). Throws IoError on a stream that is not a
+  /// terminal, InputError on an unsupported rate.
+  virtual void SetBaud(int baud) {
+    throw IoError(Describe() + ": not a serial line (baud " + std::to_string(baud) + ")");
+  }
 };
 
 /// Two connected in-memory ends (thread-safe): what one writes the other reads.

@@ -1,6 +1,7 @@
 #include "sonarvision/drivers/camera_source.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/drivers/byte_stream.h"
+#include "sonarvision/drivers/mjpeg.h"
 
 namespace sv {
 namespace {
@@ -152,6 +155,105 @@ class LiveCapture final : public CameraSource {
   std::thread reader_;
 };
 
+// A motion-JPEG stream over HTTP ("mjpeg:HOST:PORT[/PATH]"): a thread reads parts as they
+// come into a one-frame slot, like a device. A bad stream ends the source (finished(), with
+// the reason in error()); an undecodable part is counted as dropped.
+class MjpegCapture final : public CameraSource {
+ public:
+  MjpegCapture(const std::string& spec, const Clock& clock) : spec_(spec), clock_(clock) {
+    std::string rest = spec.substr(6);
+    std::string path = "/";
+    if (const auto slash = rest.find('/'); slash != std::string::npos) {
+      path = rest.substr(slash);
+      rest = rest.substr(0, slash);
+    }
+    const auto colon = rest.rfind(':');
+    int port = -1;
+    if (colon != std::string::npos) {
+      try {
+        port = std::stoi(rest.substr(colon + 1));
+      } catch (const std::exception&) {
+        port = -1;
+      }
+    }
+    if (colon == std::string::npos || port <= 0 || port > 65535)
+      throw InputError("--camera: expected mjpeg:HOST:PORT[/PATH], got '" + spec + "'");
+    try {
+      link_ = ConnectTcp(rest.substr(0, colon), port, std::chrono::milliseconds(3000));
+      const std::string get = "GET " + path + " HTTP/1.0\r\nUser-Agent: sonarvision\r\n\r\n";
+      link_->Write(std::vector<std::uint8_t>(get.begin(), get.end()));
+    } catch (const IoError& e) {
+      throw InputError(spec + ": " + e.what());
+    }
+    reader_ = std::thread([this] { Loop(); });
+  }
+  ~MjpegCapture() override {
+    stop_ = true;
+    reader_.join();
+  }
+  std::optional<CameraFrame> TakeFrame() override {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!full_) return std::nullopt;
+    full_ = false;
+    CameraFrame f;
+    f.image = std::move(slot_);
+    f.stamp = stamp_;
+    f.sequence = ++sequence_;
+    return f;
+  }
+  std::uint64_t dropped() const override {
+    std::lock_guard<std::mutex> lock(mu_);
+    return dropped_;
+  }
+  bool finished() const override {
+    std::lock_guard<std::mutex> lock(mu_);
+    return ended_ && !full_;
+  }
+  std::string error() const override {
+    std::lock_guard<std::mutex> lock(mu_);
+    return error_;
+  }
+
+ private:
+  void Loop() {
+    MultipartReader parts;
+    try {
+      while (!stop_) {
+        parts.Feed(link_->Read(65536, std::chrono::milliseconds(20)));
+        while (auto part = parts.Next()) {
+          const cv::Mat m = cv::imdecode(part->body, cv::IMREAD_COLOR);
+          const TimePoint t = clock_.Now();
+          std::lock_guard<std::mutex> lock(mu_);
+          if (m.empty()) {
+            ++dropped_;
+            continue;
+          }
+          if (full_) ++dropped_;
+          slot_ = ToImage(m, spec_);
+          stamp_ = t;
+          full_ = true;
+        }
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mu_);
+      error_ = spec_ + ": " + e.what();
+    }
+    std::lock_guard<std::mutex> lock(mu_);
+    ended_ = true;
+  }
+  std::string spec_;
+  const Clock& clock_;
+  std::unique_ptr<ByteStream> link_;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mu_;
+  ImageBgr slot_;
+  TimePoint stamp_{};
+  bool full_ = false, ended_ = false;
+  std::uint64_t dropped_ = 0, sequence_ = 0;
+  std::string error_;
+  std::thread reader_;
+};
+
 class Folder final : public CameraSource {
  public:
   Folder(const std::string& spec, const Clock& clock) : spec_(spec), clock_(clock) {
@@ -193,10 +295,12 @@ std::unique_ptr<CameraSource> OpenCameraSource(const std::string& spec, const Cl
   if (spec.rfind("v4l2:", 0) == 0 || spec.rfind("live-file:", 0) == 0)
     return std::make_unique<LiveCapture>(spec, clock);
   if (spec.rfind("file:", 0) == 0) return std::make_unique<Capture>(spec, clock);
+  if (spec.rfind("mjpeg:", 0) == 0) return std::make_unique<MjpegCapture>(spec, clock);
   if (spec.rfind("dir:", 0) == 0) return std::make_unique<Folder>(spec, clock);
   throw InputError(
-      "--camera: expected v4l2:DEVICE, file:VIDEO, live-file:VIDEO or dir:FOLDER, got '" + spec +
-      "'");
+      "--camera: expected v4l2:DEVICE, file:VIDEO, live-file:VIDEO, dir:FOLDER or mjpeg:HOST:PORT, "
+      "got '" +
+      spec + "'");
 }
 
 }  // namespace sv

@@ -4,7 +4,9 @@
 // pipeline take them as they take the simulator's.
 //
 // Specs: "v4l2:/dev/video0" (or "v4l2:0"), "file:run.avi", "dir:photos/" (images in name
-// order), "live-file:run.avi" (a file read as a device is: for replays and tests). Files and
+// order), "live-file:run.avi" (a file read as a device is: for replays and tests),
+// "mjpeg:HOST:PORT[/PATH]" (a motion-JPEG HTTP stream: network cameras, `sim serve
+// --camera-port`). Files and
 // folders give one frame per TakeFrame(), stamped by the injected clock then; devices are read
 // by a thread as frames arrive (stamped on arrival) and TakeFrame() returns the newest, a
 // frame replaced before it was taken counting as dropped.
@@ -27,8 +29,10 @@ class CameraSource : public FrameSource {
  public:
   /// Frames read from the source but not returned (a live device outpacing the caller).
   virtual std::uint64_t dropped() const = 0;
-  /// True once a file or folder has no more frames.
+  /// True once a file or folder has no more frames (or a stream has ended).
   virtual bool finished() const = 0;
+  /// Why a live source ended early ("" if it did not).
+  virtual std::string error() const { return ""; }
 };
 
 /// Opens a source; throws InputError naming the spec when it is missing or unreadable.

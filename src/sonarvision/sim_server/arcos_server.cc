@@ -30,7 +30,7 @@ void ArcosServerConfig::Validate() const {
 struct ArcosServer::Session {
   std::unique_ptr<ByteStream> link;
   PacketReader reader;
-  enum class Stage { kSync0, kSync1, kSync2, kReady, kOpen } stage = Stage::kSync0;
+  enum class Stage { kSync0, kSync1, kSync2, kReady, kOpen, kClosed } stage = Stage::kSync0;
   bool enabled = false, sonar_on = true;
   double v_mps = 0.0, w_radps = 0.0;
   double max_v_mps = 1.2, max_w_radps = 300.0 * kPi2 / 360.0;
@@ -38,21 +38,45 @@ struct ArcosServer::Session {
   Pose2 odom_origin;                      // SETO: odometry is reported relative to this
   std::map<int, double> pending_sonar_m;  // transducer -> latest range since the last SIP
   std::uint64_t bad_seen = 0;
+  bool serial = false;  // a pty: the link stays; a session ends when the client closes it
+  bool active = false;  // a client has sent something in this session
+  /// A fresh session on the same link.
+  void Restart() {
+    auto l = std::move(link);
+    const bool ser = serial;
+    *this = Session{};
+    link = std::move(l);
+    serial = ser;
+  }
 };
 
 ArcosServer::ArcosServer(Simulator& sim, ArcosServerConfig config) : sim_(sim), config_(config) {
   config_.Validate();
   if (sim_.robot_count() == 0) throw InputError("sim serve: the world has no robot to serve");
   for (int i = 0; i < sim_.robot_count(); ++i) {
-    listeners_.push_back(
-        std::make_unique<TcpListener>(config_.address, config_.port == 0 ? 0 : config_.port + i));
-    sessions_.push_back(std::make_unique<Session>());
+    auto s = std::make_unique<Session>();
+    if (config_.pty) {
+      auto [master, path] = OpenPtyMaster();
+      s->link = std::move(master);
+      s->serial = true;
+      pty_paths_.push_back(path);
+    } else {
+      listeners_.push_back(
+          std::make_unique<TcpListener>(config_.address, config_.port == 0 ? 0 : config_.port + i));
+    }
+    sessions_.push_back(std::move(s));
   }
+}
+
+std::string ArcosServer::serial_path(int robot) const {
+  if (!config_.pty) throw InputError("sim serve: robots are served over TCP, not a terminal");
+  return pty_paths_.at(static_cast<std::size_t>(robot));
 }
 
 ArcosServer::~ArcosServer() = default;
 
 int ArcosServer::port(int robot) const {
+  if (config_.pty) throw InputError("sim serve: robots are served on terminals, not TCP ports");
   return listeners_.at(static_cast<std::size_t>(robot))->port();
 }
 
@@ -67,7 +91,7 @@ void ArcosServer::Run(const std::atomic<bool>& stop) {
     const WallTime now = std::chrono::steady_clock::now();
     for (int i = 0; i < sim_.robot_count(); ++i) {
       Session& s = *sessions_[static_cast<std::size_t>(i)];
-      if (!s.link) {
+      if (!s.link && !config_.pty) {
         if (auto link =
                 listeners_[static_cast<std::size_t>(i)]->Accept(std::chrono::milliseconds(0))) {
           s = Session{};
@@ -83,6 +107,7 @@ void ArcosServer::Run(const std::atomic<bool>& stop) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() *
         config_.time_scale;
     while (ToSeconds(sim_.now() - sim0) < target_s) sim_.Step();
+    if (step_hook_) step_hook_();
     for (int i = 0; i < sim_.robot_count(); ++i) {
       Session& s = *sessions_[static_cast<std::size_t>(i)];
       for (const RangeReading& r : sim_.robot(i).TakeRanges()) {
@@ -101,14 +126,20 @@ void ArcosServer::Run(const std::atomic<bool>& stop) {
 }
 
 void ArcosServer::Serve(int robot, Session& s) {
+  bool ended = false;
   try {
     const auto bytes = s.link->Read(4096, std::chrono::milliseconds(0));
+    if (!bytes.empty() && s.serial && !s.active) {
+      s.active = true;  // a terminal has no accept(): a session starts with its first bytes
+      s.last_command = std::chrono::steady_clock::now();
+      ++sessions_count_;
+    }
     s.reader.Feed(bytes);
     while (auto body = s.reader.Next()) {
       ++commands_;
       s.last_command = std::chrono::steady_clock::now();
       Handle(robot, s, *body);
-      if (!s.link) return;
+      if (!s.link || s.stage == Session::Stage::kClosed) break;
     }
     const std::uint64_t bad = s.reader.bad_checksums() + s.reader.bad_lengths();
     bad_ += bad - s.bad_seen;
@@ -116,10 +147,15 @@ void ArcosServer::Serve(int robot, Session& s) {
     if (s.reader.buffered() > 4096) throw IoError("input buffer overflow");
   } catch (const std::exception&) {
     // The peer vanished, the link failed or it sent something we refuse: end its session only.
-    s.link.reset();
-    ++dropped_;
+    ended = true;
   }
-  if (!s.link) {
+  if (ended || s.stage == Session::Stage::kClosed) {
+    if (ended && (!s.serial || s.active)) ++dropped_;
+    if (s.serial) {
+      s.Restart();  // the terminal stays; the next client starts from SYNC0
+    } else {
+      s.link.reset();
+    }
     sim_.robot(robot).Drive({});
     return;
   }
@@ -175,7 +211,25 @@ void ArcosServer::Handle(int robot, Session& s, const std::vector<std::uint8_t>&
       s.enabled = false;
       s.v_mps = s.w_radps = 0.0;
       sim_.robot(robot).Drive({});
-      s.link.reset();  // stops SIPs and disconnects
+      s.stage = Stage::kClosed;  // stops SIPs; a TCP client is hung up on
+      break;
+    case arcos::kConfig: {
+      RobotConfigPacket p;
+      p.subtype = config_.subclass;
+      p.serial = "SIM";
+      p.sip_cycle_ms = static_cast<std::uint8_t>(std::min<long>(255, config_.sip_period.count()));
+      p.watchdog_ms = static_cast<std::uint16_t>(std::min<long>(65535, config_.watchdog.count()));
+      p.trans_vel_max = static_cast<std::uint16_t>(std::lround(s.max_v_mps * 1000));
+      p.rot_vel_max = static_cast<std::uint16_t>(std::lround(s.max_w_radps * 360.0 / kPi2));
+      send(EncodeConfigBody(p));
+      break;
+    }
+    case arcos::kHostBaud:
+      // A serial line changes speed after this command; a terminal pair has none to change.
+      if (s.serial && value >= 0 && value <= 4) {
+        static constexpr int kRates[5] = {9600, 19200, 38400, 57600, 115200};
+        s.link->SetBaud(kRates[static_cast<int>(value)]);
+      }
       break;
     case arcos::kEnable:
       s.enabled = value != 0;
@@ -218,7 +272,7 @@ void ArcosServer::Handle(int robot, Session& s, const std::vector<std::uint8_t>&
       s.v_mps = s.w_radps = 0.0;
       break;
     default:
-      break;  // PULSE, SETA, SETRA, CONFIG (answering is optional), BATTERYINFO, ...: accepted
+      break;  // PULSE, SETA, SETRA, BATTERYINFO, ...: accepted
   }
 }
 

@@ -4,8 +4,9 @@
 // "sonarvision", class "Pioneer", the announced subclass), OPEN, a standard SIP every 100 ms
 // with odometry in the subclass's units and the sonar readings that came in since the last
 // one, motion commands (VEL, RVEL, VEL2, ROTATE, STOP, E_STOP, ENABLE, SETV, SETRV, SETO),
-// SIM_SET_POSE and SIM_RESET, a 2 s watchdog, and CLOSE. The one place where `drivers` meets
-// `sim`.
+// SIM_SET_POSE and SIM_RESET, a 2 s watchdog, CONFIG answered with the P3-AT's values, and
+// CLOSE. Robots are served on TCP ports or, for serial clients, on pseudo-terminals. The one
+// place where `drivers` meets `sim`.
 //
 // One thread serves every robot: it paces the simulator against the wall clock, accepts one
 // client per robot, and reads only well-formed packets (a garbage-sending or vanishing client
@@ -21,6 +22,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +39,9 @@ struct ArcosServerConfig {
   std::chrono::milliseconds sip_period{100};
   std::chrono::milliseconds watchdog{2000};  ///< no command this long: the robot stops
   double time_scale = 1.0;                   ///< simulated seconds per wall second
+  /// Serve each robot on a pseudo-terminal instead of TCP (a serial client opens
+  /// serial_path(i)); the session restarts whenever the client closes the terminal.
+  bool pty = false;
   void Validate() const;
   double DistConvFactor() const { return subclass == "p3at" ? 0.465 : 1.0; }
 };
@@ -51,8 +56,13 @@ class ArcosServer {
  public:
   ArcosServer(Simulator& sim, ArcosServerConfig config);
   ~ArcosServer();
-  /// The port robot i listens on.
+  /// The port robot i listens on (TCP).
   int port(int robot) const;
+  /// The serial device a client opens for robot i (pty mode).
+  std::string serial_path(int robot) const;
+  /// Called by Run() after each batch of simulator steps, on its thread (e.g. to render and
+  /// publish camera frames). Set before Run().
+  void SetStepHook(std::function<void()> hook) { step_hook_ = std::move(hook); }
   /// Serves until `stop` is set (checked every 10 ms).
   void Run(const std::atomic<bool>& stop);
   ArcosServerStats stats() const;
@@ -66,6 +76,8 @@ class ArcosServer {
   Simulator& sim_;
   ArcosServerConfig config_;
   std::vector<std::unique_ptr<TcpListener>> listeners_;
+  std::vector<std::string> pty_paths_;
+  std::function<void()> step_hook_;
   std::vector<std::unique_ptr<Session>> sessions_;
   mutable std::atomic<std::uint64_t> sessions_count_{0}, sips_{0}, commands_{0}, bad_{0},
       dropped_{0};

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "sonarvision/drivers/arcos.h"
+#include "sonarvision/drivers/pioneer.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -60,9 +61,10 @@ struct Served {
   std::unique_ptr<ArcosServer> server;
   std::atomic<bool> stop{false};
   std::thread thread;
-  explicit Served(std::chrono::milliseconds watchdog = 2000ms) {
+  explicit Served(std::chrono::milliseconds watchdog = 2000ms, bool pty = false) {
     cfg.port = 0;
     cfg.watchdog = watchdog;
+    cfg.pty = pty;
     server = std::make_unique<ArcosServer>(sim, cfg);
     thread = std::thread([this] { server->Run(stop); });
   }
@@ -164,6 +166,55 @@ TEST(ArcosServer, HundredSessionsComeAndGo) {
   const ArcosServerStats st = s.server->stats();
   EXPECT_EQ(st.sessions, 100u);
   EXPECT_EQ(st.bad_packets, 0u);
+}
+
+// The toolkit's own Pioneer driver against the served robot: the same code a real P3-AT runs.
+void DriveForward(std::unique_ptr<ByteStream> link, Served& s, PioneerConfig cfg = {}) {
+  WallClock clock;
+  MemoryEventLog log;
+  PioneerDriver d(std::move(link), clock, cfg, &log);
+  EXPECT_EQ(d.identity().name, "sonarvision");
+  EXPECT_EQ(d.identity().subclass, "p3at");
+  EXPECT_DOUBLE_EQ(d.dist_conv_factor(), 0.465);
+  ASSERT_TRUE(d.robot_config().has_value()) << "CONFIG was not answered";
+  EXPECT_EQ(d.robot_config()->serial, "SIM");
+  EXPECT_EQ(d.robot_config()->sip_cycle_ms, 100);
+  d.Drive({0.3, 0.0});
+  std::this_thread::sleep_for(1500ms);
+  const OdometryReading o = d.Odometry();
+  const auto ranges = d.TakeRanges();
+  const PioneerStats st = d.stats();
+  d.Close();
+  EXPECT_TRUE(d.fault().empty()) << d.fault();
+  EXPECT_GT(o.pose.x_m, 0.25);  // ~1.2 s at 0.3 m/s after acceleration
+  EXPECT_LT(o.pose.x_m, 0.55);
+  EXPECT_NEAR(o.pose.y_m, 0.0, 0.05);
+  EXPECT_GT(ranges.size(), 20u);
+  EXPECT_GE(st.sips, 12u);
+  EXPECT_LT(st.max_sip_gap_s, 0.4);
+  EXPECT_EQ(st.bad_checksums + st.bad_sips, 0u);
+  // The simulator's truth agrees with the odometry the SIPs carried.
+  EXPECT_NEAR(s.sim.truth(0).distance_m, o.pose.x_m, 0.08);
+}
+
+TEST(ArcosServer, ThePioneerDriverDrivesItOverTcp) {
+  Served s;
+  DriveForward(ConnectTcp("127.0.0.1", s.server->port(0), 2000ms), s);
+}
+
+TEST(ArcosServer, ThePioneerDriverDrivesItOverAPseudoTerminalAndSwitchesBaud) {
+  Served s(2000ms, /*pty=*/true);
+  const std::string path = s.server->serial_path(0);
+  PioneerConfig cfg;
+  cfg.host_baud = 2;  // 38400, as ARIA's SwitchToBaudRate
+  DriveForward(OpenSerial(path, 9600), s, cfg);
+  // The terminal stays: a second client syncs again on the same device.
+  std::this_thread::sleep_for(100ms);
+  WallClock clock;
+  PioneerDriver again(OpenSerial(path, 9600), clock);
+  EXPECT_EQ(again.identity().name, "sonarvision");
+  again.Close();
+  EXPECT_GE(s.server->stats().sessions, 2u);
 }
 
 }  // namespace

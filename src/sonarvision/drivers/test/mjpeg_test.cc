@@ -1,0 +1,126 @@
+#include "sonarvision/drivers/mjpeg.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <thread>
+
+#include "sonarvision/core/error.h"
+#include "sonarvision/drivers/camera_source.h"
+
+namespace sv {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::vector<std::uint8_t> Bytes(const std::string& s) { return {s.begin(), s.end()}; }
+
+const std::string kHead =
+    "HTTP/1.0 200 OK\r\nContent-Type: multipart/x-mixed-replace; boundary=frame\r\n\r\n";
+
+TEST(Multipart, PartsComeOutWholeWhateverTheChunking) {
+  const std::string stream = kHead +
+                             "--frame\r\nContent-Type: image/jpeg\r\nContent-Length: 5\r\n\r\n"
+                             "ABCDE\r\n--frame\r\nContent-Length: 3\r\n\r\nxyz\r\n";
+  for (std::size_t chunk : {1u, 2u, 7u, 1000u}) {
+    MultipartReader r;
+    std::vector<std::string> got;
+    for (std::size_t i = 0; i < stream.size(); i += chunk) {
+      r.Feed(Bytes(stream.substr(i, chunk)));
+      while (auto p = r.Next()) got.emplace_back(p->body.begin(), p->body.end());
+    }
+    EXPECT_EQ(got, (std::vector<std::string>{"ABCDE", "xyz"})) << chunk;
+    EXPECT_EQ(r.boundary(), "frame");
+  }
+}
+
+void ExpectRefused(const std::string& stream, const std::string& why) {
+  MultipartReader r;
+  r.Feed(Bytes(stream));
+  try {
+    while (r.Next()) {
+    }
+    FAIL() << "accepted: " << why;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+  }
+}
+
+TEST(Multipart, HostileStreamsAreNamedErrors) {
+  ExpectRefused("SSH-2.0-OpenSSH\r\n", "not an HTTP response");
+  ExpectRefused("HTTP/1.0 404 Not Found\r\n\r\n", "answered 'HTTP/1.0 404");
+  ExpectRefused("HTTP/1.0 200 OK\r\nContent-Type: text/html\r\n\r\n", "is not multipart");
+  ExpectRefused("HTTP/1.0 200 OK\r\n\r\n", "no multipart boundary");
+  ExpectRefused(kHead + "--other\r\n", "expected the boundary");
+  ExpectRefused(kHead + "--frame\r\n\r\n", "without Content-Length");
+  ExpectRefused(kHead + "--frame\r\nContent-Length: -4\r\n\r\n", "bad Content-Length");
+  ExpectRefused(kHead + "--frame\r\nContent-Length: 999999999\r\n\r\n", "larger than 8 MiB");
+  ExpectRefused(kHead + std::string(9000, 'x'), "longer than 8 KiB");
+  ExpectRefused(kHead + "--frame--\r\n", "the stream ended");
+}
+
+TEST(Mjpeg, FramesReachTheCameraSourceAcrossTcp) {
+  MjpegServer server("127.0.0.1", 0);
+  WallClock clock;
+  auto cam = OpenCameraSource("mjpeg:127.0.0.1:" + std::to_string(server.port()) + "/cam", clock);
+  // A blue square on grey, as JPEG: colours survive the round trip within JPEG's error.
+  cv::Mat img(240, 320, CV_8UC3, cv::Scalar(128, 128, 128));
+  img(cv::Rect(100, 80, 60, 60)).setTo(cv::Scalar(200, 40, 20));
+  std::vector<std::uint8_t> jpeg;
+  cv::imencode(".jpg", img, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
+  int got = 0;
+  const auto end = std::chrono::steady_clock::now() + 3s;
+  while (got < 5 && std::chrono::steady_clock::now() < end) {
+    server.Publish(jpeg);
+    std::this_thread::sleep_for(30ms);
+    if (auto f = cam->TakeFrame()) {
+      ++got;
+      ASSERT_EQ(f->image.width, 320);
+      ASSERT_EQ(f->image.height, 240);
+      const std::uint8_t* px = f->image.pixel(130, 110);
+      EXPECT_NEAR(px[0], 200, 12);
+      EXPECT_NEAR(px[2], 20, 12);
+      EXPECT_EQ(f->sequence, static_cast<std::uint64_t>(got));
+    }
+  }
+  EXPECT_EQ(got, 5);
+  EXPECT_GE(server.frames_sent(), 5u);
+  EXPECT_EQ(cam->error(), "");
+}
+
+TEST(Mjpeg, AMissingServerIsAClearError) {
+  WallClock clock;
+  int free_port;
+  {
+    TcpListener l("127.0.0.1", 0);
+    free_port = l.port();
+  }
+  try {
+    OpenCameraSource("mjpeg:127.0.0.1:" + std::to_string(free_port), clock);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot connect"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(OpenCameraSource("mjpeg:nohostport", clock), InputError);
+}
+
+TEST(Mjpeg, ANonHttpPeerEndsTheSourceWithTheReason) {
+  TcpListener l("127.0.0.1", 0);
+  WallClock clock;
+  std::thread peer([&] {
+    auto c = l.Accept(2000ms);
+    ASSERT_TRUE(c);
+    c->Write(Bytes("garbage that is not HTTP\n"));
+    std::this_thread::sleep_for(300ms);
+  });
+  auto cam = OpenCameraSource("mjpeg:127.0.0.1:" + std::to_string(l.port()), clock);
+  const auto end = std::chrono::steady_clock::now() + 2s;
+  while (!cam->finished() && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(10ms);
+  peer.join();
+  EXPECT_TRUE(cam->finished());
+  EXPECT_NE(cam->error().find("not an HTTP response"), std::string::npos) << cam->error();
+}
+
+}  // namespace
+}  // namespace sv
