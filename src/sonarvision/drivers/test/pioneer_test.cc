@@ -146,6 +146,7 @@ TEST(Pioneer, HandshakeNamesTheRobotAndReadsConfig) {
   EXPECT_EQ(d.robot_config()->serial, "FAKE42");
   EXPECT_TRUE(log.Contains("connected to FakeSim"));
   // OPEN 1, CONFIG, ENABLE 1, SETV, SETRV were sent, in that order.
+  ASSERT_TRUE(WaitFor([&] { return robot.received().size() >= 8; }, 1000ms));
   std::vector<std::uint8_t> ids;
   for (const auto& r : robot.received()) ids.push_back(r.command.id);
   const std::vector<std::uint8_t> want = {
