@@ -1,15 +1,17 @@
 #include <atomic>
+#include <cmath>
 #include <iostream>
 #include <thread>
 
-#include <cmath>
 #include "commands.h"
+#include "sim_serve.h"
 #include "sim_session.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/world_io.h"
-#include "sonarvision/sim_server/arcos_server.h"
 #include "sonarvision/viz/image_png.h"
+
+#include "sim_serve.h"
 
 namespace sv::cli {
 namespace {
@@ -165,19 +167,14 @@ void AddSimCommands(CLI::App& app, Action* action) {
     };
   });
 
-  struct ServeArgs {
-    std::string world = "builtin:door", address = "127.0.0.1", subclass = "p3at";
-    int port = 8101;
-    double duration_s = 0;
-    double time_scale = 1.0;
-    std::uint64_t seed = 1;
-  };
-  auto sv_args = std::make_shared<ServeArgs>();
+  auto sv_args = std::make_shared<SimServeRequest>();
   CLI::App* serve = sim->add_subcommand(
-      "serve", "Serve the simulator's robots over ARCOS/TCP, as MobileSim does (ARIA clients)");
+      "serve",
+      "Serve the simulator's robots over ARCOS (TCP or a pseudo-terminal), as MobileSim "
+      "does, with each robot's camera as an MJPEG stream");
   serve->add_option("--world", sv_args->world, "World spec (its robots are served)")
       ->capture_default_str();
-  serve->add_option("--port", sv_args->port, "First robot's TCP port (robot i: port + i)")
+  serve->add_option("--port", sv_args->port, "First robot's TCP port (robot i: port + i; 0: any)")
       ->capture_default_str();
   serve
       ->add_option("--address", sv_args->address,
@@ -185,41 +182,23 @@ void AddSimCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   serve->add_option("--subclass", sv_args->subclass, "p3at (DistConvFactor 0.465) or p3at-sh (1.0)")
       ->capture_default_str();
+  serve->add_flag("--pty", sv_args->pty,
+                  "Serve each robot on a pseudo-terminal (serial clients) instead of TCP");
+  serve
+      ->add_option("--camera-port", sv_args->camera_port,
+                   "Robot i's camera as MJPEG over HTTP on this port + i (0: any; -1: none)")
+      ->capture_default_str();
   serve->add_option("--duration", sv_args->duration_s, "Seconds to serve (0: until interrupted)")
       ->capture_default_str();
   serve->add_option("--time-scale", sv_args->time_scale, "Simulated seconds per wall second")
       ->capture_default_str();
-  serve->add_option("--seed", sv_args->seed, "Seed of the sonar noise")->capture_default_str();
-  serve->callback([=] {
-    *action = [=] {
-      Simulator simulator(LoadWorld(sv_args->world), SimConfig{}, sv_args->seed);
-      ArcosServerConfig c;
-      c.address = sv_args->address;
-      c.port = sv_args->port;
-      c.subclass = sv_args->subclass;
-      c.time_scale = sv_args->time_scale;
-      ArcosServer server(simulator, c);
-      for (int i = 0; i < simulator.robot_count(); ++i) {
-        std::cout << "robot " << simulator.truth(i).name << " on " << c.address << ":"
-                  << server.port(i) << "\n";
-      }
-      std::cout.flush();
-      std::atomic<bool> stop{false};
-      std::thread timer;
-      if (sv_args->duration_s > 0) {
-        timer = std::thread([&] {
-          std::this_thread::sleep_for(std::chrono::duration<double>(sv_args->duration_s));
-          stop = true;
-        });
-      }
-      server.Run(stop);
-      if (timer.joinable()) timer.join();
-      const ArcosServerStats st = server.stats();
-      std::cout << "served " << st.sessions << " sessions, " << st.sips_sent << " SIPs, "
-                << st.commands << " commands, " << st.bad_packets << " bad packets\n";
-      return 0;
-    };
-  });
+  serve->add_option("--seed", sv_args->seed, "Seed of the sonar and image noise")
+      ->capture_default_str();
+  serve->add_option("--out", sv_args->out,
+                    "On exit write summary.json (truth: collisions, door) and trajectory.png/.svg");
+  serve->add_flag("--edge-echoes", sv_args->edge_echoes,
+                  "The sonar hears wall ends and corners (door jambs) as point reflectors");
+  serve->callback([=] { *action = [=] { return RunSimServe(*sv_args); }; });
 }
 
 }  // namespace sv::cli

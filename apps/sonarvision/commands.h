@@ -23,6 +23,8 @@ void AddNavCommands(CLI::App& app, Action* action);
 void AddShapesCommands(CLI::App& app, Action* action);
 /// Registers `cascade samples|train|detect|eval`.
 void AddCascadeCommands(CLI::App& app, Action* action);
+/// Registers `robot run`.
+void AddRobotCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

@@ -156,20 +156,11 @@ bool NavRig::Capture(ImageBgr* frame) {
   return true;
 }
 
-namespace {
-
-// The door a run should pass: the landmark's door of a nav world, else the door nearest to
-// the first landmark of any world.
-struct DoorGoal {
-  bool present = false;
-  Vec2 center, along, normal;  // normal points away from the robot's start side
-  double width_m = 0.0;
-};
-
-DoorGoal FindDoor(const World& w, const std::optional<NavLayout>& layout) {
-  DoorGoal g;
-  if (layout && !layout->landmark) return g;
-  if (w.doors.empty() || w.landmarks.empty()) return g;
+DoorWatch::DoorWatch(const World& w, const std::string& world_spec) {
+  const std::optional<NavLayout> layout = NavLayoutForSpec(world_spec);
+  if (layout && !layout->landmark) return;
+  if (w.doors.empty() || w.landmarks.empty()) return;
+  // The door a run should pass: the one nearest to the first landmark (within 3 m).
   const Landmark& lm = w.landmarks.front();
   const Door* best = nullptr;
   double best_d = std::numeric_limits<double>::infinity();
@@ -177,18 +168,30 @@ DoorGoal FindDoor(const World& w, const std::optional<NavLayout>& layout) {
     const double dist = (d.center - lm.center).Norm();
     if (dist < best_d) best_d = dist, best = &d;
   }
-  if (best == nullptr || best_d > 3.0) return g;
-  g.present = true;
-  g.center = best->center;
-  g.along = best->along;
-  g.width_m = best->width_m;
-  g.normal = {-best->along.y, best->along.x};
+  if (best == nullptr || best_d > 3.0) return;
+  present_ = true;
+  center_ = best->center;
+  along_ = best->along;
+  width_m_ = best->width_m;
+  normal_ = {-best->along.y, best->along.x};
   // The landmark faces the side the robot comes from; "through" is the other way.
-  if (Dot(g.normal, lm.facing) > 0) g.normal = g.normal * -1.0;
-  return g;
+  if (Dot(normal_, lm.facing) > 0) normal_ = normal_ * -1.0;
 }
 
-}  // namespace
+bool DoorWatch::Update(const Pose2& pose, double t_s) {
+  if (!present_ || passed_) return false;
+  const Vec2 rel = pose.position() - center_;
+  const double depth = Dot(rel, normal_), lateral = Dot(rel, along_);
+  if (rel.Norm() < 1.0) reached_ = true;
+  if (!crossed_plane_ && depth > 0 && std::abs(lateral) < width_m_ / 2) crossed_plane_ = true;
+  if (crossed_plane_ && depth > 0.55) {
+    passed_ = true;
+    pass_time_s_ = t_s;
+    return true;
+  }
+  if (depth < 0) crossed_plane_ = false;
+  return false;
+}
 
 NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver,
                            SteeringPolicy* labeler, const NavRunConfig& cfg) {
@@ -196,7 +199,7 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
   NavRunOutput out;
   const std::optional<NavLayout> layout = NavLayoutForSpec(world_spec);
   World world = LoadWorld(world_spec);
-  const DoorGoal door = FindDoor(world, layout);
+  DoorWatch door(world, world_spec);
   world = HideLandmark(std::move(world), cfg.faults.hide);
   if (world.robots.empty()) throw InputError(world_spec + ": the world has no robot");
 
@@ -211,7 +214,7 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
   m.controller = driver.name();
   m.faults = cfg.faults.Describe();
   m.seed = cfg.seed;
-  m.has_door = door.present;
+  m.has_door = door.present();
   double max_time = cfg.max_time_s;
   if (max_time <= 0) max_time = (layout ? layout->length_m : 15.0) / 0.25 + 20.0;
 
@@ -238,7 +241,6 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
   ImageBgr frame;
   std::deque<std::pair<double, Vec2>> progress;  // (t, position) for the stuck test
   out.trace.robots.resize(1);
-  bool passed_plane = false;
 
   for (;;) {
     const TimePoint now = sim.now();
@@ -330,18 +332,15 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
       next_trace += trace_period;
     }
     // Ends: through the door, at the end of a plain corridor, stuck, or out of time.
-    if (door.present) {
-      const Vec2 rel = truth.pose.position() - door.center;
-      const double depth = Dot(rel, door.normal), lateral = Dot(rel, door.along);
-      if (rel.Norm() < 1.0) m.door_reached = true;
-      if (!passed_plane && depth > 0 && std::abs(lateral) < door.width_m / 2) passed_plane = true;
-      if (passed_plane && depth > 0.55 && !m.door_passed) {
+    if (door.present()) {
+      const bool passed_now = door.Update(truth.pose, t);
+      m.door_reached = door.reached();
+      if (passed_now) {
         m.door_passed = true;
         m.door_time_s = t;
         m.end = "door";
         break;
       }
-      if (depth < 0) passed_plane = false;
     }
     if (layout && !layout->landmark && truth.pose.x_m > layout->length_m - 1.2) {
       m.end = "end";

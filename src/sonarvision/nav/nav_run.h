@@ -157,6 +157,25 @@ struct NavRig {
   FusionProcessor c;
 };
 
+/// Watches a robot's true path for the passage of the world's landmark door: the door nearest
+/// the first landmark (none in a plain nav-* corridor). Passed = the centre crossed the door's
+/// plane between the jambs and went on 0.55 m beyond it.
+class DoorWatch {
+ public:
+  DoorWatch(const World& world, const std::string& world_spec);
+  bool present() const { return present_; }
+  /// Feeds the true pose at time t; true at the moment the door is passed.
+  bool Update(const Pose2& pose, double t_s);
+  bool reached() const { return reached_; }  ///< came within 1 m of the door's centre
+  bool passed() const { return passed_; }
+  double pass_time_s() const { return pass_time_s_; }
+
+ private:
+  bool present_ = false, reached_ = false, passed_ = false, crossed_plane_ = false;
+  Vec2 center_, along_, normal_;  // normal points away from the robot's start side
+  double width_m_ = 0.0, pass_time_s_ = -1.0;
+};
+
 /// A world with the landmark's circles hidden as the fault says (the paper's Fig. 7):
 /// "left"/"right" leaves one circle, "both" removes the landmark.
 World HideLandmark(World world, const std::string& hide);

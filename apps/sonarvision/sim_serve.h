@@ -1,0 +1,29 @@
+#pragma once
+// `sonarvision sim serve`: the simulator as MobileSim serves it, plus what a test bench wants
+// around it: robots on TCP ports or pseudo-terminals, each robot's camera as an MJPEG stream,
+// and on exit the simulator's truth (collisions, clearance, the landmark door) with the true
+// trajectories as pictures.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace sv::cli {
+
+struct SimServeRequest {
+  std::string world = "builtin:door";
+  std::string address = "127.0.0.1";
+  std::string subclass = "p3at";
+  int port = 8101;
+  bool pty = false;
+  int camera_port = -1;  ///< robot i's MJPEG stream on camera_port + i (-1: none; 0: any)
+  double duration_s = 0.0;
+  double time_scale = 1.0;
+  std::uint64_t seed = 1;
+  std::filesystem::path out;  ///< summary.json + trajectory.png/.svg on exit ("" none)
+  bool edge_echoes = false;
+};
+
+int RunSimServe(const SimServeRequest& request);
+
+}  // namespace sv::cli
