@@ -9,3 +9,15 @@ sv_target_defaults(e2e_cli_test)
 add_dependencies(e2e_cli_test sonarvision)
 add_test(NAME e2e_cli_test COMMAND e2e_cli_test)
 set_tests_properties(e2e_cli_test PROPERTIES LABELS "e2e" TIMEOUT 600)
+
+# robot run against sim serve: real links, real time (each corridor run takes ~45 s of wall
+# time, so the cases are separate ctest entries that run side by side).
+add_executable(e2e_robot_test robot_test.cc)
+target_link_libraries(e2e_robot_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(e2e_robot_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>")
+sv_target_defaults(e2e_robot_test)
+add_dependencies(e2e_robot_test sonarvision)
+foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal AServerThatDiesIsAFaultAndTheRunIsKept BadLinksAreClearErrors)
+  add_test(NAME e2e_robot_${case} COMMAND e2e_robot_test --gtest_filter=RobotRun.${case})
+  set_tests_properties(e2e_robot_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
+endforeach()

@@ -1,0 +1,184 @@
+// `robot run` against `sim serve`: the Pioneer driver, the fusion controller and the camera
+// stream over real links (TCP, and a pseudo-terminal as a serial port), completing the
+// corridor-with-door scenario; the simulator's truth says whether the door was passed.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result Shell(const std::string& cmd) {
+  Result r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sv_e2e_robot_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// `sim serve` in the background; its first line says where the robot and its camera are.
+class Server {
+ public:
+  Server(const fs::path& dir, const std::string& args) : dir_(dir) {
+    const std::string cmd = std::string(SV_CLI) + " sim serve --port 0 --camera-port 0 --out " +
+                            (dir / "srv").string() + " " + args + " > " +
+                            (dir / "serve.log").string() + " 2>&1 & echo $!";
+    pid_ = std::stoi(Shell(cmd).out);
+    const auto end = std::chrono::steady_clock::now() + 10s;
+    while (std::chrono::steady_clock::now() < end) {
+      log_ = Slurp(dir / "serve.log");
+      if (log_.find("camera mjpeg:") != std::string::npos) break;
+      std::this_thread::sleep_for(20ms);
+    }
+  }
+  ~Server() {
+    if (pid_ > 0) ::kill(pid_, SIGKILL);
+  }
+  // "tcp:127.0.0.1:PORT" or "serial:/dev/pts/N"
+  std::string Link() const {
+    const auto serial = log_.find("serial ");
+    if (serial != std::string::npos) {
+      const auto end = log_.find(',', serial);
+      return "serial:" + log_.substr(serial + 7, end - serial - 7);
+    }
+    const auto on = log_.find(" on ");
+    const auto end = log_.find(',', on);
+    return "tcp:" + log_.substr(on + 4, end - on - 4);
+  }
+  std::string Camera() const {
+    const auto c = log_.find("mjpeg:");
+    return log_.substr(c, log_.find('\n', c) - c);
+  }
+  // Interrupts the server and reads the truth it writes on the way out.
+  nlohmann::json Finish() {
+    ::kill(pid_, SIGINT);
+    const fs::path summary = dir_ / "srv" / "summary.json";
+    const auto end = std::chrono::steady_clock::now() + 20s;
+    while (!fs::exists(summary) && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(50ms);
+    pid_ = -1;
+    return nlohmann::json::parse(Slurp(summary));
+  }
+  void Kill() {
+    ::kill(pid_, SIGKILL);
+    pid_ = -1;
+  }
+  const std::string& log() const { return log_; }
+
+ private:
+  fs::path dir_;
+  int pid_ = -1;
+  std::string log_;
+};
+
+void CorridorThrough(const std::string& name, const std::string& serve_args) {
+  const fs::path d = TempDir(name);
+  Server server(d, "--world builtin:door " + serve_args);
+  ASSERT_NE(server.log().find("camera mjpeg:"), std::string::npos) << server.log();
+  const Result r =
+      Shell(std::string(SV_CLI) + " robot run --connect " + server.Link() + " --camera " +
+            server.Camera() + " --controller fusion --duration 42 --out " + (d / "rr").string() +
+            " --json");
+  const nlohmann::json truth = server.Finish();
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json run = nlohmann::json::parse(Slurp(d / "rr" / "run.json"));
+  EXPECT_EQ(run["robot"]["name"], "sonarvision");
+  EXPECT_TRUE(run["robot"]["config_packet"].get<bool>());
+  EXPECT_EQ(run["fault"], "");
+  EXPECT_GT(run["link"]["sips"].get<int>(), 350);  // 10 per second for 42 s
+  EXPECT_LT(run["link"]["max_sip_gap_s"].get<double>(), 0.5);
+  EXPECT_EQ(run["link"]["bad_checksums"].get<int>(), 0);
+  EXPECT_GT(run["controller_stats"]["landmark_detections"].get<int>(), 20);
+  EXPECT_EQ(run["controller_stats"]["c_deadline_misses"].get<int>(), 0);
+  EXPECT_GT(run["odometry_path_m"].get<double>(), 9.0);
+  // The simulator's truth: the scenario completed.
+  const nlohmann::json& robot = truth["robots"][0];
+  EXPECT_TRUE(robot["door_passed"].get<bool>()) << truth.dump(2);
+  EXPECT_EQ(robot["collisions"].get<int>(), 0) << truth.dump(2);
+  EXPECT_EQ(truth["sessions"].get<int>(), 1);
+  EXPECT_EQ(truth["bad_packets"].get<int>(), 0);
+  EXPECT_TRUE(fs::exists(d / "srv" / "trajectory.png"));
+  EXPECT_TRUE(fs::exists(d / "rr" / "odometry.csv"));
+  const std::string events = Slurp(d / "rr" / "events.log");
+  EXPECT_NE(events.find("connected to sonarvision"), std::string::npos) << events;
+  EXPECT_NE(events.find("closed"), std::string::npos) << events;
+}
+
+TEST(RobotRun, CorridorThroughTcp) { CorridorThrough("tcp", ""); }
+
+TEST(RobotRun, CorridorThroughAPseudoTerminal) { CorridorThrough("pty", "--pty"); }
+
+TEST(RobotRun, AServerThatDiesIsAFaultAndTheRunIsKept) {
+  const fs::path d = TempDir("dies");
+  Server server(d, "--world builtin:door");
+  std::thread killer([&] {
+    std::this_thread::sleep_for(3s);
+    server.Kill();
+  });
+  const Result r = Shell(std::string(SV_CLI) + " robot run --connect " + server.Link() +
+                         " --controller wander --duration 20 --out " + (d / "rr").string());
+  killer.join();
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("error: tcp:127.0.0.1:"), std::string::npos) << r.out;
+  const nlohmann::json run = nlohmann::json::parse(Slurp(d / "rr" / "run.json"));
+  EXPECT_EQ(run["ended"], "fault");
+  EXPECT_NE(run["fault"].get<std::string>().find("link failed"), std::string::npos) << run.dump(2);
+  EXPECT_GT(run["link"]["sips"].get<int>(), 15);
+  EXPECT_LT(run["duration_s"].get<double>(), 10.0);
+  EXPECT_NE(Slurp(d / "rr" / "events.log").find("the robot is told to stop"), std::string::npos);
+}
+
+TEST(RobotRun, BadLinksAreClearErrors) {
+  const fs::path d = TempDir("bad");
+  Result r = Shell(std::string(SV_CLI) + " robot run --connect bogus:1 --out " + d.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("expected tcp:HOST:PORT or serial:/dev/PORT"), std::string::npos) << r.out;
+  r = Shell(std::string(SV_CLI) + " robot run --connect tcp:127.0.0.1:1 --out " + d.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("tcp:127.0.0.1:1: cannot connect"), std::string::npos) << r.out;
+  r = Shell(std::string(SV_CLI) + " robot run --connect serial:/dev/nonexistent-tty --out " +
+            d.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/dev/nonexistent-tty"), std::string::npos) << r.out;
+  r = Shell(std::string(SV_CLI) + " robot run --connect tcp:127.0.0.1:1 --controller nope --out " +
+            d.string());
+  EXPECT_EQ(r.code, 2) << r.out;
+}
+
+}  // namespace
