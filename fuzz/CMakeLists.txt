@@ -6,3 +6,11 @@ target_link_options(world_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefine
 add_executable(arcos_fuzz arcos_fuzz.cc)
 target_link_libraries(arcos_fuzz PRIVATE sonarvision::drivers)
 target_link_options(arcos_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(nxt_fuzz nxt_fuzz.cc)
+target_link_libraries(nxt_fuzz PRIVATE sonarvision::drivers)
+target_link_options(nxt_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(mjpeg_fuzz mjpeg_fuzz.cc)
+target_link_libraries(mjpeg_fuzz PRIVATE sonarvision::drivers)
+target_link_options(mjpeg_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

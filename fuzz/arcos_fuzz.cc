@@ -25,6 +25,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)sv::EncodePacket(*body);
       } catch (const sv::ArcosError&) {
       }
+      try {
+        (void)sv::DecodeConfigBody(*body);
+      } catch (const sv::ArcosError&) {
+      }
+      try {
+        (void)sv::DecodeSync2Body(*body);
+      } catch (const sv::ArcosError&) {
+      }
     }
     if (pass == 0) r.Feed(std::span<const std::uint8_t>(data + half, size - half));
   }

@@ -17,28 +17,34 @@ echo "== thread sanitizer build (the threaded units)"
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=thread \
   -DSONARVISION_BUILD_TESTS=ON -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_WERROR=ON >/dev/null
-cmake --build build-tsan -j "$jobs" --target fusion_mailbox_test fusion_realtime_test nav_realtime_run_test eval_experiment_test
+cmake --build build-tsan -j "$jobs" --target fusion_mailbox_test fusion_realtime_test nav_realtime_run_test eval_experiment_test \
+  drivers_pioneer_test drivers_mjpeg_test sim_server_nxt_brick_test sim_server_arcos_server_test
 
 echo "== fuzz build (clang, libFuzzer)"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DSONARVISION_FUZZ=ON -DSONARVISION_BUILD_TESTS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz
-corpus=$(mktemp -d)
-./build-fuzz/fuzz/world_parser_fuzz -max_total_time="${SV_FUZZ_SECONDS:-20}" -timeout=5 \
-  -rss_limit_mb=2048 -print_final_stats=1 "$corpus" fuzz/corpus/world 2>&1 | tail -n 3
-rm -rf "$corpus"
-corpus=$(mktemp -d)
-./build-fuzz/fuzz/arcos_fuzz -max_total_time="${SV_ARCOS_FUZZ_SECONDS:-10}" -timeout=5 \
-  -rss_limit_mb=2048 -print_final_stats=1 "$corpus" 2>&1 | tail -n 3
-rm -rf "$corpus"
+cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz
+# A short run of each parser fuzzer (scripts/fuzz_long.sh runs them for longer).
+fuzz() {  # target seconds [seed corpus]
+  local corpus
+  corpus=$(mktemp -d)
+  ./build-fuzz/fuzz/"$1" -max_total_time="$2" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 \
+    "$corpus" ${3:+"$3"} > "$corpus.log" 2>&1 || { tail -n 40 "$corpus.log"; exit 1; }
+  echo "$1: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$corpus.log" | grep -o '[0-9]*$') executions in $2 s, no finding"
+  rm -rf "$corpus" "$corpus.log"
+}
+fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-20}" fuzz/corpus/world
+fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-10}"
+fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-5}"
+fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-5}"
 
 echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -L unit --output-on-failure -j "$jobs"
 
 echo "== threaded unit tests under TSan"
-TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build-tsan -R 'fusion_mailbox_test|fusion_realtime_test|nav_realtime_run_test|eval_experiment_test' \
+TSAN_OPTIONS=halt_on_error=1:suppressions=$PWD/scripts/tsan.supp ctest --test-dir build-tsan -R 'fusion_mailbox_test|fusion_realtime_test|nav_realtime_run_test|eval_experiment_test|drivers_pioneer_test|drivers_mjpeg_test|sim_server_nxt_brick_test|sim_server_arcos_server_test' \
   --output-on-failure
 
 echo "== all tests (Release)"

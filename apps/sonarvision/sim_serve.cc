@@ -158,12 +158,13 @@ int RunSimServe(const SimServeRequest& r) {
                                     {"bad_packets", st.bad_packets},
                                     {"dropped_clients", st.dropped_clients},
                                     {"robots", robots}};
-    WriteFileAtomic(r.out / "summary.json", summary.dump(2) + "\n");
     TrajectoryPictureOptions po;
     po.cones_every_s = 0;
     po.title = "sim serve " + r.world + ": true paths of the served robots";
     WriteTrajectoryPictures(sim.world(), trace, sim.transducers(), po, r.out / "trajectory.png",
                             r.out / "trajectory.svg");
+    // The summary last: its presence says every file of the run is there.
+    WriteFileAtomic(r.out / "summary.json", summary.dump(2) + "\n");
     std::cout << "summary " << (r.out / "summary.json").string() << "\n";
   }
   return 0;

@@ -89,6 +89,7 @@ void ArcosServer::Run(const std::atomic<bool>& stop) {
   const TimePoint sim0 = sim_.now();
   while (!stop.load()) {
     const WallTime now = std::chrono::steady_clock::now();
+    std::unique_lock<std::mutex> lock(sim_mu_);
     for (int i = 0; i < sim_.robot_count(); ++i) {
       Session& s = *sessions_[static_cast<std::size_t>(i)];
       if (!s.link && !config_.pty) {
@@ -120,9 +121,16 @@ void ArcosServer::Run(const std::atomic<bool>& stop) {
         s.next_sip += config_.sip_period;
       }
     }
+    lock.unlock();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  std::lock_guard<std::mutex> lock(sim_mu_);
   for (int i = 0; i < sim_.robot_count(); ++i) sim_.robot(i).Drive({});
+}
+
+RobotTruth ArcosServer::truth(int robot) const {
+  std::lock_guard<std::mutex> lock(sim_mu_);
+  return sim_.truth(robot);
 }
 
 void ArcosServer::Serve(int robot, Session& s) {

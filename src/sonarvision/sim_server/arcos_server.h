@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,8 @@ class ArcosServer {
   /// Serves until `stop` is set (checked every 10 ms).
   void Run(const std::atomic<bool>& stop);
   ArcosServerStats stats() const;
+  /// Robot i's true state, safe to call while Run() serves on another thread.
+  RobotTruth truth(int robot) const;
 
  private:
   struct Session;
@@ -74,6 +77,7 @@ class ArcosServer {
   void SendSip(int robot, Session& s);
 
   Simulator& sim_;
+  mutable std::mutex sim_mu_;  // held by Run() while it steps and serves; by truth()
   ArcosServerConfig config_;
   std::vector<std::unique_ptr<TcpListener>> listeners_;
   std::vector<std::string> pty_paths_;

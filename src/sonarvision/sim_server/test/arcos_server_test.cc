@@ -68,9 +68,11 @@ struct Served {
     server = std::make_unique<ArcosServer>(sim, cfg);
     thread = std::thread([this] { server->Run(stop); });
   }
-  ~Served() {
+  ~Served() { Stop(); }
+  /// Stops serving (after this the simulator may be read from the test's thread).
+  void Stop() {
     stop = true;
-    thread.join();
+    if (thread.joinable()) thread.join();
   }
 };
 
@@ -110,7 +112,7 @@ TEST(ArcosServer, AnAriaStyleSessionDrivesTheRobotAndReadsSonar) {
     }
   }
   EXPECT_GT(sonar, 10);
-  EXPECT_GT(s.sim.truth(0).pose.x_m, 1.1);
+  EXPECT_GT(s.server->truth(0).pose.x_m, 1.1);
   // CLOSE: the server stops the robot and hangs up; a new session works.
   c.Send(EncodeCommand(arcos::kClose, 1));
   EXPECT_THROW(c.During(300ms), IoError);
@@ -131,9 +133,9 @@ TEST(ArcosServer, GarbageIsSkippedAndTheWatchdogStopsASilentClient) {
   c.Send(EncodeCommand(arcos::kEnable, 1));
   c.Send(EncodeCommand(arcos::kVel, 300));
   c.During(200ms);
-  EXPECT_GT(s.sim.truth(0).drive.forward_mps, 0.05);
+  EXPECT_GT(s.server->truth(0).drive.forward_mps, 0.05);
   c.During(900ms);  // silence beyond the 300 ms watchdog
-  EXPECT_LT(s.sim.truth(0).drive.forward_mps, 0.01);
+  EXPECT_LT(s.server->truth(0).drive.forward_mps, 0.01);
   EXPECT_GE(s.server->stats().bad_packets, 1u);
   // SIM_SET_POSE moves the robot, odometry untouched.
   std::vector<std::uint8_t> body{arcos::kSimSetPose, 0x3B};
@@ -142,8 +144,8 @@ TEST(ArcosServer, GarbageIsSkippedAndTheWatchdogStopsASilentClient) {
   }
   c.Send(EncodePacket(body));
   c.During(200ms);
-  EXPECT_NEAR(s.sim.truth(0).pose.x_m, 4.0, 0.05);
-  EXPECT_NEAR(s.sim.truth(0).pose.y_m, 2.5, 0.05);
+  EXPECT_NEAR(s.server->truth(0).pose.x_m, 4.0, 0.05);
+  EXPECT_NEAR(s.server->truth(0).pose.y_m, 2.5, 0.05);
 }
 
 TEST(ArcosServer, HundredSessionsComeAndGo) {
@@ -194,7 +196,7 @@ void DriveForward(std::unique_ptr<ByteStream> link, Served& s, PioneerConfig cfg
   EXPECT_LT(st.max_sip_gap_s, 0.4);
   EXPECT_EQ(st.bad_checksums + st.bad_sips, 0u);
   // The simulator's truth agrees with the odometry the SIPs carried.
-  EXPECT_NEAR(s.sim.truth(0).distance_m, o.pose.x_m, 0.08);
+  EXPECT_NEAR(s.server->truth(0).distance_m, o.pose.x_m, 0.08);
 }
 
 TEST(ArcosServer, ThePioneerDriverDrivesItOverTcp) {
