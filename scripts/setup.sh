@@ -9,7 +9,7 @@ packages=(
   clang clang-format libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libyaml-cpp-dev libcairo2-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
-  weka libfann-dev
+  weka libfann-dev zlib1g-dev libzstd-dev
 )
 missing=()
 for p in "${packages[@]}"; do

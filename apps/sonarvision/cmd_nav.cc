@@ -12,6 +12,8 @@
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/nav/nav_run.h"
 #include "sonarvision/nav/realtime_run.h"
+#include "sonarvision/nav/run_log.h"
+#include "sonarvision/sim/world_io.h"
 #include "sonarvision/sonar/ring.h"
 #include "sonarvision/viz/trajectory.h"
 
@@ -28,6 +30,7 @@ struct NavRunRequest {
   bool no_predict = false;
   double max_time_s = 0;
   NavFaults faults;
+  std::filesystem::path log;
 };
 
 void AddFaultOptions(CLI::App* c, NavFaults* f) {
@@ -74,6 +77,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
   run->add_flag("--no-predict", rr->no_predict,
                 "Processor A reports only what each frame shows (the paper's A)");
   AddFaultOptions(run, &rr->faults);
+  run->add_option(
+      "--log", rr->log,
+      "Record the run as an MCAP log (Foxglove): poses, sonar, camera, A/B/C, commands");
   run->add_flag("--json", *json, "Print the metrics as JSON");
   run->callback([=] {
     *action = [=] {
@@ -86,7 +92,12 @@ void AddNavCommands(CLI::App& app, Action* action) {
       const NavController ctl = MakeNavController(rr->controller, rr->model);
       cfg.fusion = FusionConfigFor(rr->controller, cfg.fusion, !rr->no_safety);
       auto policy = ctl.make();
-      const NavRunOutput out = RunNavigation(rr->world, *policy, nullptr, cfg);
+      std::unique_ptr<RunLog> log;
+      if (!rr->log.empty())
+        log = std::make_unique<RunLog>(rr->log, LoadWorld(rr->world), WorldYamlFor(rr->world),
+                                       RunLogOptions{});
+      const NavRunOutput out = RunNavigation(rr->world, *policy, nullptr, cfg, log.get());
+      if (log) log->Close();
       const nlohmann::json j = NavMetricsJson(out.metrics);
       std::filesystem::create_directories(rr->out);
       TrajectoryPictureOptions po;
@@ -129,6 +140,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
   eval->add_option("--seed", ev->seed, "First world seed; run seeds derive from it")
       ->capture_default_str();
   eval->add_option("--jobs", ev->jobs, "Worker threads")->capture_default_str();
+  eval->add_option("--log", ev->log,
+                   "Log every run as MCAP: FILE.mcap -> FILE-NNNN-WORLD.mcap, one per run");
   eval->add_option("--out", *ev_out, "Output directory (summary.md, summary.json, pictures)")
       ->capture_default_str();
   eval->add_option("--pictures", *ev_pictures,

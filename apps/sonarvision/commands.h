@@ -25,6 +25,8 @@ void AddShapesCommands(CLI::App& app, Action* action);
 void AddCascadeCommands(CLI::App& app, Action* action);
 /// Registers `robot run`.
 void AddRobotCommands(CLI::App& app, Action* action);
+/// Registers `log info` and `log replay`.
+void AddLogCommands(CLI::App& app, Action* action);
 /// Registers `demo`.
 void AddDemoCommand(CLI::App& app, Action* action);
 

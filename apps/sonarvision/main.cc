@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   sv::cli::AddShapesCommands(app, &action);
   sv::cli::AddCascadeCommands(app, &action);
   sv::cli::AddRobotCommands(app, &action);
+  sv::cli::AddLogCommands(app, &action);
   sv::cli::AddDemoCommand(app, &action);
   try {
     app.parse(argc, argv);

@@ -2,6 +2,7 @@
 # recognition} <- {nav (where the simulator meets the fusion controller), shapes (where it
 # meets the recognition scenarios)} <- viz <- apps.
 add_subdirectory(core)
+add_subdirectory(log)
 add_subdirectory(robot)
 add_subdirectory(sonar)
 add_subdirectory(vision)

@@ -2,15 +2,20 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/teacher.h"
+#include "sonarvision/nav/run_log.h"
+#include "sonarvision/sim/world_io.h"
 
 #ifndef SONARVISION_SOURCE_DIR
 #define SONARVISION_SOURCE_DIR "."
@@ -193,6 +198,15 @@ NavSummary Summarise(const std::string& scenario, const std::vector<NavRunMetric
   return s;
 }
 
+std::filesystem::path RunLogPath(const std::filesystem::path& base, int index,
+                                 const std::string& world) {
+  std::string w;
+  for (char c : world) w += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  char num[16];
+  std::snprintf(num, sizeof num, "%04d", index);
+  return base.parent_path() / (base.stem().string() + "-" + num + "-" + w + ".mcap");
+}
+
 NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
                                  const std::function<void(int, int)>& progress) {
   config.Validate();
@@ -211,8 +225,13 @@ NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
         auto policy = ctl.make();
         NavRunConfig rc = run;
         rc.seed = jobs[static_cast<std::size_t>(i)].seed;
-        NavRunOutput out =
-            RunNavigation(jobs[static_cast<std::size_t>(i)].world, *policy, nullptr, rc);
+        const std::string& world = jobs[static_cast<std::size_t>(i)].world;
+        std::unique_ptr<RunLog> log;
+        if (!config.log.empty())
+          log = std::make_unique<RunLog>(RunLogPath(config.log, i, world), LoadWorld(world),
+                                         WorldYamlFor(world), RunLogOptions{});
+        NavRunOutput out = RunNavigation(world, *policy, nullptr, rc, log.get());
+        if (log) log->Close();
         out.metrics.controller = r.controller;
         r.runs[static_cast<std::size_t>(i)] = std::move(out.metrics);
       },

@@ -54,8 +54,16 @@ struct NavEvalConfig {
   bool safety = true;
   NavRunConfig run;
   int jobs = 1;
+  /// Non-empty: each run is logged to its own MCAP file beside this path,
+  /// STEM-NNNN-WORLD.mcap (see RunLogPath).
+  std::filesystem::path log;
   void Validate() const;
 };
+
+/// The log file of run `index` of an evaluation logged to `base`: base "eval.mcap", run 7 in
+/// "nav-door:3" -> "eval-0007-nav-door-3.mcap" in base's folder.
+std::filesystem::path RunLogPath(const std::filesystem::path& base, int index,
+                                 const std::string& world);
 
 struct NavSummary {
   std::string scenario;  ///< "door", "plain", "obstacle", or "all"
@@ -109,8 +117,16 @@ struct NavCollectConfig {
   double perturb_sigma_radps = 0.25;  ///< exploration noise on the executed turn
   NavRunConfig run;
   int jobs = 1;
+  /// Non-empty: each run is logged to its own MCAP file beside this path,
+  /// STEM-NNNN-WORLD.mcap (see RunLogPath).
+  std::filesystem::path log;
   void Validate() const;
 };
+
+/// The log file of run `index` of an evaluation logged to `base`: base "eval.mcap", run 7 in
+/// "nav-door:3" -> "eval-0007-nav-door-3.mcap" in base's folder.
+std::filesystem::path RunLogPath(const std::filesystem::path& base, int index,
+                                 const std::string& world);
 
 /// Rows: the 36 inputs and the teacher's turn ("fusion" header). `driver` null: the teacher
 /// drives; else `driver` drives under `driver_fusion` and the teacher labels.

@@ -194,7 +194,7 @@ bool DoorWatch::Update(const Pose2& pose, double t_s) {
 }
 
 NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver,
-                           SteeringPolicy* labeler, const NavRunConfig& cfg) {
+                           SteeringPolicy* labeler, const NavRunConfig& cfg, RunLog* log) {
   cfg.Validate();
   NavRunOutput out;
   const std::optional<NavLayout> layout = NavLayoutForSpec(world_spec);
@@ -251,9 +251,11 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
       ApplyTransducerFault(cfg.faults, cfg.sim.sonar.max_range_m, &r);
       latest.Add(r);
       b.Add(r);
+      if (log) log->Range(ToSeconds(r.stamp - start), r);
     }
     if (now >= next_b) {
       b_pending.emplace_back(now + b_latency, b.Fix(now));
+      if (log) log->Filtered(t, b_pending.back().second);
       next_b += b_period;
     }
     while (!b_pending.empty() && b_pending.front().first <= now) {
@@ -266,6 +268,10 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
       if (rig.Capture(&frame)) {
         const cv::Mat mat(frame.height, frame.width, CV_8UC3, frame.data.data());
         const LandmarkFix fix = a.Process(mat, sim.robot(0).Odometry(), now);
+        if (log) {
+          log->Image(t, frame);
+          log->Landmark(t, fix);
+        }
         if (fix.source == LandmarkSource::kDetected && m.first_detection_m < 0 &&
             !sim.world().landmarks.empty()) {
           m.first_detection_m =
@@ -288,6 +294,12 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
       }
       const FusionStep s = c.Step(b_out, a_out, now, labeler, perturb);
       sim.robot(0).Drive(s.command);
+      if (log) {
+        log->Fusion(t, s);
+        log->Command(t, s.command);
+        log->Pose(t, truth.pose);
+        log->Odometry(t, sim.robot(0).Odometry());
+      }
       if (cfg.record_ticks) {
         NavTick k;
         k.t_s = t;
@@ -359,6 +371,12 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
     sim.Step();
   }
   const RobotTruth& truth = sim.truth(0);
+  if (log) {
+    log->Pose(ToSeconds(sim.now() - start), truth.pose);
+    log->Event(ToSeconds(sim.now() - start), truth.collisions > 0 ? "warning" : "info", "run",
+               "end: " + m.end + ", " + std::to_string(truth.collisions) + " collisions" +
+                   (door.present() ? (door.passed() ? ", door passed" : ", door not passed") : ""));
+  }
   m.collisions = truth.collisions;
   m.min_clearance_m = truth.min_clearance_m;
   m.path_length_m = truth.distance_m;

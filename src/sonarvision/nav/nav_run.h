@@ -22,6 +22,7 @@
 
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/fusion/processors.h"
+#include "sonarvision/nav/run_log.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/nav_worlds.h"
 #include "sonarvision/sim/runner.h"
@@ -129,8 +130,10 @@ std::string NavTicksCsv(const std::vector<NavTick>& ticks);
 
 /// Runs `driver` (the policy C uses) in the world `world_spec` (any LoadWorld spec; nav-*
 /// specs get the scenario metrics). `labeler`, when given, labels every tick (DAgger).
+/// `log`, when given, records the run (run_log.h); the caller closes it.
 NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver,
-                           SteeringPolicy* labeler, const NavRunConfig& config);
+                           SteeringPolicy* labeler, const NavRunConfig& config,
+                           RunLog* log = nullptr);
 
 /// What both run modes build the same way from a config: the simulator settings with the
 /// sonar faults applied, A's settings matched to the camera, and a reading through the dead
