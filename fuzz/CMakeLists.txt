@@ -14,3 +14,7 @@ target_link_options(nxt_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 add_executable(mjpeg_fuzz mjpeg_fuzz.cc)
 target_link_libraries(mjpeg_fuzz PRIVATE sonarvision::drivers)
 target_link_options(mjpeg_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(mcap_fuzz mcap_fuzz.cc)
+target_link_libraries(mcap_fuzz PRIVATE sonarvision::log)
+target_link_options(mcap_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -8,6 +8,15 @@ cd "$(dirname "$0")/.."
 SONARVISION_WERROR=ON bash scripts/setup.sh
 jobs=$(nproc)
 
+# Foxglove's own MCAP reader (@mcap/core, from npm) reads back every log the tests write.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "setup: installing nodejs npm"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+if [ ! -d tests/mcap/node_modules/@mcap/core ] || [ ! -d tests/mcap/node_modules/@mcap/support ]; then
+  (cd tests/mcap && npm install --no-audit --no-fund --loglevel=error)
+fi
+
 echo "== sanitizer build (ASan + UBSan)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=address \
   -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF -DSONARVISION_WERROR=ON >/dev/null
@@ -24,7 +33,7 @@ echo "== fuzz build (clang, libFuzzer)"
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DSONARVISION_FUZZ=ON -DSONARVISION_BUILD_TESTS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz
+cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz mcap_fuzz
 # A short run of each parser fuzzer (scripts/fuzz_long.sh runs them for longer).
 fuzz() {  # target seconds [seed corpus]
   local corpus
@@ -38,6 +47,7 @@ fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-20}" fuzz/corpus/world
 fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-10}"
 fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-5}"
 fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-5}"
+fuzz mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-10}" fuzz/corpus/mcap
 
 echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

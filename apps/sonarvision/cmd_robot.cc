@@ -24,6 +24,7 @@
 #include "sonarvision/fusion/wander.h"
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/nav/nav_run.h"
+#include "sonarvision/nav/run_log.h"
 
 namespace sv::cli {
 namespace {
@@ -38,23 +39,67 @@ struct RobotRunRequest {
   int host_baud = -1;
   std::uint64_t seed = 1;
   bool json = false;
+  std::filesystem::path log;
 };
 
-// Camera frames with the odometry read as they are taken (a webcam knows nothing of wheels).
+// Camera frames with the odometry read as they are taken (a webcam knows nothing of wheels),
+// logged when a log runs.
 class FramesWithOdometry final : public FrameSource {
  public:
-  FramesWithOdometry(CameraSource* camera, const OdometrySource& odometry)
-      : camera_(camera), odometry_(odometry) {}
+  FramesWithOdometry(CameraSource* camera, const OdometrySource& odometry, RunLog* log)
+      : camera_(camera), odometry_(odometry), log_(log) {}
   std::optional<CameraFrame> TakeFrame() override {
     if (camera_ == nullptr) return std::nullopt;
     auto f = camera_->TakeFrame();
-    if (f) f->odometry = odometry_.Odometry();
+    if (f) {
+      f->odometry = odometry_.Odometry();
+      if (log_) log_->Image(ToSeconds(f->stamp), f->image);
+    }
     return f;
   }
 
  private:
   CameraSource* camera_;
   const OdometrySource& odometry_;
+  RunLog* log_;
+};
+
+// The robot as the processors see it, with every reading and command going to the log too.
+class LoggedRobot final : public RangeSource, public DriveSink {
+ public:
+  LoggedRobot(RobotInterface& robot, RunLog* log, const Clock& clock)
+      : robot_(robot), log_(log), clock_(clock) {}
+  std::vector<RangeReading> TakeRanges() override {
+    auto r = robot_.TakeRanges();
+    if (log_)
+      for (const RangeReading& x : r) log_->Range(ToSeconds(x.stamp), x);
+    return r;
+  }
+  const std::vector<TransducerPose>& Transducers() const override { return robot_.Transducers(); }
+  double MaxRange_m() const override { return robot_.MaxRange_m(); }
+  void Drive(const DriveCommand& cmd) override {
+    robot_.Drive(cmd);
+    if (log_) log_->Command(ToSeconds(clock_.Now()), cmd);
+  }
+
+ private:
+  RobotInterface& robot_;
+  RunLog* log_;
+  const Clock& clock_;
+};
+
+// Driver events to the events file and, when a log runs, to its /events channel.
+class TeeEvents final : public EventLog {
+ public:
+  TeeEvents(EventLog& file, RunLog* log) : file_(file), log_(log) {}
+  void Write(const LogEvent& e) override {
+    file_.Write(e);
+    if (log_) log_->Event(ToSeconds(e.stamp), e.level, "driver", e.message);
+  }
+
+ private:
+  EventLog& file_;
+  RunLog* log_;
 };
 
 int RunRobot(const RobotRunRequest& r) {
@@ -66,8 +111,15 @@ int RunRobot(const RobotRunRequest& r) {
   std::optional<NavController> nav;
   if (!wander) nav = MakeNavController(r.controller, r.model);  // names the bad controller
   std::filesystem::create_directories(r.out);
-  FileEventLog log(r.out / "events.log", /*echo_stderr=*/true);
+  FileEventLog file_log(r.out / "events.log", /*echo_stderr=*/true);
   WallClock clock;
+  std::unique_ptr<RunLog> run_log;
+  if (!r.log.empty()) {
+    RunLogOptions lo;
+    lo.pose_frame = "odom";  // a real robot knows its odometry, not the truth
+    run_log = std::make_unique<RunLog>(r.log, World{}, "", lo);
+  }
+  TeeEvents log(file_log, run_log.get());
   std::unique_ptr<CameraSource> camera;
   if (!r.camera.empty()) camera = OpenCameraSource(r.camera, clock);
 
@@ -97,6 +149,11 @@ int RunRobot(const RobotRunRequest& r) {
   auto sample = [&] {
     const OdometryReading o = robot.Odometry();
     if (have_pose) path_m += (o.pose.position() - last_pose.position()).Norm();
+    if (run_log) {
+      const double t = ToSeconds(clock.Now());
+      run_log->Pose(t, o.pose);
+      run_log->Odometry(t, o);
+    }
     last_pose = o.pose;
     have_pose = robot.has_odometry();
     odo_csv << std::setprecision(3) << elapsed() << "," << std::setprecision(4) << o.pose.x_m << ","
@@ -113,13 +170,14 @@ int RunRobot(const RobotRunRequest& r) {
   };
 
   nlohmann::json controller_stats;
-  FramesWithOdometry frames(camera.get(), robot);
+  FramesWithOdometry frames(camera.get(), robot, run_log.get());
+  LoggedRobot logged(robot, run_log.get(), clock);
   if (wander) {
     WanderController ctl({}, Rng(r.seed));
     LatestRanges latest(static_cast<int>(robot.Transducers().size()));
     while (running()) {
-      for (const RangeReading& x : robot.TakeRanges()) latest.Add(x);
-      robot.Drive(ctl.Step({latest.latest(), robot.Odometry(), clock.Now()}));
+      for (const RangeReading& x : logged.TakeRanges()) latest.Add(x);
+      logged.Drive(ctl.Step({latest.latest(), robot.Odometry(), clock.Now()}));
       sample();
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
@@ -132,10 +190,25 @@ int RunRobot(const RobotRunRequest& r) {
     RealtimeConfig rc;
     rc.b_period = FromSeconds(defaults.timing.b_period_s);
     rc.c_period = FromSeconds(defaults.timing.c_period_s);
-    RealtimeFusion rt(clock, frames, robot, robot, a, b, c, rc);
+    RealtimeFusion rt(clock, frames, logged, logged, a, b, c, rc);
     rt.Start();
+    std::uint64_t seen_step = 0, seen_fix = 0, seen_ranges = 0;
     while (running()) {
       sample();
+      if (run_log) {  // the processors' newest outputs, as the main loop sees them (10 Hz)
+        if (auto s = rt.LastStep(); s && s->sequence != seen_step) {
+          run_log->Fusion(ToSeconds(s->stamp), s->value);
+          seen_step = s->sequence;
+        }
+        if (auto f = rt.LastLandmark(); f && f->sequence != seen_fix) {
+          run_log->Landmark(ToSeconds(f->stamp), f->value);
+          seen_fix = f->sequence;
+        }
+        if (auto g = rt.LastRanges(); g && g->sequence != seen_ranges) {
+          run_log->Filtered(ToSeconds(g->stamp), g->value);
+          seen_ranges = g->sequence;
+        }
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     rt.Stop();
@@ -180,6 +253,11 @@ int RunRobot(const RobotRunRequest& r) {
         {"dropped", camera ? camera->dropped() : 0},
         {"error", camera ? camera->error() : ""}}},
       {"controller_stats", controller_stats}};
+  if (run_log) {
+    run_log->Event(ToSeconds(clock.Now()), fault.empty() ? "info" : "error", "run",
+                   fault.empty() ? "end of the run" : fault);
+    run_log->Close();
+  }
   WriteFileAtomic(r.out / "odometry.csv", odo_csv.str());
   WriteFileAtomic(r.out / "run.json", j.dump(2) + "\n");
   if (r.json) {
@@ -228,6 +306,9 @@ void AddRobotCommands(CLI::App& app, Action* action) {
                   "Serial: switch with HOSTBAUD after connecting (0..4 = 9600..115200; -1 no)")
       ->capture_default_str();
   run->add_option("--seed", req->seed, "Seed of the wander controller")->capture_default_str();
+  run->add_option(
+      "--log", req->log,
+      "Record the run as an MCAP log: odometry, sonar, camera, A/B/C, commands, events");
   run->add_flag("--json", req->json, "Print the run summary as JSON");
   run->callback([=] { *action = [=] { return RunRobot(*req); }; });
 }

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "sim_serve.h"
 #include "sim_session.h"
 #include "sonarvision/core/error.h"
@@ -63,10 +64,14 @@ void AddSimCommands(CLI::App& app, Action* action) {
   run->add_flag("--realtime", req->realtime, "Pace virtual time against the wall clock");
   run->add_option("--record", req->record,
                   "Save robot 0's camera frames (15 Hz PNG) in this directory");
+  run->add_option("--log", req->log,
+                  "Record robot 0's run as an MCAP log (poses, sonar, commands; frames with "
+                  "--record); Ctrl-C finishes it");
   run->add_flag("--json", *json, "Print the run summary as JSON on stdout");
   run->callback([=] {
     *action = [=] {
       SimRunRequest r = *req;
+      r.interrupted = &InterruptFlag();
       const auto j = RunSimulation(r);
       if (*json) {
         std::cout << j.dump(2) << "\n";

@@ -9,6 +9,7 @@
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/wander.h"
+#include "sonarvision/nav/run_log.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/runner.h"
 #include "sonarvision/sim/world_io.h"
@@ -104,6 +105,23 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
   opt.realtime = req.realtime;
   opt.wall = &wall;
   opt.progress = [&](double d, double t) { progress.Update(d, t); };
+  // --log: robot 0's poses (10 Hz), sonar readings, commands and, with --record, its frames.
+  std::unique_ptr<RunLog> log;
+  if (!req.log.empty()) {
+    RunLogOptions lo;
+    log = std::make_unique<RunLog>(req.log, sim.world(), WorldYamlFor(req.world), lo);
+    opt.on_range = [&](int i, const RangeReading& r) {
+      if (i == 0) log->Range(ToSeconds(r.stamp), r);
+    };
+    opt.on_command = [&](int i, const DriveCommand& c) {
+      if (i != 0) return;
+      const double t = ToSeconds(sim.now());
+      log->Command(t, c);
+      log->Pose(t, sim.truth(0).pose);
+      log->Odometry(t, sim.robot(0).Odometry());
+    };
+  }
+  if (req.interrupted) opt.stop = [&](const Simulator&) { return req.interrupted->load(); };
   // --record: robot 0's camera at its frame rate, frames written as PNG files.
   std::unique_ptr<CameraRenderer> camera;
   int frames_recorded = 0;
@@ -122,12 +140,18 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%06d.png", frames_recorded++);
         WritePng(img, req.record / name);
+        if (log) log->Image(ToSeconds(s.now()), img);
         *next_frame += frame_period;
       }
     };
   }
   const RunResult run = RunClosedLoop(sim, controllers, opt);
   progress.Finish();
+  if (log) {
+    log->Event(run.sim_time_s, "info", "run",
+               req.interrupted && req.interrupted->load() ? "interrupted" : "end of the run");
+    log->Close();
+  }
 
   int collisions = 0;
   double distance = 0, clearance = cfg.clearance_radius_m;

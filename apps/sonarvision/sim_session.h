@@ -1,6 +1,7 @@
 #pragma once
 // What `sim run` and `demo` share: run a controller in a world and write the outputs.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +21,8 @@ struct SimRunRequest {
   double step_ms = 10.0;
   bool progress = true;
   std::filesystem::path record;  ///< non-empty: save robot 0's camera frames (PNG) here
+  std::filesystem::path log;     ///< non-empty: robot 0's run as an MCAP log
+  const std::atomic<bool>* interrupted = nullptr;  ///< stop early (SIGINT), files finished
 };
 
 /// Runs the request, writes DIR/trajectory.png, DIR/trajectory.svg and DIR/run.json, and returns

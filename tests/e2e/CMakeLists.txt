@@ -21,3 +21,13 @@ foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal AServerThatDiesIs
   add_test(NAME e2e_robot_${case} COMMAND e2e_robot_test --gtest_filter=RobotRun.${case})
   set_tests_properties(e2e_robot_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
+
+# MCAP logs, read back by Foxglove's @mcap/core (installed by scripts/test.sh) and by `log`.
+add_executable(e2e_log_test log_test.cc)
+target_link_libraries(e2e_log_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(e2e_log_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>"
+                           SV_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/mcap/check_mcap.mjs")
+sv_target_defaults(e2e_log_test)
+add_dependencies(e2e_log_test sonarvision)
+add_test(NAME e2e_log_test COMMAND e2e_log_test)
+set_tests_properties(e2e_log_test PROPERTIES LABELS "e2e" TIMEOUT 300)

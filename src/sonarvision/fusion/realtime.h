@@ -58,6 +58,11 @@ class RealtimeFusion {
   RealtimeStats stats() const;
   /// The newest command C sent (for monitoring).
   std::optional<Mailbox<FusionStep>::Stamped> LastStep() const { return steps_.Latest(); }
+  /// A's and B's newest outputs (for monitoring and logs).
+  std::optional<Mailbox<LandmarkFix>::Stamped> LastLandmark() const {
+    return landmark_box_.Latest();
+  }
+  std::optional<Mailbox<RangeFix>::Stamped> LastRanges() const { return range_box_.Latest(); }
 
  private:
   void RunA();

@@ -30,7 +30,7 @@ enum Op : std::uint8_t {
   kSummaryOffset = 0x0E,
   kDataEnd = 0x0F,
 };
-constexpr std::uint64_t kMaxChunk = 1ull << 30;
+constexpr std::uint64_t kMaxChunk = 256ull << 20;
 
 void U8(std::string& b, std::uint8_t v) { b.push_back(static_cast<char>(v)); }
 template <typename T>
@@ -379,6 +379,15 @@ McapReader::McapReader(const std::filesystem::path& path) : name_(path.string())
   bytes_.resize(size);
   if (!in.read(bytes_.data(), static_cast<std::streamsize>(size)))
     throw McapError(name_ + ": cannot read");
+  Check();
+}
+
+McapReader::McapReader(std::string bytes, std::string name)
+    : name_(std::move(name)), bytes_(std::move(bytes)) {
+  Check();
+}
+
+void McapReader::Check() {
   const std::string_view b(bytes_);
   if (b.size() < 8 || b.substr(0, 8) != kMagic)
     throw McapError(name_ + ": not an MCAP file (no leading magic)");
@@ -522,6 +531,14 @@ void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) cons
       if (compression.empty()) {
         plain.assign(data);
       } else if (compression == "zstd") {
+        // The frame's own size (when it states one) must agree before anything is allocated.
+        const unsigned long long fcs = ZSTD_getFrameContentSize(data.data(), data.size());
+        if (fcs == ZSTD_CONTENTSIZE_ERROR)
+          throw McapError(name_ + ": offset " + std::to_string(pos) +
+                          ": chunk is not a zstd frame");
+        if (fcs != ZSTD_CONTENTSIZE_UNKNOWN && fcs != usize)
+          throw McapError(name_ + ": offset " + std::to_string(pos) + ": zstd frame of " +
+                          std::to_string(fcs) + " bytes in a chunk of " + std::to_string(usize));
         plain.resize(usize);
         const std::size_t n = ZSTD_decompress(plain.data(), plain.size(), data.data(), data.size());
         if (ZSTD_isError(n) || n != usize)

@@ -138,6 +138,8 @@ struct McapMessageView {
 class McapReader {
  public:
   explicit McapReader(const std::filesystem::path& path);
+  /// The same checks on bytes in memory; `name` stands for the file in messages.
+  McapReader(std::string bytes, std::string name);
   const McapFileInfo& info() const { return info_; }
   /// Every message in file order.
   void ForEachMessage(const std::function<void(const McapMessageView&)>& f) const;
@@ -145,6 +147,7 @@ class McapReader {
 
  private:
   void Scan(const std::function<void(const McapMessageView&)>* f) const;
+  void Check();
   std::string name_;
   std::string bytes_;
   McapFileInfo info_;

@@ -202,6 +202,7 @@ RunLog::RunLog(const std::filesystem::path& path, const World& world, const std:
 RunLog::~RunLog() = default;
 
 void RunLog::Pose(double t, const Pose2& p) {
+  std::lock_guard<std::mutex> lock(mu_);
   const json j = {{"timestamp", Time(t)},
                   {"frame_id", options_.pose_frame},
                   {"pose", PoseJson(p.x_m, p.y_m, 0, p.heading_rad)}};
@@ -209,6 +210,7 @@ void RunLog::Pose(double t, const Pose2& p) {
 }
 
 void RunLog::Odometry(double t, const OdometryReading& o) {
+  std::lock_guard<std::mutex> lock(mu_);
   const json j = {{"t_s", t},
                   {"x_m", o.pose.x_m},
                   {"y_m", o.pose.y_m},
@@ -220,12 +222,14 @@ void RunLog::Odometry(double t, const OdometryReading& o) {
 }
 
 void RunLog::Range(double t, const RangeReading& r) {
+  std::lock_guard<std::mutex> lock(mu_);
   const json j = {
       {"t_s", t}, {"transducer", r.transducer}, {"range_m", r.range_m}, {"echo", r.echo}};
   w_->Write(ch_->raw, Ns(t), j.dump());
 }
 
 void RunLog::Filtered(double t, const RangeFix& f) {
+  std::lock_guard<std::mutex> lock(mu_);
   json ranges = json::array(), valid = json::array();
   for (std::size_t i = 0; i < f.range_m.size(); ++i) {
     ranges.push_back(f.range_m[i]);
@@ -235,6 +239,7 @@ void RunLog::Filtered(double t, const RangeFix& f) {
 }
 
 void RunLog::Image(double t, const ImageBgr& img) {
+  std::lock_guard<std::mutex> lock(mu_);
   if (!options_.images || img.width <= 0) return;
   const cv::Mat m(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.data.data()));
   std::vector<std::uint8_t> jpeg;
@@ -248,6 +253,7 @@ void RunLog::Image(double t, const ImageBgr& img) {
 }
 
 void RunLog::Landmark(double t, const LandmarkFix& f) {
+  std::lock_guard<std::mutex> lock(mu_);
   const json j = {{"t_s", t},
                   {"source", ToString(f.source)},
                   {"single_circle", f.single_circle},
@@ -259,6 +265,7 @@ void RunLog::Landmark(double t, const LandmarkFix& f) {
 }
 
 void RunLog::Fusion(double t, const FusionStep& s) {
+  std::lock_guard<std::mutex> lock(mu_);
   json inputs = json::array();
   for (double x : s.inputs) inputs.push_back(x);
   const json j = {{"t_s", t},
@@ -285,6 +292,7 @@ void RunLog::Fusion(double t, const FusionStep& s) {
 }
 
 void RunLog::Command(double t, const DriveCommand& c) {
+  std::lock_guard<std::mutex> lock(mu_);
   w_->Write(ch_->cmd, Ns(t),
             json{{"t_s", t}, {"forward_mps", c.forward_mps}, {"turn_radps", c.turn_radps}}.dump());
 }
@@ -297,7 +305,10 @@ void RunLog::Event(double t, const std::string& level, const std::string& name,
   w_->Write(ch_->events, Ns(t), e.dump());
 }
 
-void RunLog::Close() { w_->Close(); }
+void RunLog::Close() {
+  std::lock_guard<std::mutex> lock(mu_);
+  w_->Close();
+}
 const McapWriterStats& RunLog::stats() const { return w_->stats(); }
 
 RunLogReplay ReadRunLog(const std::filesystem::path& path) {

@@ -4,7 +4,7 @@
 // robot's pose, odometry, every sonar reading (raw) and B's filtered ranges, camera frames
 // (JPEG, foxglove.CompressedImage), A's landmark fixes, C's inputs and output, the drive
 // commands, the safety layer's interventions and events (foxglove.Log). Channels are JSON with
-// JSON schemas: Foxglove's where one fits, ours (sv.*) elsewhere.
+// JSON schemas: Foxglove's where one fits, ours (sv.*) elsewhere. Thread-safe.
 //
 // @code
 //   RunLog log("run.mcap", world, world_yaml, {});
@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "sonarvision/fusion/fusion_processor.h"
@@ -73,6 +74,7 @@ class RunLog {
 
  private:
   struct Channels;
+  mutable std::mutex mu_;  // every method may be called from any thread
   std::unique_ptr<McapWriter> w_;
   std::unique_ptr<Channels> ch_;
   RunLogOptions options_;

@@ -35,8 +35,10 @@ RunResult RunClosedLoop(Simulator& sim, const std::vector<Controller*>& controll
   for (;;) {
     const TimePoint now = sim.now();
     for (int i = 0; i < n; ++i) {
-      for (const RangeReading& r : sim.robot(i).TakeRanges())
+      for (const RangeReading& r : sim.robot(i).TakeRanges()) {
         latest[static_cast<std::size_t>(i)].Add(r);
+        if (options.on_range) options.on_range(i, r);
+      }
     }
     if (now >= next_trace) {
       for (int i = 0; i < n; ++i) {
@@ -60,7 +62,9 @@ RunResult RunClosedLoop(Simulator& sim, const std::vector<Controller*>& controll
         if (c == nullptr) continue;
         SensorSnapshot snap{latest[static_cast<std::size_t>(i)].latest(), sim.robot(i).Odometry(),
                             now};
-        sim.robot(i).Drive(c->Step(snap));
+        const DriveCommand cmd = c->Step(snap);
+        sim.robot(i).Drive(cmd);
+        if (options.on_command) options.on_command(i, cmd);
       }
       next_control += options.control_period;
       if (options.stop && options.stop(sim)) break;

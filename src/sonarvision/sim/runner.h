@@ -22,6 +22,9 @@ struct RunOptions {
   std::function<void(double, double)> progress;
   /// Called after every simulation step (e.g. to render camera frames at their own rate).
   std::function<void(const Simulator&)> on_step;
+  /// Called with every range reading (robot index, reading) and every command sent.
+  std::function<void(int, const RangeReading&)> on_range;
+  std::function<void(int, const DriveCommand&)> on_command;
   /// Stop early when this returns true (checked every control period).
   std::function<bool(const Simulator&)> stop;
   void Validate() const;

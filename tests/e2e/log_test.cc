@@ -1,0 +1,187 @@
+// MCAP logs written by the CLI, read back by Foxglove's own reader (@mcap/core through
+// tests/mcap/check_mcap.mjs, every CRC validated) and by `log info` / `log replay`.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result Shell(const std::string& cmd) {
+  Result r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+Result Cli(const std::string& args) { return Shell(std::string(SV_CLI) + " " + args); }
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("sv_e2e_log_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Foxglove's reader on a file: its JSON line (channels with counts), or a test failure.
+json FoxgloveRead(const fs::path& file) {
+  const fs::path dir = fs::path(SV_MCAP_CHECK).parent_path();
+  if (!fs::exists(dir / "node_modules" / "@mcap" / "core")) {
+    ADD_FAILURE() << "@mcap/core is not installed: run scripts/test.sh (it runs npm install in "
+                  << dir << ")";
+    return json::object();
+  }
+  const Result r = Shell("node " + std::string(SV_MCAP_CHECK) + " " + file.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  try {
+    return json::parse(r.out);
+  } catch (const json::exception&) {
+    ADD_FAILURE() << r.out;
+    return json::object();
+  }
+}
+
+// Both readers agree on every channel's count.
+json CheckBothReaders(const fs::path& file) {
+  const json fox = FoxgloveRead(file);
+  const Result info = Cli("log info --json " + file.string());
+  EXPECT_EQ(info.code, 0) << info.out;
+  const json ours = json::parse(info.out);
+  EXPECT_EQ(fox.value("messages", -1), ours["messages"].get<int>());
+  for (const json& c : ours["channels"]) {
+    EXPECT_EQ(fox["channels"][c["topic"].get<std::string>()]["messages"], c["messages"])
+        << c["topic"];
+    EXPECT_EQ(fox["channels"][c["topic"].get<std::string>()]["schema"], c["schema"]);
+  }
+  EXPECT_TRUE(fox.value("data_end", false));
+  return ours;
+}
+
+int Count(const json& info, const std::string& topic) {
+  for (const json& c : info["channels"])
+    if (c["topic"] == topic) return c["messages"].get<int>();
+  return -1;
+}
+
+TEST(Log, NavRunRecordsEverythingAndFoxgloveReadsIt) {
+  const fs::path d = TempDir("nav");
+  const Result r = Cli("nav run --world builtin:door --out " + d.string() + " --log " +
+                       (d / "nav.mcap").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json info = CheckBothReaders(d / "nav.mcap");
+  EXPECT_EQ(Count(info, "/world"), 1);
+  EXPECT_GT(Count(info, "/robot/pose"), 300);    // 10 Hz for ~36 s
+  EXPECT_GT(Count(info, "/sonar/raw"), 800);     // every reading, ~25 per second
+  EXPECT_GT(Count(info, "/camera/image"), 400);  // 15 Hz
+  EXPECT_EQ(Count(info, "/landmark"), Count(info, "/camera/image"));
+  EXPECT_EQ(Count(info, "/fusion"), Count(info, "/cmd_vel"));
+  EXPECT_EQ(Count(info, "/events"), 1);
+  EXPECT_EQ(info["attachments"], json::array({"world.yaml"}));
+  EXPECT_EQ(info["compression"], json::array({"zstd"}));
+  // Replayed from the log alone.
+  const Result rep =
+      Cli("log replay " + (d / "nav.mcap").string() + " --out " + (d / "replay").string());
+  ASSERT_EQ(rep.code, 0) << rep.out;
+  EXPECT_NE(rep.out.find("replayed " + std::to_string(Count(info, "/robot/pose")) + " poses"),
+            std::string::npos)
+      << rep.out;
+  EXPECT_GT(fs::file_size(d / "replay" / "trajectory.png"), 10000u);
+  EXPECT_TRUE(fs::exists(d / "replay" / "trajectory.svg"));
+}
+
+TEST(Log, SimRunWithTheCameraAndNavEvalOneFilePerRun) {
+  const fs::path d = TempDir("sim");
+  Result r = Cli("sim run --world builtin:door --duration 5 --out " + d.string() + " --record " +
+                 (d / "frames").string() + " --log " + (d / "sim.mcap").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json info = CheckBothReaders(d / "sim.mcap");
+  int frames = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d / "frames")) ++frames;
+  EXPECT_EQ(Count(info, "/camera/image"), frames);  // every recorded frame is in the log
+  EXPECT_GE(frames, 75);                            // 15 Hz for 5 s
+  EXPECT_EQ(Count(info, "/robot/pose"), 50);
+  r = Cli("nav eval --runs 2 --scenario door --seed 3 --jobs 2 --pictures 0 --out " +
+          (d / "eval").string() + " --log " + (d / "eval.mcap").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(d)) {
+    if (e.path().extension() != ".mcap" || e.path().filename().string().rfind("eval-", 0) != 0)
+      continue;
+    ++files;
+    EXPECT_GT(Count(CheckBothReaders(e.path()), "/robot/pose"), 50) << e.path();
+  }
+  EXPECT_EQ(files, 2);
+}
+
+TEST(Log, AnInterruptedRunStillLeavesAValidLog) {
+  const fs::path d = TempDir("sigint");
+  const fs::path log = d / "long.mcap";
+  const std::string cmd = std::string(SV_CLI) + " sim run --world builtin:office --realtime " +
+                          "--duration 600 --out " + d.string() + " --log " + log.string() + " > " +
+                          (d / "out.txt").string() + " 2>&1 & echo $!";
+  const int pid = std::stoi(Shell(cmd).out);
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_FALSE(fs::exists(log));  // written to a temporary file until it is finished
+  ::kill(pid, SIGINT);
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (!fs::exists(d / "run.json") && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(50ms);
+  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(fs::exists(log));
+  const json info = CheckBothReaders(log);
+  EXPECT_GT(Count(info, "/robot/pose"), 5);
+  EXPECT_LT(info["duration_s"].get<double>(), 30.0);  // stopped early, not after 600 s
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(Log, CorruptTruncatedAndForeignFilesAreClearErrors) {
+  const fs::path d = TempDir("bad");
+  ASSERT_EQ(Cli("sim run --world builtin:corridor --duration 2 --out " + d.string() + " --log " +
+                (d / "good.mcap").string())
+                .code,
+            0);
+  std::ifstream in(d / "good.mcap", std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  auto write = [&](const std::string& name, const std::string& content) {
+    std::ofstream(d / name, std::ios::binary) << content;
+    return (d / name).string();
+  };
+  Result r = Cli("log info " + write("text.mcap", "size: [3, 3]\n"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("text.mcap: not an MCAP file"), std::string::npos) << r.out;
+  r = Cli("log info " + write("cut.mcap", bytes.substr(0, bytes.size() - 100)));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("cut.mcap: truncated"), std::string::npos) << r.out;
+  r = Cli("log replay " + (d / "missing.mcap").string() + " --out " + d.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("missing.mcap: cannot read"), std::string::npos) << r.out;
+}
+
+}  // namespace
