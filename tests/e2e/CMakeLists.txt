@@ -14,7 +14,8 @@ set_tests_properties(e2e_cli_test PROPERTIES LABELS "e2e" TIMEOUT 600)
 # time, so the cases are separate ctest entries that run side by side).
 add_executable(e2e_robot_test robot_test.cc)
 target_link_libraries(e2e_robot_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(e2e_robot_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>")
+target_compile_definitions(e2e_robot_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>"
+                           SV_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/mcap/check_mcap.mjs")
 sv_target_defaults(e2e_robot_test)
 add_dependencies(e2e_robot_test sonarvision)
 foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal AServerThatDiesIsAFaultAndTheRunIsKept BadLinksAreClearErrors)

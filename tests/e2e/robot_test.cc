@@ -114,7 +114,7 @@ void CorridorThrough(const std::string& name, const std::string& serve_args) {
   const Result r =
       Shell(std::string(SV_CLI) + " robot run --connect " + server.Link() + " --camera " +
             server.Camera() + " --controller fusion --duration 42 --out " + (d / "rr").string() +
-            " --json");
+            " --json --log " + (d / "robot.mcap").string());
   const nlohmann::json truth = server.Finish();
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json run = nlohmann::json::parse(Slurp(d / "rr" / "run.json"));
@@ -135,6 +135,16 @@ void CorridorThrough(const std::string& name, const std::string& serve_args) {
   EXPECT_EQ(truth["bad_packets"].get<int>(), 0);
   EXPECT_TRUE(fs::exists(d / "srv" / "trajectory.png"));
   EXPECT_TRUE(fs::exists(d / "rr" / "odometry.csv"));
+  // The run's log, read by Foxglove's reader (CRCs on).
+  const Result fox =
+      Shell("node " + std::string(SV_MCAP_CHECK) + " " + (d / "robot.mcap").string());
+  ASSERT_EQ(fox.code, 0) << fox.out;
+  const nlohmann::json log = nlohmann::json::parse(fox.out);
+  EXPECT_GT(log["channels"]["/robot/pose"]["messages"].get<int>(), 350);
+  EXPECT_GT(log["channels"]["/sonar/raw"]["messages"].get<int>(), 800);
+  EXPECT_GT(log["channels"]["/camera/image"]["messages"].get<int>(), 300);
+  EXPECT_GT(log["channels"]["/fusion"]["messages"].get<int>(), 300);
+  EXPECT_GE(log["channels"]["/events"]["messages"].get<int>(), 3);  // connected, CONFIG, closed
   const std::string events = Slurp(d / "rr" / "events.log");
   EXPECT_NE(events.find("connected to sonarvision"), std::string::npos) << events;
   EXPECT_NE(events.find("closed"), std::string::npos) << events;
