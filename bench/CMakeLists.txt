@@ -32,3 +32,8 @@ target_link_libraries(vision_shape_bench PRIVATE sonarvision::vision sonarvision
                       benchmark::benchmark opencv_core opencv_imgproc opencv_objdetect)
 target_compile_definitions(vision_shape_bench PRIVATE SV_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 sv_target_defaults(vision_shape_bench)
+
+add_executable(log_bench log_bench.cc)
+target_link_libraries(log_bench PRIVATE sonarvision::nav sonarvision::sim sonarvision::fusion
+                      benchmark::benchmark)
+sv_target_defaults(log_bench)

@@ -102,6 +102,7 @@ McapWriter::McapWriter(std::filesystem::path path, McapWriterOptions options)
   if (options_.chunk_size < 1024) throw McapError("mcap: chunk size below 1 KiB");
   tmp_ = path_;
   tmp_ += ".tmp." + std::to_string(::getpid());
+  chunk_records_.reserve(options_.chunk_size + (64 << 10));
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw McapError(path_.string() + ": cannot write the log");
   std::string h;
@@ -171,15 +172,15 @@ void McapWriter::Write(std::uint16_t channel, std::uint64_t log_time_ns,
                        std::uint64_t publish_time_ns, std::string_view data) {
   if (closed_) throw McapError(path_.string() + ": write after close");
   if (channel >= channel_records_.size()) throw McapError("mcap: message on an unknown channel");
-  std::string c;
-  c.reserve(22 + data.size());
-  Le<std::uint16_t>(c, channel);
-  Le<std::uint32_t>(c, sequence_[channel]++);
-  Le<std::uint64_t>(c, log_time_ns);
-  Le<std::uint64_t>(c, publish_time_ns);
-  c.append(data);
+  // Straight into the open chunk: opcode, length, then the fields (no intermediate copies).
   chunk_index_[channel].emplace_back(log_time_ns, chunk_records_.size());
-  chunk_records_ += Record(kMessage, c);
+  U8(chunk_records_, kMessage);
+  Le<std::uint64_t>(chunk_records_, 22 + data.size());
+  Le<std::uint16_t>(chunk_records_, channel);
+  Le<std::uint32_t>(chunk_records_, sequence_[channel]++);
+  Le<std::uint64_t>(chunk_records_, log_time_ns);
+  Le<std::uint64_t>(chunk_records_, publish_time_ns);
+  chunk_records_.append(data);
   chunk_start_ns_ = std::min(chunk_start_ns_, log_time_ns);
   chunk_end_ns_ = std::max(chunk_end_ns_, log_time_ns);
   first_ns_ = std::min(first_ns_, log_time_ns);
@@ -237,7 +238,7 @@ void McapWriter::FlushChunk() {
   e.index_length = offset_ - index_start;
   chunk_indexes_.push_back(e);
   ++stats_.chunks;
-  chunk_records_.clear();
+  chunk_records_.clear();  // keeps its capacity for the next chunk
   chunk_index_.clear();
   chunk_start_ns_ = UINT64_MAX;
   chunk_end_ns_ = 0;

@@ -1,9 +1,11 @@
 #include "sonarvision/nav/run_log.h"
 
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <type_traits>
 
 namespace sv {
 namespace {
@@ -111,6 +113,84 @@ json SceneUpdateFor(const World& w) {
   return {{"deletions", json::array()}, {"entities", json::array({entity})}};
 }
 
+// A small JSON writer for the per-reading messages: numbers by std::to_chars (the shortest
+// form that reads back exactly), nothing allocated beyond the output. Non-finite numbers are
+// written as null (JSON has no NaN).
+class Json {
+ public:
+  Json() {
+    s_.reserve(192);
+    s_.push_back('{');
+  }
+  Json& Key(std::string_view k) {
+    if (s_.size() > 1) s_.push_back(',');
+    s_.push_back('"');
+    s_.append(k);
+    s_.append("\":");
+    return *this;
+  }
+  Json& Num(double v) {
+    if (!std::isfinite(v)) {
+      s_.append("null");
+      return *this;
+    }
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    s_.append(buf, r.ptr);
+    return *this;
+  }
+  Json& Int(long long v) {
+    char buf[24];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    s_.append(buf, r.ptr);
+    return *this;
+  }
+  Json& Bool(bool v) {
+    s_.append(v ? "true" : "false");
+    return *this;
+  }
+  Json& Raw(std::string_view v) {
+    s_.append(v);
+    return *this;
+  }
+  Json& Str(std::string_view v) {  // names and base64 only: nothing to escape
+    s_.push_back('"');
+    s_.append(v);
+    s_.push_back('"');
+    return *this;
+  }
+  Json& Time(double t) {
+    const double c = std::max(0.0, t);
+    const auto sec = static_cast<long long>(std::floor(c));
+    const long long nsec = std::min<long long>(999999999, std::llround((c - sec) * 1e9));
+    s_.append("{\"sec\":");
+    Int(sec);
+    s_.append(",\"nsec\":");
+    Int(nsec);
+    s_.push_back('}');
+    return *this;
+  }
+  Json& Pose(double x, double y, double heading) {
+    s_.append("{\"position\":{\"x\":");
+    Num(x);
+    s_.append(",\"y\":");
+    Num(y);
+    s_.append(",\"z\":0},\"orientation\":{\"x\":0,\"y\":0,\"z\":");
+    Num(std::sin(heading / 2));
+    s_.append(",\"w\":");
+    Num(std::cos(heading / 2));
+    s_.append("}}");
+    return *this;
+  }
+  std::string Done() {
+    s_.push_back('}');
+    return std::move(s_);
+  }
+
+ private:
+  std::string s_;
+};
+
 }  // namespace
 
 std::string Base64(std::string_view in) {
@@ -144,6 +224,7 @@ RunLog::RunLog(const std::filesystem::path& path, const World& world, const std:
     : options_(std::move(options)) {
   McapWriterOptions o;
   o.compression = options_.compression;
+  o.zstd_level = options_.zstd_level;
   w_ = std::make_unique<McapWriter>(path, o);
   ch_ = std::make_unique<Channels>();
   const std::string time = std::string(R"("timestamp":)") + kTimeSchema;
@@ -197,63 +278,97 @@ RunLog::RunLog(const std::filesystem::path& path, const World& world, const std:
   ch_->events = w_->AddChannel(run_topics::kEvents, log_schema_id, "json");
   if (!world_yaml.empty()) w_->Attach("world.yaml", "application/yaml", world_yaml, 0);
   w_->Write(ch_->world, 0, SceneUpdateFor(world).dump());
+  worker_ = std::thread([this] { Work(); });
 }
 
-RunLog::~RunLog() = default;
-
-void RunLog::Pose(double t, const Pose2& p) {
-  std::lock_guard<std::mutex> lock(mu_);
-  const json j = {{"timestamp", Time(t)},
-                  {"frame_id", options_.pose_frame},
-                  {"pose", PoseJson(p.x_m, p.y_m, 0, p.heading_rad)}};
-  w_->Write(ch_->pose, Ns(t), j.dump());
-}
-
-void RunLog::Odometry(double t, const OdometryReading& o) {
-  std::lock_guard<std::mutex> lock(mu_);
-  const json j = {{"t_s", t},
-                  {"x_m", o.pose.x_m},
-                  {"y_m", o.pose.y_m},
-                  {"heading_rad", o.pose.heading_rad},
-                  {"forward_mps", o.forward_mps},
-                  {"turn_radps", o.turn_radps},
-                  {"stalled", o.stalled}};
-  w_->Write(ch_->odometry, Ns(t), j.dump());
-}
-
-void RunLog::Range(double t, const RangeReading& r) {
-  std::lock_guard<std::mutex> lock(mu_);
-  const json j = {
-      {"t_s", t}, {"transducer", r.transducer}, {"range_m", r.range_m}, {"echo", r.echo}};
-  w_->Write(ch_->raw, Ns(t), j.dump());
-}
-
-void RunLog::Filtered(double t, const RangeFix& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  json ranges = json::array(), valid = json::array();
-  for (std::size_t i = 0; i < f.range_m.size(); ++i) {
-    ranges.push_back(f.range_m[i]);
-    valid.push_back(f.valid[i]);
+RunLog::~RunLog() {
+  // Not closed: stop the writer; the McapWriter then discards its temporary file.
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    closed_ = true;
+    pending_.clear();
   }
-  w_->Write(ch_->filtered, Ns(t), json{{"t_s", t}, {"range_m", ranges}, {"valid", valid}}.dump());
+  ready_.notify_one();
+  space_.notify_all();
+  if (worker_.joinable()) worker_.join();
 }
 
-void RunLog::Image(double t, const ImageBgr& img) {
-  std::lock_guard<std::mutex> lock(mu_);
+void RunLog::DoPose(double t, const Pose2& p) {
+  std::string m = Json()
+                      .Key("timestamp")
+                      .Time(t)
+                      .Key("frame_id")
+                      .Str(options_.pose_frame)
+                      .Key("pose")
+                      .Pose(p.x_m, p.y_m, p.heading_rad)
+                      .Done();
+  w_->Write(ch_->pose, Ns(t), m);
+}
+
+void RunLog::DoOdometry(double t, const OdometryReading& o) {
+  std::string m = Json()
+                      .Key("t_s")
+                      .Num(t)
+                      .Key("x_m")
+                      .Num(o.pose.x_m)
+                      .Key("y_m")
+                      .Num(o.pose.y_m)
+                      .Key("heading_rad")
+                      .Num(o.pose.heading_rad)
+                      .Key("forward_mps")
+                      .Num(o.forward_mps)
+                      .Key("turn_radps")
+                      .Num(o.turn_radps)
+                      .Key("stalled")
+                      .Bool(o.stalled)
+                      .Done();
+  w_->Write(ch_->odometry, Ns(t), m);
+}
+
+void RunLog::DoRange(double t, const RangeReading& r) {
+  std::string m = Json()
+                      .Key("t_s")
+                      .Num(t)
+                      .Key("transducer")
+                      .Int(r.transducer)
+                      .Key("range_m")
+                      .Num(r.range_m)
+                      .Key("echo")
+                      .Bool(r.echo)
+                      .Done();
+  w_->Write(ch_->raw, Ns(t), m);
+}
+
+void RunLog::DoFiltered(double t, const RangeFix& f) {
+  Json j;
+  j.Key("t_s").Num(t).Key("range_m").Raw("[");
+  for (std::size_t i = 0; i < f.range_m.size(); ++i) j.Raw(i ? "," : "").Num(f.range_m[i]);
+  j.Raw("]").Key("valid").Raw("[");
+  for (std::size_t i = 0; i < f.valid.size(); ++i) j.Raw(i ? "," : "").Bool(f.valid[i]);
+  std::string m = j.Raw("]").Done();
+  w_->Write(ch_->filtered, Ns(t), m);
+}
+
+void RunLog::DoImage(double t, const ImageBgr& img) {
   if (!options_.images || img.width <= 0) return;
-  const cv::Mat m(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.data.data()));
+  const cv::Mat mat(img.height, img.width, CV_8UC3, const_cast<std::uint8_t*>(img.data.data()));
   std::vector<std::uint8_t> jpeg;
-  cv::imencode(".jpg", m, jpeg, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality});
-  const json j = {
-      {"timestamp", Time(t)},
-      {"frame_id", "camera"},
-      {"data", Base64(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size()))},
-      {"format", "jpeg"}};
-  w_->Write(ch_->image, Ns(t), j.dump());
+  cv::imencode(".jpg", mat, jpeg, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality});
+  std::string m =
+      Json()
+          .Key("timestamp")
+          .Time(t)
+          .Key("frame_id")
+          .Str("camera")
+          .Key("data")
+          .Str(Base64(std::string_view(reinterpret_cast<const char*>(jpeg.data()), jpeg.size())))
+          .Key("format")
+          .Str("jpeg")
+          .Done();
+  w_->Write(ch_->image, Ns(t), m);
 }
 
-void RunLog::Landmark(double t, const LandmarkFix& f) {
-  std::lock_guard<std::mutex> lock(mu_);
+void RunLog::DoLandmark(double t, const LandmarkFix& f) {
   const json j = {{"t_s", t},
                   {"source", ToString(f.source)},
                   {"single_circle", f.single_circle},
@@ -264,50 +379,142 @@ void RunLog::Landmark(double t, const LandmarkFix& f) {
   w_->Write(ch_->landmark, Ns(t), j.dump());
 }
 
-void RunLog::Fusion(double t, const FusionStep& s) {
-  std::lock_guard<std::mutex> lock(mu_);
-  json inputs = json::array();
-  for (double x : s.inputs) inputs.push_back(x);
-  const json j = {{"t_s", t},
-                  {"inputs", inputs},
-                  {"policy_turn_radps", s.policy_turn_radps},
-                  {"forward_mps", s.command.forward_mps},
-                  {"turn_radps", s.command.turn_radps},
-                  {"path_m", std::isfinite(s.path_m) ? s.path_m : 99.0},
-                  {"ranges_fresh", s.ranges_fresh},
-                  {"landmark_fresh", s.landmark_fresh},
-                  {"safety_acted", s.safety_acted}};
-  w_->Write(ch_->fusion, Ns(t), j.dump());
+void RunLog::DoFusion(double t, const FusionStep& s) {
+  Json j;
+  j.Key("t_s").Num(t).Key("inputs").Raw("[");
+  for (std::size_t i = 0; i < s.inputs.size(); ++i) j.Raw(i ? "," : "").Num(s.inputs[i]);
+  const double path = std::isfinite(s.path_m) ? s.path_m : 99.0;
+  j.Raw("]")
+      .Key("policy_turn_radps")
+      .Num(s.policy_turn_radps)
+      .Key("forward_mps")
+      .Num(s.command.forward_mps)
+      .Key("turn_radps")
+      .Num(s.command.turn_radps)
+      .Key("path_m")
+      .Num(path)
+      .Key("ranges_fresh")
+      .Bool(s.ranges_fresh)
+      .Key("landmark_fresh")
+      .Bool(s.landmark_fresh)
+      .Key("safety_acted")
+      .Bool(s.safety_acted);
+  std::string m = j.Done();
+  w_->Write(ch_->fusion, Ns(t), m);
   if (s.safety_acted) {
     const json e = {
         {"timestamp", Time(t)},
         {"level", 3},
         {"name", "safety"},
-        {"message", "the safety layer overrode the policy (path " +
-                        std::to_string(std::isfinite(s.path_m) ? s.path_m : 99.0) + " m)"},
+        {"message", "the safety layer overrode the policy (path " + std::to_string(path) + " m)"},
         {"file", ""},
         {"line", 0}};
     w_->Write(ch_->safety, Ns(t), e.dump());
   }
 }
 
-void RunLog::Command(double t, const DriveCommand& c) {
-  std::lock_guard<std::mutex> lock(mu_);
-  w_->Write(ch_->cmd, Ns(t),
-            json{{"t_s", t}, {"forward_mps", c.forward_mps}, {"turn_radps", c.turn_radps}}.dump());
+void RunLog::DoCommand(double t, const DriveCommand& c) {
+  std::string m = Json()
+                      .Key("t_s")
+                      .Num(t)
+                      .Key("forward_mps")
+                      .Num(c.forward_mps)
+                      .Key("turn_radps")
+                      .Num(c.turn_radps)
+                      .Done();
+  w_->Write(ch_->cmd, Ns(t), m);
 }
 
-void RunLog::Event(double t, const std::string& level, const std::string& name,
-                   const std::string& message) {
+void RunLog::DoEvent(double t, const std::string& level, const std::string& name,
+                     const std::string& message) {
   const json e = {{"timestamp", Time(t)}, {"level", LevelCode(level)},
                   {"name", name},         {"message", message},
                   {"file", ""},           {"line", 0}};
   w_->Write(ch_->events, Ns(t), e.dump());
 }
 
+void RunLog::Post(Item job) {
+  std::unique_lock<std::mutex> lock(mu_);
+  if (closed_) throw InternalError("RunLog: written after Close()");
+  // Backpressure, never loss: a writer that falls far behind holds the run up.
+  space_.wait(lock, [&] { return pending_.size() < kMaxPending; });
+  pending_.push_back(std::move(job));
+  // The writer wakes by itself every 10 ms; only a long queue calls it at once (a wake-up per
+  // message would cost the caller a system call each).
+  if (pending_.size() == kWakeAt) ready_.notify_one();
+}
+
+void RunLog::Work() {
+  std::vector<Item> batch;
+  for (;;) {
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      ready_.wait_for(lock, std::chrono::milliseconds(10),
+                      [&] { return pending_.size() >= kWakeAt || closed_; });
+      if (pending_.empty() && closed_) return;
+      batch.swap(pending_);
+    }
+    space_.notify_all();
+    for (auto& job : batch) {
+      if (error_.empty()) {
+        try {
+          std::visit(
+              [this](auto& x) {
+                using T = std::decay_t<decltype(x)>;
+                if constexpr (std::is_same_v<T, PoseItem>)
+                  DoPose(x.t, x.pose);
+                else if constexpr (std::is_same_v<T, OdometryItem>)
+                  DoOdometry(x.t, x.odometry);
+                else if constexpr (std::is_same_v<T, RangeItem>)
+                  DoRange(x.t, x.reading);
+                else if constexpr (std::is_same_v<T, FilteredItem>)
+                  DoFiltered(x.t, x.fix);
+                else if constexpr (std::is_same_v<T, CommandItem>)
+                  DoCommand(x.t, x.command);
+                else
+                  x();
+              },
+              job);
+        } catch (const std::exception& e) {
+          error_ = e.what();  // reported by Close()
+        }
+      }
+    }
+    batch.clear();
+  }
+}
+
 void RunLog::Close() {
-  std::lock_guard<std::mutex> lock(mu_);
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (closed_) return;
+    closed_ = true;
+  }
+  ready_.notify_one();
+  worker_.join();
+  if (!error_.empty()) throw McapError(error_);
   w_->Close();
+}
+
+void RunLog::Pose(double t, const Pose2& p) { Post(PoseItem{t, p}); }
+void RunLog::Odometry(double t, const OdometryReading& o) { Post(OdometryItem{t, o}); }
+void RunLog::Range(double t, const RangeReading& r) { Post(RangeItem{t, r}); }
+void RunLog::Filtered(double t, const RangeFix& f) { Post(FilteredItem{t, f}); }
+void RunLog::Image(double t, const ImageBgr& image) {
+  if (!options_.images || image.width <= 0) return;
+  Post(std::function<void()>([this, t, image] { DoImage(t, image); }));
+}
+void RunLog::Landmark(double t, const LandmarkFix& f) {
+  Post(std::function<void()>([this, t, f] { DoLandmark(t, f); }));
+}
+void RunLog::Fusion(double t, const FusionStep& s) {
+  Post(std::function<void()>([this, t, s] { DoFusion(t, s); }));
+}
+void RunLog::Command(double t, const DriveCommand& c) { Post(CommandItem{t, c}); }
+void RunLog::Event(double t, const std::string& level, const std::string& name,
+                   const std::string& message) {
+  Post(
+      std::function<void()>([this, t, level, name, message] { DoEvent(t, level, name, message); }));
 }
 const McapWriterStats& RunLog::stats() const { return w_->stats(); }
 

@@ -4,7 +4,9 @@
 // robot's pose, odometry, every sonar reading (raw) and B's filtered ranges, camera frames
 // (JPEG, foxglove.CompressedImage), A's landmark fixes, C's inputs and output, the drive
 // commands, the safety layer's interventions and events (foxglove.Log). Channels are JSON with
-// JSON schemas: Foxglove's where one fits, ours (sv.*) elsewhere. Thread-safe.
+// JSON schemas: Foxglove's where one fits, ours (sv.*) elsewhere. Thread-safe, and cheap for
+// the caller: each call queues its data and a writer thread formats, compresses and writes it
+// (in call order; a writer far behind makes the callers wait, nothing is dropped).
 //
 // @code
 //   RunLog log("run.mcap", world, world_yaml, {});
@@ -13,11 +15,16 @@
 //   log.Close();   // the file appears (atomically) only now
 // @endcode
 
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
+#include <variant>
+#include <vector>
 
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/log/mcap.h"
@@ -30,6 +37,7 @@ struct RunLogOptions {
   McapCompression compression = McapCompression::kZstd;
   bool images = true;  ///< camera frames are written when given
   int jpeg_quality = 85;
+  int zstd_level = 1;                ///< zstd's fastest level: logging must not slow the run
   std::string pose_frame = "world";  ///< "world" (the simulator's truth) or "odom"
 };
 
@@ -68,16 +76,60 @@ class RunLog {
   /// level: "debug", "info", "warning", "error".
   void Event(double t_s, const std::string& level, const std::string& name,
              const std::string& message);
-  /// Finishes and renames the file into place.
+  /// Writes what is queued, finishes the file and renames it into place. Throws McapError if
+  /// a write failed (the target is then left as it was).
   void Close();
+  /// After Close().
   const McapWriterStats& stats() const;
 
  private:
   struct Channels;
-  mutable std::mutex mu_;  // every method may be called from any thread
-  std::unique_ptr<McapWriter> w_;
+  static constexpr std::size_t kMaxPending = 1 << 16, kWakeAt = 4096;
+  // What a call queues: the frequent messages by value (no allocation), the rest as a job.
+  struct PoseItem {
+    double t;
+    Pose2 pose;
+  };
+  struct OdometryItem {
+    double t;
+    OdometryReading odometry;
+  };
+  struct RangeItem {
+    double t;
+    RangeReading reading;
+  };
+  struct FilteredItem {
+    double t;
+    RangeFix fix;
+  };
+  struct CommandItem {
+    double t;
+    DriveCommand command;
+  };
+  using Item = std::variant<PoseItem, OdometryItem, RangeItem, FilteredItem, CommandItem,
+                            std::function<void()>>;
+  void Post(Item item);
+  void Work();
+  void DoPose(double t_s, const Pose2& pose);
+  void DoOdometry(double t_s, const OdometryReading& o);
+  void DoRange(double t_s, const RangeReading& r);
+  void DoFiltered(double t_s, const RangeFix& fix);
+  void DoImage(double t_s, const ImageBgr& image);
+  void DoLandmark(double t_s, const LandmarkFix& fix);
+  void DoFusion(double t_s, const FusionStep& step);
+  void DoCommand(double t_s, const DriveCommand& cmd);
+  void DoEvent(double t_s, const std::string& level, const std::string& name,
+               const std::string& message);
+
+  std::unique_ptr<McapWriter> w_;  // the worker's (the constructor's before it starts)
   std::unique_ptr<Channels> ch_;
   RunLogOptions options_;
+  std::mutex mu_;
+  std::condition_variable ready_, space_;
+  std::vector<Item> pending_;  // guarded by mu_
+  bool closed_ = false;        // guarded by mu_
+  std::string error_;          // the worker's, read after join
+  std::thread worker_;
 };
 
 /// What `log replay` needs from a run log: the world (from the attachment, if any), the poses

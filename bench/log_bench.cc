@@ -1,0 +1,119 @@
+// The cost of --log: a `sim run` (one wandering robot, builtin:office, 60 simulated seconds)
+// with and without its MCAP log, without a camera and with the camera rendered at 15 Hz (and
+// its frames logged as JPEG). Each pair runs in the same process; the ratio is the overhead.
+// Run: ./build/bench/log_bench --benchmark_min_time=2 --benchmark_repetitions=5
+//        --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "sonarvision/core/rng.h"
+#include "sonarvision/fusion/wander.h"
+#include "sonarvision/nav/nav_eval.h"
+#include "sonarvision/nav/nav_run.h"
+#include "sonarvision/nav/run_log.h"
+#include "sonarvision/sim/camera.h"
+#include "sonarvision/sim/runner.h"
+#include "sonarvision/sim/world_io.h"
+
+namespace sv::bench {
+namespace {
+
+void SimRun(benchmark::State& state, bool log, bool camera) {
+  const std::string spec = "builtin:office";
+  const World world = LoadWorld(spec);
+  const std::string yaml = WorldYamlFor(spec);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "sv_log_bench.mcap";
+  double sim_s = 0;
+  std::uint64_t bytes = 0;
+  for (auto _ : state) {
+    Simulator sim(world, SimConfig{}, 1);
+    WanderController wander({}, Rng(7));
+    std::vector<Controller*> controllers{&wander};
+    RunOptions opt;
+    opt.duration = std::chrono::seconds(state.range(0));
+    std::unique_ptr<RunLog> run_log;
+    if (log) {
+      run_log = std::make_unique<RunLog>(path, sim.world(), yaml, RunLogOptions{});
+      opt.on_range = [&](int i, const RangeReading& r) {
+        if (i == 0) run_log->Range(ToSeconds(r.stamp), r);
+      };
+      opt.on_command = [&](int i, const DriveCommand& c) {
+        if (i != 0) return;
+        const double t = ToSeconds(sim.now());
+        run_log->Command(t, c);
+        run_log->Pose(t, sim.truth(0).pose);
+        run_log->Odometry(t, sim.robot(0).Odometry());
+      };
+    }
+    std::unique_ptr<CameraRenderer> cam;
+    TimePoint next_frame{};
+    ImageBgr img;
+    if (camera) {
+      cam = std::make_unique<CameraRenderer>(sim.world(), CameraConfig{});
+      opt.on_step = [&](const Simulator& s) {
+        if (s.now() < next_frame) return;
+        next_frame = s.now() + FromSeconds(1.0 / 15.0);
+        cam->Render(s.truth(0).pose, ToSeconds(s.now()), {}, &img);
+        if (run_log) run_log->Image(ToSeconds(s.now()), img);
+      };
+    }
+    const RunResult r = RunClosedLoop(sim, controllers, opt);
+    if (run_log) {
+      run_log->Close();
+      bytes = std::filesystem::file_size(path);
+    }
+    sim_s += r.sim_time_s;
+  }
+  state.counters["sim_s_per_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["log_bytes"] = static_cast<double>(bytes);
+}
+
+void BM_SimRun_NoLog(benchmark::State& s) { SimRun(s, false, false); }
+void BM_SimRun_Log(benchmark::State& s) { SimRun(s, true, false); }
+void BM_SimRun_Camera15Hz_NoLog(benchmark::State& s) { SimRun(s, false, true); }
+void BM_SimRun_Camera15Hz_Log(benchmark::State& s) { SimRun(s, true, true); }
+// Argument: simulated seconds (a longer run spreads the file's fixed costs: open, the world's
+// scene and YAML, the summary, fsync).
+BENCHMARK(BM_SimRun_NoLog)->Arg(60)->Arg(600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimRun_Log)->Arg(60)->Arg(600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimRun_Camera15Hz_NoLog)->Arg(60)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimRun_Camera15Hz_Log)->Arg(60)->Unit(benchmark::kMillisecond);
+
+// A navigation run (builtin:door, the fusion controller, its camera at 15 Hz, ~37 s simulated):
+// without a log, logged without images, logged with its JPEG frames.
+void NavRun(benchmark::State& state, bool log, bool images) {
+  const std::string spec = "builtin:door";
+  const World world = LoadWorld(spec);
+  const std::string yaml = WorldYamlFor(spec);
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "sv_log_bench_nav.mcap";
+  const NavController ctl = MakeNavController("fusion", "");
+  double sim_s = 0;
+  for (auto _ : state) {
+    auto policy = ctl.make();
+    std::unique_ptr<RunLog> run_log;
+    if (log) {
+      RunLogOptions o;
+      o.images = images;
+      run_log = std::make_unique<RunLog>(path, world, yaml, o);
+    }
+    const NavRunOutput out = RunNavigation(spec, *policy, nullptr, NavRunConfig{}, run_log.get());
+    if (run_log) run_log->Close();
+    sim_s += out.metrics.time_s;
+  }
+  state.counters["sim_s_per_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+}
+void BM_NavRun_NoLog(benchmark::State& s) { NavRun(s, false, false); }
+void BM_NavRun_Log(benchmark::State& s) { NavRun(s, true, false); }
+void BM_NavRun_LogImages(benchmark::State& s) { NavRun(s, true, true); }
+BENCHMARK(BM_NavRun_NoLog)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NavRun_Log)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NavRun_LogImages)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace sv::bench
+
+BENCHMARK_MAIN();
