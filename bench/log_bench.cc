@@ -37,16 +37,7 @@ void SimRun(benchmark::State& state, bool log, bool camera) {
     std::unique_ptr<RunLog> run_log;
     if (log) {
       run_log = std::make_unique<RunLog>(path, sim.world(), yaml, RunLogOptions{});
-      opt.on_range = [&](int i, const RangeReading& r) {
-        if (i == 0) run_log->Range(ToSeconds(r.stamp), r);
-      };
-      opt.on_command = [&](int i, const DriveCommand& c) {
-        if (i != 0) return;
-        const double t = ToSeconds(sim.now());
-        run_log->Command(t, c);
-        run_log->Pose(t, sim.truth(0).pose);
-        run_log->Odometry(t, sim.robot(0).Odometry());
-      };
+      LogRobotZero(&opt, run_log.get(), sim);
     }
     std::unique_ptr<CameraRenderer> cam;
     TimePoint next_frame{};

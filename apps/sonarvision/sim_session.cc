@@ -110,16 +110,7 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
   if (!req.log.empty()) {
     RunLogOptions lo;
     log = std::make_unique<RunLog>(req.log, sim.world(), WorldYamlFor(req.world), lo);
-    opt.on_range = [&](int i, const RangeReading& r) {
-      if (i == 0) log->Range(ToSeconds(r.stamp), r);
-    };
-    opt.on_command = [&](int i, const DriveCommand& c) {
-      if (i != 0) return;
-      const double t = ToSeconds(sim.now());
-      log->Command(t, c);
-      log->Pose(t, sim.truth(0).pose);
-      log->Odometry(t, sim.robot(0).Odometry());
-    };
+    LogRobotZero(&opt, log.get(), sim);
   }
   if (req.interrupted) opt.stop = [&](const Simulator&) { return req.interrupted->load(); };
   // --record: robot 0's camera at its frame rate, frames written as PNG files.

@@ -1,7 +1,9 @@
 // Runs the real CLI binary and checks what a user sees: files, JSON keys, errors, exit codes.
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "e2e_util.h"
 
 #include <array>
 #include <cstdio>
@@ -16,38 +18,11 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(SV_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sv_e2e_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using sv::e2e::Result;
+using sv::e2e::RunCli;
+using sv::e2e::Shell;
+using sv::e2e::Slurp;
+using sv::e2e::TempDir;
 
 nlohmann::json WithoutWallKeys(nlohmann::json j) {
   for (auto it = j.begin(); it != j.end();) {

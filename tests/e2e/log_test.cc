@@ -2,7 +2,9 @@
 // tests/mcap/check_mcap.mjs, every CRC validated) and by `log info` / `log replay`.
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "e2e_util.h"
 
 #include <array>
 #include <chrono>
@@ -19,33 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using sv::e2e::Result;
+using sv::e2e::RunCli;
+using sv::e2e::Shell;
+using sv::e2e::Slurp;
+using sv::e2e::TempDir;
 using namespace std::chrono_literals;
-
-struct Result {
-  int code = -1;
-  std::string out;
-};
-
-Result Shell(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-Result Cli(const std::string& args) { return Shell(std::string(SV_CLI) + " " + args); }
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sv_e2e_log_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // Foxglove's reader on a file: its JSON line (channels with counts), or a test failure.
 json FoxgloveRead(const fs::path& file) {
@@ -68,7 +49,7 @@ json FoxgloveRead(const fs::path& file) {
 // Both readers agree on every channel's count.
 json CheckBothReaders(const fs::path& file) {
   const json fox = FoxgloveRead(file);
-  const Result info = Cli("log info --json " + file.string());
+  const Result info = RunCli("log info --json " + file.string());
   EXPECT_EQ(info.code, 0) << info.out;
   const json ours = json::parse(info.out);
   EXPECT_EQ(fox.value("messages", -1), ours["messages"].get<int>());
@@ -88,9 +69,9 @@ int Count(const json& info, const std::string& topic) {
 }
 
 TEST(Log, NavRunRecordsEverythingAndFoxgloveReadsIt) {
-  const fs::path d = TempDir("nav");
-  const Result r = Cli("nav run --world builtin:door --out " + d.string() + " --log " +
-                       (d / "nav.mcap").string());
+  const fs::path d = TempDir("log_nav");
+  const Result r = RunCli("nav run --world builtin:door --out " + d.string() + " --log " +
+                          (d / "nav.mcap").string());
   ASSERT_EQ(r.code, 0) << r.out;
   const json info = CheckBothReaders(d / "nav.mcap");
   EXPECT_EQ(Count(info, "/world"), 1);
@@ -104,7 +85,7 @@ TEST(Log, NavRunRecordsEverythingAndFoxgloveReadsIt) {
   EXPECT_EQ(info["compression"], json::array({"zstd"}));
   // Replayed from the log alone.
   const Result rep =
-      Cli("log replay " + (d / "nav.mcap").string() + " --out " + (d / "replay").string());
+      RunCli("log replay " + (d / "nav.mcap").string() + " --out " + (d / "replay").string());
   ASSERT_EQ(rep.code, 0) << rep.out;
   EXPECT_NE(rep.out.find("replayed " + std::to_string(Count(info, "/robot/pose")) + " poses"),
             std::string::npos)
@@ -114,9 +95,9 @@ TEST(Log, NavRunRecordsEverythingAndFoxgloveReadsIt) {
 }
 
 TEST(Log, SimRunWithTheCameraAndNavEvalOneFilePerRun) {
-  const fs::path d = TempDir("sim");
-  Result r = Cli("sim run --world builtin:door --duration 5 --out " + d.string() + " --record " +
-                 (d / "frames").string() + " --log " + (d / "sim.mcap").string());
+  const fs::path d = TempDir("log_sim");
+  Result r = RunCli("sim run --world builtin:door --duration 5 --out " + d.string() + " --record " +
+                    (d / "frames").string() + " --log " + (d / "sim.mcap").string());
   ASSERT_EQ(r.code, 0) << r.out;
   const json info = CheckBothReaders(d / "sim.mcap");
   int frames = 0;
@@ -124,8 +105,8 @@ TEST(Log, SimRunWithTheCameraAndNavEvalOneFilePerRun) {
   EXPECT_EQ(Count(info, "/camera/image"), frames);  // every recorded frame is in the log
   EXPECT_GE(frames, 75);                            // 15 Hz for 5 s
   EXPECT_EQ(Count(info, "/robot/pose"), 50);
-  r = Cli("nav eval --runs 2 --scenario door --seed 3 --jobs 2 --pictures 0 --out " +
-          (d / "eval").string() + " --log " + (d / "eval.mcap").string());
+  r = RunCli("nav eval --runs 2 --scenario door --seed 3 --jobs 2 --pictures 0 --out " +
+             (d / "eval").string() + " --log " + (d / "eval.mcap").string());
   ASSERT_EQ(r.code, 0) << r.out;
   int files = 0;
   for (const auto& e : fs::directory_iterator(d)) {
@@ -138,7 +119,7 @@ TEST(Log, SimRunWithTheCameraAndNavEvalOneFilePerRun) {
 }
 
 TEST(Log, AnInterruptedRunStillLeavesAValidLog) {
-  const fs::path d = TempDir("sigint");
+  const fs::path d = TempDir("log_sigint");
   const fs::path log = d / "long.mcap";
   const std::string cmd = std::string(SV_CLI) + " sim run --world builtin:office --realtime " +
                           "--duration 600 --out " + d.string() + " --log " + log.string() + " > " +
@@ -160,9 +141,9 @@ TEST(Log, AnInterruptedRunStillLeavesAValidLog) {
 }
 
 TEST(Log, CorruptTruncatedAndForeignFilesAreClearErrors) {
-  const fs::path d = TempDir("bad");
-  ASSERT_EQ(Cli("sim run --world builtin:corridor --duration 2 --out " + d.string() + " --log " +
-                (d / "good.mcap").string())
+  const fs::path d = TempDir("log_bad");
+  ASSERT_EQ(RunCli("sim run --world builtin:corridor --duration 2 --out " + d.string() + " --log " +
+                   (d / "good.mcap").string())
                 .code,
             0);
   std::ifstream in(d / "good.mcap", std::ios::binary);
@@ -173,13 +154,13 @@ TEST(Log, CorruptTruncatedAndForeignFilesAreClearErrors) {
     std::ofstream(d / name, std::ios::binary) << content;
     return (d / name).string();
   };
-  Result r = Cli("log info " + write("text.mcap", "size: [3, 3]\n"));
+  Result r = RunCli("log info " + write("text.mcap", "size: [3, 3]\n"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("text.mcap: not an MCAP file"), std::string::npos) << r.out;
-  r = Cli("log info " + write("cut.mcap", bytes.substr(0, bytes.size() - 100)));
+  r = RunCli("log info " + write("cut.mcap", bytes.substr(0, bytes.size() - 100)));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("cut.mcap: truncated"), std::string::npos) << r.out;
-  r = Cli("log replay " + (d / "missing.mcap").string() + " --out " + d.string());
+  r = RunCli("log replay " + (d / "missing.mcap").string() + " --out " + d.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("missing.mcap: cannot read"), std::string::npos) << r.out;
 }

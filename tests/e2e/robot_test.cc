@@ -3,7 +3,9 @@
 // corridor-with-door scenario; the simulator's truth says whether the door was passed.
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "e2e_util.h"
 
 #include <array>
 #include <chrono>
@@ -19,38 +21,12 @@
 namespace {
 
 namespace fs = std::filesystem;
+using sv::e2e::Result;
+using sv::e2e::RunCli;
+using sv::e2e::Shell;
+using sv::e2e::Slurp;
+using sv::e2e::TempDir;
 using namespace std::chrono_literals;
-
-struct Result {
-  int code = -1;
-  std::string out;
-};
-
-Result Shell(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sv_e2e_robot_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // `sim serve` in the background; its first line says where the robot and its camera are.
 class Server {
@@ -108,7 +84,7 @@ class Server {
 };
 
 void CorridorThrough(const std::string& name, const std::string& serve_args) {
-  const fs::path d = TempDir(name);
+  const fs::path d = TempDir("robot_" + name);
   Server server(d, "--world builtin:door " + serve_args);
   ASSERT_NE(server.log().find("camera mjpeg:"), std::string::npos) << server.log();
   const Result r =
@@ -155,7 +131,7 @@ TEST(RobotRun, CorridorThroughTcp) { CorridorThrough("tcp", ""); }
 TEST(RobotRun, CorridorThroughAPseudoTerminal) { CorridorThrough("pty", "--pty"); }
 
 TEST(RobotRun, AServerThatDiesIsAFaultAndTheRunIsKept) {
-  const fs::path d = TempDir("dies");
+  const fs::path d = TempDir("robot_dies");
   Server server(d, "--world builtin:door");
   std::thread killer([&] {
     std::this_thread::sleep_for(3s);
@@ -175,7 +151,7 @@ TEST(RobotRun, AServerThatDiesIsAFaultAndTheRunIsKept) {
 }
 
 TEST(RobotRun, BadLinksAreClearErrors) {
-  const fs::path d = TempDir("bad");
+  const fs::path d = TempDir("robot_bad");
   Result r = Shell(std::string(SV_CLI) + " robot run --connect bogus:1 --out " + d.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("expected tcp:HOST:PORT or serial:/dev/PORT"), std::string::npos) << r.out;

@@ -68,8 +68,64 @@ class Capture final : public CameraSource {
   std::uint64_t dropped_ = 0, sequence_ = 0;
 };
 
-// A live source: a thread reads frames as they come into a one-frame slot; TakeFrame() takes
-// the newest, and a frame overwritten before it was taken counts as dropped.
+// The one-frame slot a live source's reader thread fills and TakeFrame() empties: a frame
+// replaced before it was taken counts as dropped; the reader marks the end (with a reason).
+class FrameSlot {
+ public:
+  void Put(ImageBgr image, TimePoint stamp) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (full_) ++dropped_;
+    slot_ = std::move(image);
+    stamp_ = stamp;
+    full_ = true;
+    ++put_;
+  }
+  void Drop() {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++dropped_;
+  }
+  void End(std::string error) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ended_ = true;
+    error_ = std::move(error);
+  }
+  std::optional<CameraFrame> Take() {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!full_) return std::nullopt;
+    full_ = false;
+    CameraFrame f;
+    f.image = std::move(slot_);
+    f.stamp = stamp_;
+    f.sequence = ++sequence_;
+    return f;
+  }
+  std::uint64_t dropped() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return dropped_;
+  }
+  bool finished() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return ended_ && !full_;
+  }
+  std::string error() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return error_;
+  }
+  std::uint64_t put() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return put_;
+  }
+
+ private:
+  mutable std::mutex mu_;
+  ImageBgr slot_;
+  TimePoint stamp_{};
+  bool full_ = false, ended_ = false;
+  std::uint64_t dropped_ = 0, put_ = 0, sequence_ = 0;
+  std::string error_;
+};
+
+// A live source: a thread reads frames from a device (or a file read as one) as they come.
 class LiveCapture final : public CameraSource {
  public:
   LiveCapture(const std::string& spec, const Clock& clock) : spec_(spec), clock_(clock) {
@@ -86,78 +142,43 @@ class LiveCapture final : public CameraSource {
     reader_ = std::thread([this] { Loop(); });
   }
   ~LiveCapture() override {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
-    }
+    stop_ = true;
     reader_.join();
   }
-  std::optional<CameraFrame> TakeFrame() override {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (!full_) return std::nullopt;
-    full_ = false;
-    CameraFrame f;
-    f.image = ToImage(slot_, spec_);
-    f.stamp = stamp_;
-    f.sequence = ++sequence_;
-    return f;
-  }
-  std::uint64_t dropped() const override {
-    std::lock_guard<std::mutex> lock(mu_);
-    return dropped_;
-  }
-  bool finished() const override {
-    std::lock_guard<std::mutex> lock(mu_);
-    return ended_ && !full_;
-  }
+  std::optional<CameraFrame> TakeFrame() override { return slot_.Take(); }
+  std::uint64_t dropped() const override { return slot_.dropped(); }
+  bool finished() const override { return slot_.finished(); }
   /// Frames the reader thread has read so far.
-  std::uint64_t read() const {
-    std::lock_guard<std::mutex> lock(mu_);
-    return read_;
-  }
+  std::uint64_t read() const { return slot_.put(); }
 
  private:
   void Loop() {
     cv::Mat m;
     int failures = 0;
-    while (true) {
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        if (stop_) return;
-      }
+    while (!stop_) {
       if (!cap_.read(m) || m.empty()) {
         if (++failures > 50) {
-          std::lock_guard<std::mutex> lock(mu_);
-          ended_ = true;
+          slot_.End("");
           return;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
         continue;
       }
       failures = 0;
-      const TimePoint t = clock_.Now();
-      std::lock_guard<std::mutex> lock(mu_);
-      if (full_) ++dropped_;
-      slot_ = m.clone();
-      stamp_ = t;
-      full_ = true;
-      ++read_;
+      slot_.Put(ToImage(m, spec_), clock_.Now());
     }
   }
   std::string spec_;
   const Clock& clock_;
   cv::VideoCapture cap_;
-  mutable std::mutex mu_;
-  cv::Mat slot_;
-  TimePoint stamp_{};
-  bool full_ = false, stop_ = false, ended_ = false;
-  std::uint64_t dropped_ = 0, read_ = 0, sequence_ = 0;
+  FrameSlot slot_;
+  std::atomic<bool> stop_{false};
   std::thread reader_;
 };
 
 // A motion-JPEG stream over HTTP ("mjpeg:HOST:PORT[/PATH]"): a thread reads parts as they
-// come into a one-frame slot, like a device. A bad stream ends the source (finished(), with
-// the reason in error()); an undecodable part is counted as dropped.
+// come, like a device. A bad stream ends the source (finished(), with the reason in error());
+// an undecodable part is counted as dropped.
 class MjpegCapture final : public CameraSource {
  public:
   MjpegCapture(const std::string& spec, const Clock& clock) : spec_(spec), clock_(clock) {
@@ -191,66 +212,37 @@ class MjpegCapture final : public CameraSource {
     stop_ = true;
     reader_.join();
   }
-  std::optional<CameraFrame> TakeFrame() override {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (!full_) return std::nullopt;
-    full_ = false;
-    CameraFrame f;
-    f.image = std::move(slot_);
-    f.stamp = stamp_;
-    f.sequence = ++sequence_;
-    return f;
-  }
-  std::uint64_t dropped() const override {
-    std::lock_guard<std::mutex> lock(mu_);
-    return dropped_;
-  }
-  bool finished() const override {
-    std::lock_guard<std::mutex> lock(mu_);
-    return ended_ && !full_;
-  }
-  std::string error() const override {
-    std::lock_guard<std::mutex> lock(mu_);
-    return error_;
-  }
+  std::optional<CameraFrame> TakeFrame() override { return slot_.Take(); }
+  std::uint64_t dropped() const override { return slot_.dropped(); }
+  bool finished() const override { return slot_.finished(); }
+  std::string error() const override { return slot_.error(); }
 
  private:
   void Loop() {
     MultipartReader parts;
+    std::string error;
     try {
       while (!stop_) {
         parts.Feed(link_->Read(65536, std::chrono::milliseconds(20)));
         while (auto part = parts.Next()) {
           const cv::Mat m = cv::imdecode(part->body, cv::IMREAD_COLOR);
-          const TimePoint t = clock_.Now();
-          std::lock_guard<std::mutex> lock(mu_);
           if (m.empty()) {
-            ++dropped_;
-            continue;
+            slot_.Drop();
+          } else {
+            slot_.Put(ToImage(m, spec_), clock_.Now());
           }
-          if (full_) ++dropped_;
-          slot_ = ToImage(m, spec_);
-          stamp_ = t;
-          full_ = true;
         }
       }
     } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(mu_);
-      error_ = spec_ + ": " + e.what();
+      error = spec_ + ": " + e.what();
     }
-    std::lock_guard<std::mutex> lock(mu_);
-    ended_ = true;
+    slot_.End(error);
   }
   std::string spec_;
   const Clock& clock_;
   std::unique_ptr<ByteStream> link_;
   std::atomic<bool> stop_{false};
-  mutable std::mutex mu_;
-  ImageBgr slot_;
-  TimePoint stamp_{};
-  bool full_ = false, ended_ = false;
-  std::uint64_t dropped_ = 0, sequence_ = 0;
-  std::string error_;
+  FrameSlot slot_;
   std::thread reader_;
 };
 

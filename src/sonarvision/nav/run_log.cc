@@ -518,6 +518,19 @@ void RunLog::Event(double t, const std::string& level, const std::string& name,
 }
 const McapWriterStats& RunLog::stats() const { return w_->stats(); }
 
+void LogRobotZero(RunOptions* opt, RunLog* log, Simulator& sim) {
+  opt->on_range = [log](int i, const RangeReading& r) {
+    if (i == 0) log->Range(ToSeconds(r.stamp), r);
+  };
+  opt->on_command = [log, &sim](int i, const DriveCommand& c) {
+    if (i != 0) return;
+    const double t = ToSeconds(sim.now());
+    log->Command(t, c);
+    log->Pose(t, sim.truth(0).pose);
+    log->Odometry(t, sim.robot(0).Odometry());
+  };
+}
+
 RunLogReplay ReadRunLog(const std::filesystem::path& path) {
   const McapReader r(path);
   RunLogReplay out;

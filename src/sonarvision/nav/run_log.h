@@ -29,6 +29,7 @@
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/log/mcap.h"
 #include "sonarvision/robot/robot.h"
+#include "sonarvision/sim/runner.h"
 #include "sonarvision/sim/world.h"
 
 namespace sv {
@@ -131,6 +132,10 @@ class RunLog {
   std::string error_;          // the worker's, read after join
   std::thread worker_;
 };
+
+/// Hooks a closed-loop run's options so that robot 0's sonar readings, commands, true pose
+/// and odometry (at each control period) go to `log`. `log` and `sim` must outlive the run.
+void LogRobotZero(RunOptions* options, RunLog* log, Simulator& sim);
 
 /// What `log replay` needs from a run log: the world (from the attachment, if any), the poses
 /// and the sonar readings of the pose channel's robot.
