@@ -182,6 +182,10 @@ void AddSimCommands(CLI::App& app, Action* action) {
   serve->add_option("--port", sv_args->port, "First robot's TCP port (robot i: port + i; 0: any)")
       ->capture_default_str();
   serve
+      ->add_option("--robots", sv_args->robots,
+                   "Robots to serve (0: the world's own); extra ones at random free poses")
+      ->capture_default_str();
+  serve
       ->add_option("--address", sv_args->address,
                    "Address to listen on (default loopback only; another only if you mean it)")
       ->capture_default_str();

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "interrupt.h"
+#include "sim_session.h"
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/drivers/mjpeg.h"
@@ -38,6 +39,14 @@ int RunSimServe(const SimServeRequest& r) {
   SimConfig sc = DefaultNavSimConfig();
   sc.sonar.edge_echoes = r.edge_echoes;
   Simulator sim(world, sc, r.seed);
+  if (r.robots < 0 || r.robots > 64) throw InputError("--robots: must be in [0, 64]");
+  if (r.robots > 0 && r.robots < sim.robot_count())
+    throw InputError("--robots: the world has " + std::to_string(sim.robot_count()) +
+                     " robots already (" + std::to_string(r.robots) + " asked for)");
+  if (r.robots > sim.robot_count()) {
+    Rng place(r.seed + 1000003);
+    PlaceExtraRobots(sim, r.robots - sim.robot_count(), place);
+  }
   ArcosServerConfig c;
   c.address = r.address;
   c.port = r.port;

@@ -15,6 +15,7 @@ struct SimServeRequest {
   std::string address = "127.0.0.1";
   std::string subclass = "p3at";
   int port = 8101;
+  int robots = 0;  ///< robots served (0: the world's own); extra ones at random free poses
   bool pty = false;
   int camera_port = -1;  ///< robot i's MJPEG stream on camera_port + i (-1: none; 0: any)
   double duration_s = 0.0;

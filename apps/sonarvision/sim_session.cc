@@ -46,6 +46,8 @@ std::unique_ptr<Controller> MakeController(const std::string& name, Rng rng) {
   throw InputError("--controller: unknown controller '" + name + "' (known: wander, idle)");
 }
 
+}  // namespace
+
 void PlaceExtraRobots(Simulator& sim, int n, Rng& rng) {
   const Vec2 size = sim.world().size_m;
   int placed = 0, tries = 0;
@@ -67,8 +69,6 @@ void PlaceExtraRobots(Simulator& sim, int n, Rng& rng) {
     ++placed;
   }
 }
-
-}  // namespace
 
 nlohmann::json RunSimulation(const SimRunRequest& req) {
   if (!(req.duration_s >= 0.0) || !std::isfinite(req.duration_s)) {

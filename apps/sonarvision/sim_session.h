@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sonarvision/core/rng.h"
+#include "sonarvision/sim/simulator.h"
+
 namespace sv::cli {
 
 struct SimRunRequest {
@@ -24,6 +27,10 @@ struct SimRunRequest {
   std::filesystem::path log;     ///< non-empty: robot 0's run as an MCAP log
   const std::atomic<bool>* interrupted = nullptr;  ///< stop early (SIGINT), files finished
 };
+
+/// Adds n robots at random free poses inside the walls (names x0, x1, ...). Throws InputError
+/// when no free space is found.
+void PlaceExtraRobots(Simulator& sim, int n, Rng& rng);
 
 /// Runs the request, writes DIR/trajectory.png, DIR/trajectory.svg and DIR/run.json, and returns
 /// the summary that run.json holds.

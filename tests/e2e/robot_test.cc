@@ -150,6 +150,24 @@ TEST(RobotRun, AServerThatDiesIsAFaultAndTheRunIsKept) {
   EXPECT_NE(Slurp(d / "rr" / "events.log").find("the robot is told to stop"), std::string::npos);
 }
 
+TEST(RobotRun, TwoRobotsOnTwoPorts) {
+  const fs::path d = TempDir("robot_two");
+  const Result r =
+      Shell(std::string(SV_CLI) +
+            " sim serve --world builtin:office --robots 2 --port 0 --duration 6 --out " +
+            (d / "srv").string() + " > " + (d / "serve.log").string() + " 2>&1 & sleep 1; cat " +
+            (d / "serve.log").string());
+  std::vector<std::string> ports;
+  for (std::size_t at = 0; (at = r.out.find("127.0.0.1:", at)) != std::string::npos; at += 10)
+    ports.push_back(r.out.substr(at, r.out.find('\n', at) - at));
+  ASSERT_EQ(ports.size(), 2u) << r.out;
+  const Result a =
+      Shell(std::string(SV_CLI) + " robot run --connect tcp:" + ports[1] +
+            " --controller wander --duration 2 --out " + (d / "rr").string() + " --json");
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_GT(nlohmann::json::parse(Slurp(d / "rr" / "run.json"))["link"]["sips"].get<int>(), 10);
+}
+
 TEST(RobotRun, BadLinksAreClearErrors) {
   const fs::path d = TempDir("robot_bad");
   Result r = Shell(std::string(SV_CLI) + " robot run --connect bogus:1 --out " + d.string());
