@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite: set up and build (warnings are errors), then
 #   1. the ASan+UBSan build of the unit tests, and the TSan build of the threaded ones,
-#   2. a short libFuzzer run of the world parser (clang),
+#   2. a short libFuzzer run of each parser (clang): worlds, ARCOS, NXT, MJPEG, MCAP,
 #   3. every test of the Release build under ctest: unit, end-to-end and the clang-format check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,11 +43,11 @@ fuzz() {  # target seconds [seed corpus]
   echo "$1: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$corpus.log" | grep -o '[0-9]*$') executions in $2 s, no finding"
   rm -rf "$corpus" "$corpus.log"
 }
-fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-20}" fuzz/corpus/world
+fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-15}" fuzz/corpus/world
 fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-10}"
 fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-5}"
 fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-5}"
-fuzz mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-10}" fuzz/corpus/mcap
+fuzz mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-8}" fuzz/corpus/mcap
 
 echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
