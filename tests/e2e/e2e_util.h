@@ -13,20 +13,32 @@
 
 namespace sv::e2e {
 
+/// `s` with each single quote closed, escaped and reopened, for use inside '...'.
+inline std::string Quote(const std::string& s) {
+  std::string out;
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out;
+}
+
 struct Result {
   int code = -1;
   std::string out;  // stdout and stderr together
 };
 
-inline Result Shell(const std::string& cmd) {
+/// Runs `cmd` with no standard input (CI has none: a child must not inherit whatever fd 0 is)
+/// and at most `limit_s` seconds (then it is killed and the result says so).
+inline Result Shell(const std::string& cmd, int limit_s = 240) {
   Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  const std::string wrapped =
+      "timeout -k 5 " + std::to_string(limit_s) + " sh -c '" + Quote(cmd) + "' < /dev/null 2>&1";
+  FILE* p = ::popen(wrapped.c_str(), "r");
   if (p == nullptr) return r;
   std::array<char, 4096> buf;
   std::size_t n;
   while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
   const int status = ::pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (r.code == 124) r.out += "\n(killed: still running after " + std::to_string(limit_s) + " s)";
   return r;
 }
 

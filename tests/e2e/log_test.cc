@@ -36,7 +36,7 @@ json FoxgloveRead(const fs::path& file) {
                   << dir << ")";
     return json::object();
   }
-  const Result r = Shell("node " + std::string(SV_MCAP_CHECK) + " " + file.string());
+  const Result r = Shell("node " + std::string(SV_MCAP_CHECK) + " " + file.string(), 60);
   EXPECT_EQ(r.code, 0) << r.out;
   try {
     return json::parse(r.out);

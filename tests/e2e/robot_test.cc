@@ -113,7 +113,7 @@ void CorridorThrough(const std::string& name, const std::string& serve_args) {
   EXPECT_TRUE(fs::exists(d / "rr" / "odometry.csv"));
   // The run's log, read by Foxglove's reader (CRCs on).
   const Result fox =
-      Shell("node " + std::string(SV_MCAP_CHECK) + " " + (d / "robot.mcap").string());
+      Shell("node " + std::string(SV_MCAP_CHECK) + " " + (d / "robot.mcap").string(), 60);
   ASSERT_EQ(fox.code, 0) << fox.out;
   const nlohmann::json log = nlohmann::json::parse(fox.out);
   EXPECT_GT(log["channels"]["/robot/pose"]["messages"].get<int>(), 350);
