@@ -411,7 +411,7 @@ void McapReader::Check() {
         Crc32(b.substr(summary_start, footer_at + 1 + 8 + 16 - summary_start));
     if (got != summary_crc) throw McapError(name_ + ": summary CRC mismatch");
   }
-  Scan(nullptr);
+  Scan(nullptr, &info_, &channels_);
   // The summary's statistics must agree with what the data section holds.
   if (summary_start != 0) {
     std::uint64_t pos = summary_start;
@@ -433,13 +433,11 @@ void McapReader::Check() {
   }
 }
 
-void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) const {
-  auto& self = const_cast<McapReader&>(*this);
-  const bool collect = f == nullptr;
-  if (collect) {
-    self.info_.channels.clear();
-    self.channels_.clear();
-  }
+void McapReader::Scan(const std::function<void(const McapMessageView&)>* f, McapFileInfo* info,
+                      std::map<std::uint16_t, McapChannelInfo>* channels) const {
+  // Either the collecting pass (info and channels given, filled) or a reading pass (f given).
+  const bool collect = info != nullptr;
+  const std::map<std::uint16_t, McapChannelInfo>& known = collect ? *channels : channels_;
   std::map<std::uint16_t, std::pair<std::string, std::string>> schemas;  // id -> name, encoding
   const std::string_view b(bytes_);
   bool header = false, data_end = false;
@@ -450,8 +448,8 @@ void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) cons
         if (in_chunk)
           throw McapError(name_ + ": offset " + std::to_string(at) + ": header in a chunk");
         if (collect) {
-          self.info_.profile = std::string(c.Str("profile"));
-          self.info_.library = std::string(c.Str("library"));
+          info->profile = std::string(c.Str("profile"));
+          info->library = std::string(c.Str("library"));
         }
         header = true;
         break;
@@ -479,7 +477,7 @@ void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) cons
           ch.schema_name = it->second.first;
           ch.schema_encoding = it->second.second;
         }
-        if (collect && !self.channels_.count(ch.id)) self.channels_[ch.id] = ch;
+        if (collect && !(*channels).count(ch.id)) (*channels)[ch.id] = ch;
         break;
       }
       case kMessage: {
@@ -489,17 +487,16 @@ void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) cons
         m.log_time_ns = c.Le<std::uint64_t>("log_time");
         m.publish_time_ns = c.Le<std::uint64_t>("publish_time");
         m.data = c.Rest();
-        const auto it = channels_.find(id);
-        if (it == channels_.end())
+        const auto it = known.find(id);
+        if (it == known.end())
           throw McapError(name_ + ": offset " + std::to_string(at) + ": message on channel " +
                           std::to_string(id) + ", not defined before it");
         m.channel = &it->second;
         if (collect) {
-          ++self.channels_[id].messages;
-          if (self.info_.messages == 0 || m.log_time_ns < self.info_.start_ns)
-            self.info_.start_ns = m.log_time_ns;
-          self.info_.end_ns = std::max(self.info_.end_ns, m.log_time_ns);
-          ++self.info_.messages;
+          ++(*channels)[id].messages;
+          if (info->messages == 0 || m.log_time_ns < info->start_ns) info->start_ns = m.log_time_ns;
+          info->end_ns = std::max(info->end_ns, m.log_time_ns);
+          ++info->messages;
         } else {
           (*f)(m);
         }
@@ -555,10 +552,10 @@ void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) cons
       if (ucrc != 0 && Crc32(plain) != ucrc)
         throw McapError(name_ + ": offset " + std::to_string(pos) + ": chunk CRC mismatch");
       if (collect) {
-        ++self.info_.chunks;
-        if (std::find(info_.compressions.begin(), info_.compressions.end(), compression) ==
-            info_.compressions.end())
-          self.info_.compressions.push_back(compression);
+        ++info->chunks;
+        if (std::find(info->compressions.begin(), info->compressions.end(), compression) ==
+            info->compressions.end())
+          info->compressions.push_back(compression);
       }
       std::uint64_t p = 0;
       while (p < plain.size()) {
@@ -586,7 +583,7 @@ void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) cons
       const auto crc = c.Le<std::uint32_t>("attachment crc");
       if (crc != 0 && Crc32(content.substr(0, covered)) != crc)
         throw McapError(name_ + ": attachment " + name + ": CRC mismatch");
-      if (collect) self.info_.attachments.push_back(name);
+      if (collect) info->attachments.push_back(name);
     } else if (op == kFooter) {
       break;  // a file without Data End (allowed by the specification)
     } else {
@@ -595,12 +592,12 @@ void McapReader::Scan(const std::function<void(const McapMessageView&)>* f) cons
     pos += 9 + len;
   }
   if (collect) {
-    for (const auto& [id, ch] : channels_) self.info_.channels.push_back(ch);
+    for (const auto& [id, ch] : *channels) info->channels.push_back(ch);
   }
 }
 
 void McapReader::ForEachMessage(const std::function<void(const McapMessageView&)>& f) const {
-  Scan(&f);
+  Scan(&f, nullptr, nullptr);
 }
 
 std::optional<std::string> McapReader::Attachment(const std::string& wanted) const {

@@ -146,7 +146,8 @@ class McapReader {
   std::optional<std::string> Attachment(const std::string& name) const;
 
  private:
-  void Scan(const std::function<void(const McapMessageView&)>* f) const;
+  void Scan(const std::function<void(const McapMessageView&)>* f, McapFileInfo* info,
+            std::map<std::uint16_t, McapChannelInfo>* channels) const;
   void Check();
   std::string name_;
   std::string bytes_;
