@@ -32,6 +32,8 @@ inline constexpr std::uint8_t kSimSetPose = 224, kSimReset = 225, kSimStat = 237
 inline constexpr std::uint8_t kSipStopped = 0x32, kSipMoving = 0x33, kConfigPac = 0x20;
 inline constexpr std::uint8_t kArgInt = 0x3B, kArgNegInt = 0x1B, kArgString = 0x2B;
 inline constexpr std::size_t kMaxBody = 252;  ///< N <= 255 counts the body and 2 checksum bytes
+/// HOSTBAUD's argument 0..4 as a line speed.
+inline constexpr int kHostBaudRates[5] = {9600, 19200, 38400, 57600, 115200};
 }  // namespace arcos
 
 /// A malformed packet or argument; the message names the field.

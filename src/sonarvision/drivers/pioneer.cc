@@ -11,7 +11,6 @@ namespace {
 
 constexpr double kPi2 = 6.283185307179586;
 constexpr double kDegPerRad = 360.0 / kPi2;
-constexpr int kBaudRates[5] = {9600, 19200, 38400, 57600, 115200};
 constexpr std::size_t kMaxPendingRanges = 4096;
 
 bool IsSip(const std::vector<std::uint8_t>& b) {
@@ -164,8 +163,9 @@ synced : {
   if (config_.host_baud >= 0) {
     link_->Write(EncodeCommand(arcos::kHostBaud, config_.host_baud));
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    link_->SetBaud(kBaudRates[config_.host_baud]);
-    Log("info", "link switched to " + std::to_string(kBaudRates[config_.host_baud]) + " baud");
+    link_->SetBaud(arcos::kHostBaudRates[config_.host_baud]);
+    Log("info",
+        "link switched to " + std::to_string(arcos::kHostBaudRates[config_.host_baud]) + " baud");
   }
   link_->Write(Cat(
       {EncodeCommand(arcos::kEnable, 1),

@@ -235,8 +235,7 @@ void ArcosServer::Handle(int robot, Session& s, const std::vector<std::uint8_t>&
     case arcos::kHostBaud:
       // A serial line changes speed after this command; a terminal pair has none to change.
       if (s.serial && value >= 0 && value <= 4) {
-        static constexpr int kRates[5] = {9600, 19200, 38400, 57600, 115200};
-        s.link->SetBaud(kRates[static_cast<int>(value)]);
+        s.link->SetBaud(arcos::kHostBaudRates[static_cast<int>(value)]);
       }
       break;
     case arcos::kEnable:
