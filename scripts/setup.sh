@@ -11,6 +11,18 @@ packages=(
   libopencv-dev libyaml-cpp-dev libcairo2-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
   weka libfann-dev zlib1g-dev libzstd-dev
 )
+# The ROS 1 bridge (sonarvision_ros) is optional: SONARVISION_ROS=ON (as scripts/test.sh sets)
+# adds Debian's ROS 1 packages: roscpp, rosbag, the message headers, and the master and tools
+# the tests use (rosmaster, rostopic, rosbag, with the messages' Python modules).
+ros="${SONARVISION_ROS:-OFF}"
+if [ "$ros" = "ON" ]; then
+  packages+=(
+    libroscpp-dev librosbag-dev libstd-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev
+    libnav-msgs-dev libtf2-msgs-dev libros-rosgraph-msgs-dev
+    python3-rosmaster python3-rostopic python3-rosbag python3-std-msgs python3-sensor-msgs
+    python3-geometry-msgs python3-nav-msgs python3-tf2-msgs python3-rosgraph-msgs
+  )
+fi
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -28,5 +40,6 @@ if [ "${#missing[@]}" -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSONARVISION_WERROR="${SONARVISION_WERROR:-OFF}" >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSONARVISION_WERROR="${SONARVISION_WERROR:-OFF}" \
+  -DSONARVISION_ROS="$ros" >/dev/null
 cmake --build build -j "$(nproc)"

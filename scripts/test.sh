@@ -2,10 +2,11 @@
 # The whole test suite: set up and build (warnings are errors), then
 #   1. the ASan+UBSan build of the unit tests, and the TSan build of the threaded ones,
 #   2. a short libFuzzer run of each parser (clang): worlds, ARCOS, NXT, MJPEG, MCAP,
-#   3. every test of the Release build under ctest: unit, end-to-end and the clang-format check.
+#   3. every test of the Release build under ctest: unit, end-to-end (the ROS 1 node's too: the
+#      test set-up builds it) and the clang-format check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SONARVISION_WERROR=ON bash scripts/setup.sh
+SONARVISION_WERROR=ON SONARVISION_ROS=ON bash scripts/setup.sh
 jobs=$(nproc)
 
 # Foxglove's own MCAP reader (@mcap/core, from npm) reads back every log the tests write.

@@ -32,3 +32,18 @@ sv_target_defaults(e2e_log_test)
 add_dependencies(e2e_log_test sonarvision)
 add_test(NAME e2e_log_test COMMAND e2e_log_test)
 set_tests_properties(e2e_log_test PROPERTIES LABELS "e2e" TIMEOUT 300)
+
+# The ROS 1 node on loopback (SONARVISION_ROS=ON): a master, the node, rostopic and rosbag.
+if(SONARVISION_ROS)
+  add_executable(e2e_ros_test ros_test.cc)
+  target_link_libraries(e2e_ros_test PRIVATE yaml-cpp GTest::gtest_main)
+  target_compile_definitions(e2e_ros_test PRIVATE SV_ROS_NODE="$<TARGET_FILE:sonarvision_ros_node>"
+                             SV_CLI="$<TARGET_FILE:sonarvision>")
+  sv_target_defaults(e2e_ros_test)
+  add_dependencies(e2e_ros_test sonarvision_ros_node)
+  foreach(case PublishesAtItsRatesATwistMovesItAndTheBagReadsBack
+               TheFusionControllerDrivesAndSaysWhatItDecided BadSetupsAreOneLineErrors)
+    add_test(NAME e2e_ros_${case} COMMAND e2e_ros_test --gtest_filter=RosNode.${case})
+    set_tests_properties(e2e_ros_${case} PROPERTIES LABELS "e2e;ros" TIMEOUT 300)
+  endforeach()
+endif()
