@@ -6,6 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 
@@ -26,9 +27,18 @@ void SimRun(benchmark::State& state, bool log, bool camera) {
   const World world = LoadWorld(spec);
   const std::string yaml = WorldYamlFor(spec);
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "sv_log_bench.mcap";
-  double sim_s = 0;
+  double sim_s = 0, open_s = 0, close_s = 0;
   std::uint64_t bytes = 0;
+  using Steady = std::chrono::steady_clock;
+  auto since = [](Steady::time_point t0) {
+    return std::chrono::duration<double>(Steady::now() - t0).count();
+  };
   for (auto _ : state) {
+    // A new file each time, as a run to a new path writes: replacing the last one would add
+    // the kernel's freeing of its blocks at the rename (about 1 ms per 1.5 MB here).
+    state.PauseTiming();
+    std::filesystem::remove(path);
+    state.ResumeTiming();
     Simulator sim(world, SimConfig{}, 1);
     WanderController wander({}, Rng(7));
     std::vector<Controller*> controllers{&wander};
@@ -36,8 +46,10 @@ void SimRun(benchmark::State& state, bool log, bool camera) {
     opt.duration = std::chrono::seconds(state.range(0));
     std::unique_ptr<RunLog> run_log;
     if (log) {
+      const auto t0 = Steady::now();
       run_log = std::make_unique<RunLog>(path, sim.world(), yaml, RunLogOptions{});
       LogRobotZero(&opt, run_log.get(), sim);
+      open_s += since(t0);
     }
     std::unique_ptr<CameraRenderer> cam;
     TimePoint next_frame{};
@@ -53,13 +65,20 @@ void SimRun(benchmark::State& state, bool log, bool camera) {
     }
     const RunResult r = RunClosedLoop(sim, controllers, opt);
     if (run_log) {
+      const auto t0 = Steady::now();
       run_log->Close();
+      close_s += since(t0);
       bytes = std::filesystem::file_size(path);
     }
     sim_s += r.sim_time_s;
   }
   state.counters["sim_s_per_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
   state.counters["log_bytes"] = static_cast<double>(bytes);
+  // Where a log's fixed costs go: creating it (the file, the world's scene, the writer thread)
+  // and closing it (the queue's tail, the last chunk, the summary, fsync, rename), per run.
+  const double n = static_cast<double>(state.iterations());
+  state.counters["open_ms"] = 1e3 * open_s / n;
+  state.counters["close_ms"] = 1e3 * close_s / n;
 }
 
 void BM_SimRun_NoLog(benchmark::State& s) { SimRun(s, false, false); }
@@ -68,8 +87,8 @@ void BM_SimRun_Camera15Hz_NoLog(benchmark::State& s) { SimRun(s, false, true); }
 void BM_SimRun_Camera15Hz_Log(benchmark::State& s) { SimRun(s, true, true); }
 // Argument: simulated seconds (a longer run spreads the file's fixed costs: open, the world's
 // scene and YAML, the summary, fsync).
-BENCHMARK(BM_SimRun_NoLog)->Arg(60)->Arg(600)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SimRun_Log)->Arg(60)->Arg(600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimRun_NoLog)->Arg(60)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimRun_Log)->Arg(60)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimRun_Camera15Hz_NoLog)->Arg(60)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimRun_Camera15Hz_Log)->Arg(60)->Unit(benchmark::kMillisecond);
 

@@ -105,6 +105,7 @@ McapWriter::McapWriter(std::filesystem::path path, McapWriterOptions options)
   chunk_records_.reserve(options_.chunk_size + (64 << 10));
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw McapError(path_.string() + ": cannot write the log");
+  sync_fd_ = ::open(tmp_.c_str(), O_RDONLY | O_CLOEXEC);
   std::string h;
   Str(h, options_.profile);
   Str(h, options_.library);
@@ -113,6 +114,7 @@ McapWriter::McapWriter(std::filesystem::path path, McapWriterOptions options)
 }
 
 McapWriter::~McapWriter() {
+  if (sync_fd_ >= 0) ::close(sync_fd_);
   if (!closed_) {
     out_.close();
     std::error_code ec;
@@ -238,6 +240,13 @@ void McapWriter::FlushChunk() {
   e.index_length = offset_ - index_start;
   chunk_indexes_.push_back(e);
   ++stats_.chunks;
+  if (options_.sync_bytes > 0 && sync_fd_ >= 0 && offset_ - synced_offset_ >= options_.sync_bytes) {
+    // On the writer's thread while the run goes on: Close() then waits for the tail only.
+    out_.flush();
+    if (!out_) throw McapError(path_.string() + ": write failed");
+    ::fdatasync(sync_fd_);
+    synced_offset_ = offset_;
+  }
   chunk_records_.clear();  // keeps its capacity for the next chunk
   chunk_index_.clear();
   chunk_start_ns_ = UINT64_MAX;
@@ -358,10 +367,10 @@ void McapWriter::Close() {
   out_.close();
   if (!out_) throw McapError(path_.string() + ": write failed");
   // Durable before it replaces the target.
-  const int fd = ::open(tmp_.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
+  if (sync_fd_ >= 0) {
+    ::fsync(sync_fd_);
+    ::close(sync_fd_);
+    sync_fd_ = -1;
   }
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);

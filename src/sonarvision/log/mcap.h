@@ -46,6 +46,9 @@ struct McapWriterOptions {
   std::size_t chunk_size = 1 << 20;  ///< uncompressed bytes per chunk before it is closed
   McapCompression compression = McapCompression::kZstd;
   int zstd_level = 3;
+  /// The writer asks the system to put the file on disk (fdatasync) each time this many bytes
+  /// were written, so the fsync at Close() has only the tail left (0: only at Close()).
+  std::size_t sync_bytes = 1 << 20;
 };
 
 struct McapWriterStats {
@@ -93,7 +96,8 @@ class McapWriter {
   std::filesystem::path path_, tmp_;
   McapWriterOptions options_;
   std::ofstream out_;
-  std::uint64_t offset_ = 0;
+  int sync_fd_ = -1;  // the temporary file, for fdatasync (ofstream has no descriptor)
+  std::uint64_t offset_ = 0, synced_offset_ = 0;
   std::uint32_t data_crc_ = 0;
   bool closed_ = false;
   std::vector<std::string> schema_records_, channel_records_;

@@ -225,6 +225,7 @@ RunLog::RunLog(const std::filesystem::path& path, const World& world, const std:
   McapWriterOptions o;
   o.compression = options_.compression;
   o.zstd_level = options_.zstd_level;
+  o.chunk_size = options_.chunk_bytes;
   w_ = std::make_unique<McapWriter>(path, o);
   ch_ = std::make_unique<Channels>();
   const std::string time = std::string(R"("timestamp":)") + kTimeSchema;
@@ -471,7 +472,11 @@ void RunLog::Work() {
                   DoFiltered(x.t, x.fix);
                 else if constexpr (std::is_same_v<T, CommandItem>)
                   DoCommand(x.t, x.command);
-                else
+                else if constexpr (std::is_same_v<T, StepItem>) {
+                  DoCommand(x.t, x.command);
+                  DoPose(x.t, x.pose);
+                  DoOdometry(x.t, x.odometry);
+                } else
                   x();
               },
               job);
@@ -511,6 +516,9 @@ void RunLog::Fusion(double t, const FusionStep& s) {
   Post(std::function<void()>([this, t, s] { DoFusion(t, s); }));
 }
 void RunLog::Command(double t, const DriveCommand& c) { Post(CommandItem{t, c}); }
+void RunLog::Step(double t, const DriveCommand& c, const Pose2& p, const OdometryReading& o) {
+  Post(StepItem{t, c, p, o});
+}
 void RunLog::Event(double t, const std::string& level, const std::string& name,
                    const std::string& message) {
   Post(
@@ -524,10 +532,7 @@ void LogRobotZero(RunOptions* opt, RunLog* log, Simulator& sim) {
   };
   opt->on_command = [log, &sim](int i, const DriveCommand& c) {
     if (i != 0) return;
-    const double t = ToSeconds(sim.now());
-    log->Command(t, c);
-    log->Pose(t, sim.truth(0).pose);
-    log->Odometry(t, sim.robot(0).Odometry());
+    log->Step(ToSeconds(sim.now()), c, sim.truth(0).pose, sim.robot(0).Odometry());
   };
 }
 

@@ -38,8 +38,10 @@ struct RunLogOptions {
   McapCompression compression = McapCompression::kZstd;
   bool images = true;  ///< camera frames are written when given
   int jpeg_quality = 85;
-  int zstd_level = 1;                ///< zstd's fastest level: logging must not slow the run
-  std::string pose_frame = "world";  ///< "world" (the simulator's truth) or "odom"
+  int zstd_level = 1;                   ///< zstd's fastest level: logging must not slow the run
+  std::size_t chunk_bytes = 256 << 10;  ///< uncompressed bytes per chunk (the last one is
+                                        ///< compressed at Close(): small keeps that short)
+  std::string pose_frame = "world";     ///< "world" (the simulator's truth) or "odom"
 };
 
 /// The topics, for tests and `log info`.
@@ -74,6 +76,8 @@ class RunLog {
   void Landmark(double t_s, const LandmarkFix& fix);
   void Fusion(double t_s, const FusionStep& step);
   void Command(double t_s, const DriveCommand& cmd);
+  /// Command, Pose and Odometry of one control step at once (one queue entry for the three).
+  void Step(double t_s, const DriveCommand& cmd, const Pose2& pose, const OdometryReading& o);
   /// level: "debug", "info", "warning", "error".
   void Event(double t_s, const std::string& level, const std::string& name,
              const std::string& message);
@@ -85,7 +89,7 @@ class RunLog {
 
  private:
   struct Channels;
-  static constexpr std::size_t kMaxPending = 1 << 16, kWakeAt = 4096;
+  static constexpr std::size_t kMaxPending = 1 << 16, kWakeAt = 512;
   // What a call queues: the frequent messages by value (no allocation), the rest as a job.
   struct PoseItem {
     double t;
@@ -107,7 +111,13 @@ class RunLog {
     double t;
     DriveCommand command;
   };
-  using Item = std::variant<PoseItem, OdometryItem, RangeItem, FilteredItem, CommandItem,
+  struct StepItem {
+    double t;
+    DriveCommand command;
+    Pose2 pose;
+    OdometryReading odometry;
+  };
+  using Item = std::variant<PoseItem, OdometryItem, RangeItem, FilteredItem, CommandItem, StepItem,
                             std::function<void()>>;
   void Post(Item item);
   void Work();

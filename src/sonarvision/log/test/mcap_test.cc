@@ -28,10 +28,12 @@ void Spit(const fs::path& p, const std::string& s) {
   out << s;
 }
 
-void WriteSample(const fs::path& p, McapCompression c, std::size_t chunk = 4096) {
+void WriteSample(const fs::path& p, McapCompression c, std::size_t chunk = 4096,
+                 std::size_t sync_bytes = 0) {
   McapWriterOptions o;
   o.compression = c;
   o.chunk_size = chunk;
+  o.sync_bytes = sync_bytes;
   McapWriter w(p, o);
   const auto s1 = w.AddSchema("sv.Pose", "jsonschema", R"({"type":"object"})");
   const auto pose = w.AddChannel("/robot/pose", s1, "json", {{"frame", "world"}});
@@ -46,9 +48,13 @@ void WriteSample(const fs::path& p, McapCompression c, std::size_t chunk = 4096)
 }
 
 TEST(Mcap, WhatIsWrittenReadsBackWithEveryCrcChecked) {
-  for (McapCompression c : {McapCompression::kZstd, McapCompression::kNone}) {
+  // Both compressions; the second pass also syncs the file to disk after every chunk (the
+  // writer's flush-as-you-go must not disturb what the CRCs cover).
+  const std::pair<McapCompression, std::size_t> passes[] = {
+      {McapCompression::kZstd, 0}, {McapCompression::kNone, 0}, {McapCompression::kZstd, 4096}};
+  for (const auto& [c, sync_bytes] : passes) {
     const fs::path p = Temp("sample.mcap");
-    WriteSample(p, c);
+    WriteSample(p, c, 4096, sync_bytes);
     const McapReader r(p);
     const McapFileInfo& i = r.info();
     EXPECT_EQ(i.library, "sonarvision 0.1.0");
