@@ -113,6 +113,8 @@ McapWriter::McapWriter(std::filesystem::path path, McapWriterOptions options)
   Emit(Record(kHeader, h));
 }
 
+void McapWriter::ZstdFree::operator()(ZSTD_CCtx_s* c) const { ZSTD_freeCCtx(c); }
+
 McapWriter::~McapWriter() {
   if (sync_fd_ >= 0) ::close(sync_fd_);
   if (!closed_) {
@@ -195,33 +197,36 @@ void McapWriter::Write(std::uint16_t channel, std::uint64_t log_time_ns,
 void McapWriter::FlushChunk() {
   if (chunk_records_.empty()) return;
   const std::uint32_t crc = Crc32(chunk_records_);
-  std::string compression, body;
+  std::string compression;
+  const std::string* body = &chunk_records_;
   if (options_.compression == McapCompression::kZstd) {
-    body.resize(ZSTD_compressBound(chunk_records_.size()));
-    const std::size_t n = ZSTD_compress(body.data(), body.size(), chunk_records_.data(),
-                                        chunk_records_.size(), options_.zstd_level);
+    if (!zstd_) zstd_.reset(ZSTD_createCCtx());
+    if (!zstd_) throw McapError("mcap: zstd: cannot create a compression context");
+    body_.resize(ZSTD_compressBound(chunk_records_.size()));
+    const std::size_t n =
+        ZSTD_compressCCtx(zstd_.get(), body_.data(), body_.size(), chunk_records_.data(),
+                          chunk_records_.size(), options_.zstd_level);
     if (ZSTD_isError(n)) throw McapError(std::string("mcap: zstd: ") + ZSTD_getErrorName(n));
-    body.resize(n);
+    body_.resize(n);
+    body = &body_;
     compression = "zstd";
-  } else {
-    body = chunk_records_;
   }
   std::string c;
-  c.reserve(body.size() + 48);
+  c.reserve(body->size() + 48);
   Le<std::uint64_t>(c, chunk_start_ns_);
   Le<std::uint64_t>(c, chunk_end_ns_);
   Le<std::uint64_t>(c, chunk_records_.size());
   Le<std::uint32_t>(c, crc);
   Str(c, compression);
-  Le<std::uint64_t>(c, body.size());
-  c += body;
+  Le<std::uint64_t>(c, body->size());
+  c += *body;
   ChunkIndexEntry e;
   e.start_ns = chunk_start_ns_;
   e.end_ns = chunk_end_ns_;
   e.offset = offset_;
   const std::string rec = Record(kChunk, c);
   e.length = rec.size();
-  e.compressed = body.size();
+  e.compressed = body->size();
   e.uncompressed = chunk_records_.size();
   e.compression = compression;
   Emit(rec);

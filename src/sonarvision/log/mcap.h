@@ -30,6 +30,8 @@
 
 #include "sonarvision/core/error.h"
 
+struct ZSTD_CCtx_s;  // libzstd's compression context (zstd.h)
+
 namespace sv {
 
 /// A malformed, truncated or foreign file; the message names the file, the offset and the rule.
@@ -90,12 +92,17 @@ class McapWriter {
     std::uint64_t offset, length, log_time_ns, size;
     std::string name, media_type;
   };
+  struct ZstdFree {
+    void operator()(ZSTD_CCtx_s* c) const;
+  };
   void Emit(const std::string& record);  // to the file, counted in the data CRC
   void FlushChunk();
 
   std::filesystem::path path_, tmp_;
   McapWriterOptions options_;
   std::ofstream out_;
+  std::unique_ptr<ZSTD_CCtx_s, ZstdFree> zstd_;  // one compression context for every chunk
+  std::string body_;                             // the compressed chunk (capacity kept)
   int sync_fd_ = -1;  // the temporary file, for fdatasync (ofstream has no descriptor)
   std::uint64_t offset_ = 0, synced_offset_ = 0;
   std::uint32_t data_crc_ = 0;

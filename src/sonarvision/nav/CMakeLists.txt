@@ -6,3 +6,4 @@ target_compile_definitions(sonarvision_nav PRIVATE SONARVISION_SOURCE_DIR="${PRO
 sv_add_test(nav nav_run)
 sv_add_test(nav realtime_run)
 sv_add_test(nav sim_robot)
+sv_add_test(nav run_log)

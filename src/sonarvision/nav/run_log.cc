@@ -129,14 +129,35 @@ class Json {
     s_.append("\":");
     return *this;
   }
+  // Six decimals (micrometres, microradians, microseconds), by integer arithmetic with the
+  // trailing zeros dropped: a fifth of the instructions of the shortest round-trip form,
+  // which only magnitudes from 1e12 up still get.
   Json& Num(double v) {
     if (!std::isfinite(v)) {
       s_.append("null");
       return *this;
     }
     char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    if (std::fabs(v) >= 1e12) {
+      const auto r = std::to_chars(buf, buf + sizeof buf, v);
+      s_.append(buf, r.ptr);
+      return *this;
+    }
+    long long q = std::llround(v * 1e6);
+    if (q < 0) {
+      s_.push_back('-');
+      q = -q;
+    }
+    const auto r = std::to_chars(buf, buf + sizeof buf, q / 1000000);
     s_.append(buf, r.ptr);
+    long long frac = q % 1000000;
+    if (frac != 0) {
+      char digits[7] = {'.', '0', '0', '0', '0', '0', '0'};
+      int last = 6;
+      for (int i = 6; i >= 1; --i, frac /= 10) digits[i] = static_cast<char>('0' + frac % 10);
+      while (digits[last] == '0') --last;
+      s_.append(digits, static_cast<std::size_t>(last) + 1);
+    }
     return *this;
   }
   Json& Int(long long v) {
