@@ -46,8 +46,16 @@ void BM_Mlp_WekaExactPresentation(benchmark::State& state) {
 }
 BENCHMARK(BM_Mlp_WekaExactPresentation)->Arg(13)->Arg(8)->Unit(benchmark::kMillisecond);
 
-// Fast mode: 10 networks (the folds of a run) side by side, one per lane.
+// Fast mode: 10 networks (the folds of a run) side by side, one per lane; state.range(1) the
+// instruction set (1 SSE2, 2 AVX2, 3 AVX-512; the same floats from each, as the tests check).
 void BM_Mlp_FastPresentation(benchmark::State& state) {
+  const auto isa = static_cast<FastMlpIsa>(state.range(1));
+  const FastMlpIsa best = FastMlpBestIsa();
+  if (static_cast<int>(isa) > static_cast<int>(best)) {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  state.SetLabel(ToString(isa));
   const Dataset d = Synthetic(static_cast<int>(state.range(0)), 200);
   const std::vector<const Dataset*> sets(10, &d);
   MlpConfig c;
@@ -55,14 +63,16 @@ void BM_Mlp_FastPresentation(benchmark::State& state) {
   c.learning_rate = 0.3;
   std::int64_t presentations = 0;
   for (auto _ : state) {
-    const auto nets = MlpBatchTrainer::Train(sets, c, {}, {});
+    const auto nets = MlpBatchTrainer::Train(sets, c, {}, {}, isa);
     benchmark::DoNotOptimize(nets.data());
     presentations += 50 * 200 * 10;
   }
   state.counters["presentations_per_s"] =
       benchmark::Counter(double(presentations), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Mlp_FastPresentation)->Arg(13)->Arg(8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Mlp_FastPresentation)
+    ->ArgsProduct({{13, 8}, {1, 2, 3}})
+    ->Unit(benchmark::kMillisecond);
 
 #ifdef SV_HAVE_FANN
 // The baseline: FANN 2.2 (double precision) with the same shape, sigmoid units, incremental

@@ -8,32 +8,14 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#include "sonarvision/nn/fast_mlp_kernel.h"
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
 
 namespace sv {
+namespace fast_mlp {
 namespace {
-constexpr std::size_t kLanes = 16;
-
-// 1 / (1 + e^-x) in float: e^-x = 2^(-x log2 e) split into 2^k (built in the exponent bits)
-// and 2^f, f in [0, 1), by a degree-5 polynomial (relative error about 2e-7). Clamped at +-45
-// like the exact unit. Written lane-wise so that the compiler vectorises it.
-inline float FastSigmoid(float x) {
-  x = std::min(45.0f, std::max(-45.0f, x));
-  const float t = -x * 1.44269504f;
-  // floor without a library call (SSE2 has no rounding instruction): truncate, then fix.
-  std::int32_t ki = static_cast<std::int32_t>(t);
-  ki -= t < static_cast<float>(ki) ? 1 : 0;
-  const float fl = static_cast<float>(ki);
-  const float f = t - fl;
-  const float p =
-      1.0f +
-      f * (0.693147182f +
-           f * (0.240226507f + f * (0.0555041087f + f * (0.00961812911f + f * 0.00133335581f))));
-  const float two_k = std::bit_cast<float>((ki + 127) << 23);
-  return 1.0f / (1.0f + two_k * p);
-}
 
 /// FastSigmoid on all lanes at once: the same float operations, four lanes per SSE2 register.
 inline void SigmoidLanes(const float* in, float* out) {
@@ -66,10 +48,39 @@ inline void SigmoidLanes(const float* in, float* out) {
 
 }  // namespace
 
+void EpochSse2(Lanes& st, float lr) { EpochBody(st, lr, SigmoidLanes); }
+
+}  // namespace fast_mlp
+
+using fast_mlp::kLanes;
+using fast_mlp::Lanes;
+
+FastMlpIsa FastMlpBestIsa() {
+#if SV_FAST_MLP_WIDE
+  if (__builtin_cpu_supports("avx512f")) return FastMlpIsa::kAvx512;
+  if (__builtin_cpu_supports("avx2")) return FastMlpIsa::kAvx2;
+#endif
+  return FastMlpIsa::kSse2;
+}
+
+const char* ToString(FastMlpIsa isa) {
+  switch (isa) {
+    case FastMlpIsa::kAvx512:
+      return "avx512";
+    case FastMlpIsa::kAvx2:
+      return "avx2";
+    case FastMlpIsa::kSse2:
+      return "sse2";
+    case FastMlpIsa::kBest:
+      break;
+  }
+  return "best";
+}
+
 std::vector<Mlp> MlpBatchTrainer::Train(
     const std::vector<const Dataset*>& sets, const MlpConfig& config,
     const std::set<int>& snapshots,
-    const std::function<void(int, const std::vector<Mlp>&)>& on_epoch) {
+    const std::function<void(int, const std::vector<Mlp>&)>& on_epoch, FastMlpIsa config_isa) {
   config.Validate();
   const std::size_t real = sets.size();
   if (real == 0 || real > kLanes) {
@@ -148,92 +159,50 @@ std::vector<Mlp> MlpBatchTrainer::Train(
     act[l].assign(static_cast<std::size_t>(layers[l]) * S, 0.0f);
     delta[l].assign(static_cast<std::size_t>(layers[l]) * S, 0.0f);
   }
+  Lanes st;
+  st.layers = layers;
+  st.L = L;
+  st.N = N;
+  st.K = K;
+  st.mom = static_cast<float>(config.momentum);
+  st.X = std::move(X);
+  st.mask = std::move(mask);
+  st.T = std::move(T);
+  st.active = std::move(active);
+  st.W = std::move(W);
+  st.dW = std::move(dW);
+  st.act = std::move(act);
+  st.delta = std::move(delta);
+  st.fan = fan;
   auto sync = [&] {
     for (std::size_t s = 0; s < real; ++s) {
       for (std::size_t l = 0; l < L; ++l) {
         for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l + 1]); ++j) {
           for (std::size_t i = 0; i < fan[l]; ++i) {
-            nets[s].weights_[l][j][i] = W[l][(j * fan[l] + i) * S + s];
+            nets[s].weights_[l][j][i] = st.W[l][(j * fan[l] + i) * S + s];
           }
         }
       }
     }
   };
-  const float mom = static_cast<float>(config.momentum);
+  const FastMlpIsa isa = config_isa == FastMlpIsa::kBest ? FastMlpBestIsa() : config_isa;
+  if ((isa == FastMlpIsa::kAvx512 && FastMlpBestIsa() != FastMlpIsa::kAvx512) ||
+      (isa == FastMlpIsa::kAvx2 && FastMlpBestIsa() == FastMlpIsa::kSse2))
+    throw InputError(std::string("mlp (fast): this CPU has no ") + ToString(isa));
   for (int epoch = 1; epoch <= config.epochs; ++epoch) {
     float lr = static_cast<float>(config.learning_rate);
     if (config.decay) lr /= static_cast<float>(epoch);
-    for (std::size_t n = 0; n < N; ++n) {
-      const float* x0 = &X[n * static_cast<std::size_t>(layers[0]) * S];
-      for (std::size_t l = 0; l < L; ++l) {
-        const float* a = l == 0 ? x0 : act[l].data();
-        const std::size_t units = static_cast<std::size_t>(layers[l + 1]), f = fan[l];
-        float* __restrict out = act[l + 1].data();
-        const float* __restrict w = W[l].data();
-        for (std::size_t j = 0; j < units; ++j) {
-          const float* __restrict wj = w + j * f * S;
-          float acc[S];
-          for (std::size_t s = 0; s < S; ++s) acc[s] = wj[s];
-          for (std::size_t i = 0; i + 1 < f; ++i) {
-            const float* __restrict ai = a + i * S;
-            const float* __restrict wi = wj + (i + 1) * S;
-            for (std::size_t s = 0; s < S; ++s) acc[s] += ai[s] * wi[s];
-          }
-          SigmoidLanes(acc, out + j * S);
-        }
-      }
-      // Output deltas against 0/1 targets.
-      const float* __restrict tn = &T[n * static_cast<std::size_t>(K) * S];
-      for (int k = 0; k < K; ++k) {
-        const float* __restrict o = &act[L][static_cast<std::size_t>(k) * S];
-        const float* __restrict t = tn + static_cast<std::size_t>(k) * S;
-        float* __restrict dk = &delta[L][static_cast<std::size_t>(k) * S];
-        for (std::size_t s = 0; s < S; ++s) dk[s] = (t[s] - o[s]) * o[s] * (1.0f - o[s]);
-      }
-      for (std::size_t l = L - 1; l >= 1; --l) {
-        const std::size_t units = static_cast<std::size_t>(layers[l + 1]), f = fan[l];
-        for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l]); ++j) {
-          float acc[S] = {};
-          for (std::size_t k = 0; k < units; ++k) {
-            const float* __restrict dk = &delta[l + 1][k * S];
-            const float* __restrict wk = &W[l][(k * f + j + 1) * S];
-            for (std::size_t s = 0; s < S; ++s) acc[s] += dk[s] * wk[s];
-          }
-          const float* __restrict aj = &act[l][j * S];
-          float* __restrict dj = &delta[l][j * S];
-          for (std::size_t s = 0; s < S; ++s) dj[s] = acc[s] * aj[s] * (1.0f - aj[s]);
-        }
-      }
-      const float* __restrict m = &mask[n * S];
-      const float* __restrict on = &active[n * S];
-      for (std::size_t l = 0; l < L; ++l) {
-        const float* a = l == 0 ? x0 : act[l].data();
-        const std::size_t units = static_cast<std::size_t>(layers[l + 1]), f = fan[l];
-        for (std::size_t j = 0; j < units; ++j) {
-          const float* __restrict dj = &delta[l + 1][j * S];
-          float lt[S];
-          for (std::size_t s = 0; s < S; ++s) lt[s] = lr * m[s] * dj[s];
-          // Past a lane's last instance (on = 0) its weights and momentum stand still.
-          for (std::size_t i = 0; i < f; ++i) {
-            float* __restrict w = &W[l][(j * f + i) * S];
-            float* __restrict dw = &dW[l][(j * f + i) * S];
-            if (i == 0) {
-              for (std::size_t s = 0; s < S; ++s) {
-                const float c = lt[s] + mom * dw[s];
-                w[s] += on[s] * c;
-                dw[s] = on[s] * c + (1.0f - on[s]) * dw[s];
-              }
-            } else {
-              const float* __restrict ai = a + (i - 1) * S;
-              for (std::size_t s = 0; s < S; ++s) {
-                const float c = lt[s] * ai[s] + mom * dw[s];
-                w[s] += on[s] * c;
-                dw[s] = on[s] * c + (1.0f - on[s]) * dw[s];
-              }
-            }
-          }
-        }
-      }
+    switch (isa) {
+#if SV_FAST_MLP_WIDE
+      case FastMlpIsa::kAvx512:
+        fast_mlp::EpochAvx512(st, lr);
+        break;
+      case FastMlpIsa::kAvx2:
+        fast_mlp::EpochAvx2(st, lr);
+        break;
+#endif
+      default:
+        fast_mlp::EpochSse2(st, lr);
     }
     if (on_epoch && (snapshots.empty() || snapshots.count(epoch))) {
       sync();

@@ -20,14 +20,23 @@
 
 namespace sv {
 
+/// The instruction set the lanes run on. Every one gives the same floats bit for bit (tested);
+/// wider registers only do more lanes per instruction.
+enum class FastMlpIsa { kBest, kSse2, kAvx2, kAvx512 };
+/// The widest this CPU runs.
+FastMlpIsa FastMlpBestIsa();
+const char* ToString(FastMlpIsa isa);
+
 class MlpBatchTrainer {
  public:
   /// Trains one network per data set (at most 16) for config.epochs epochs; `on_epoch(epoch, nets)`
   /// is called after each epoch in `snapshots` (every epoch when empty) with double-precision
-  /// copies of the networks. config.seed seeds the lanes' streams (lane k: seed + k).
+  /// copies of the networks. config.seed seeds the lanes' streams (lane k: seed + k). `isa`
+  /// other than kBest forces an instruction set (an unsupported one is an InputError).
   static std::vector<Mlp> Train(const std::vector<const Dataset*>& sets, const MlpConfig& config,
                                 const std::set<int>& snapshots,
-                                const std::function<void(int, const std::vector<Mlp>&)>& on_epoch);
+                                const std::function<void(int, const std::vector<Mlp>&)>& on_epoch,
+                                FastMlpIsa isa = FastMlpIsa::kBest);
 };
 
 }  // namespace sv

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "sonarvision/core/error.h"
 #include "xor_data.h"
 
@@ -32,6 +34,30 @@ TEST(MlpBatchTrainer, LanesLearnTheirOwnDataSets) {
   // Lanes 0 and 2 saw the same data from different streams: different weights, same skill.
   EXPECT_NE(nets[0].ToJson(), nets[2].ToJson());
   EXPECT_THROW(MlpBatchTrainer::Train({}, c, {}, {}), InputError);
+}
+
+TEST(MlpBatchTrainer, EveryInstructionSetGivesTheSameFloats) {
+  // SSE2 always; AVX2 and AVX-512 where this CPU has them (the widest is what kBest picks).
+  const Dataset x4 = Xor(4), x3 = Xor(3);
+  MlpConfig c;
+  c.hidden = "4";
+  c.epochs = 500;
+  const std::vector<const Dataset*> sets = {&x4, &x3, &x4, &x3, &x4};
+  const auto reference = MlpBatchTrainer::Train(sets, c, {}, {}, FastMlpIsa::kSse2);
+  int compared = 0;
+  for (FastMlpIsa isa : {FastMlpIsa::kAvx2, FastMlpIsa::kAvx512, FastMlpIsa::kBest}) {
+    if (isa != FastMlpIsa::kBest && static_cast<int>(isa) > static_cast<int>(FastMlpBestIsa())) {
+      EXPECT_THROW(MlpBatchTrainer::Train(sets, c, {}, {}, isa), InputError) << ToString(isa);
+      continue;
+    }
+    const auto nets = MlpBatchTrainer::Train(sets, c, {}, {}, isa);
+    ASSERT_EQ(nets.size(), reference.size());
+    for (std::size_t k = 0; k < nets.size(); ++k)
+      EXPECT_EQ(nets[k].ToJson(), reference[k].ToJson()) << ToString(isa) << " lane " << k;
+    ++compared;
+  }
+  EXPECT_GE(compared, 1);
+  std::printf("this CPU's widest: %s\n", ToString(FastMlpBestIsa()));
 }
 
 }  // namespace
