@@ -18,20 +18,24 @@ if [ ! -d tests/mcap/node_modules/@mcap/core ] || [ ! -d tests/mcap/node_modules
   (cd tests/mcap && npm install --no-audit --no-fund --loglevel=error)
 fi
 
+# The sanitizer and fuzz trees: -O1 with line tables only (-g1), what sanitizer reports need;
+# -O2 with full debug info compiled about four times slower here for the same findings.
+san_flags=(-DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -g1")
+
 echo "== sanitizer build (ASan + UBSan)"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=address \
+cmake -S . -B build-asan -G Ninja "${san_flags[@]}" -DSONARVISION_SANITIZE=address \
   -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF -DSONARVISION_WERROR=ON >/dev/null
 cmake --build build-asan -j "$jobs"
 
 echo "== thread sanitizer build (the threaded units)"
-cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSONARVISION_SANITIZE=thread \
+cmake -S . -B build-tsan -G Ninja "${san_flags[@]}" -DSONARVISION_SANITIZE=thread \
   -DSONARVISION_BUILD_TESTS=ON -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_WERROR=ON >/dev/null
 cmake --build build-tsan -j "$jobs" --target fusion_mailbox_test fusion_realtime_test nav_realtime_run_test nav_sim_robot_test nav_run_log_test eval_experiment_test \
   drivers_pioneer_test drivers_mjpeg_test sim_server_nxt_brick_test sim_server_arcos_server_test
 
 echo "== fuzz build (clang, libFuzzer)"
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S . -B build-fuzz -G Ninja "${san_flags[@]}" -DCMAKE_CXX_COMPILER=clang++ \
   -DSONARVISION_FUZZ=ON -DSONARVISION_BUILD_TESTS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz mcap_fuzz

@@ -12,7 +12,7 @@ set_source_files_properties(fast_mlp.cc PROPERTIES COMPILE_OPTIONS "-ffp-contrac
 if(SV_NN_WIDE_SOURCES)
   target_compile_definitions(sonarvision_nn PRIVATE SV_FAST_MLP_WIDE=1)
   set_source_files_properties(fast_mlp_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
-  # GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined used by the set1 helpers).
+  # GCC 12 warns inside its own avx512fintrin.h (the undefined-value idiom of its helpers).
   set_source_files_properties(fast_mlp_avx512.cc PROPERTIES COMPILE_OPTIONS
-                              "-mavx512f;-ffp-contract=off;-Wno-maybe-uninitialized")
+                              "-mavx512f;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
 endif()
