@@ -264,6 +264,8 @@ TEST(WekaOracle, ExperimenterFoldByFoldMeansSdsAndTTestMarks) {
   // last-bit difference can grow over 200 epochs at lr 0.9 into the 5th significant digit of a
   // fold's MAE (4 of the 1200 folds' MAE and RAE here), never into a prediction.
   EXPECT_LE(drifted, 12) << drifted << " values differ beyond 1e-9";
+  std::printf("%d of %d per-fold values differ from Weka's beyond 1e-9 (none a prediction)\n",
+              drifted, compared_values);
   EXPECT_EQ(compared_marks, 24);
   EXPECT_EQ(nonblank_marks, 4);  // both directions are exercised: two '*' and two 'v'
 }
