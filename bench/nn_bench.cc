@@ -46,8 +46,10 @@ void BM_Mlp_WekaExactPresentation(benchmark::State& state) {
 }
 BENCHMARK(BM_Mlp_WekaExactPresentation)->Arg(13)->Arg(8)->Unit(benchmark::kMillisecond);
 
-// Fast mode: 10 networks (the folds of a run) side by side, one per lane; state.range(1) the
-// instruction set (1 SSE2, 2 AVX2, 3 AVX-512; the same floats from each, as the tests check).
+// Fast mode: networks side by side, one per lane; state.range(1) the instruction set (1 SSE2,
+// 2 AVX2, 3 AVX-512; the same floats from each, as the tests check); state.range(2) how many
+// networks: 10 (a run's folds alone) or 16 (full lanes, as `experiment` batches the folds of
+// several runs).
 void BM_Mlp_FastPresentation(benchmark::State& state) {
   const auto isa = static_cast<FastMlpIsa>(state.range(1));
   const FastMlpIsa best = FastMlpBestIsa();
@@ -57,7 +59,8 @@ void BM_Mlp_FastPresentation(benchmark::State& state) {
   }
   state.SetLabel(ToString(isa));
   const Dataset d = Synthetic(static_cast<int>(state.range(0)), 200);
-  const std::vector<const Dataset*> sets(10, &d);
+  const int networks = static_cast<int>(state.range(2));
+  const std::vector<const Dataset*> sets(static_cast<std::size_t>(networks), &d);
   MlpConfig c;
   c.epochs = 50;
   c.learning_rate = 0.3;
@@ -65,13 +68,13 @@ void BM_Mlp_FastPresentation(benchmark::State& state) {
   for (auto _ : state) {
     const auto nets = MlpBatchTrainer::Train(sets, c, {}, {}, isa);
     benchmark::DoNotOptimize(nets.data());
-    presentations += 50 * 200 * 10;
+    presentations += 50 * 200 * networks;
   }
   state.counters["presentations_per_s"] =
       benchmark::Counter(double(presentations), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Mlp_FastPresentation)
-    ->ArgsProduct({{13, 8}, {1, 2, 3}})
+    ->ArgsProduct({{13, 8}, {1, 2, 3}, {10, 16}})
     ->Unit(benchmark::kMillisecond);
 
 #ifdef SV_HAVE_FANN

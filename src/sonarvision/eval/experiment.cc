@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <sstream>
 #include <thread>
 
@@ -98,6 +100,26 @@ nlohmann::json FoldRecord(const Evaluation& e, std::size_t train_size, std::size
           {"test_size", test_size}};
 }
 
+nlohmann::json UnitJson(const ExperimentConfig& c, const Unit& u, const Dataset& data,
+                        const nlohmann::json& records, const std::map<int, Evaluation>& pooled) {
+  nlohmann::json j = Fingerprint(c, u, data.size());
+  j["format"] = "sonarvision-experiment-unit";
+  j["records"] = records;
+  if (u.run == 1) {
+    nlohmann::json roc = nlohmann::json::object();
+    for (const auto& [epochs, e] : pooled) {
+      nlohmann::json per_class = nlohmann::json::object();
+      for (int k = 0; k < data.NumClasses(); ++k) {
+        per_class[data.class_attribute().values[static_cast<std::size_t>(k)]] = e.RocCurve(k);
+      }
+      roc[std::to_string(epochs)] = per_class;
+    }
+    j["roc"] = roc;
+  }
+  return j;
+}
+
+// The Weka-exact mode: one run's folds, one after another.
 nlohmann::json ComputeUnit(const ExperimentConfig& c, const Unit& u, const Dataset& data) {
   MlpConfig mc;
   mc.learning_rate = u.lr;
@@ -109,33 +131,7 @@ nlohmann::json ComputeUnit(const ExperimentConfig& c, const Unit& u, const Datas
   std::map<int, Evaluation> pooled;
   for (int e : c.epochs) pooled.emplace(e, Evaluation(K));
   const std::vector<CvFold> folds = WekaCvFolds(data, c.folds, u.run);
-  if (c.fast) {
-    std::vector<Dataset> trains, tests;
-    for (const CvFold& fold : folds) {
-      trains.push_back(Subset(data, fold.train));
-      tests.push_back(Subset(data, fold.test));
-    }
-    std::vector<const Dataset*> ptrs;
-    for (const auto& t : trains) ptrs.push_back(&t);
-    const std::set<int> snaps(c.epochs.begin(), c.epochs.end());
-    auto score_all = [&](int epochs, const std::vector<Mlp>& nets) {
-      for (std::size_t f = 0; f < nets.size(); ++f) {
-        Evaluation e(K);
-        e.SetPriors(trains[f]);
-        for (std::size_t i = 0; i < tests[f].size(); ++i) {
-          if (!Dataset::IsMissing(tests[f].ClassValue(i))) {
-            e.Add(nets[f].Distribution(tests[f].rows[i]), static_cast<int>(tests[f].ClassValue(i)),
-                  tests[f].weights[i]);
-          }
-        }
-        records[std::to_string(epochs)].push_back(FoldRecord(e, trains[f].size(), tests[f].size()));
-        pooled.at(epochs).Merge(e);
-      }
-    };
-    const auto nets = MlpBatchTrainer::Train(ptrs, mc, snaps, score_all);
-    if (snaps.count(0)) score_all(0, nets);
-  }
-  for (const CvFold& fold : c.fast ? std::vector<CvFold>{} : folds) {
+  for (const CvFold& fold : folds) {
     const Dataset train = Subset(data, fold.train), test = Subset(data, fold.test);
     auto score = [&](int epochs, const Mlp& net) {
       if (!pooled.count(epochs)) return;
@@ -163,21 +159,70 @@ nlohmann::json ComputeUnit(const ExperimentConfig& c, const Unit& u, const Datas
     const Mlp net = Mlp::Train(train, mc, score);
     if (pooled.count(0)) score(0, net);
   }
-  nlohmann::json j = Fingerprint(c, u, data.size());
-  j["format"] = "sonarvision-experiment-unit";
-  j["records"] = records;
-  if (u.run == 1) {
-    nlohmann::json roc = nlohmann::json::object();
-    for (const auto& [epochs, e] : pooled) {
-      nlohmann::json per_class = nlohmann::json::object();
-      for (int k = 0; k < K; ++k) {
-        per_class[data.class_attribute().values[static_cast<std::size_t>(k)]] = e.RocCurve(k);
-      }
-      roc[std::to_string(epochs)] = per_class;
-    }
-    j["roc"] = roc;
+  return UnitJson(c, u, data, records, pooled);
+}
+
+// The fast mode: the folds of several runs (of one data set and learning rate) trained 16 at
+// a time, one per lane, so that the lanes are full (a run's 10 folds alone fill 10 of 16).
+// Each network is seeded by its fold's index, as when a run trained alone, and lanes never
+// interact: the figures do not depend on how the runs are grouped (resume, shards, --jobs).
+std::vector<nlohmann::json> ComputeFastUnits(const ExperimentConfig& c,
+                                             const std::vector<Unit>& units, const Dataset& data) {
+  MlpConfig mc;
+  mc.learning_rate = units.front().lr;
+  mc.momentum = c.momentum;
+  mc.hidden = c.hidden;
+  mc.epochs = *std::max_element(c.epochs.begin(), c.epochs.end());
+  const int K = data.NumClasses();
+  struct Net {
+    std::size_t unit;
+    Dataset train, test;
+    std::uint64_t seed;
+  };
+  std::vector<Net> all;
+  for (std::size_t k = 0; k < units.size(); ++k) {
+    const std::vector<CvFold> folds = WekaCvFolds(data, c.folds, units[k].run);
+    for (std::size_t f = 0; f < folds.size(); ++f)
+      all.push_back({k, Subset(data, folds[f].train), Subset(data, folds[f].test),
+                     static_cast<std::uint64_t>(mc.seed) + f});
   }
-  return j;
+  std::vector<nlohmann::json> records(units.size(), nlohmann::json::object());
+  std::vector<std::map<int, Evaluation>> pooled(units.size());
+  for (auto& p : pooled)
+    for (int e : c.epochs) p.emplace(e, Evaluation(K));
+  const std::set<int> snaps(c.epochs.begin(), c.epochs.end());
+  constexpr std::size_t kBatch = 16;  // MlpBatchTrainer's lanes
+  for (std::size_t b = 0; b < all.size(); b += kBatch) {
+    const std::size_t n = std::min(kBatch, all.size() - b);
+    std::vector<const Dataset*> ptrs;
+    std::vector<std::uint64_t> seeds;
+    for (std::size_t i = b; i < b + n; ++i) {
+      ptrs.push_back(&all[i].train);
+      seeds.push_back(all[i].seed);
+    }
+    auto score = [&](int epochs, const std::vector<Mlp>& nets) {
+      for (std::size_t k = 0; k < nets.size(); ++k) {
+        const Net& net = all[b + k];
+        Evaluation e(K);
+        e.SetPriors(net.train);
+        for (std::size_t i = 0; i < net.test.size(); ++i) {
+          if (!Dataset::IsMissing(net.test.ClassValue(i))) {
+            e.Add(nets[k].Distribution(net.test.rows[i]), static_cast<int>(net.test.ClassValue(i)),
+                  net.test.weights[i]);
+          }
+        }
+        records[net.unit][std::to_string(epochs)].push_back(
+            FoldRecord(e, net.train.size(), net.test.size()));
+        pooled[net.unit].at(epochs).Merge(e);
+      }
+    };
+    const auto nets = MlpBatchTrainer::Train(ptrs, mc, snaps, score, FastMlpIsa::kBest, seeds);
+    if (snaps.count(0)) score(0, nets);
+  }
+  std::vector<nlohmann::json> out;
+  for (std::size_t k = 0; k < units.size(); ++k)
+    out.push_back(UnitJson(c, units[k], data, records[k], pooled[k]));
+  return out;
 }
 
 bool ReadJson(const std::filesystem::path& p, nlohmann::json* j) {
@@ -230,6 +275,24 @@ int RunExperiment(const ExperimentConfig& c, const std::filesystem::path& out,
     todo.push_back(u);
   }
   const int total = already + static_cast<int>(todo.size());
+  // Jobs: one unit each (Weka-exact); in the fast mode, runs of one data set and rate grouped so
+  // that their folds fill whole batches of 16 lanes (8 runs of 10 folds = 5 batches), the
+  // biggest jobs first.
+  std::vector<std::vector<Unit>> jobs;
+  if (c.fast) {
+    const std::size_t per_job = 16 / std::gcd<std::size_t>(static_cast<std::size_t>(c.folds), 16);
+    std::map<std::pair<std::size_t, double>, std::vector<Unit>> groups;
+    for (const Unit& u : todo) groups[{u.dataset, u.lr}].push_back(u);
+    for (auto& [key, g] : groups)
+      for (std::size_t i = 0; i < g.size(); i += per_job)
+        jobs.emplace_back(g.begin() + static_cast<std::ptrdiff_t>(i),
+                          g.begin() + static_cast<std::ptrdiff_t>(std::min(g.size(), i + per_job)));
+    std::stable_sort(jobs.begin(), jobs.end(), [&](const auto& a, const auto& b) {
+      return a.size() * data[a.front().dataset].size() > b.size() * data[b.front().dataset].size();
+    });
+  } else {
+    for (const Unit& u : todo) jobs.push_back({u});
+  }
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{already};
   std::mutex mu;
@@ -237,18 +300,23 @@ int RunExperiment(const ExperimentConfig& c, const std::filesystem::path& out,
   auto worker = [&] {
     for (;;) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
+      if (i >= jobs.size()) return;
       try {
-        const Unit& u = todo[i];
-        const nlohmann::json j = ComputeUnit(c, u, data[u.dataset]);
-        WriteFileAtomic(cells / UnitFile(c, u), j.dump() + "\n");
-        const int d = ++done;
-        std::lock_guard<std::mutex> lock(mu);
-        if (progress) progress(d, total);
+        const std::vector<Unit>& job = jobs[i];
+        const Dataset& d = data[job.front().dataset];
+        const std::vector<nlohmann::json> js =
+            c.fast ? ComputeFastUnits(c, job, d)
+                   : std::vector<nlohmann::json>{ComputeUnit(c, job.front(), d)};
+        for (std::size_t k = 0; k < job.size(); ++k) {
+          WriteFileAtomic(cells / UnitFile(c, job[k]), js[k].dump() + "\n");
+          const int n = ++done;
+          std::lock_guard<std::mutex> lock(mu);
+          if (progress) progress(n, total);
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!failure) failure = std::current_exception();
-        next = todo.size();
+        next = jobs.size();
       }
     }
   };

@@ -80,8 +80,11 @@ const char* ToString(FastMlpIsa isa) {
 std::vector<Mlp> MlpBatchTrainer::Train(
     const std::vector<const Dataset*>& sets, const MlpConfig& config,
     const std::set<int>& snapshots,
-    const std::function<void(int, const std::vector<Mlp>&)>& on_epoch, FastMlpIsa config_isa) {
+    const std::function<void(int, const std::vector<Mlp>&)>& on_epoch, FastMlpIsa config_isa,
+    const std::vector<std::uint64_t>& lane_seeds) {
   config.Validate();
+  if (!lane_seeds.empty() && lane_seeds.size() != sets.size())
+    throw InputError("mlp (fast): one seed per training set, or none");
   const std::size_t real = sets.size();
   if (real == 0 || real > kLanes) {
     throw InputError("mlp (fast): between 1 and " + std::to_string(kLanes) +
@@ -103,7 +106,7 @@ std::vector<Mlp> MlpBatchTrainer::Train(
       if (!Dataset::IsMissing(d.ClassValue(i))) idx.push_back(i);
     }
     if (idx.empty()) throw InputError("mlp (fast): a training set has no class values");
-    Rng rng = Rng(static_cast<std::uint64_t>(config.seed) + s);
+    Rng rng = Rng(lane_seeds.empty() ? static_cast<std::uint64_t>(config.seed) + s : lane_seeds[s]);
     for (std::size_t j = idx.size() - 1; j > 0; --j) std::swap(idx[j], idx[rng.UniformInt(j + 1)]);
     nets.push_back(Mlp::Prepare(d, config, idx, &Xs[s], &Ys[s], &Ws[s]));
     if (nets.back().layers_ != nets.front().layers_) {

@@ -12,6 +12,7 @@
 //   });
 // @endcode
 
+#include <cstdint>
 #include <functional>
 #include <set>
 #include <vector>
@@ -33,10 +34,13 @@ class MlpBatchTrainer {
   /// is called after each epoch in `snapshots` (every epoch when empty) with double-precision
   /// copies of the networks. config.seed seeds the lanes' streams (lane k: seed + k). `isa`
   /// other than kBest forces an instruction set (an unsupported one is an InputError).
+  /// `lane_seeds` (one per set) replaces seed + k: a network's result then depends only on its
+  /// data and its seed, never on which lane or batch it trained in (lanes never interact).
   static std::vector<Mlp> Train(const std::vector<const Dataset*>& sets, const MlpConfig& config,
                                 const std::set<int>& snapshots,
                                 const std::function<void(int, const std::vector<Mlp>&)>& on_epoch,
-                                FastMlpIsa isa = FastMlpIsa::kBest);
+                                FastMlpIsa isa = FastMlpIsa::kBest,
+                                const std::vector<std::uint64_t>& lane_seeds = {});
 };
 
 }  // namespace sv

@@ -75,5 +75,45 @@ TEST(Experiment, ShardsSplitTheUnits) {
   fs::remove_all(s0);
 }
 
+TEST(Experiment, FastModeResultsDoNotDependOnHowRunsAreBatched) {
+  // The fast mode trains the folds of several runs 16 at a time. Whole, in two shards (other
+  // batches), resumed after losing a run, and with two threads: the same figures, fold by fold.
+  const fs::path data = MakeData();
+  ExperimentConfig c = Grid(data, 1);
+  c.fast = true;
+  c.runs = 6;  // 24 folds of one rate: a batch of 16 and one of 8
+  const fs::path whole = fs::temp_directory_path() / "sv_exp_fast_whole",
+                 split = fs::temp_directory_path() / "sv_exp_fast_split";
+  fs::remove_all(whole);
+  fs::remove_all(split);
+  EXPECT_EQ(RunExperiment(c, whole), 12);
+  ExperimentConfig s = c;
+  s.shard_count = 2;
+  s.jobs = 2;
+  for (int i = 0; i < 2; ++i) {
+    s.shard_index = i;
+    EXPECT_EQ(RunExperiment(s, split), 6);
+  }
+  // Lose one run and resume: it is recomputed alone.
+  fs::path lost;
+  for (const auto& e : fs::directory_iterator(split / "cells"))
+    if (e.path().filename().string().find("__lr0.9__run4.json") != std::string::npos)
+      lost = e.path();
+  ASSERT_FALSE(lost.empty());
+  fs::remove(lost);
+  EXPECT_EQ(RunExperiment(c, split), 1);
+  const auto a = SummariseExperiment(c, {whole});
+  const auto b = SummariseExperiment(c, {split});
+  ASSERT_EQ(a.cells.size(), 4u);
+  for (std::size_t i = 0; i < a.cells.size(); ++i) {
+    EXPECT_EQ(a.cells[i].percent_correct.size(), 24u);  // 6 runs x 4 folds
+    EXPECT_EQ(a.cells[i].percent_correct, b.cells[i].percent_correct) << i;
+    EXPECT_EQ(a.cells[i].mean, b.cells[i].mean) << i;
+  }
+  EXPECT_EQ(a.roc, b.roc);
+  fs::remove_all(whole);
+  fs::remove_all(split);
+}
+
 }  // namespace
 }  // namespace sv
