@@ -162,8 +162,9 @@ nlohmann::json ComputeUnit(const ExperimentConfig& c, const Unit& u, const Datas
   return UnitJson(c, u, data, records, pooled);
 }
 
-// The fast mode: the folds of several runs (of one data set and learning rate) trained 16 at
-// a time, one per lane, so that the lanes are full (a run's 10 folds alone fill 10 of 16).
+// The fast mode: the folds of several runs of one data set (at any of the grid's learning
+// rates, a rate per lane) trained 16 at a time, one per lane, so that the lanes are full (a
+// run's 10 folds alone fill 10 of 16).
 // Each network is seeded by its fold's index, as when a run trained alone, and lanes never
 // interact: the figures do not depend on how the runs are grouped (resume, shards, --jobs).
 std::vector<nlohmann::json> ComputeFastUnits(const ExperimentConfig& c,
@@ -178,13 +179,14 @@ std::vector<nlohmann::json> ComputeFastUnits(const ExperimentConfig& c,
     std::size_t unit;
     Dataset train, test;
     std::uint64_t seed;
+    double lr;
   };
   std::vector<Net> all;
   for (std::size_t k = 0; k < units.size(); ++k) {
     const std::vector<CvFold> folds = WekaCvFolds(data, c.folds, units[k].run);
     for (std::size_t f = 0; f < folds.size(); ++f)
       all.push_back({k, Subset(data, folds[f].train), Subset(data, folds[f].test),
-                     static_cast<std::uint64_t>(mc.seed) + f});
+                     static_cast<std::uint64_t>(mc.seed) + f, units[k].lr});
   }
   std::vector<nlohmann::json> records(units.size(), nlohmann::json::object());
   std::vector<std::map<int, Evaluation>> pooled(units.size());
@@ -196,9 +198,11 @@ std::vector<nlohmann::json> ComputeFastUnits(const ExperimentConfig& c,
     const std::size_t n = std::min(kBatch, all.size() - b);
     std::vector<const Dataset*> ptrs;
     std::vector<std::uint64_t> seeds;
+    std::vector<double> rates;
     for (std::size_t i = b; i < b + n; ++i) {
       ptrs.push_back(&all[i].train);
       seeds.push_back(all[i].seed);
+      rates.push_back(all[i].lr);
     }
     auto score = [&](int epochs, const std::vector<Mlp>& nets) {
       for (std::size_t k = 0; k < nets.size(); ++k) {
@@ -216,7 +220,8 @@ std::vector<nlohmann::json> ComputeFastUnits(const ExperimentConfig& c,
         pooled[net.unit].at(epochs).Merge(e);
       }
     };
-    const auto nets = MlpBatchTrainer::Train(ptrs, mc, snaps, score, FastMlpIsa::kBest, seeds);
+    const auto nets =
+        MlpBatchTrainer::Train(ptrs, mc, snaps, score, FastMlpIsa::kBest, seeds, rates);
     if (snaps.count(0)) score(0, nets);
   }
   std::vector<nlohmann::json> out;
@@ -275,14 +280,14 @@ int RunExperiment(const ExperimentConfig& c, const std::filesystem::path& out,
     todo.push_back(u);
   }
   const int total = already + static_cast<int>(todo.size());
-  // Jobs: one unit each (Weka-exact); in the fast mode, runs of one data set and rate grouped so
-  // that their folds fill whole batches of 16 lanes (8 runs of 10 folds = 5 batches), the
+  // Jobs: one unit each (Weka-exact); in the fast mode, runs of one data set (any rate) grouped
+  // so that their folds fill whole batches of 16 lanes (8 runs of 10 folds = 5 batches), the
   // biggest jobs first.
   std::vector<std::vector<Unit>> jobs;
   if (c.fast) {
     const std::size_t per_job = 16 / std::gcd<std::size_t>(static_cast<std::size_t>(c.folds), 16);
-    std::map<std::pair<std::size_t, double>, std::vector<Unit>> groups;
-    for (const Unit& u : todo) groups[{u.dataset, u.lr}].push_back(u);
+    std::map<std::size_t, std::vector<Unit>> groups;
+    for (const Unit& u : todo) groups[u.dataset].push_back(u);
     for (auto& [key, g] : groups)
       for (std::size_t i = 0; i < g.size(); i += per_job)
         jobs.emplace_back(g.begin() + static_cast<std::ptrdiff_t>(i),

@@ -48,7 +48,7 @@ inline void SigmoidLanes(const float* in, float* out) {
 
 }  // namespace
 
-void EpochSse2(Lanes& st, float lr) { EpochBody(st, lr, SigmoidLanes); }
+void EpochSse2(Lanes& st) { EpochBody(st, SigmoidLanes); }
 
 }  // namespace fast_mlp
 
@@ -81,10 +81,14 @@ std::vector<Mlp> MlpBatchTrainer::Train(
     const std::vector<const Dataset*>& sets, const MlpConfig& config,
     const std::set<int>& snapshots,
     const std::function<void(int, const std::vector<Mlp>&)>& on_epoch, FastMlpIsa config_isa,
-    const std::vector<std::uint64_t>& lane_seeds) {
+    const std::vector<std::uint64_t>& lane_seeds, const std::vector<double>& lane_rates) {
   config.Validate();
   if (!lane_seeds.empty() && lane_seeds.size() != sets.size())
     throw InputError("mlp (fast): one seed per training set, or none");
+  if (!lane_rates.empty() && lane_rates.size() != sets.size())
+    throw InputError("mlp (fast): one learning rate per training set, or none");
+  for (double r : lane_rates)
+    if (!(r > 0 && r <= 1e3)) throw InputError("mlp (fast): learning rates must be in (0, 1000]");
   const std::size_t real = sets.size();
   if (real == 0 || real > kLanes) {
     throw InputError("mlp (fast): between 1 and " + std::to_string(kLanes) +
@@ -193,19 +197,22 @@ std::vector<Mlp> MlpBatchTrainer::Train(
       (isa == FastMlpIsa::kAvx2 && FastMlpBestIsa() == FastMlpIsa::kSse2))
     throw InputError(std::string("mlp (fast): this CPU has no ") + ToString(isa));
   for (int epoch = 1; epoch <= config.epochs; ++epoch) {
-    float lr = static_cast<float>(config.learning_rate);
-    if (config.decay) lr /= static_cast<float>(epoch);
+    for (std::size_t k = 0; k < S; ++k) {  // padded lanes: any rate (their mask is 0)
+      const double rate = lane_rates.empty() || k >= real ? config.learning_rate : lane_rates[k];
+      st.lr[k] = static_cast<float>(rate);
+      if (config.decay) st.lr[k] /= static_cast<float>(epoch);
+    }
     switch (isa) {
 #if SV_FAST_MLP_WIDE
       case FastMlpIsa::kAvx512:
-        fast_mlp::EpochAvx512(st, lr);
+        fast_mlp::EpochAvx512(st);
         break;
       case FastMlpIsa::kAvx2:
-        fast_mlp::EpochAvx2(st, lr);
+        fast_mlp::EpochAvx2(st);
         break;
 #endif
       default:
-        fast_mlp::EpochSse2(st, lr);
+        fast_mlp::EpochSse2(st);
     }
     if (on_epoch && (snapshots.empty() || snapshots.count(epoch))) {
       sync();
@@ -214,9 +221,9 @@ std::vector<Mlp> MlpBatchTrainer::Train(
     }
   }
   sync();
-  for (auto& net : nets) {
-    net.epochs_trained_ = config.epochs;
-    net.learning_rate_used_ = config.learning_rate;
+  for (std::size_t k = 0; k < nets.size(); ++k) {
+    nets[k].epochs_trained_ = config.epochs;
+    nets[k].learning_rate_used_ = lane_rates.empty() ? config.learning_rate : lane_rates[k];
   }
   return nets;
 }

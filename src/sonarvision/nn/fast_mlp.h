@@ -36,11 +36,13 @@ class MlpBatchTrainer {
   /// other than kBest forces an instruction set (an unsupported one is an InputError).
   /// `lane_seeds` (one per set) replaces seed + k: a network's result then depends only on its
   /// data and its seed, never on which lane or batch it trained in (lanes never interact).
+  /// `lane_rates` (one per set) replaces config.learning_rate lane by lane.
   static std::vector<Mlp> Train(const std::vector<const Dataset*>& sets, const MlpConfig& config,
                                 const std::set<int>& snapshots,
                                 const std::function<void(int, const std::vector<Mlp>&)>& on_epoch,
                                 FastMlpIsa isa = FastMlpIsa::kBest,
-                                const std::vector<std::uint64_t>& lane_seeds = {});
+                                const std::vector<std::uint64_t>& lane_seeds = {},
+                                const std::vector<double>& lane_rates = {});
 };
 
 }  // namespace sv

@@ -35,6 +35,6 @@ inline void SigmoidLanesAvx2(const float* in, float* out) {
 
 }  // namespace
 
-void EpochAvx2(Lanes& st, float lr) { EpochBody(st, lr, SigmoidLanesAvx2); }
+void EpochAvx2(Lanes& st) { EpochBody(st, SigmoidLanesAvx2); }
 
 }  // namespace sv::fast_mlp

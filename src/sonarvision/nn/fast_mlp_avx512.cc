@@ -32,6 +32,6 @@ inline void SigmoidLanesAvx512(const float* in, float* out) {
 
 }  // namespace
 
-void EpochAvx512(Lanes& st, float lr) { EpochBody(st, lr, SigmoidLanesAvx512); }
+void EpochAvx512(Lanes& st) { EpochBody(st, SigmoidLanesAvx512); }
 
 }  // namespace sv::fast_mlp

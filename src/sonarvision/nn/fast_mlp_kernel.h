@@ -23,11 +23,12 @@ struct Lanes {
   std::vector<float> X, mask, T, active;
   std::vector<std::vector<float>> W, dW, act, delta;
   std::vector<std::size_t> fan;
+  float lr[kLanes] = {};  ///< this epoch's learning rate per lane
 };
 
-void EpochSse2(Lanes& st, float lr);
-void EpochAvx2(Lanes& st, float lr);    // only where the CPU has AVX2
-void EpochAvx512(Lanes& st, float lr);  // only where the CPU has AVX-512F
+void EpochSse2(Lanes& st);
+void EpochAvx2(Lanes& st);    // only where the CPU has AVX2
+void EpochAvx512(Lanes& st);  // only where the CPU has AVX-512F
 
 namespace {
 
@@ -55,7 +56,7 @@ inline float FastSigmoid(float x) {
 // each instruction set gives the same floats bit for bit; only the register width differs.
 // In an unnamed namespace: each kernel file compiles its own copy with its own flags.
 template <typename Sigmoid>
-inline void EpochBody(Lanes& st, float lr, Sigmoid sigmoid) {
+inline void EpochBody(Lanes& st, Sigmoid sigmoid) {
   constexpr std::size_t S = kLanes;
   const float mom = st.mom;
   for (std::size_t n = 0; n < st.N; ++n) {
@@ -107,7 +108,7 @@ inline void EpochBody(Lanes& st, float lr, Sigmoid sigmoid) {
       for (std::size_t j = 0; j < units; ++j) {
         const float* __restrict dj = &st.delta[l + 1][j * S];
         float lt[S];
-        for (std::size_t s = 0; s < S; ++s) lt[s] = lr * m[s] * dj[s];
+        for (std::size_t s = 0; s < S; ++s) lt[s] = st.lr[s] * m[s] * dj[s];
         // Past a lane's last instance (on = 0) its weights and momentum stand still.
         for (std::size_t i = 0; i < f; ++i) {
           float* __restrict w = &st.W[l][(j * f + i) * S];

@@ -36,6 +36,24 @@ TEST(MlpBatchTrainer, LanesLearnTheirOwnDataSets) {
   EXPECT_THROW(MlpBatchTrainer::Train({}, c, {}, {}), InputError);
 }
 
+TEST(MlpBatchTrainer, ALaneDependsOnlyOnItsDataSeedAndRate) {
+  // Two rates in one batch, seeds given per lane: each network is what it is trained alone.
+  const Dataset x4 = Xor(4), x3 = Xor(3);
+  MlpConfig c;
+  c.hidden = "4";
+  c.epochs = 300;
+  const auto mixed = MlpBatchTrainer::Train({&x4, &x3, &x4}, c, {}, {}, FastMlpIsa::kBest,
+                                            {7, 8, 9}, {0.3, 0.9, 0.9});
+  c.learning_rate = 0.9;
+  const auto alone = MlpBatchTrainer::Train({&x4}, c, {}, {}, FastMlpIsa::kBest, {9});
+  EXPECT_EQ(mixed[2].ToJson(), alone[0].ToJson());
+  c.learning_rate = 0.3;
+  const auto first = MlpBatchTrainer::Train({&x3, &x4}, c, {}, {}, FastMlpIsa::kBest, {1, 7});
+  EXPECT_EQ(mixed[0].ToJson(), first[1].ToJson());
+  EXPECT_THROW(MlpBatchTrainer::Train({&x4}, c, {}, {}, FastMlpIsa::kBest, {1, 2}), InputError);
+  EXPECT_THROW(MlpBatchTrainer::Train({&x4}, c, {}, {}, FastMlpIsa::kBest, {}, {0.0}), InputError);
+}
+
 TEST(MlpBatchTrainer, EveryInstructionSetGivesTheSameFloats) {
   // SSE2 always; AVX2 and AVX-512 where this CPU has them (the widest is what kBest picks).
   const Dataset x4 = Xor(4), x3 = Xor(3);
