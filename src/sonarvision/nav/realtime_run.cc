@@ -45,8 +45,8 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
 
   RealtimeNavResult res;
   const auto wall0 = std::chrono::steady_clock::now();
+  robot.Start();  // first: the processors' threads read its clock
   rt.Start();
-  robot.Start();
   bool rss_sampled = false;
   while (!robot.WaitFinished(std::chrono::milliseconds(50))) {
     if (!rss_sampled && robot.sim_time_s() >= std::min(60.0, config.duration_s / 2)) {

@@ -48,6 +48,9 @@ SimulatedRobot::~SimulatedRobot() { Stop(); }
 
 void SimulatedRobot::Start() {
   if (running_.exchange(true)) return;
+  // The robot's time starts now, not at construction: set-up between the two (the caller's
+  // processors, a detector's tables) must not count as lag for the simulator to catch up.
+  clock_ = ScaledWallClock(config_.time_scale);
   thread_ = std::thread([this] { Run(); });
 }
 

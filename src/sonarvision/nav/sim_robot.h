@@ -53,7 +53,8 @@ class SimulatedRobot final : public RobotInterface, public FrameSource {
   SimulatedRobot(const SimulatedRobot&) = delete;
   SimulatedRobot& operator=(const SimulatedRobot&) = delete;
 
-  /// Starts the simulator thread (once; the clock has run since construction).
+  /// Starts the simulator thread and the robot's clock (once). Start it before anything that
+  /// reads clock() runs (the clock restarts at zero here).
   void Start();
   /// Stops and joins the simulator thread (idempotent).
   void Stop();
