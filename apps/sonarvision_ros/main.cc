@@ -87,7 +87,6 @@ class RobotSession {
       c.run.seed = static_cast<std::uint64_t>(p.seed);
       c.time_scale = p.time_scale;
       sim_ = std::make_unique<SimulatedRobot>(LoadWorld(p.robot.substr(4)), c);
-      camera_config_ = c.run.camera;
       sim_->Start();
       return;
     }
@@ -110,7 +109,10 @@ class RobotSession {
   RobotInterface& robot() { return sim_ ? static_cast<RobotInterface&>(*sim_) : *pioneer_; }
   FrameSource& frames() { return sim_ ? static_cast<FrameSource&>(*sim_) : *frames_; }
   const Clock& clock() const { return sim_ ? sim_->clock() : wall_; }
-  const CameraConfig& camera_config() const { return camera_config_; }
+  /// The simulated camera's, or the default one for a real robot's webcam.
+  const CameraConfig& camera_config() const {
+    return sim_ ? sim_->camera_config() : default_camera_;
+  }
   SimulatedRobot* sim() { return sim_.get(); }
   std::string fault() const { return pioneer_ ? pioneer_->fault() : ""; }
   void Close() {
@@ -121,7 +123,7 @@ class RobotSession {
 
  private:
   WallClock wall_;
-  CameraConfig camera_config_;
+  CameraConfig default_camera_;
   std::unique_ptr<SimulatedRobot> sim_;
   std::unique_ptr<MemoryEventLog> events_;
   std::unique_ptr<PioneerDriver> pioneer_;

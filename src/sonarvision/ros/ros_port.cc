@@ -225,7 +225,7 @@ Parameters ReadParameters(const ros::NodeHandle& pnh) {
 
 class RosNode final : public Node {
  public:
-  RosNode(Parameters p) : params_(std::move(p)), nh_(), pnh_("~"), start_wall_(ros::Time::now()) {
+  explicit RosNode(Parameters p) : params_(std::move(p)), start_wall_(ros::Time::now()) {
     if (start_wall_.isZero()) start_wall_ = ros::Time(WallSeconds());
     tf_ = nh_.advertise<tf2_msgs::TFMessage>("tf", 50);
     tf_static_ = nh_.advertise<tf2_msgs::TFMessage>("tf_static", 1, /*latch=*/true);
@@ -428,7 +428,7 @@ class RosNode final : public Node {
   }
 
   Parameters params_;
-  ros::NodeHandle nh_, pnh_;
+  ros::NodeHandle nh_;
   ros::Time start_wall_;
   ros::Publisher tf_, tf_static_, clock_, odom_, truth_, image_, jpeg_, landmark_, landmark_image_,
       fusion_cmd_, fusion_inputs_;
