@@ -361,14 +361,9 @@ void AddShapesCommands(CLI::App& app, Action* action) {
         model = Mlp::FromJson(ReadTextFile(mp.string()), mp.string());
         cfg.model = &*model;
       }
-      cv::CascadeClassifier cascade;
       if (s == Scenario::kRc) {
-        const std::filesystem::path cp =
-            sa->cascade.empty() ? DefaultCascade() : std::filesystem::path(sa->cascade);
-        if (!std::filesystem::exists(cp) || !cascade.load(cp.string()))
-          throw InputError(cp.string() +
-                           ": not a loadable cascade (train one with `cascade train`)");
-        cfg.cascade = &cascade;
+        cfg.cascade = sa->cascade.empty() ? DefaultCascade().string() : sa->cascade;
+        LoadCascade(cfg.cascade);  // a bad file is one line before any run starts
       }
       Progress progress("shapes scenario " + sa->scenario, !sa->json);
       const auto runs = RunShapeScenarios(cfg, sa->runs, sa->seed, sa->jobs,
@@ -428,11 +423,9 @@ void AddShapesCommands(CLI::App& app, Action* action) {
     *action = [=] {
       const Scenario s = ParseScenario(da->scenario);
       ShapeRunConfig cfg;
-      cv::CascadeClassifier cascade;
       if (s == Scenario::kRc) {
-        if (!cascade.load(DefaultCascade().string()))
-          throw InputError(DefaultCascade().string() + ": not a loadable cascade");
-        cfg.cascade = &cascade;
+        cfg.cascade = DefaultCascade().string();
+        LoadCascade(cfg.cascade);
       }
       Progress progress("shapes dataset " + da->scenario, true);
       const Dataset d =

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -12,7 +13,19 @@
 
 namespace sv {
 
-ShapeRunResult RunShapeScenario(const ShapeRunConfig& cfg) {
+cv::CascadeClassifier LoadCascade(const std::string& path) {
+  cv::CascadeClassifier c;
+  if (path.empty() || !std::filesystem::exists(path) || !c.load(path) || c.empty())
+    throw InputError(path + ": not a loadable cascade (train one with `cascade train`)");
+  return c;
+}
+
+ShapeRunResult RunShapeScenario(const ShapeRunConfig& cfg, cv::CascadeClassifier* cascade) {
+  cv::CascadeClassifier own;
+  if (cascade == nullptr && cfg.scenario == Scenario::kRc && !cfg.cascade.empty()) {
+    own = LoadCascade(cfg.cascade);
+    cascade = &own;
+  }
   const ShapeArena arena = MakeShapeArena(cfg.seed);
   ShapeRunResult r;
   r.seed = cfg.seed;
@@ -22,7 +35,7 @@ ShapeRunResult RunShapeScenario(const ShapeRunConfig& cfg) {
   sc.image.illumination *= arena.illumination;
   NxtSim nxt(r.world, arena.start, sc, cfg.seed * 2 + 1);
   Rng rng(cfg.seed * 2 + 2);
-  r.acquisition = RunScenario(cfg.scenario, nxt, cfg.scenario_config, rng, cfg.cascade);
+  r.acquisition = RunScenario(cfg.scenario, nxt, cfg.scenario_config, rng, cascade);
   r.collisions = nxt.collisions();
   r.trajectory = nxt.trajectory();
   if (r.acquisition.acquired) {
@@ -125,15 +138,20 @@ std::vector<ShapeRunResult> ParallelRuns(const ShapeRunConfig& base, std::uint64
   std::exception_ptr error;
   std::mutex error_mu;
   auto work = [&] {
-    for (int i = next++; i < n; i = next++) {
-      try {
+    try {
+      // A classifier per thread: cv::CascadeClassifier is not safe to share.
+      cv::CascadeClassifier cascade;
+      const bool rc = base.scenario == Scenario::kRc && !base.cascade.empty();
+      if (rc) cascade = LoadCascade(base.cascade);
+      for (int i = next++; i < n; i = next++) {
         ShapeRunConfig c = base;
         c.seed = from + static_cast<std::uint64_t>(i);
-        out[static_cast<std::size_t>(i)] = RunShapeScenario(c);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mu);
-        if (!error) error = std::current_exception();
+        out[static_cast<std::size_t>(i)] = RunShapeScenario(c, rc ? &cascade : nullptr);
       }
+    } catch (...) {
+      next = n;
+      std::lock_guard<std::mutex> lock(error_mu);
+      if (!error) error = std::current_exception();
     }
   };
   std::vector<std::thread> threads;

@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <opencv2/objdetect.hpp>
 #include <string>
 #include <vector>
 
@@ -31,9 +32,11 @@ struct ShapeRunConfig {
   std::uint64_t seed = 1;  ///< the arena (shapes:SEED) and every random choice of the run
   ScenarioConfig scenario_config;
   NxtSimConfig sim;
-  const Mlp* model = nullptr;                ///< classifier of the features, if any
-  cv::CascadeClassifier* cascade = nullptr;  ///< Rc's detector
-  double stop_tolerance_m = 0.05;            ///< "stopped at the right distance": 20 cm +- this
+  const Mlp* model = nullptr;  ///< classifier of the features, if any
+  /// Rc's detector: an OpenCV cascade XML file. Each thread loads a classifier of its own
+  /// (detectMultiScale keeps per-call state in the classifier, so one cannot be shared).
+  std::string cascade;
+  double stop_tolerance_m = 0.05;  ///< "stopped at the right distance": 20 cm +- this
 };
 
 struct ShapeRunResult {
@@ -52,7 +55,12 @@ struct ShapeRunResult {
   std::vector<Pose2> trajectory;
 };
 
-ShapeRunResult RunShapeScenario(const ShapeRunConfig& config);
+/// One run; `cascade` is Rc's detector when given, else one loaded from config.cascade.
+ShapeRunResult RunShapeScenario(const ShapeRunConfig& config,
+                                cv::CascadeClassifier* cascade = nullptr);
+
+/// A classifier loaded from `path` (InputError naming the file when it does not load).
+cv::CascadeClassifier LoadCascade(const std::string& path);
 
 struct ShapeScenarioSummary {
   Scenario scenario = Scenario::kRu;

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <string>
+
+#include "sonarvision/core/error.h"
+
 namespace sv {
 namespace {
 
@@ -26,6 +31,34 @@ TEST(ShapeRuns, DatasetsAreBalancedAndIndependentOfJobs) {
   EXPECT_EQ(tri, 3);
   EXPECT_EQ(one.attributes.size(), 14u);
   EXPECT_EQ(ShapeDatasetHeader(Scenario::kRu).attributes.size(), 9u);
+}
+
+// Rc on two threads: each loads its own classifier (one shared classifier corrupted
+// detectMultiScale's scale data under concurrency), so the runs equal the one-thread runs.
+TEST(ShapeRuns, RcRunsOnThreadsEqualTheRunsOnOne) {
+  const char* data = std::getenv("SV_DATA_DIR");
+  ASSERT_NE(data, nullptr);
+  ShapeRunConfig c;
+  c.scenario = Scenario::kRc;
+  c.cascade = std::string(data) + "/cascades/shapes.xml";
+  const auto one = RunShapeScenarios(c, 6, 1, 1, nullptr);
+  const auto two = RunShapeScenarios(c, 6, 1, 2, nullptr);
+  ASSERT_EQ(one.size(), two.size());
+  int frames = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(ToJson(one[i]).dump(), ToJson(two[i]).dump()) << "run " << i;
+    frames += one[i].acquisition.frames;
+  }
+  EXPECT_GT(frames, 6);  // the detector really ran
+  c.cascade = std::string(data) + "/no-such-cascade.xml";
+  try {
+    RunShapeScenarios(c, 2, 1, 2, nullptr);
+    ADD_FAILURE() << "a missing cascade must be an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-cascade.xml: not a loadable cascade"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
