@@ -47,6 +47,12 @@ void AddFaultOptions(CLI::App* c, NavFaults* f) {
               "Sonar hears wall ends and corners (door jambs, box corners) as point reflectors");
 }
 
+// --teacher-set NAME=VALUE,...: the teacher's rules changed for this command.
+void AddTeacherOption(CLI::App* c, std::string* text) {
+  c->add_option("--teacher-set", *text,
+                "Teacher settings to change, NAME=VALUE,... (names as in fusion/teacher.h)");
+}
+
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -62,6 +68,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
   auto rr = std::make_shared<NavRunRequest>();
   auto json = std::make_shared<bool>(false);
   CLI::App* run = nav->add_subcommand("run", "One run of a controller in one world");
+  auto rr_teacher = std::make_shared<std::string>();
+  AddTeacherOption(run, rr_teacher.get());
   run->add_option("--world", rr->world,
                   "World: builtin:door, builtin:door-plain, nav-door:SEED, nav-plain:SEED, "
                   "nav-obstacle:SEED, or any world spec")
@@ -89,7 +97,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
       cfg.max_time_s = rr->max_time_s;
       cfg.vision.predict = !rr->no_predict;
       cfg.record_ticks = true;
-      const NavController ctl = MakeNavController(rr->controller, rr->model);
+      const NavController ctl =
+          MakeNavController(rr->controller, rr->model, ApplyTeacherOverrides(*rr_teacher));
       cfg.fusion = FusionConfigFor(rr->controller, cfg.fusion, !rr->no_safety);
       auto policy = ctl.make();
       std::unique_ptr<RunLog> log;
@@ -126,8 +135,10 @@ void AddNavCommands(CLI::App& app, Action* action) {
   auto ev_no_predict = std::make_shared<bool>(false);
   auto ev_json = std::make_shared<bool>(false);
   auto ev_pictures = std::make_shared<int>(3);
+  auto ev_teacher = std::make_shared<std::string>();
   CLI::App* eval = nav->add_subcommand(
       "eval", "Evaluate a controller over random navigation worlds (or one world)");
+  AddTeacherOption(eval, ev_teacher.get());
   eval->add_option("--world", ev->world, "random (nav-SCENARIO:SEED worlds) or one world spec")
       ->capture_default_str();
   eval->add_option("--scenario", *ev_scen, "door, plain, obstacle (comma list) or all")
@@ -157,6 +168,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       c.scenarios = ParseScenarios(*ev_scen);
       c.safety = !*ev_no_safety;
       c.run.vision.predict = !*ev_no_predict;
+      c.teacher = ApplyTeacherOverrides(*ev_teacher);
       Progress progress("nav eval " + c.controller, !*ev_json);
       const NavEvalResult r =
           EvaluateNavigation(c, [&](int done, int total) { progress.Update(done, total); });
@@ -166,7 +178,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       WriteFileAtomic(*ev_out / "summary.json", j.dump(2) + "\n");
       WriteFileAtomic(*ev_out / "summary.md", NavEvalMarkdown({r}));
       // Pictures of the first runs of each scenario (re-run: runs are reproducible).
-      const NavController ctl = MakeNavController(c.controller, c.model);
+      const NavController ctl = MakeNavController(c.controller, c.model, c.teacher);
       NavRunConfig rc = c.run;
       rc.fusion = FusionConfigFor(c.controller, rc.fusion, c.safety);
       const int per = c.world == "random" ? c.runs : static_cast<int>(r.runs.size());
@@ -213,11 +225,14 @@ void AddNavCommands(CLI::App& app, Action* action) {
                    "Exploration noise on the executed turn (rad/s; labels stay clean)")
       ->capture_default_str();
   collect->add_option("--jobs", co->jobs, "Worker threads")->capture_default_str();
+  auto co_teacher = std::make_shared<std::string>();
+  AddTeacherOption(collect, co_teacher.get());
   collect->add_option("--out", *co_out, "Output file: .arff or .csv")->capture_default_str();
   collect->callback([=] {
     *action = [=] {
       NavCollectConfig c = *co;
       c.scenarios = ParseScenarios(*co_scen);
+      c.teacher = ApplyTeacherOverrides(*co_teacher);
       Progress progress("nav collect", true);
       const Dataset d =
           CollectNavData(c, nullptr, [&](int done, int total) { progress.Update(done, total); });
@@ -274,10 +289,13 @@ void AddNavCommands(CLI::App& app, Action* action) {
   train->add_flag("--no-predict", *tr_no_predict,
                   "Collect with processor A as in the paper (no landmark prediction)");
   train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
+  auto tr_teacher = std::make_shared<std::string>();
+  AddTeacherOption(train, tr_teacher.get());
   train->callback([=] {
     *action = [=] {
       NavTrainConfig c = *tr;
       c.collect.run.vision.predict = !*tr_no_predict;
+      c.collect.teacher = ApplyTeacherOverrides(*tr_teacher);
       NavTrainResult r;
       nlohmann::json prov;
       prov["variant"] = c.variant;
@@ -300,6 +318,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
                            {"dagger_rounds", c.dagger_rounds},
                            {"dagger_runs", c.dagger_runs}};
         if (*tr_no_predict) prov["collect"]["predict"] = false;
+        for (const auto& [name, value] : TeacherSettings(c.collect.teacher))
+          prov["collect"]["teacher"][name] = value;
         if (!tr_save_data->empty()) WriteArff(r.data, *tr_save_data);
       }
       for (const NavTrainRound& k : r.rounds)

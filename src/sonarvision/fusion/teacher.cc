@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <string>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/sonar/ring.h"
@@ -15,6 +17,77 @@ void TeacherConfig::Validate() const {
   if (!(avoid_m > turn_in_place_m && turn_in_place_m >= 0))
     throw InputError("teacher: need 0 <= turn_in_place_m < avoid_m");
   if (!(side_cap_m > 0)) throw InputError("teacher.side_cap_m: must be > 0");
+}
+
+namespace {
+
+// Every setting with its name, for reading and writing by name.
+template <typename C, typename F>
+void ForEachSetting(C& c, F&& f) {
+  f("landmark_gain", c.landmark_gain);
+  f("landmark_repulsion", c.landmark_repulsion);
+  f("axis_gain", c.axis_gain);
+  f("max_approach_rad", c.max_approach_rad);
+  f("circle_height_above_camera_m", c.circle_height_above_camera_m);
+  f("centre_gain", c.centre_gain);
+  f("centre_max_radps", c.centre_max_radps);
+  f("side_cap_m", c.side_cap_m);
+  f("avoid_m", c.avoid_m);
+  f("block_m", c.block_m);
+  f("gap_cap_m", c.gap_cap_m);
+  f("gap_turn_cost", c.gap_turn_cost);
+  f("gap_gain", c.gap_gain);
+  f("gap_room_weight", c.gap_room_weight);
+  f("avoid_gain", c.avoid_gain);
+  f("turn_in_place_m", c.turn_in_place_m);
+  f("wall_margin_m", c.wall_margin_m);
+  f("side_guard_m", c.side_guard_m);
+  f("max_turn_radps", c.max_turn_radps);
+}
+
+std::string Trim(const std::string& s) {
+  const std::size_t b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, double>> TeacherSettings(const TeacherConfig& c) {
+  std::vector<std::pair<std::string, double>> out;
+  ForEachSetting(c, [&](const char* name, double v) { out.emplace_back(name, v); });
+  return out;
+}
+
+TeacherConfig ApplyTeacherOverrides(const std::string& text, TeacherConfig base) {
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find(',', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = Trim(text.substr(at, end - at));
+    at = end + 1;
+    if (item.empty()) continue;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos)
+      throw InputError("--teacher-set: '" + item + "' is not NAME=VALUE");
+    const std::string name = Trim(item.substr(0, eq)), value = Trim(item.substr(eq + 1));
+    double v = 0.0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != value.size() || !std::isfinite(v))
+      throw InputError("--teacher-set: " + name + ": '" + value + "' is not a finite number");
+    bool found = false;
+    ForEachSetting(base, [&](const char* n, double& field) {
+      if (name == n) field = v, found = true;
+    });
+    if (!found) throw InputError("--teacher-set: no teacher setting '" + name + "'");
+  }
+  base.Validate();
+  return base;
 }
 
 TeacherPolicy::TeacherPolicy(TeacherConfig config, FusionConfig geometry)

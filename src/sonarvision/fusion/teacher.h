@@ -34,6 +34,7 @@
 // max_turn_radps; the forward speed is C's rule, not the teacher's.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sonarvision/fusion/fusion_processor.h"
@@ -62,6 +63,12 @@ struct TeacherConfig {
   double max_turn_radps = 0.75;
   void Validate() const;
 };
+
+/// The teacher's settings by name ("landmark_gain", ... as the fields), for reports.
+std::vector<std::pair<std::string, double>> TeacherSettings(const TeacherConfig& c);
+/// `base` with "name=value,name=value" applied (`nav eval|collect|train --teacher-set`);
+/// InputError naming an unknown setting or a value that is not a finite number.
+TeacherConfig ApplyTeacherOverrides(const std::string& text, TeacherConfig base = {});
 
 class TeacherPolicy final : public SteeringPolicy {
  public:

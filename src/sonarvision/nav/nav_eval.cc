@@ -30,11 +30,12 @@ std::filesystem::path DefaultNavModelPath(const std::string& variant) {
   return std::filesystem::path(SONARVISION_SOURCE_DIR) / "data" / "models" / file;
 }
 
-NavController MakeNavController(const std::string& name, const std::filesystem::path& model) {
+NavController MakeNavController(const std::string& name, const std::filesystem::path& model,
+                                const TeacherConfig& teacher) {
   NavController c;
   c.name = name;
   if (name == "teacher") {
-    c.make = [] { return std::make_unique<TeacherPolicy>(); };
+    c.make = [teacher] { return std::make_unique<TeacherPolicy>(teacher); };
     return c;
   }
   InputSubset(name);  // throws for an unknown name
@@ -211,7 +212,7 @@ NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
                                  const std::function<void(int, int)>& progress) {
   config.Validate();
   const auto wall0 = std::chrono::steady_clock::now();
-  const NavController ctl = MakeNavController(config.controller, config.model);
+  const NavController ctl = MakeNavController(config.controller, config.model, config.teacher);
   NavRunConfig run = config.run;
   run.fusion = FusionConfigFor(config.controller, run.fusion, config.safety);
   const std::vector<Job> jobs = Jobs(config.world, config.scenarios, config.runs, config.seed);
@@ -394,7 +395,7 @@ Dataset CollectNavData(const NavCollectConfig& config, const NavController* driv
   ParallelFor(
       static_cast<int>(jobs.size()), config.jobs,
       [&](int i) {
-        TeacherPolicy teacher;
+        TeacherPolicy teacher(config.teacher);
         std::unique_ptr<SteeringPolicy> d = driver ? driver->make() : nullptr;
         NavRunConfig rc = run;
         rc.seed = jobs[static_cast<std::size_t>(i)].seed;

@@ -21,6 +21,7 @@
 
 #include "sonarvision/core/dataset.h"
 #include "sonarvision/fusion/mlp_policy.h"
+#include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_run.h"
 #include "sonarvision/nn/mlp.h"
 
@@ -32,7 +33,8 @@ struct NavController {
   std::string name;
   std::function<std::unique_ptr<SteeringPolicy>()> make;
 };
-NavController MakeNavController(const std::string& name, const std::filesystem::path& model);
+NavController MakeNavController(const std::string& name, const std::filesystem::path& model,
+                                const TeacherConfig& teacher = {});
 /// The model file a variant uses by default: $SV_DATA_DIR/models/nav-VARIANT.json when
 /// SV_DATA_DIR is set, else data/models/nav-VARIANT.json under the source tree of the build.
 std::filesystem::path DefaultNavModelPath(const std::string& variant);
@@ -51,6 +53,7 @@ struct NavEvalConfig {
   std::uint64_t seed = 1;
   std::string controller = "fusion";
   std::filesystem::path model;  ///< empty: DefaultNavModelPath
+  TeacherConfig teacher;        ///< the rules of the "teacher" controller
   bool safety = true;
   NavRunConfig run;
   int jobs = 1;
@@ -115,6 +118,7 @@ struct NavCollectConfig {
   std::vector<NavWorldKind> scenarios = {NavWorldKind::kDoor, NavWorldKind::kPlain,
                                          NavWorldKind::kObstacle};
   double perturb_sigma_radps = 0.25;  ///< exploration noise on the executed turn
+  TeacherConfig teacher;              ///< the teacher that drives and labels
   NavRunConfig run;
   int jobs = 1;
   /// Non-empty: each run is logged to its own MCAP file beside this path,

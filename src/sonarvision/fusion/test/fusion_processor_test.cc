@@ -174,5 +174,30 @@ TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
   EXPECT_LT(t.TurnRadps(x, &c, nullptr), 0.0);
 }
 
+TEST(Teacher, SettingsChangeByNameAndBadOnesAreOneLine) {
+  const TeacherConfig c = ApplyTeacherOverrides("avoid_m=2.0, ,gap_gain=0.5");
+  EXPECT_DOUBLE_EQ(c.avoid_m, 2.0);
+  EXPECT_DOUBLE_EQ(c.gap_gain, 0.5);
+  EXPECT_DOUBLE_EQ(c.block_m, TeacherConfig{}.block_m);
+  const auto named = TeacherSettings(c);
+  EXPECT_EQ(named.size(), 19u);
+  EXPECT_EQ(named.front().first, "landmark_gain");
+  auto error = [](const std::string& text) {
+    try {
+      ApplyTeacherOverrides(text);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("avoid=1"), "--teacher-set: no teacher setting 'avoid'");
+  EXPECT_EQ(error("avoid_m"), "--teacher-set: 'avoid_m' is not NAME=VALUE");
+  EXPECT_EQ(error("avoid_m=1.5x"), "--teacher-set: avoid_m: '1.5x' is not a finite number");
+  EXPECT_EQ(error("avoid_m=nan"), "--teacher-set: avoid_m: 'nan' is not a finite number");
+  EXPECT_EQ(error("avoid_m="), "--teacher-set: avoid_m: '' is not a finite number");
+  // The settings are checked together: a block distance past the avoid distance is refused.
+  EXPECT_EQ(error("block_m=1.5"), "teacher: need turn_in_place_m < block_m <= avoid_m");
+}
+
 }  // namespace
 }  // namespace sv
