@@ -2,7 +2,8 @@
 # The fusion paper's claims as numbers (docs/experiments.md, "Navigation"): every controller
 # on the same random worlds, the fusion controller under each sensor fault, DAgger against
 # pure imitation, and processor A with and without landmark prediction. Deterministic.
-# About 30 minutes on 2 cores with RUNS=200.
+# About 35 minutes on 2 cores with RUNS=200. Models trained here (no DAgger, no prediction)
+# are kept in $OUT and reused: delete them after the teacher or the recipe changes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BIN=${BIN:-build/bin/sonarvision}
@@ -15,6 +16,11 @@ ev() { local name=$1; shift; "$BIN" nav eval --jobs "$JOBS" --pictures 2 --out "
 for c in fusion sonar-only vision-only teacher; do
   ev "$c" --controller "$c" --runs "$RUNS" --seed 1
 done
+# Held-out worlds: the teacher's settings were searched on nav-obstacle:41..200 and
+# nav-door:41..70 (part of the seed-1 set), so the fusion controller is also measured on
+# worlds 1001.. that no choice saw.
+ev fusion-heldout --controller fusion --runs "$RUNS" --seed 1001
+ev teacher-heldout --controller teacher --runs "$RUNS" --seed 1001
 ev fusion-no-safety --controller fusion --runs "$RUNS" --seed 1 --no-safety
 ev fusion-no-predict --controller fusion --runs "$RUNS" --seed 1 --no-predict
 ev fault-dead-10deg --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-transducer 3
@@ -24,6 +30,10 @@ ev fault-frame-loss-50 --controller fusion --runs "$FAULT_RUNS" --seed 1 --frame
 ev fault-frame-delay-300ms --controller fusion --runs "$FAULT_RUNS" --seed 1 --frame-delay 0.3
 ev fault-hide-right --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide right
 ev fault-hide-both --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both
+# Edge echoes (door jambs and box corners heard), which the models were not trained with.
+for c in fusion teacher sonar-only; do
+  ev "edge-echoes-$c" --controller "$c" --runs "$FAULT_RUNS" --seed 1 --edge-echoes
+done
 # Pure imitation (no DAgger rounds) against the default (3 rounds), the same data seed.
 if [ ! -f "$OUT/nav-fusion-nodagger.json" ]; then
   "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 0 --epochs 100 --decay --mlp-seed 1 \
@@ -32,7 +42,7 @@ fi
 ev fusion-nodagger --controller fusion --model "$OUT/nav-fusion-nodagger.json" --runs "$RUNS" --seed 1
 # Processor A as in the paper (no prediction), for training and evaluation alike.
 if [ ! -f "$OUT/nav-fusion-nopredict.json" ]; then
-  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 3 --dagger-runs 20 --epochs 100 \
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
     --decay --mlp-seed 1 --jobs "$JOBS" --no-predict --out "$OUT/nav-fusion-nopredict.json" 2>/dev/null
 fi
 ev fusion-trained-no-predict --controller fusion --model "$OUT/nav-fusion-nopredict.json" \

@@ -12,6 +12,7 @@ namespace sv {
 
 void TeacherConfig::Validate() const {
   if (!(max_turn_radps > 0)) throw InputError("teacher.max_turn_radps: must be > 0");
+  if (!(door_max_turn_radps > 0)) throw InputError("teacher.door_max_turn_radps: must be > 0");
   if (!(block_m > turn_in_place_m && block_m <= avoid_m))
     throw InputError("teacher: need turn_in_place_m < block_m <= avoid_m");
   if (!(avoid_m > turn_in_place_m && turn_in_place_m >= 0))
@@ -43,6 +44,7 @@ void ForEachSetting(C& c, F&& f) {
   f("wall_margin_m", c.wall_margin_m);
   f("side_guard_m", c.side_guard_m);
   f("max_turn_radps", c.max_turn_radps);
+  f("door_max_turn_radps", c.door_max_turn_radps);
 }
 
 std::string Trim(const std::string& s) {
@@ -179,8 +181,8 @@ double TeacherPolicy::Steer(const FusionInputs&, const RangeFix* ranges,
     const double depth = std::max(0.0, mid.x);
     // Only what is much nearer than the landmark's wall is an obstacle.
     if (path >= std::min(c.avoid_m, depth - c.wall_margin_m))
-      return std::clamp(steer + c.landmark_repulsion * c.avoid_gain * repulsion, -c.max_turn_radps,
-                        c.max_turn_radps);
+      return std::clamp(steer + c.landmark_repulsion * c.avoid_gain * repulsion,
+                        -c.door_max_turn_radps, c.door_max_turn_radps);
     if (path < c.turn_in_place_m) return side * c.max_turn_radps;
     return std::clamp(go_round() + 0.3 * steer, -c.max_turn_radps, c.max_turn_radps);
   }

@@ -31,7 +31,8 @@
 //     below turn_in_place_m it turns at the full rate toward that side.
 // Last, the side guard: no turn toward a +-50 / +-90 reading shorter than side_guard_m (the
 // robot goes straight until it has passed what is beside it). The turn is clamped to
-// max_turn_radps; the forward speed is C's rule, not the teacher's.
+// max_turn_radps (door_max_turn_radps while rule 1 follows the door's axis); the forward speed
+// is C's rule, not the teacher's.
 
 #include <string>
 #include <utility>
@@ -41,6 +42,12 @@
 
 namespace sv {
 
+// Defaults: the obstacle-avoidance settings (avoid_m, avoid_gain, block_m, gap_gain,
+// max_turn_radps) were chosen by a search over `nav eval --controller teacher --teacher-set`
+// on worlds nav-obstacle:41..100 and nav-door:41..70, checked on nav-obstacle:101..200; gentle
+// early swerves (from 1.8 m, at most 0.4 rad/s) pass a pillar where sharp late ones (from
+// 1.3 m, 0.75 rad/s) turned the robot into the corridor wall and back the way it came
+// (docs/experiments.md).
 struct TeacherConfig {
   double landmark_gain = 1.5;
   double landmark_repulsion = 0.5;  ///< share of rule 2's repulsion added to the axis steering
@@ -50,17 +57,18 @@ struct TeacherConfig {
   double centre_gain = 0.3;
   double centre_max_radps = 0.12;
   double side_cap_m = 1.5;
-  double avoid_m = 1.3;
-  double block_m = 0.9;  ///< a path shorter than this is blocked: go round
+  double avoid_m = 1.8;
+  double block_m = 0.6;  ///< a path shorter than this is blocked: go round
   double gap_cap_m = 2.0;
   double gap_turn_cost = 0.6;  ///< metres of range one radian of turning is worth
-  double gap_gain = 1.2;
+  double gap_gain = 0.8;
   double gap_room_weight = 1.0;  ///< bonus per metre of room beside (+-90/+-50) on that side
-  double avoid_gain = 2.0;
+  double avoid_gain = 0.8;
   double turn_in_place_m = 0.25;
   double wall_margin_m = 0.6;
   double side_guard_m = 0.4;  ///< no turn toward a +-50/+-90 reading shorter than this
-  double max_turn_radps = 0.75;
+  double max_turn_radps = 0.4;
+  double door_max_turn_radps = 0.75;  ///< the limit while following the door's axis (rule 1)
   void Validate() const;
 };
 

@@ -180,7 +180,7 @@ TEST(Teacher, SettingsChangeByNameAndBadOnesAreOneLine) {
   EXPECT_DOUBLE_EQ(c.gap_gain, 0.5);
   EXPECT_DOUBLE_EQ(c.block_m, TeacherConfig{}.block_m);
   const auto named = TeacherSettings(c);
-  EXPECT_EQ(named.size(), 19u);
+  EXPECT_EQ(named.size(), 20u);
   EXPECT_EQ(named.front().first, "landmark_gain");
   auto error = [](const std::string& text) {
     try {
@@ -196,7 +196,7 @@ TEST(Teacher, SettingsChangeByNameAndBadOnesAreOneLine) {
   EXPECT_EQ(error("avoid_m=nan"), "--teacher-set: avoid_m: 'nan' is not a finite number");
   EXPECT_EQ(error("avoid_m="), "--teacher-set: avoid_m: '' is not a finite number");
   // The settings are checked together: a block distance past the avoid distance is refused.
-  EXPECT_EQ(error("block_m=1.5"), "teacher: need turn_in_place_m < block_m <= avoid_m");
+  EXPECT_EQ(error("block_m=2.5"), "teacher: need turn_in_place_m < block_m <= avoid_m");
 }
 
 }  // namespace
