@@ -28,6 +28,7 @@ struct NavRunRequest {
   std::uint64_t seed = 1;
   bool no_safety = false;
   bool no_predict = false;
+  double echo_memory_s = 0.0;
   double max_time_s = 0;
   NavFaults faults;
   std::filesystem::path log;
@@ -82,6 +83,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   run->add_option("--max-time", rr->max_time_s, "Simulated seconds at most (0: from the world)");
   run->add_flag("--no-safety", rr->no_safety, "Disable the safety layer");
+  run->add_option("--echo-memory", rr->echo_memory_s,
+                  "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
+                  "that swing the body into them");
   run->add_flag("--no-predict", rr->no_predict,
                 "Processor A reports only what each frame shows (the paper's A)");
   AddFaultOptions(run, &rr->faults);
@@ -96,6 +100,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       cfg.faults = rr->faults;
       cfg.max_time_s = rr->max_time_s;
       cfg.vision.predict = !rr->no_predict;
+      cfg.fusion.safety.memory_s = rr->echo_memory_s;
       cfg.record_ticks = true;
       const NavController ctl =
           MakeNavController(rr->controller, rr->model, ApplyTeacherOverrides(*rr_teacher));
@@ -160,6 +165,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   eval->add_flag("--no-safety", *ev_no_safety, "Disable the safety layer");
   eval->add_flag("--no-predict", *ev_no_predict, "Processor A without landmark prediction");
+  eval->add_option("--echo-memory", ev->run.fusion.safety.memory_s,
+                   "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
+                   "that swing the body into them");
   AddFaultOptions(eval, &ev->run.faults);
   eval->add_flag("--json", *ev_json, "Print the summary as JSON");
   eval->callback([=] {

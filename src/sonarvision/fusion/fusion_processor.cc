@@ -25,6 +25,9 @@ void SafetyConfig::Validate() const {
   if (!(stop_path_m >= 0)) throw InputError("safety.stop_path_m: must be >= 0");
   if (!(turn_margin_m >= 0)) throw InputError("safety.turn_margin_m: must be >= 0");
   if (!(decel_mps2 > 0)) throw InputError("safety.decel_mps2: must be > 0");
+  if (!(memory_s >= 0)) throw InputError("safety.memory_s: must be >= 0");
+  if (!(memory_range_m > 0)) throw InputError("safety.memory_range_m: must be > 0");
+  if (!(sweep_rad > 0 && sweep_rad < 1.0)) throw InputError("safety.sweep_rad: must be in (0, 1)");
 }
 
 void FusionConfig::Validate() const {
@@ -78,6 +81,8 @@ FusionProcessor::FusionProcessor(FusionConfig config, SteeringPolicy* policy)
 
 void FusionProcessor::Reset() {
   history_.Clear();
+  memory_.clear();
+  memory_stamp_.reset();
   acting_ = false;
   warmed_up_ = false;
   interventions_ = safety_ticks_ = ticks_ = 0;
@@ -150,6 +155,13 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         act = true;
         s.command.turn_radps = 0.0;
       }
+      if (config_.safety.memory_s > 0) {
+        Remember(*r);
+        if (s.command.turn_radps != 0.0 && SweepBlocked(*r, w > 0 ? 1.0 : -1.0)) {
+          act = true;
+          s.command.turn_radps = 0.0;
+        }
+      }
     }
     if (r != nullptr) warmed_up_ = true;
     // Before the first fresh ranges (the sonar warming up) the robot is held still but
@@ -163,6 +175,41 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
     acting_ = act;
   }
   return s;
+}
+
+void FusionProcessor::Remember(const RangeFix& r) {
+  if (!r.odometry_pose) return;
+  const Pose2& pose = *r.odometry_pose;
+  const SafetyConfig& sc = config_.safety;
+  if (!memory_stamp_ || r.stamp > *memory_stamp_) {
+    memory_stamp_ = r.stamp;
+    ForEchoPoints(r, config_, [&](Vec2 p) {
+      if (p.Norm() <= sc.memory_range_m + config_.half_length_m)
+        memory_.push_back({pose.Transform(p), r.stamp});
+    });
+  }
+  const Duration keep = FromSeconds(sc.memory_s);
+  const double far = sc.memory_range_m + config_.half_length_m;
+  std::erase_if(memory_, [&](const Remembered& m) {
+    return r.stamp - m.stamp > keep || (m.at_odo - pose.position()).Norm() > far;
+  });
+}
+
+bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {
+  const double hl = config_.half_length_m + config_.safety.turn_margin_m;
+  const double hw = config_.half_width_m + config_.safety.turn_margin_m;
+  auto inside = [&](Vec2 q) { return std::abs(q.x) <= hl && std::abs(q.y) <= hw; };
+  // Turning by +d moves a point fixed in the world by -d in the robot's frame.
+  auto hits = [&](Vec2 q) {
+    return !inside(q) && inside(Rotate(q, -sign * config_.safety.sweep_rad));
+  };
+  bool blocked = false;
+  ForEchoPoints(r, config_, [&](Vec2 p) { blocked = blocked || hits(p); });
+  if (blocked || !r.odometry_pose) return blocked;
+  for (const Remembered& m : memory_) {
+    if (hits(r.odometry_pose->InverseTransform(m.at_odo))) return true;
+  }
+  return false;
 }
 
 }  // namespace sv

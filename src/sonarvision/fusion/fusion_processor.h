@@ -16,9 +16,11 @@
 //   is seen nearer than door_slow_m: the robot threads a narrow door slowly.
 // Safety layer: forward motion is refused while path_m < safety stop_path_m (plus the braking
 // distance at the current command); a turn toward a side is refused while an echo point on
-// that side, ahead of the axle, lies within the body's turning radius (plus turn_margin_m);
-// and everything stops while no fresh ranges exist (a dead sonar link is never driven
-// through).
+// that side, ahead of the axle, lies within the body's turning radius (plus turn_margin_m),
+// and a turn either way is refused when the body rotated by sweep_rad would cover an echo
+// point, current or remembered from the last memory_s seconds (a skid-steer robot's rear
+// swings out: turning left near something passed on the right hits it); and everything stops
+// while no fresh ranges exist (a dead sonar link is never driven through).
 //
 // Variants: use_sonar = false is the camera-only robot of the paper's discussion (no ranges
 // reach the policy, the speed rule or the safety layer; the speed then slows with the
@@ -69,6 +71,13 @@ struct SafetyConfig {
   double stop_path_m = 0.10;  ///< refuse forward motion when the path is shorter than this
   double decel_mps2 = 0.6;    ///< braking distance v^2 / (2 a) is added
   double turn_margin_m = 0.03;
+  /// Echo memory: echo points nearer than memory_range_m are kept in the odometry frame for
+  /// memory_s (from fixes that carry an odometry pose), so that a turn is refused when it
+  /// would swing the body -- its rear too, which no front sonar sees -- into something the
+  /// robot has driven past. 0 (the default) switches the memory off; `nav eval --echo-memory 3`.
+  double memory_s = 0.0;
+  double memory_range_m = 1.0;
+  double sweep_rad = 0.15;  ///< the turn checked ahead: the body rotated by this much
   void Validate() const;
 };
 
@@ -121,7 +130,18 @@ class FusionProcessor {
  private:
   FusionConfig config_;
   SteeringPolicy* policy_;
+  struct Remembered {
+    Vec2 at_odo;  // in the odometry frame
+    TimePoint stamp;
+  };
+  // Adds the fix's near echo points to the memory and drops the old and far ones.
+  void Remember(const RangeFix& r);
+  // True when turning toward `sign` (+1 left, -1 right) would swing the body into a point.
+  bool SweepBlocked(const RangeFix& r, double sign) const;
+
   InputHistory history_;
+  std::vector<Remembered> memory_;
+  std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
   bool acting_ = false;
   bool warmed_up_ = false;  // fresh ranges have arrived at least once
   int interventions_ = 0, safety_ticks_ = 0, ticks_ = 0;

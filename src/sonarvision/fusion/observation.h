@@ -18,6 +18,7 @@
 // @endcode
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,9 @@ struct RangeFix {
   std::array<double, kRingTransducers> range_m{};
   std::array<bool, kRingTransducers> valid{};
   TimePoint stamp{};
+  /// The robot's odometry pose when the fix was made, when the robot reports one: C keeps
+  /// the echoes it has driven past in this frame (the safety layer's memory).
+  std::optional<Pose2> odometry_pose;
   int valid_count() const;
 };
 

@@ -62,10 +62,15 @@ void RealtimeFusion::RunA() {
 }
 
 void RealtimeFusion::RunB() {
+  // A range source that is a robot (every RobotInterface) also says where the robot is: the
+  // fixes carry that pose, for C's echo memory.
+  const auto* odometry = dynamic_cast<const OdometrySource*>(&ranges_);
   while (running_.load()) {
     b_.Add(ranges_.TakeRanges());
     const TimePoint now = clock_.Now();
-    range_box_.Put(b_.Fix(now), now);
+    RangeFix fix = b_.Fix(now);
+    if (odometry != nullptr) fix.odometry_pose = odometry->Odometry().pose;
+    range_box_.Put(fix, now);
     b_cycles_.fetch_add(1);
     SleepFor(config_.b_period);
   }

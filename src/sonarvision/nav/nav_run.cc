@@ -254,7 +254,9 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
       if (log) log->Range(ToSeconds(r.stamp - start), r);
     }
     if (now >= next_b) {
-      b_pending.emplace_back(now + b_latency, b.Fix(now));
+      RangeFix fix = b.Fix(now);
+      fix.odometry_pose = sim.robot(0).Odometry().pose;
+      b_pending.emplace_back(now + b_latency, fix);
       if (log) log->Filtered(t, b_pending.back().second);
       next_b += b_period;
     }

@@ -144,6 +144,32 @@ TEST(FusionProcessor, ConfigErrorsNameTheField) {
   EXPECT_THROW(FusionProcessor(FusionConfig{}, nullptr), InputError);
 }
 
+// Something passed on the right sits beside the rear once the robot has moved on: a left turn
+// would swing the rear into it (skid steering), a right turn swings the rear away.
+TEST(FusionProcessor, EchoMemoryRefusesTurnsThatSwingTheRearIntoWhatWasPassed) {
+  auto run = [](double memory_s, double w, bool with_pose) {
+    ConstantPolicy p(w);
+    FusionConfig cfg;
+    cfg.safety.memory_s = memory_s;
+    FusionProcessor c(cfg, &p);
+    RangeFix beside = Open(0.0);
+    beside.range_m[7] = 0.155;  // -90 deg transducer at (0.147, -0.136): echo at y = -0.29
+    if (with_pose) beside.odometry_pose = Pose2{0.0, 0.0, 0.0};
+    c.Step(beside, std::nullopt, At(0.05));
+    RangeFix later = Open(1.0);  // 0.35 m on, nothing beside the front any more
+    if (with_pose) later.odometry_pose = Pose2{0.35, 0.0, 0.0};
+    return c.Step(later, std::nullopt, At(1.05));
+  };
+  const FusionStep left = run(3.0, 0.5, true);
+  EXPECT_EQ(left.command.turn_radps, 0.0);
+  EXPECT_TRUE(left.safety_acted);
+  EXPECT_GT(left.command.forward_mps, 0.0);  // only the turn is refused
+  EXPECT_LT(run(3.0, -0.5, true).command.turn_radps, -0.4);
+  EXPECT_GT(run(0.0, 0.5, true).command.turn_radps, 0.4);   // memory off
+  EXPECT_GT(run(3.0, 0.5, false).command.turn_radps, 0.4);  // no odometry, no memory
+  EXPECT_GT(run(0.5, 0.5, true).command.turn_radps, 0.4);   // forgotten after 0.5 s
+}
+
 TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
   TeacherPolicy t;
   FusionInputs x{};
