@@ -29,6 +29,7 @@ struct NavRunRequest {
   bool no_safety = false;
   bool no_predict = false;
   double echo_memory_s = 0.0;
+  double door_guard_m = 0.0;
   double max_time_s = 0;
   NavFaults faults;
   std::filesystem::path log;
@@ -83,6 +84,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   run->add_option("--max-time", rr->max_time_s, "Simulated seconds at most (0: from the world)");
   run->add_flag("--no-safety", rr->no_safety, "Disable the safety layer");
+  run->add_option("--door-guard", rr->door_guard_m,
+                  "Safety layer: take the landmark's door to be this wide either side of its "
+                  "centre (m; 0: off) and stop before its jambs");
   run->add_option("--echo-memory", rr->echo_memory_s,
                   "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
                   "that swing the body into them");
@@ -101,6 +105,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       cfg.max_time_s = rr->max_time_s;
       cfg.vision.predict = !rr->no_predict;
       cfg.fusion.safety.memory_s = rr->echo_memory_s;
+      cfg.fusion.safety.door_guard_half_width_m = rr->door_guard_m;
       cfg.record_ticks = true;
       const NavController ctl =
           MakeNavController(rr->controller, rr->model, ApplyTeacherOverrides(*rr_teacher));
@@ -165,6 +170,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   eval->add_flag("--no-safety", *ev_no_safety, "Disable the safety layer");
   eval->add_flag("--no-predict", *ev_no_predict, "Processor A without landmark prediction");
+  eval->add_option("--door-guard", ev->run.fusion.safety.door_guard_half_width_m,
+                   "Safety layer: take the landmark's door to be this wide either side of its "
+                   "centre (m; 0: off) and stop before its jambs");
   eval->add_option("--echo-memory", ev->run.fusion.safety.memory_s,
                    "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
                    "that swing the body into them");

@@ -28,6 +28,8 @@ void SafetyConfig::Validate() const {
   if (!(memory_s >= 0)) throw InputError("safety.memory_s: must be >= 0");
   if (!(memory_range_m > 0)) throw InputError("safety.memory_range_m: must be > 0");
   if (!(sweep_rad > 0 && sweep_rad < 1.0)) throw InputError("safety.sweep_rad: must be in (0, 1)");
+  if (!(door_guard_half_width_m >= 0))
+    throw InputError("safety.door_guard_half_width_m: must be >= 0");
 }
 
 void FusionConfig::Validate() const {
@@ -155,6 +157,24 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         act = true;
         s.command.turn_radps = 0.0;
       }
+      for (const Vec2& j : Jambs(l)) {
+        const bool in_path =
+            j.x > 0 && std::abs(j.y) <= config_.half_width_m + config_.safety.turn_margin_m;
+        if (in_path && v > 0 && j.x - config_.half_length_m < config_.safety.stop_path_m + brake) {
+          act = true;
+          s.command.forward_mps = 0.0;
+        }
+        if (s.command.turn_radps != 0.0) {
+          const double hl = config_.half_length_m + config_.safety.turn_margin_m;
+          const double hw = config_.half_width_m + config_.safety.turn_margin_m;
+          auto inside = [&](Vec2 q) { return std::abs(q.x) <= hl && std::abs(q.y) <= hw; };
+          const double sign = w > 0 ? 1.0 : -1.0;
+          if (!inside(j) && inside(Rotate(j, -sign * config_.safety.sweep_rad))) {
+            act = true;
+            s.command.turn_radps = 0.0;
+          }
+        }
+      }
       if (config_.safety.memory_s > 0) {
         Remember(*r);
         if (s.command.turn_radps != 0.0 && SweepBlocked(*r, w > 0 ? 1.0 : -1.0)) {
@@ -193,6 +213,27 @@ void FusionProcessor::Remember(const RangeFix& r) {
   std::erase_if(memory_, [&](const Remembered& m) {
     return r.stamp - m.stamp > keep || (m.at_odo - pose.position()).Norm() > far;
   });
+}
+
+std::vector<Vec2> FusionProcessor::Jambs(const LandmarkFix* l) const {
+  const double half = config_.safety.door_guard_half_width_m;
+  if (half <= 0 || l == nullptr || !(l->depth_m > 0)) return {};
+  // Both circles are as high above the camera, so their depths are in the inverse ratio of
+  // their image rows; depth_m is their mean.
+  const double vl = -l->left_uv.y, vr = -l->right_uv.y;
+  double xl = l->depth_m, xr = l->depth_m;
+  if (vl > 1e-6 && vr > 1e-6) {
+    xl = 2 * l->depth_m * vr / (vl + vr);
+    xr = 2 * l->depth_m * vl / (vl + vr);
+  }
+  const double f = config_.safety.camera_forward_m;
+  const Vec2 L{xl + f, -l->left_uv.x * xl}, R{xr + f, -l->right_uv.x * xr};
+  Vec2 along = R - L;
+  const double len = along.Norm();
+  if (!(len > 1e-6)) return {};
+  along = along * (1.0 / len);
+  const Vec2 mid = (L + R) * 0.5;
+  return {mid - along * half, mid + along * half};
 }
 
 bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {

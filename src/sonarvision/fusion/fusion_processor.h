@@ -78,6 +78,11 @@ struct SafetyConfig {
   double memory_s = 0.0;
   double memory_range_m = 1.0;
   double sweep_rad = 0.15;  ///< the turn checked ahead: the body rotated by this much
+  /// Door guard (`nav eval --door-guard W`): > 0 takes the landmark's door to be W either side
+  /// of its centre, on the line through the two circles, and treats its jambs as echo points
+  /// (the sonar hears no jamb edge); 0 (the default) switches it off.
+  double door_guard_half_width_m = 0.0;
+  double camera_forward_m = 0.10;  ///< where the landmark fixes are measured from
   void Validate() const;
 };
 
@@ -138,6 +143,8 @@ class FusionProcessor {
   void Remember(const RangeFix& r);
   // True when turning toward `sign` (+1 left, -1 right) would swing the body into a point.
   bool SweepBlocked(const RangeFix& r, double sign) const;
+  // The door guard's two jamb points in the robot frame (empty when off or no landmark).
+  std::vector<Vec2> Jambs(const LandmarkFix* l) const;
 
   InputHistory history_;
   std::vector<Remembered> memory_;

@@ -170,6 +170,30 @@ TEST(FusionProcessor, EchoMemoryRefusesTurnsThatSwingTheRearIntoWhatWasPassed) {
   EXPECT_GT(run(0.5, 0.5, true).command.turn_radps, 0.4);   // forgotten after 0.5 s
 }
 
+// The sonar hears no jamb edge: the door guard puts the jambs where the landmark says the door
+// is and stops before one that is in the path.
+TEST(FusionProcessor, DoorGuardStopsBeforeAJambInThePath) {
+  auto step = [](double guard_m, double door_lateral_m) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.door_guard_half_width_m = guard_m;
+    FusionProcessor c(cfg, &p);
+    const double x = 0.30;  // the door's wall 0.30 m ahead of the camera
+    LandmarkFix l;
+    l.source = LandmarkSource::kDetected;
+    l.left_uv = {-(door_lateral_m + 0.6) / x, -0.3 / x};
+    l.right_uv = {-(door_lateral_m - 0.6) / x, -0.3 / x};
+    l.depth_m = x;
+    l.stamp = At(0.0);
+    return c.Step(Open(0.0), l, At(0.05));
+  };
+  const FusionStep off_centre = step(0.30, 0.2);  // a jamb 0.1 m right of the centre line
+  EXPECT_EQ(off_centre.command.forward_mps, 0.0);
+  EXPECT_TRUE(off_centre.safety_acted);
+  EXPECT_GT(step(0.30, 0.0).command.forward_mps, 0.0);  // centred: both jambs beside the body
+  EXPECT_GT(step(0.0, 0.2).command.forward_mps, 0.0);   // guard off
+}
+
 TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
   TeacherPolicy t;
   FusionInputs x{};
