@@ -2,7 +2,7 @@
 # The fusion paper's claims as numbers (docs/experiments.md, "Navigation"): every controller
 # on the same random worlds, the fusion controller under each sensor fault, DAgger against
 # pure imitation, and processor A with and without landmark prediction. Deterministic.
-# About 35 minutes on 2 cores with RUNS=200. Models trained here (no DAgger, no prediction)
+# About 45 minutes on 2 cores with RUNS=200. Models trained here (no DAgger, no prediction)
 # are kept in $OUT and reused: delete them after the teacher or the recipe changes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +23,11 @@ ev fusion-heldout --controller fusion --runs "$RUNS" --seed 1001
 ev teacher-heldout --controller teacher --runs "$RUNS" --seed 1001
 ev fusion-no-safety --controller fusion --runs "$RUNS" --seed 1 --no-safety
 ev fusion-no-predict --controller fusion --runs "$RUNS" --seed 1 --no-predict
+# The safety layer's options: a memory of echoes driven past, and jambs placed from the landmark.
+ev fusion-echo-memory --controller fusion --runs "$RUNS" --seed 1 --echo-memory 3
+ev teacher-echo-memory --controller teacher --runs "$RUNS" --seed 1 --echo-memory 3
+ev fusion-door-guard-1 --controller fusion --runs "$RUNS" --seed 1 --door-guard 0.30
+ev fusion-door-guard-1001 --controller fusion --runs "$RUNS" --seed 1001 --door-guard 0.30
 ev fault-dead-10deg --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-transducer 3
 ev fault-dropout-20 --controller fusion --runs "$FAULT_RUNS" --seed 1 --sonar-dropout 0.2
 ev fault-false-echo --controller fusion --runs "$FAULT_RUNS" --seed 1 --false-echo-rate 0.02
