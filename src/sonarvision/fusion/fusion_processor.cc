@@ -164,15 +164,9 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
           act = true;
           s.command.forward_mps = 0.0;
         }
-        if (s.command.turn_radps != 0.0) {
-          const double hl = config_.half_length_m + config_.safety.turn_margin_m;
-          const double hw = config_.half_width_m + config_.safety.turn_margin_m;
-          auto inside = [&](Vec2 q) { return std::abs(q.x) <= hl && std::abs(q.y) <= hw; };
-          const double sign = w > 0 ? 1.0 : -1.0;
-          if (!inside(j) && inside(Rotate(j, -sign * config_.safety.sweep_rad))) {
-            act = true;
-            s.command.turn_radps = 0.0;
-          }
+        if (s.command.turn_radps != 0.0 && SweepHits(j, w > 0 ? 1.0 : -1.0)) {
+          act = true;
+          s.command.turn_radps = 0.0;
         }
       }
       if (config_.safety.memory_s > 0) {
@@ -236,14 +230,16 @@ std::vector<Vec2> FusionProcessor::Jambs(const LandmarkFix* l) const {
   return {mid - along * half, mid + along * half};
 }
 
-bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {
+bool FusionProcessor::SweepHits(Vec2 q, double sign) const {
   const double hl = config_.half_length_m + config_.safety.turn_margin_m;
   const double hw = config_.half_width_m + config_.safety.turn_margin_m;
-  auto inside = [&](Vec2 q) { return std::abs(q.x) <= hl && std::abs(q.y) <= hw; };
+  auto inside = [&](Vec2 p) { return std::abs(p.x) <= hl && std::abs(p.y) <= hw; };
   // Turning by +d moves a point fixed in the world by -d in the robot's frame.
-  auto hits = [&](Vec2 q) {
-    return !inside(q) && inside(Rotate(q, -sign * config_.safety.sweep_rad));
-  };
+  return !inside(q) && inside(Rotate(q, -sign * config_.safety.sweep_rad));
+}
+
+bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {
+  auto hits = [&](Vec2 q) { return SweepHits(q, sign); };
   bool blocked = false;
   ForEchoPoints(r, config_, [&](Vec2 p) { blocked = blocked || hits(p); });
   if (blocked || !r.odometry_pose) return blocked;

@@ -141,7 +141,9 @@ class FusionProcessor {
   };
   // Adds the fix's near echo points to the memory and drops the old and far ones.
   void Remember(const RangeFix& r);
-  // True when turning toward `sign` (+1 left, -1 right) would swing the body into a point.
+  // True when turning toward `sign` (+1 left, -1 right) would swing the body onto point q
+  // (robot frame), or onto any current or remembered echo point.
+  bool SweepHits(Vec2 q, double sign) const;
   bool SweepBlocked(const RangeFix& r, double sign) const;
   // The door guard's two jamb points in the robot frame (empty when off or no landmark).
   std::vector<Vec2> Jambs(const LandmarkFix* l) const;
