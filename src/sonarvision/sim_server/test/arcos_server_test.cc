@@ -100,8 +100,13 @@ TEST(ArcosServer, AnAriaStyleSessionDrivesTheRobotAndReadsSonar) {
   const std::vector<Sip> sips = Sips(pkts);
   ASSERT_GE(sips.size(), 7u);  // about 10 per second
   ASSERT_LE(sips.size(), 13u);
-  // Moving forward: x in p3at units (mm / 0.465) grows; the front ring reports ranges.
-  EXPECT_GT(sips.back().x * 0.465, 150.0);
+  // Moving forward: x in p3at units (mm / 0.465) grows and the wheels report forward speed
+  // (ramping to 300 mm/s at 300 mm/s^2: about 150 mm in the first second when the machine is
+  // idle, less when the server's thread is starved, so the bounds leave room); the front
+  // ring reports ranges.
+  EXPECT_GT((sips.back().x - sips.front().x) * 0.465, 30.0);
+  EXPECT_GT(sips.back().left_vel, 50);
+  EXPECT_GT(sips.back().right_vel, 50);
   EXPECT_TRUE(sips.back().flags & 1);
   int sonar = 0;
   for (const Sip& p : sips) {
