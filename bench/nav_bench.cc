@@ -52,9 +52,14 @@ std::vector<RangeFix> Rings(int n) {
   return v;
 }
 
-// One C cycle: encode, history, policy, speed rule, safety. Counters: p50/p99 in microseconds.
-void CycleBench(benchmark::State& state, SteeringPolicy& policy) {
-  FusionProcessor c({}, &policy);
+// One C cycle: encode, history, policy, speed rule, safety (the door guard on, as by default;
+// `memory_s` > 0 adds the echo memory, fed by fixes that carry a pose moving 4 cm a tick).
+// Counters: p50/p99 in microseconds.
+void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0) {
+  FusionConfig config;
+  config.safety.memory_s = memory_s;
+  config.safety.memory_range_m = 3.0;
+  FusionProcessor c(config, &policy);
   const auto rings = Rings(256);
   LandmarkFix l;
   l.source = LandmarkSource::kDetected;
@@ -68,6 +73,7 @@ void CycleBench(benchmark::State& state, SteeringPolicy& policy) {
     RangeFix r = rings[i & 255];
     const TimePoint now = TimePoint(std::chrono::milliseconds(100 * static_cast<int>(i)));
     r.stamp = now;
+    if (memory_s > 0) r.odometry_pose = Pose2{0.04 * static_cast<double>(i & 1023), 0.0, 0.0};
     l.stamp = now;
     const auto t0 = std::chrono::steady_clock::now();
     const FusionStep s = c.Step(r, (i & 1) ? std::optional<LandmarkFix>(l) : std::nullopt, now);
@@ -89,6 +95,13 @@ void BM_FusionCycle_Mlp(benchmark::State& state) {
   CycleBench(state, p);
 }
 BENCHMARK(BM_FusionCycle_Mlp);
+
+// The same with the safety layer's echo memory on (6 s, 3 m: up to ~480 remembered points).
+void BM_FusionCycle_MlpEchoMemory(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 6.0);
+}
+BENCHMARK(BM_FusionCycle_MlpEchoMemory);
 
 // Baseline: the same cycle with the rule-based teacher as the policy.
 void BM_FusionCycle_Teacher(benchmark::State& state) {

@@ -2,7 +2,7 @@
 # The fusion paper's claims as numbers (docs/experiments.md, "Navigation"): every controller
 # on the same random worlds, the fusion controller under each sensor fault, DAgger against
 # pure imitation, and processor A with and without landmark prediction. Deterministic.
-# About 45 minutes on 2 cores with RUNS=200. Models trained here (no DAgger, no prediction)
+# About an hour on 2 cores with RUNS=200. Models trained here (no DAgger, no prediction)
 # are kept in $OUT and reused: delete them after the teacher or the recipe changes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,10 +24,13 @@ ev teacher-heldout --controller teacher --runs "$RUNS" --seed 1001
 ev fusion-no-safety --controller fusion --runs "$RUNS" --seed 1 --no-safety
 ev fusion-no-predict --controller fusion --runs "$RUNS" --seed 1 --no-predict
 # The safety layer's options: a memory of echoes driven past, and jambs placed from the landmark.
-ev fusion-echo-memory --controller fusion --runs "$RUNS" --seed 1 --echo-memory 3
-ev teacher-echo-memory --controller teacher --runs "$RUNS" --seed 1 --echo-memory 3
-ev fusion-door-guard-1 --controller fusion --runs "$RUNS" --seed 1 --door-guard 0.30
-ev fusion-door-guard-1001 --controller fusion --runs "$RUNS" --seed 1001 --door-guard 0.30
+# The door guard and the escape are on by default: the same worlds without each.
+ev fusion-no-door-guard-1 --controller fusion --runs "$RUNS" --seed 1 --door-guard 0 --scenario door,obstacle
+ev fusion-no-door-guard-1001 --controller fusion --runs "$RUNS" --seed 1001 --door-guard 0 --scenario door,obstacle
+ev fusion-no-escape --controller fusion --runs "$RUNS" --seed 1 --escape-after 0 --scenario door,obstacle
+ev fusion-echo-memory-6s-3m --controller fusion --runs "$RUNS" --seed 1 --echo-memory 6 --echo-memory-range 3
+ev fault-hide-both-echo-memory --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both --echo-memory 6 --echo-memory-range 3
+ev fault-hide-both-edge-echoes --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both --edge-echoes
 ev fault-dead-10deg --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-transducer 3
 ev fault-dropout-20 --controller fusion --runs "$FAULT_RUNS" --seed 1 --sonar-dropout 0.2
 ev fault-false-echo --controller fusion --runs "$FAULT_RUNS" --seed 1 --false-echo-rate 0.02
@@ -39,7 +42,16 @@ ev fault-hide-both --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both
 for c in fusion teacher sonar-only; do
   ev "edge-echoes-$c" --controller "$c" --runs "$FAULT_RUNS" --seed 1 --edge-echoes
 done
-# Pure imitation (no DAgger rounds) against the default (3 rounds), the same data seed.
+# A network trained with edge echoes, evaluated with them (fault-free and landmark hidden).
+if [ ! -f "$OUT/nav-fusion-edges.json" ]; then
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
+    --decay --mlp-seed 1 --jobs "$JOBS" --edge-echoes --out "$OUT/nav-fusion-edges.json" 2>/dev/null
+fi
+ev edge-trained-fusion --controller fusion --model "$OUT/nav-fusion-edges.json" --runs "$FAULT_RUNS" \
+  --seed 1 --edge-echoes
+ev edge-trained-hide-both --controller fusion --model "$OUT/nav-fusion-edges.json" \
+  --runs "$FAULT_RUNS" --seed 1 --edge-echoes --hide both
+# Pure imitation (no DAgger rounds) against the default (5 rounds), the same data seed.
 if [ ! -f "$OUT/nav-fusion-nodagger.json" ]; then
   "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 0 --epochs 100 --decay --mlp-seed 1 \
     --jobs "$JOBS" --out "$OUT/nav-fusion-nodagger.json" 2>/dev/null

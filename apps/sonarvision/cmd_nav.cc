@@ -29,7 +29,9 @@ struct NavRunRequest {
   bool no_safety = false;
   bool no_predict = false;
   double echo_memory_s = 0.0;
-  double door_guard_m = 0.0;
+  double echo_memory_range_m = SafetyConfig{}.memory_range_m;
+  double escape_after_s = SafetyConfig{}.escape_after_s;
+  double door_guard_m = SafetyConfig{}.door_guard_half_width_m;
   double max_time_s = 0;
   NavFaults faults;
   std::filesystem::path log;
@@ -86,10 +88,18 @@ void AddNavCommands(CLI::App& app, Action* action) {
   run->add_flag("--no-safety", rr->no_safety, "Disable the safety layer");
   run->add_option("--door-guard", rr->door_guard_m,
                   "Safety layer: take the landmark's door to be this wide either side of its "
-                  "centre (m; 0: off) and stop before its jambs");
+                  "centre (m; 0: off) and stop before its jambs")
+      ->capture_default_str();
   run->add_option("--echo-memory", rr->echo_memory_s,
                   "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
                   "that swing the body into them");
+  run->add_option("--echo-memory-range", rr->echo_memory_range_m,
+                  "Safety layer: remember echoes nearer than this to the robot's front (m)")
+      ->capture_default_str();
+  run->add_option("--escape-after", rr->escape_after_s,
+                  "Safety layer: after this long held still, turn in place away from the "
+                  "nearest echo (s; 0: off)")
+      ->capture_default_str();
   run->add_flag("--no-predict", rr->no_predict,
                 "Processor A reports only what each frame shows (the paper's A)");
   AddFaultOptions(run, &rr->faults);
@@ -105,6 +115,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
       cfg.max_time_s = rr->max_time_s;
       cfg.vision.predict = !rr->no_predict;
       cfg.fusion.safety.memory_s = rr->echo_memory_s;
+      cfg.fusion.safety.memory_range_m = rr->echo_memory_range_m;
+      cfg.fusion.safety.escape_after_s = rr->escape_after_s;
       cfg.fusion.safety.door_guard_half_width_m = rr->door_guard_m;
       cfg.record_ticks = true;
       const NavController ctl =
@@ -172,10 +184,18 @@ void AddNavCommands(CLI::App& app, Action* action) {
   eval->add_flag("--no-predict", *ev_no_predict, "Processor A without landmark prediction");
   eval->add_option("--door-guard", ev->run.fusion.safety.door_guard_half_width_m,
                    "Safety layer: take the landmark's door to be this wide either side of its "
-                   "centre (m; 0: off) and stop before its jambs");
+                   "centre (m; 0: off) and stop before its jambs")
+      ->capture_default_str();
   eval->add_option("--echo-memory", ev->run.fusion.safety.memory_s,
                    "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
                    "that swing the body into them");
+  eval->add_option("--echo-memory-range", ev->run.fusion.safety.memory_range_m,
+                   "Safety layer: remember echoes nearer than this to the robot's front (m)")
+      ->capture_default_str();
+  eval->add_option("--escape-after", ev->run.fusion.safety.escape_after_s,
+                   "Safety layer: after this long held still, turn in place away from the "
+                   "nearest echo (s; 0: off)")
+      ->capture_default_str();
   AddFaultOptions(eval, &ev->run.faults);
   eval->add_flag("--json", *ev_json, "Print the summary as JSON");
   eval->callback([=] {
@@ -243,6 +263,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
   collect->add_option("--jobs", co->jobs, "Worker threads")->capture_default_str();
   auto co_teacher = std::make_shared<std::string>();
   AddTeacherOption(collect, co_teacher.get());
+  collect->add_flag("--edge-echoes", co->run.faults.edge_echoes,
+                    "Sonar hears wall ends and corners (door jambs, box corners) as point "
+                    "reflectors");
   collect->add_option("--out", *co_out, "Output file: .arff or .csv")->capture_default_str();
   collect->callback([=] {
     *action = [=] {
@@ -304,6 +327,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
   auto tr_no_predict = std::make_shared<bool>(false);
   train->add_flag("--no-predict", *tr_no_predict,
                   "Collect with processor A as in the paper (no landmark prediction)");
+  train->add_flag("--edge-echoes", tr->collect.run.faults.edge_echoes,
+                  "Collect (and run DAgger) with a sonar that hears wall ends and corners");
   train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
   auto tr_teacher = std::make_shared<std::string>();
   AddTeacherOption(train, tr_teacher.get());
@@ -334,6 +359,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
                            {"dagger_rounds", c.dagger_rounds},
                            {"dagger_runs", c.dagger_runs}};
         if (*tr_no_predict) prov["collect"]["predict"] = false;
+        if (c.collect.run.faults.edge_echoes) prov["collect"]["edge_echoes"] = true;
         for (const auto& [name, value] : TeacherSettings(c.collect.teacher))
           prov["collect"]["teacher"][name] = value;
         if (!tr_save_data->empty()) WriteArff(r.data, *tr_save_data);

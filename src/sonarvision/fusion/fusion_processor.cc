@@ -28,6 +28,8 @@ void SafetyConfig::Validate() const {
   if (!(memory_s >= 0)) throw InputError("safety.memory_s: must be >= 0");
   if (!(memory_range_m > 0)) throw InputError("safety.memory_range_m: must be > 0");
   if (!(sweep_rad > 0 && sweep_rad < 1.0)) throw InputError("safety.sweep_rad: must be in (0, 1)");
+  if (!(escape_after_s >= 0)) throw InputError("safety.escape_after_s: must be >= 0");
+  if (!(escape_turn_radps > 0)) throw InputError("safety.escape_turn_radps: must be > 0");
   if (!(door_guard_half_width_m >= 0))
     throw InputError("safety.door_guard_half_width_m: must be >= 0");
 }
@@ -85,6 +87,8 @@ void FusionProcessor::Reset() {
   history_.Clear();
   memory_.clear();
   memory_stamp_.reset();
+  held_since_.reset();
+  escape_sign_ = 0.0;
   acting_ = false;
   warmed_up_ = false;
   interventions_ = safety_ticks_ = ticks_ = 0;
@@ -141,7 +145,8 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       s.command = {0.0, 0.0};
     } else {
       const double brake = v * v / (2 * config_.safety.decel_mps2);
-      if (v > 0 && s.path_m < config_.safety.stop_path_m + brake) {
+      if (config_.safety.memory_s > 0) Remember(*r);
+      if (v > 0 && std::min(s.path_m, RememberedPath(*r)) < config_.safety.stop_path_m + brake) {
         act = true;
         s.command.forward_mps = 0.0;
       }
@@ -170,11 +175,33 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         }
       }
       if (config_.safety.memory_s > 0) {
-        Remember(*r);
         if (s.command.turn_radps != 0.0 && SweepBlocked(*r, w > 0 ? 1.0 : -1.0)) {
           act = true;
           s.command.turn_radps = 0.0;
         }
+      }
+      // Escape: held with neither forward motion nor a turn for escape_after_s, turn in place
+      // away from the nearest echo point, to a side whose sweep is clear.
+      // (The speed rule's own stop counts: an echo within stop_m ahead and the turn refused.)
+      const bool held =
+          (v > 0 || w != 0.0) && s.command.forward_mps == 0.0 && s.command.turn_radps == 0.0;
+      if (!held || config_.safety.escape_after_s <= 0) {
+        held_since_.reset();
+        escape_sign_ = 0.0;
+      } else if (!held_since_) {
+        held_since_ = now;
+      } else if (now - *held_since_ >= FromSeconds(config_.safety.escape_after_s)) {
+        auto clear = [&](double sign) {
+          if (sign > 0 ? left_blocked : right_blocked) return false;
+          for (const Vec2& j : Jambs(l))
+            if (SweepHits(j, sign)) return false;
+          return !SweepBlocked(*r, sign);
+        };
+        if (escape_sign_ == 0.0 || !clear(escape_sign_)) {
+          const double away = NearestEchoY(*r) > 0 ? -1.0 : 1.0;
+          escape_sign_ = clear(away) ? away : clear(-away) ? -away : 0.0;
+        }
+        s.command.turn_radps = escape_sign_ * config_.safety.escape_turn_radps;
       }
     }
     if (r != nullptr) warmed_up_ = true;
@@ -228,6 +255,32 @@ std::vector<Vec2> FusionProcessor::Jambs(const LandmarkFix* l) const {
   along = along * (1.0 / len);
   const Vec2 mid = (L + R) * 0.5;
   return {mid - along * half, mid + along * half};
+}
+
+double FusionProcessor::NearestEchoY(const RangeFix& r) const {
+  double best = std::numeric_limits<double>::infinity(), y = 0.0;
+  auto take = [&](Vec2 p) {
+    if (p.Norm() < best) {
+      best = p.Norm();
+      y = p.y;
+    }
+  };
+  ForEchoPoints(r, config_, take);
+  if (r.odometry_pose)
+    for (const Remembered& m : memory_) take(r.odometry_pose->InverseTransform(m.at_odo));
+  return y;
+}
+
+double FusionProcessor::RememberedPath(const RangeFix& r) const {
+  double best = std::numeric_limits<double>::infinity();
+  if (!r.odometry_pose) return best;
+  for (const Remembered& m : memory_) {
+    const Vec2 p = r.odometry_pose->InverseTransform(m.at_odo);
+    if (p.x <= 0.0 || std::abs(p.y) > config_.half_width_m + config_.speed.lateral_margin_m)
+      continue;
+    best = std::min(best, std::max(0.0, p.x - config_.half_length_m));
+  }
+  return best;
 }
 
 bool FusionProcessor::SweepHits(Vec2 q, double sign) const {

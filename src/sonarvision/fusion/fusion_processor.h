@@ -19,8 +19,10 @@
 // that side, ahead of the axle, lies within the body's turning radius (plus turn_margin_m),
 // and a turn either way is refused when the body rotated by sweep_rad would cover an echo
 // point, current or remembered from the last memory_s seconds (a skid-steer robot's rear
-// swings out: turning left near something passed on the right hits it); and everything stops
-// while no fresh ranges exist (a dead sonar link is never driven through).
+// swings out: turning left near something passed on the right hits it); the door guard's
+// jambs, placed from the landmark, count as echo points; held still for escape_after_s, the
+// robot turns in place away from the nearest echo point; and everything stops while no fresh
+// ranges exist (a dead sonar link is never driven through).
 //
 // Variants: use_sonar = false is the camera-only robot of the paper's discussion (no ranges
 // reach the policy, the speed rule or the safety layer; the speed then slows with the
@@ -74,15 +76,23 @@ struct SafetyConfig {
   /// Echo memory: echo points nearer than memory_range_m are kept in the odometry frame for
   /// memory_s (from fixes that carry an odometry pose), so that a turn is refused when it
   /// would swing the body -- its rear too, which no front sonar sees -- into something the
-  /// robot has driven past. 0 (the default) switches the memory off; `nav eval --echo-memory 3`.
+  /// robot has driven past, and forward motion is refused before a remembered point in the
+  /// path (a jamb seen from afar, no longer heard up close). 0 (the default) switches the
+  /// memory off; `nav eval --echo-memory 3`.
   double memory_s = 0.0;
   double memory_range_m = 1.0;
   double sweep_rad = 0.15;  ///< the turn checked ahead: the body rotated by this much
   /// Door guard (`nav eval --door-guard W`): > 0 takes the landmark's door to be W either side
   /// of its centre, on the line through the two circles, and treats its jambs as echo points
-  /// (the sonar hears no jamb edge); 0 (the default) switches it off.
-  double door_guard_half_width_m = 0.0;
+  /// (the sonar hears no jamb edge); 0 switches it off. The default 0.30 m was chosen on the
+  /// validation worlds nav-obstacle:5001..5100 (docs/experiments.md).
+  double door_guard_half_width_m = 0.30;
   double camera_forward_m = 0.10;  ///< where the landmark fixes are measured from
+  /// Escape: after this long held still (forward refused, and no turn the policy asks for
+  /// allowed), turn in place at escape_turn_radps away from the nearest echo point, to a side
+  /// whose sweep is clear. 0 switches it off.
+  double escape_after_s = 1.0;
+  double escape_turn_radps = 0.4;
   void Validate() const;
 };
 
@@ -145,12 +155,18 @@ class FusionProcessor {
   // (robot frame), or onto any current or remembered echo point.
   bool SweepHits(Vec2 q, double sign) const;
   bool SweepBlocked(const RangeFix& r, double sign) const;
+  // The free path ahead to the nearest remembered echo point (+inf if none).
+  double RememberedPath(const RangeFix& r) const;
+  // The lateral offset of the nearest current or remembered echo point (0 if none).
+  double NearestEchoY(const RangeFix& r) const;
   // The door guard's two jamb points in the robot frame (empty when off or no landmark).
   std::vector<Vec2> Jambs(const LandmarkFix* l) const;
 
   InputHistory history_;
   std::vector<Remembered> memory_;
   std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
+  std::optional<TimePoint> held_since_;    // held still by the safety layer since
+  double escape_sign_ = 0.0;               // the escape turn's side (+1 left), 0 none
   bool acting_ = false;
   bool warmed_up_ = false;  // fresh ranges have arrived at least once
   int interventions_ = 0, safety_ticks_ = 0, ticks_ = 0;

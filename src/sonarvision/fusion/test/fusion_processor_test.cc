@@ -194,6 +194,68 @@ TEST(FusionProcessor, DoorGuardStopsBeforeAJambInThePath) {
   EXPECT_GT(step(0.0, 0.2).command.forward_mps, 0.0);   // guard off
 }
 
+// A jamb heard from afar goes silent up close (the beam then passes through the door): the
+// memory keeps it and forward motion stops before it.
+TEST(FusionProcessor, EchoMemoryStopsBeforeARememberedPointInThePath) {
+  auto run = [](double memory_s) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.memory_s = memory_s;
+    cfg.safety.memory_range_m = 3.0;
+    FusionProcessor c(cfg, &p);
+    RangeFix far = Open(0.0);
+    far.range_m[3] = 1.5;  // +10 deg transducer: a point 1.74 m ahead, 0.29 m left
+    far.odometry_pose = Pose2{0.0, 0.0, 0.0};
+    c.Step(far, std::nullopt, At(0.05));
+    RangeFix near = Open(3.0);  // 1.35 m on: the point is 0.08 m ahead of the front
+    near.odometry_pose = Pose2{1.35, 0.0, 0.0};
+    return c.Step(near, std::nullopt, At(3.05));
+  };
+  const FusionStep on = run(6.0);
+  EXPECT_EQ(on.command.forward_mps, 0.0);
+  EXPECT_TRUE(on.safety_acted);
+  EXPECT_GT(run(0.0).command.forward_mps, 0.0);  // memory off: nothing is heard
+  EXPECT_GT(run(2.0).command.forward_mps, 0.0);  // forgotten after 2 s
+}
+
+// Held still by the safety layer (forward refused before a remembered point, the policy's
+// left turn refused by an echo within the turning radius), the robot turns in place away from
+// the nearest echo after escape_after_s; never while the policy's own turn is allowed, and not
+// at all when the escape is off.
+TEST(FusionProcessor, EscapeTurnsAwayFromTheNearestEchoWhenHeldStill) {
+  auto run = [](double escape_after_s, double w, double until_s) {
+    ConstantPolicy p(w);
+    FusionConfig cfg;
+    cfg.safety.memory_s = 30.0;
+    cfg.safety.memory_range_m = 3.0;
+    cfg.safety.escape_after_s = escape_after_s;
+    FusionProcessor c(cfg, &p);
+    RangeFix far = Open(0.0);
+    far.range_m[3] = 1.5;  // +10 deg: a point 1.74 m ahead, 0.29 m left, in the path
+    far.odometry_pose = Pose2{0.0, 0.0, 0.0};
+    c.Step(far, std::nullopt, At(0.05));
+    RangeFix near = Open(1.0);
+    near.range_m[0] = 0.2;  // +90 deg: an echo 0.37 m from the centre, left of the path
+    near.odometry_pose = Pose2{1.35, 0.0, 0.0};
+    FusionStep s;
+    for (double t = 1.0; t <= 1.0 + until_s + 1e-9; t += 0.1) {
+      near.stamp = At(t);
+      s = c.Step(near, std::nullopt, At(t + 0.02));
+    }
+    return s;
+  };
+  const FusionStep early = run(1.0, 0.5, 0.5);  // left refused, not yet escaping
+  EXPECT_EQ(early.command, (DriveCommand{0.0, 0.0}));
+  EXPECT_TRUE(early.safety_acted);
+  const FusionStep escaping = run(1.0, 0.5, 1.5);
+  EXPECT_EQ(escaping.command.forward_mps, 0.0);
+  EXPECT_LT(escaping.command.turn_radps, -0.3);  // away from the echoes on the left
+  EXPECT_TRUE(escaping.safety_acted);
+  EXPECT_EQ(run(0.0, 0.5, 1.5).command, (DriveCommand{0.0, 0.0}));  // escape off
+  const FusionStep own = run(1.0, -0.2, 1.5);                       // the policy's own turn
+  EXPECT_DOUBLE_EQ(own.command.turn_radps, -0.2);
+}
+
 TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
   TeacherPolicy t;
   FusionInputs x{};
