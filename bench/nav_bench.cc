@@ -52,11 +52,19 @@ std::vector<RangeFix> Rings(int n) {
   return v;
 }
 
-// One C cycle: encode, history, policy, speed rule, safety (the door guard on, as by default;
-// `memory_s` > 0 adds the echo memory, fed by fixes that carry a pose moving 4 cm a tick).
-// Counters: p50/p99 in microseconds.
-void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0) {
+// One C cycle: encode, history, policy, speed rule, safety (the defaults: door guard with its
+// memory, corner margin, arc check, escape; the fixes carry a pose moving 4 cm a tick);
+// `memory_s` > 0 adds the echo memory; `session7` switches off what session 8 added (the
+// door memory, the corner margin, the arc check). Counters: p50/p99 in microseconds.
+void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0,
+                bool session7 = false) {
   FusionConfig config;
+  if (session7) {
+    config.safety.door_guard_half_width_m = 0.30;
+    config.safety.door_memory_s = 0.0;
+    config.safety.arc_reaction_s = 0.0;
+    config.speed.corner_margin_m = 0.0;
+  }
   config.safety.memory_s = memory_s;
   config.safety.memory_range_m = 3.0;
   FusionProcessor c(config, &policy);
@@ -73,7 +81,7 @@ void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s
     RangeFix r = rings[i & 255];
     const TimePoint now = TimePoint(std::chrono::milliseconds(100 * static_cast<int>(i)));
     r.stamp = now;
-    if (memory_s > 0) r.odometry_pose = Pose2{0.04 * static_cast<double>(i & 1023), 0.0, 0.0};
+    r.odometry_pose = Pose2{0.04 * static_cast<double>(i & 1023), 0.0, 0.0};
     l.stamp = now;
     const auto t0 = std::chrono::steady_clock::now();
     const FusionStep s = c.Step(r, (i & 1) ? std::optional<LandmarkFix>(l) : std::nullopt, now);
@@ -95,6 +103,13 @@ void BM_FusionCycle_Mlp(benchmark::State& state) {
   CycleBench(state, p);
 }
 BENCHMARK(BM_FusionCycle_Mlp);
+
+// Baseline: the safety layer as session 7 left it (no door memory, corner margin, arc check).
+void BM_FusionCycle_MlpSession7Safety(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 0.0, true);
+}
+BENCHMARK(BM_FusionCycle_MlpSession7Safety);
 
 // The same with the safety layer's echo memory on (6 s, 3 m: up to ~480 remembered points).
 void BM_FusionCycle_MlpEchoMemory(benchmark::State& state) {

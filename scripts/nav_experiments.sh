@@ -24,10 +24,14 @@ ev teacher-heldout --controller teacher --runs "$RUNS" --seed 1001
 ev fusion-no-safety --controller fusion --runs "$RUNS" --seed 1 --no-safety
 ev fusion-no-predict --controller fusion --runs "$RUNS" --seed 1 --no-predict
 # The safety layer's options: a memory of echoes driven past, and jambs placed from the landmark.
-# The door guard and the escape are on by default: the same worlds without each.
+# The door guard (with its memory of the jambs), the corner margin, the arc check and the escape
+# are on by default: the same worlds without each.
 ev fusion-no-door-guard-1 --controller fusion --runs "$RUNS" --seed 1 --door-guard 0 --scenario door,obstacle
 ev fusion-no-door-guard-1001 --controller fusion --runs "$RUNS" --seed 1001 --door-guard 0 --scenario door,obstacle
 ev fusion-no-escape --controller fusion --runs "$RUNS" --seed 1 --escape-after 0 --scenario door,obstacle
+ev fusion-no-door-memory --controller fusion --runs "$RUNS" --seed 1 --door-memory 0 --scenario door,obstacle
+ev fusion-no-corner-margin --controller fusion --runs "$RUNS" --seed 1 --corner-margin 0 --scenario obstacle
+ev fusion-no-arc-check --controller fusion --runs "$RUNS" --seed 1 --arc-reaction 0 --scenario obstacle
 ev fusion-echo-memory-6s-3m --controller fusion --runs "$RUNS" --seed 1 --echo-memory 6 --echo-memory-range 3
 ev fault-hide-both-echo-memory --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both --echo-memory 6 --echo-memory-range 3
 ev fault-hide-both-edge-echoes --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both --edge-echoes

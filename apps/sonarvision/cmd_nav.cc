@@ -28,14 +28,41 @@ struct NavRunRequest {
   std::uint64_t seed = 1;
   bool no_safety = false;
   bool no_predict = false;
-  double echo_memory_s = 0.0;
-  double echo_memory_range_m = SafetyConfig{}.memory_range_m;
-  double escape_after_s = SafetyConfig{}.escape_after_s;
-  double door_guard_m = SafetyConfig{}.door_guard_half_width_m;
+  FusionConfig fusion;  ///< the speed rule's and the safety layer's options
   double max_time_s = 0;
   NavFaults faults;
   std::filesystem::path log;
 };
+
+void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
+  SafetyConfig* s = &fusion->safety;
+  c->add_option("--corner-margin", fusion->speed.corner_margin_m,
+                "Speed rule: an echo near the front corners counts as in the path up to this far "
+                "beside the body (m; at most the lateral margin 0.06: off)")
+      ->capture_default_str();
+  c->add_option("--door-guard", s->door_guard_half_width_m,
+                "Safety layer: take the landmark's door to be this wide either side of its "
+                "centre (m; 0: off) and stop before its jambs")
+      ->capture_default_str();
+  c->add_option("--door-memory", s->door_memory_s,
+                "Safety layer: keep the door guard's jambs this long after the landmark is "
+                "lost, until they are behind the robot (s; 0: off)")
+      ->capture_default_str();
+  c->add_option("--echo-memory", s->memory_s,
+                "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
+                "that swing the body into them");
+  c->add_option("--echo-memory-range", s->memory_range_m,
+                "Safety layer: remember echoes nearer than this to the robot's front (m)")
+      ->capture_default_str();
+  c->add_option("--arc-reaction", s->arc_reaction_s,
+                "Safety layer: refuse forward motion while turning when the body, driven on "
+                "the arc this long and then braked, would touch an echo or jamb (s; 0: off)")
+      ->capture_default_str();
+  c->add_option("--escape-after", s->escape_after_s,
+                "Safety layer: after this long held still, turn in place away from the "
+                "nearest echo (s; 0: off)")
+      ->capture_default_str();
+}
 
 void AddFaultOptions(CLI::App* c, NavFaults* f) {
   c->add_option("--sonar-dropout", f->sonar_dropout_prob,
@@ -86,20 +113,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   run->add_option("--max-time", rr->max_time_s, "Simulated seconds at most (0: from the world)");
   run->add_flag("--no-safety", rr->no_safety, "Disable the safety layer");
-  run->add_option("--door-guard", rr->door_guard_m,
-                  "Safety layer: take the landmark's door to be this wide either side of its "
-                  "centre (m; 0: off) and stop before its jambs")
-      ->capture_default_str();
-  run->add_option("--echo-memory", rr->echo_memory_s,
-                  "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
-                  "that swing the body into them");
-  run->add_option("--echo-memory-range", rr->echo_memory_range_m,
-                  "Safety layer: remember echoes nearer than this to the robot's front (m)")
-      ->capture_default_str();
-  run->add_option("--escape-after", rr->escape_after_s,
-                  "Safety layer: after this long held still, turn in place away from the "
-                  "nearest echo (s; 0: off)")
-      ->capture_default_str();
+  AddSafetyOptions(run, &rr->fusion);
   run->add_flag("--no-predict", rr->no_predict,
                 "Processor A reports only what each frame shows (the paper's A)");
   AddFaultOptions(run, &rr->faults);
@@ -114,10 +128,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       cfg.faults = rr->faults;
       cfg.max_time_s = rr->max_time_s;
       cfg.vision.predict = !rr->no_predict;
-      cfg.fusion.safety.memory_s = rr->echo_memory_s;
-      cfg.fusion.safety.memory_range_m = rr->echo_memory_range_m;
-      cfg.fusion.safety.escape_after_s = rr->escape_after_s;
-      cfg.fusion.safety.door_guard_half_width_m = rr->door_guard_m;
+      cfg.fusion = rr->fusion;
       cfg.record_ticks = true;
       const NavController ctl =
           MakeNavController(rr->controller, rr->model, ApplyTeacherOverrides(*rr_teacher));
@@ -182,20 +193,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   eval->add_flag("--no-safety", *ev_no_safety, "Disable the safety layer");
   eval->add_flag("--no-predict", *ev_no_predict, "Processor A without landmark prediction");
-  eval->add_option("--door-guard", ev->run.fusion.safety.door_guard_half_width_m,
-                   "Safety layer: take the landmark's door to be this wide either side of its "
-                   "centre (m; 0: off) and stop before its jambs")
-      ->capture_default_str();
-  eval->add_option("--echo-memory", ev->run.fusion.safety.memory_s,
-                   "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
-                   "that swing the body into them");
-  eval->add_option("--echo-memory-range", ev->run.fusion.safety.memory_range_m,
-                   "Safety layer: remember echoes nearer than this to the robot's front (m)")
-      ->capture_default_str();
-  eval->add_option("--escape-after", ev->run.fusion.safety.escape_after_s,
-                   "Safety layer: after this long held still, turn in place away from the "
-                   "nearest echo (s; 0: off)")
-      ->capture_default_str();
+  AddSafetyOptions(eval, &ev->run.fusion);
   AddFaultOptions(eval, &ev->run.faults);
   eval->add_flag("--json", *ev_json, "Print the summary as JSON");
   eval->callback([=] {

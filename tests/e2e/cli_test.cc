@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include "e2e_util.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -289,7 +290,21 @@ TEST(Cli, NavRunCollectTrainAndUseAModel) {
   auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["door_passed"].get<bool>());
   EXPECT_DOUBLE_EQ(j["door_pass_rate"].get<double>(), 1.0);
-  EXPECT_NE(Slurp(d / "run" / "ticks.csv").find("t_s,x_m,y_m"), std::string::npos);
+  {
+    // Every row of the ticks CSV has the header's columns (the 8 ranges last).
+    std::istringstream ticks(Slurp(d / "run" / "ticks.csv"));
+    std::string line;
+    ASSERT_TRUE(std::getline(ticks, line));
+    EXPECT_EQ(line.rfind("t_s,x_m,y_m", 0), 0u);
+    EXPECT_NE(line.find(",contacts,range0_m,"), std::string::npos);
+    const auto columns = std::count(line.begin(), line.end(), ',');
+    int rows = 0;
+    while (std::getline(ticks, line)) {
+      ++rows;
+      ASSERT_EQ(std::count(line.begin(), line.end(), ','), columns) << "row " << rows;
+    }
+    EXPECT_GT(rows, 50);
+  }
   r = RunCli("nav collect --runs 1 --scenario door --out " + (d / "data.arff").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(Slurp(d / "data.arff").find("@attribute vr_t2 numeric"), std::string::npos);

@@ -16,6 +16,8 @@ void SpeedRule::Validate() const {
   if (!(turn_slowdown >= 0 && turn_slowdown < 1)) throw InputError("speed.turn_slowdown: [0,1)");
   if (!(max_turn_radps > 0)) throw InputError("speed.max_turn_radps: must be > 0");
   if (!(lateral_margin_m >= 0)) throw InputError("speed.lateral_margin_m: must be >= 0");
+  if (!(corner_margin_m >= 0)) throw InputError("speed.corner_margin_m: must be >= 0");
+  if (!(corner_zone_m >= 0)) throw InputError("speed.corner_zone_m: must be >= 0");
   if (!(door_slow_m > 0)) throw InputError("speed.door_slow_m: must be > 0");
   if (!(door_min_mps > 0 && door_min_mps <= max_mps))
     throw InputError("speed.door_min_mps: must be in (0, max_mps]");
@@ -30,6 +32,9 @@ void SafetyConfig::Validate() const {
   if (!(sweep_rad > 0 && sweep_rad < 1.0)) throw InputError("safety.sweep_rad: must be in (0, 1)");
   if (!(escape_after_s >= 0)) throw InputError("safety.escape_after_s: must be >= 0");
   if (!(escape_turn_radps > 0)) throw InputError("safety.escape_turn_radps: must be > 0");
+  if (!(arc_reaction_s >= 0)) throw InputError("safety.arc_reaction_s: must be >= 0");
+  if (!(door_memory_s >= 0)) throw InputError("safety.door_memory_s: must be >= 0");
+  if (!(door_memory_range_m > 0)) throw InputError("safety.door_memory_range_m: must be > 0");
   if (!(door_guard_half_width_m >= 0))
     throw InputError("safety.door_guard_half_width_m: must be >= 0");
 }
@@ -70,9 +75,14 @@ void ForEchoPoints(const RangeFix& ranges, const FusionConfig& c, F&& f) {
 
 double PathClearance(const RangeFix& ranges, const FusionConfig& c) {
   double best = std::numeric_limits<double>::infinity();
+  const SpeedRule& sp = c.speed;
+  const double corner_m = std::max(sp.lateral_margin_m, sp.corner_margin_m);
   ForEchoPoints(ranges, c, [&](Vec2 p) {
-    if (p.x <= 0.0 || std::abs(p.y) > c.half_width_m + c.speed.lateral_margin_m) return;
-    best = std::min(best, std::max(0.0, p.x - c.half_length_m));
+    if (p.x <= 0.0) return;
+    const double ahead_m = p.x - c.half_length_m;
+    const bool corner = ahead_m >= -0.05 && ahead_m <= sp.corner_zone_m;
+    if (std::abs(p.y) > c.half_width_m + (corner ? corner_m : sp.lateral_margin_m)) return;
+    best = std::min(best, std::max(0.0, ahead_m));
   });
   return best;
 }
@@ -87,6 +97,7 @@ void FusionProcessor::Reset() {
   history_.Clear();
   memory_.clear();
   memory_stamp_.reset();
+  door_.reset();
   held_since_.reset();
   escape_sign_ = 0.0;
   acting_ = false;
@@ -146,6 +157,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
     } else {
       const double brake = v * v / (2 * config_.safety.decel_mps2);
       if (config_.safety.memory_s > 0) Remember(*r);
+      const std::vector<Vec2> jambs = DoorJambs(l, *r);
       if (v > 0 && std::min(s.path_m, RememberedPath(*r)) < config_.safety.stop_path_m + brake) {
         act = true;
         s.command.forward_mps = 0.0;
@@ -162,7 +174,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         act = true;
         s.command.turn_radps = 0.0;
       }
-      for (const Vec2& j : Jambs(l)) {
+      for (const Vec2& j : jambs) {
         const bool in_path =
             j.x > 0 && std::abs(j.y) <= config_.half_width_m + config_.safety.turn_margin_m;
         if (in_path && v > 0 && j.x - config_.half_length_m < config_.safety.stop_path_m + brake) {
@@ -180,6 +192,24 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
           s.command.turn_radps = 0.0;
         }
       }
+      // The arc check, once the turn is settled (a refused turn leaves the straight path).
+      if (s.command.forward_mps > 0 && s.command.turn_radps != 0.0 &&
+          config_.safety.arc_reaction_s > 0) {
+        const double v0 = s.command.forward_mps, w0 = s.command.turn_radps;
+        const double react = config_.safety.arc_reaction_s, decel = config_.safety.decel_mps2;
+        const double forward_m = v0 * react + v0 * v0 / (2 * decel);
+        const double turn_rad = w0 * (react + v0 / decel);
+        bool hit = false;
+        auto check = [&](Vec2 q) { hit = hit || MotionHits(q, forward_m, turn_rad); };
+        for (const Vec2& j : jambs) check(j);
+        ForEchoPoints(*r, config_, check);
+        if (r->odometry_pose)
+          for (const Remembered& m : memory_) check(r->odometry_pose->InverseTransform(m.at_odo));
+        if (hit) {
+          act = true;
+          s.command.forward_mps = 0.0;
+        }
+      }
       // Escape: held with neither forward motion nor a turn for escape_after_s, turn in place
       // away from the nearest echo point, to a side whose sweep is clear.
       // (The speed rule's own stop counts: an echo within stop_m ahead and the turn refused.)
@@ -193,12 +223,12 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       } else if (now - *held_since_ >= FromSeconds(config_.safety.escape_after_s)) {
         auto clear = [&](double sign) {
           if (sign > 0 ? left_blocked : right_blocked) return false;
-          for (const Vec2& j : Jambs(l))
+          for (const Vec2& j : jambs)
             if (SweepHits(j, sign)) return false;
           return !SweepBlocked(*r, sign);
         };
         if (escape_sign_ == 0.0 || !clear(escape_sign_)) {
-          const double away = NearestEchoY(*r) > 0 ? -1.0 : 1.0;
+          const double away = NearestEchoY(*r, jambs) > 0 ? -1.0 : 1.0;
           escape_sign_ = clear(away) ? away : clear(-away) ? -away : 0.0;
         }
         s.command.turn_radps = escape_sign_ * config_.safety.escape_turn_radps;
@@ -257,7 +287,29 @@ std::vector<Vec2> FusionProcessor::Jambs(const LandmarkFix* l) const {
   return {mid - along * half, mid + along * half};
 }
 
-double FusionProcessor::NearestEchoY(const RangeFix& r) const {
+std::vector<Vec2> FusionProcessor::DoorJambs(const LandmarkFix* l, const RangeFix& r) {
+  std::vector<Vec2> j = Jambs(l);
+  const double keep_s = config_.safety.door_memory_s;
+  if (keep_s <= 0 || !r.odometry_pose) return j;
+  const Pose2& pose = *r.odometry_pose;
+  if (!j.empty()) {
+    door_ = Door{pose.Transform(j[0]), pose.Transform(j[1]), r.stamp};
+    return j;
+  }
+  if (!door_) return j;
+  const Vec2 a = pose.InverseTransform(door_->left_odo),
+             b = pose.InverseTransform(door_->right_odo);
+  const double rear = -config_.half_length_m - config_.safety.turn_margin_m;
+  const double far = config_.safety.door_memory_range_m;
+  if (r.stamp - door_->stamp > FromSeconds(keep_s) || (a.x < rear && b.x < rear) ||
+      std::min(a.Norm(), b.Norm()) > far) {
+    door_.reset();
+    return j;
+  }
+  return {a, b};
+}
+
+double FusionProcessor::NearestEchoY(const RangeFix& r, const std::vector<Vec2>& extra) const {
   double best = std::numeric_limits<double>::infinity(), y = 0.0;
   auto take = [&](Vec2 p) {
     if (p.Norm() < best) {
@@ -266,6 +318,7 @@ double FusionProcessor::NearestEchoY(const RangeFix& r) const {
     }
   };
   ForEchoPoints(r, config_, take);
+  for (const Vec2& p : extra) take(p);
   if (r.odometry_pose)
     for (const Remembered& m : memory_) take(r.odometry_pose->InverseTransform(m.at_odo));
   return y;
@@ -283,12 +336,35 @@ double FusionProcessor::RememberedPath(const RangeFix& r) const {
   return best;
 }
 
+bool FusionProcessor::MotionHits(Vec2 q, double forward_m, double turn_rad) const {
+  // How far q is outside the body (negative inside), as the larger of the two axis gaps.
+  auto excess = [&](Vec2 p) {
+    return std::max(std::abs(p.x) - config_.half_length_m, std::abs(p.y) - config_.half_width_m);
+  };
+  const double margin = config_.safety.turn_margin_m;
+  // Beyond the body's corners (with the margin on both axes) plus the way driven, nothing can
+  // be reached.
+  const double reach = std::hypot(config_.half_length_m + margin, config_.half_width_m + margin) +
+                       std::abs(forward_m);
+  if (q.x * q.x + q.y * q.y > reach * reach) return false;
+  const double start = excess(q);
+  constexpr int kSteps = 6;
+  for (int k = 1; k <= kSteps; ++k) {
+    const double f = static_cast<double>(k) / kSteps;
+    const double phi = turn_rad * f, s = forward_m * f;
+    // The robot's position after arc length s with heading change phi (a straight line
+    // when phi is 0); a point fixed in the world moves by the inverse motion in its frame.
+    const Vec2 at = std::abs(phi) < 1e-9
+                        ? Vec2{s, 0.0}
+                        : Vec2{s * std::sin(phi) / phi, s * (1 - std::cos(phi)) / phi};
+    const double e = excess(Rotate(q - at, -phi));
+    if (e <= margin && e < start - 0.01) return true;
+  }
+  return false;
+}
+
 bool FusionProcessor::SweepHits(Vec2 q, double sign) const {
-  const double hl = config_.half_length_m + config_.safety.turn_margin_m;
-  const double hw = config_.half_width_m + config_.safety.turn_margin_m;
-  auto inside = [&](Vec2 p) { return std::abs(p.x) <= hl && std::abs(p.y) <= hw; };
-  // Turning by +d moves a point fixed in the world by -d in the robot's frame.
-  return !inside(q) && inside(Rotate(q, -sign * config_.safety.sweep_rad));
+  return MotionHits(q, 0.0, sign * config_.safety.sweep_rad);
 }
 
 bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {

@@ -9,7 +9,7 @@
 //
 // Speed rule: path_m = distance from the robot's front to the nearest sonar echo point (on the
 // transducer's axis, as ARIA places sonar readings) that lies in the robot's path (within its
-// half-width plus lateral_margin_m); then
+// half-width plus lateral_margin_m, or corner_margin_m near the front corners); then
 //   v = max_mps * clamp((path_m - stop_m) / (slow_m - stop_m), 0, 1), at least min_mps,
 //   times (1 - turn_slowdown * |w| / max_turn_radps), and at most
 //   door_min_mps + (max_mps - door_min_mps) * depth / door_slow_m while a landmark (a door)
@@ -20,7 +20,8 @@
 // and a turn either way is refused when the body rotated by sweep_rad would cover an echo
 // point, current or remembered from the last memory_s seconds (a skid-steer robot's rear
 // swings out: turning left near something passed on the right hits it); the door guard's
-// jambs, placed from the landmark, count as echo points; held still for escape_after_s, the
+// jambs, placed from the landmark (and remembered once it is lost), count as echo points;
+// held still for escape_after_s, the
 // robot turns in place away from the nearest echo point; and everything stops while no fresh
 // ranges exist (a dead sonar link is never driven through).
 //
@@ -63,6 +64,13 @@ struct SpeedRule {
   double turn_slowdown = 0.6;
   double max_turn_radps = 0.75;
   double lateral_margin_m = 0.06;
+  /// Echo points near the front corners (from half_length_m - 0.05 to corner_zone_m ahead of
+  /// the front) count as in the path up to corner_margin_m beside the body: a wall met at an
+  /// angle is heard only by the side beams, beside the path, until a corner is at it. At most
+  /// lateral_margin_m: off. The default 0.10 m was chosen on nav-obstacle:1..200
+  /// (docs/experiments.md, session 8).
+  double corner_margin_m = 0.10;
+  double corner_zone_m = 0.5;
   double door_slow_m = 2.0;
   double door_min_mps = 0.15;
   void Validate() const;
@@ -84,15 +92,28 @@ struct SafetyConfig {
   double sweep_rad = 0.15;  ///< the turn checked ahead: the body rotated by this much
   /// Door guard (`nav eval --door-guard W`): > 0 takes the landmark's door to be W either side
   /// of its centre, on the line through the two circles, and treats its jambs as echo points
-  /// (the sonar hears no jamb edge); 0 switches it off. The default 0.30 m was chosen on the
-  /// validation worlds nav-obstacle:5001..5100 (docs/experiments.md).
-  double door_guard_half_width_m = 0.30;
+  /// (the sonar hears no jamb edge); 0 switches it off. The default 0.35 m is the narrowest
+  /// door of the navigation worlds (0.70 m): with the jambs remembered (door_memory_s) a
+  /// narrower guard holds the robot at most doors (docs/experiments.md, session 8).
+  double door_guard_half_width_m = 0.35;
   double camera_forward_m = 0.10;  ///< where the landmark fixes are measured from
+  /// The door guard keeps the last jambs it placed in the odometry frame (from fixes that
+  /// carry an odometry pose) for this long after the landmark is lost -- it leaves the
+  /// camera's view as the robot enters the door, or A's prediction ends while the robot is
+  /// held -- until both are behind the robot's rear or farther than door_memory_range_m.
+  /// 0: the guard works only while the landmark is seen.
+  double door_memory_s = 60.0;
+  double door_memory_range_m = 3.0;
   /// Escape: after this long held still (forward refused, and no turn the policy asks for
   /// allowed), turn in place at escape_turn_radps away from the nearest echo point, to a side
   /// whose sweep is clear. 0 switches it off.
   double escape_after_s = 1.0;
   double escape_turn_radps = 0.4;
+  /// Arc check: forward motion while turning is refused when the body, driven along the
+  /// command's arc for arc_reaction_s and then braked at decel_mps2 (still turning), would
+  /// come within turn_margin_m of an echo point, a jamb or a remembered point (or nearer to
+  /// one already that close). The straight path is the speed rule's. 0 switches it off.
+  double arc_reaction_s = 0.2;
   void Validate() const;
 };
 
@@ -151,22 +172,34 @@ class FusionProcessor {
   };
   // Adds the fix's near echo points to the memory and drops the old and far ones.
   void Remember(const RangeFix& r);
-  // True when turning toward `sign` (+1 left, -1 right) would swing the body onto point q
-  // (robot frame), or onto any current or remembered echo point.
+  // True when driving forward_m along an arc while turning by turn_rad (both may be 0)
+  // brings point q (robot frame) within turn_margin_m of the body, or more than 1 cm nearer
+  // when it is that close already (sampled along the way).
+  bool MotionHits(Vec2 q, double forward_m, double turn_rad) const;
+  // True when turning toward `sign` (+1 left, -1 right) by sweep_rad would swing the body onto
+  // point q (robot frame), or onto any current or remembered echo point.
   bool SweepHits(Vec2 q, double sign) const;
   bool SweepBlocked(const RangeFix& r, double sign) const;
   // The free path ahead to the nearest remembered echo point (+inf if none).
   double RememberedPath(const RangeFix& r) const;
-  // The lateral offset of the nearest current or remembered echo point (0 if none).
-  double NearestEchoY(const RangeFix& r) const;
+  // The lateral offset of the nearest current or remembered echo point, or of `extra` (the
+  // jambs) (0 if none).
+  double NearestEchoY(const RangeFix& r, const std::vector<Vec2>& extra) const;
   // The door guard's two jamb points in the robot frame (empty when off or no landmark).
   std::vector<Vec2> Jambs(const LandmarkFix* l) const;
+  // Jambs(l), or, when the landmark is lost, the remembered ones (which it updates).
+  std::vector<Vec2> DoorJambs(const LandmarkFix* l, const RangeFix& r);
 
   InputHistory history_;
   std::vector<Remembered> memory_;
   std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
-  std::optional<TimePoint> held_since_;    // held still by the safety layer since
-  double escape_sign_ = 0.0;               // the escape turn's side (+1 left), 0 none
+  struct Door {
+    Vec2 left_odo, right_odo;
+    TimePoint stamp;
+  };
+  std::optional<Door> door_;             // the last jambs placed, in the odometry frame
+  std::optional<TimePoint> held_since_;  // held still by the safety layer since
+  double escape_sign_ = 0.0;             // the escape turn's side (+1 left), 0 none
   bool acting_ = false;
   bool warmed_up_ = false;  // fresh ranges have arrived at least once
   int interventions_ = 0, safety_ticks_ = 0, ticks_ = 0;

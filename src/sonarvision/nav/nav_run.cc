@@ -317,6 +317,13 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
         k.policy_turn_radps = s.policy_turn_radps;
         k.command = s.command;
         k.safety_acted = s.safety_acted;
+        k.contacts = truth.collisions;
+        if (b_out) {
+          for (int i = 0; i < kRingTransducers; ++i) {
+            const auto u = static_cast<std::size_t>(i);
+            k.ranges_m[u] = b_out->valid[u] ? b_out->range_m[u] : -1.0;
+          }
+        }
         out.ticks.push_back(k);
       }
       if (cfg.record_samples && (s.ranges_fresh || !cfg.fusion.use_sonar))
@@ -401,16 +408,23 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
 std::string NavTicksCsv(const std::vector<NavTick>& ticks) {
   std::string out =
       "t_s,x_m,y_m,heading_rad,landmark,ul,vl,ur,vr,landmark_age_s,ranges_age_s,path_m,"
-      "policy_turn_radps,forward_mps,turn_radps,safety\n";
+      "policy_turn_radps,forward_mps,turn_radps,safety,contacts";
+  for (int i = 0; i < kRingTransducers; ++i) out += ",range" + std::to_string(i) + "_m";
+  out += "\n";
   char buf[512];
   for (const NavTick& k : ticks) {
     std::snprintf(buf, sizeof buf,
-                  "%.2f,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%d\n",
+                  "%.2f,%.4f,%.4f,%.4f,%s,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%d,%d",
                   k.t_s, k.pose.x_m, k.pose.y_m, k.pose.heading_rad, ToString(k.landmark),
                   k.left_uv.x, k.left_uv.y, k.right_uv.x, k.right_uv.y, k.landmark_age_s,
                   k.ranges_age_s, std::isinf(k.path_m) ? 99.0 : k.path_m, k.policy_turn_radps,
-                  k.command.forward_mps, k.command.turn_radps, k.safety_acted ? 1 : 0);
+                  k.command.forward_mps, k.command.turn_radps, k.safety_acted ? 1 : 0, k.contacts);
     out += buf;
+    for (double r : k.ranges_m) {
+      std::snprintf(buf, sizeof buf, ",%.3f", r);
+      out += buf;
+    }
+    out += "\n";
   }
   return out;
 }

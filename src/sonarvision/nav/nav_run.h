@@ -15,6 +15,7 @@
 //   out.metrics.door_passed;  // true when the robot went through the landmark's door
 // @endcode
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -110,6 +111,9 @@ struct NavTick {
   double policy_turn_radps = 0.0;
   DriveCommand command;
   bool safety_acted = false;
+  int contacts = 0;  ///< collisions counted so far in the run
+  /// The ranges C used (B's fix, 0 = +90 deg .. 7 = -90 deg); -1: no echo or no fix.
+  std::array<double, kRingTransducers> ranges_m{-1, -1, -1, -1, -1, -1, -1, -1};
 };
 
 struct NavSample {

@@ -72,6 +72,24 @@ TEST(FusionProcessor, SlowsForWhatIsInThePathAndStopsWithoutFreshRanges) {
   EXPECT_EQ(c.safety_interventions(), 2);
 }
 
+// A wall met at an angle: only the +50 deg beam hears it, 7 mm beside the path strip, while
+// the front-left corner is 6 cm from it. With the corner margin the echo is in the path.
+TEST(FusionProcessor, CornerMarginTakesEchoesBesideTheFrontCornersAsInThePath) {
+  FusionConfig cfg;
+  RangeFix r = Open(0.0);
+  r.range_m[1] = 0.262;  // +50 deg transducer at (0.193, 0.119): the point (0.361, 0.320)
+  EXPECT_TRUE(std::isinf(PathClearance(r, cfg)));
+  cfg.speed.corner_margin_m = 0.08;
+  EXPECT_NEAR(PathClearance(r, cfg), 0.193 + 0.262 * std::cos(0.8727) - 0.313, 1e-3);
+  cfg.speed.corner_zone_m = 0.02;  // the point is 0.048 m ahead of the front: outside
+  EXPECT_TRUE(std::isinf(PathClearance(r, cfg)));
+  // The +90 deg beam's points are beside the body's middle, not its corners.
+  cfg.speed.corner_zone_m = 0.5;
+  RangeFix side = Open(0.0);
+  side.range_m[0] = 0.19;  // (0.147, 0.326)
+  EXPECT_TRUE(std::isinf(PathClearance(side, cfg)));
+}
+
 TEST(FusionProcessor, SafetyRefusesMotionIntoNearThingsWhateverThePolicySays) {
   FusionConfig cfg;
   cfg.speed.stop_m = 0.0;  // a careless speed rule: only the safety layer is left
@@ -192,6 +210,67 @@ TEST(FusionProcessor, DoorGuardStopsBeforeAJambInThePath) {
   EXPECT_TRUE(off_centre.safety_acted);
   EXPECT_GT(step(0.30, 0.0).command.forward_mps, 0.0);  // centred: both jambs beside the body
   EXPECT_GT(step(0.0, 0.2).command.forward_mps, 0.0);   // guard off
+}
+
+// The landmark leaves the camera's view as the robot comes up to its door: the guard keeps
+// the jambs it placed, in the odometry frame, and still stops before one in the path; it
+// forgets them once they are behind the robot, and not at all with door_memory_s = 0.
+TEST(FusionProcessor, DoorGuardRemembersTheJambsAfterTheLandmarkIsLost) {
+  auto run = [](double door_memory_s, double travelled_m) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.door_memory_s = door_memory_s;
+    FusionProcessor c(cfg, &p);
+    const double x = 1.0;  // the door's wall 1 m ahead of the camera, its centre 0.2 m left
+    LandmarkFix l;
+    l.source = LandmarkSource::kDetected;
+    l.left_uv = {-(0.2 + 0.6) / x, -0.3 / x};
+    l.right_uv = {-(0.2 - 0.6) / x, -0.3 / x};
+    l.depth_m = x;
+    l.stamp = At(0.0);
+    RangeFix r = Open(0.0);
+    r.odometry_pose = Pose2{0.0, 0.0, 0.0};
+    const FusionStep seen = c.Step(r, l, At(0.05));
+    EXPECT_GT(seen.command.forward_mps, 0.0);  // the jamb 0.1 m right is still 0.8 m off
+    r = Open(2.0);
+    r.odometry_pose = Pose2{travelled_m, 0.0, 0.0};
+    return c.Step(r, std::nullopt, At(2.05));
+  };
+  const FusionStep near = run(60.0, 0.7);  // the jamb now 0.09 m ahead of the front
+  EXPECT_EQ(near.command.forward_mps, 0.0);
+  EXPECT_TRUE(near.safety_acted);
+  EXPECT_GT(run(0.0, 0.7).command.forward_mps, 0.0);   // no memory: nothing to stop for
+  EXPECT_GT(run(60.0, 1.6).command.forward_mps, 0.0);  // both jambs behind the rear
+  EXPECT_GT(run(1.0, 0.7).command.forward_mps, 0.0);   // forgotten after 1 s
+}
+
+// A jamb just ahead of the front-left corner, beside the path strip: driving on while turning
+// left brings the corner onto it (the arc check stops forward motion, the turn stays); turning
+// right, or with the check off, the robot drives on.
+TEST(FusionProcessor, ArcCheckStopsForwardMotionWhoseArcMeetsAJamb) {
+  auto step = [](double w, double arc_reaction_s) {
+    ConstantPolicy p(w);
+    FusionConfig cfg;
+    cfg.safety.door_guard_half_width_m = 0.35;
+    cfg.safety.arc_reaction_s = arc_reaction_s;
+    FusionProcessor c(cfg, &p);
+    const double x = 0.226;  // jambs at (0.326, 0.30) and (0.326, -0.40) in the robot frame
+    LandmarkFix l;
+    l.source = LandmarkSource::kDetected;
+    l.left_uv = {-0.55 / x, -0.3 / x};
+    l.right_uv = {0.65 / x, -0.3 / x};
+    l.depth_m = x;
+    l.stamp = At(0.0);
+    return c.Step(Open(0.0), l, At(0.05));
+  };
+  const FusionStep left = step(0.5, 0.2);
+  EXPECT_EQ(left.command.forward_mps, 0.0);
+  EXPECT_DOUBLE_EQ(left.command.turn_radps, 0.5);
+  EXPECT_TRUE(left.safety_acted);
+  const FusionStep right = step(-0.5, 0.2);
+  EXPECT_GT(right.command.forward_mps, 0.1);
+  EXPECT_FALSE(right.safety_acted);
+  EXPECT_GT(step(0.5, 0.0).command.forward_mps, 0.1);  // the check off
 }
 
 // A jamb heard from afar goes silent up close (the beam then passes through the door): the
