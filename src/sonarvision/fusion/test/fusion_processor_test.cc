@@ -76,6 +76,8 @@ TEST(FusionProcessor, SlowsForWhatIsInThePathAndStopsWithoutFreshRanges) {
 // the front-left corner is 6 cm from it. With the corner margin the echo is in the path.
 TEST(FusionProcessor, CornerMarginTakesEchoesBesideTheFrontCornersAsInThePath) {
   FusionConfig cfg;
+  EXPECT_DOUBLE_EQ(cfg.speed.corner_margin_m, 0.10);  // on by default
+  cfg.speed.corner_margin_m = 0.0;                    // off: the lateral margin only
   RangeFix r = Open(0.0);
   r.range_m[1] = 0.262;  // +50 deg transducer at (0.193, 0.119): the point (0.361, 0.320)
   EXPECT_TRUE(std::isinf(PathClearance(r, cfg)));
