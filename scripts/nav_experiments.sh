@@ -35,6 +35,8 @@ ev fusion-no-arc-check --controller fusion --runs "$RUNS" --seed 1 --arc-reactio
 ev fusion-echo-memory-6s-3m --controller fusion --runs "$RUNS" --seed 1 --echo-memory 6 --echo-memory-range 3
 ev fault-hide-both-echo-memory --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both --echo-memory 6 --echo-memory-range 3
 ev fault-hide-both-edge-echoes --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both --edge-echoes
+ev fault-hide-both-edge-echoes-memory --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both \
+  --edge-echoes --echo-memory 6 --echo-memory-range 3
 ev fault-dead-10deg --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-transducer 3
 ev fault-dropout-20 --controller fusion --runs "$FAULT_RUNS" --seed 1 --sonar-dropout 0.2
 ev fault-false-echo --controller fusion --runs "$FAULT_RUNS" --seed 1 --false-echo-rate 0.02
@@ -46,6 +48,9 @@ ev fault-hide-both --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both
 for c in fusion teacher sonar-only; do
   ev "edge-echoes-$c" --controller "$c" --runs "$FAULT_RUNS" --seed 1 --edge-echoes
 done
+# The same without placing the jambs' echoes in the jambs' direction (on the beams' axes).
+ev edge-echoes-fusion-no-jamb-echo --controller fusion --runs "$FAULT_RUNS" --seed 1 --edge-echoes \
+  --jamb-echo-cone 0
 # A network trained with edge echoes, evaluated with them (fault-free and landmark hidden).
 if [ ! -f "$OUT/nav-fusion-edges.json" ]; then
   "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \

@@ -58,6 +58,11 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
                 "Safety layer: refuse forward motion while turning when the body, driven on "
                 "the arc this long and then braked, would touch an echo or jamb (s; 0: off)")
       ->capture_default_str();
+  c->add_option("--jamb-echo-cone", s->jamb_echo_half_angle_rad,
+                "Safety layer: a reading with a door-guard jamb this near its transducer's axis, "
+                "at its range, is placed in the jamb's direction and checked as one (rad, "
+                "half-angle; 0: off)")
+      ->capture_default_str();
   c->add_option("--escape-after", s->escape_after_s,
                 "Safety layer: after this long held still, turn in place away from the "
                 "nearest echo (s; 0: off)")

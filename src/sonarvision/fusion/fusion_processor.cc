@@ -33,6 +33,9 @@ void SafetyConfig::Validate() const {
   if (!(escape_after_s >= 0)) throw InputError("safety.escape_after_s: must be >= 0");
   if (!(escape_turn_radps > 0)) throw InputError("safety.escape_turn_radps: must be > 0");
   if (!(arc_reaction_s >= 0)) throw InputError("safety.arc_reaction_s: must be >= 0");
+  if (!(jamb_echo_half_angle_rad >= 0 && jamb_echo_half_angle_rad < 1.6))
+    throw InputError("safety.jamb_echo_half_angle_rad: must be in [0, 1.6)");
+  if (!(jamb_echo_tolerance_m >= 0)) throw InputError("safety.jamb_echo_tolerance_m: must be >= 0");
   if (!(door_memory_s >= 0)) throw InputError("safety.door_memory_s: must be >= 0");
   if (!(door_memory_range_m > 0)) throw InputError("safety.door_memory_range_m: must be > 0");
   if (!(door_guard_half_width_m >= 0))
@@ -73,17 +76,27 @@ void ForEchoPoints(const RangeFix& ranges, const FusionConfig& c, F&& f) {
 
 }  // namespace
 
+namespace {
+
+// How far ahead of the robot's front point p (robot frame) lies when it is in the path --
+// within the half-width plus the lateral margin, or the corner margin near the front
+// corners -- and +inf when it is not.
+double AheadInPath(Vec2 p, const FusionConfig& c) {
+  const SpeedRule& sp = c.speed;
+  if (p.x <= 0.0) return std::numeric_limits<double>::infinity();
+  const double ahead_m = p.x - c.half_length_m;
+  const bool corner = ahead_m >= -0.05 && ahead_m <= sp.corner_zone_m;
+  const double margin_m =
+      corner ? std::max(sp.lateral_margin_m, sp.corner_margin_m) : sp.lateral_margin_m;
+  if (std::abs(p.y) > c.half_width_m + margin_m) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, ahead_m);
+}
+
+}  // namespace
+
 double PathClearance(const RangeFix& ranges, const FusionConfig& c) {
   double best = std::numeric_limits<double>::infinity();
-  const SpeedRule& sp = c.speed;
-  const double corner_m = std::max(sp.lateral_margin_m, sp.corner_margin_m);
-  ForEchoPoints(ranges, c, [&](Vec2 p) {
-    if (p.x <= 0.0) return;
-    const double ahead_m = p.x - c.half_length_m;
-    const bool corner = ahead_m >= -0.05 && ahead_m <= sp.corner_zone_m;
-    if (std::abs(p.y) > c.half_width_m + (corner ? corner_m : sp.lateral_margin_m)) return;
-    best = std::min(best, std::max(0.0, ahead_m));
-  });
+  ForEchoPoints(ranges, c, [&](Vec2 p) { best = std::min(best, AheadInPath(p, c)); });
   return best;
 }
 
@@ -96,6 +109,7 @@ FusionProcessor::FusionProcessor(FusionConfig config, SteeringPolicy* policy)
 void FusionProcessor::Reset() {
   history_.Clear();
   memory_.clear();
+  echoes_.clear();
   memory_stamp_.reset();
   door_.reset();
   held_since_.reset();
@@ -130,8 +144,16 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
   if (std::isfinite(turn_perturbation_radps)) w += turn_perturbation_radps;
   w = std::clamp(w, -sp.max_turn_radps, sp.max_turn_radps);
   double v = sp.max_mps;
+  // The door guard's jambs (with the safety layer), and the echo points C works with: each
+  // reading on its transducer's axis, or at the jamb that explains it.
+  const bool guarded = config_.safety.enabled && config_.use_sonar && r != nullptr;
+  std::vector<Vec2> jambs = guarded ? DoorJambs(l, *r) : std::vector<Vec2>{};
+  echoes_.clear();
+  if (r != nullptr) PlaceEchoes(*r, &jambs);
   if (config_.use_sonar) {
-    s.path_m = r ? PathClearance(*r, config_) : 0.0;
+    s.path_m = std::numeric_limits<double>::infinity();
+    for (const Vec2& p : echoes_) s.path_m = std::min(s.path_m, AheadInPath(p, config_));
+    if (r == nullptr) s.path_m = 0.0;
     if (!std::isinf(s.path_m)) {
       v = sp.max_mps * std::clamp((s.path_m - sp.stop_m) / (sp.slow_m - sp.stop_m), 0.0, 1.0);
       if (s.path_m > sp.stop_m) v = std::max(v, sp.min_mps);
@@ -157,7 +179,6 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
     } else {
       const double brake = v * v / (2 * config_.safety.decel_mps2);
       if (config_.safety.memory_s > 0) Remember(*r);
-      const std::vector<Vec2> jambs = DoorJambs(l, *r);
       if (v > 0 && std::min(s.path_m, RememberedPath(*r)) < config_.safety.stop_path_m + brake) {
         act = true;
         s.command.forward_mps = 0.0;
@@ -166,10 +187,10 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       const double reach =
           std::hypot(config_.half_length_m, config_.half_width_m) + config_.safety.turn_margin_m;
       bool left_blocked = false, right_blocked = false;
-      ForEchoPoints(*r, config_, [&](Vec2 p) {
-        if (p.x <= 0.0 || p.Norm() > reach) return;
+      for (const Vec2& p : echoes_) {
+        if (p.x <= 0.0 || p.Norm() > reach) continue;
         (p.y > 0 ? left_blocked : right_blocked) = true;
-      });
+      }
       if ((w > 0 && left_blocked) || (w < 0 && right_blocked)) {
         act = true;
         s.command.turn_radps = 0.0;
@@ -202,7 +223,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         bool hit = false;
         auto check = [&](Vec2 q) { hit = hit || MotionHits(q, forward_m, turn_rad); };
         for (const Vec2& j : jambs) check(j);
-        ForEchoPoints(*r, config_, check);
+        for (const Vec2& p : echoes_) check(p);
         if (r->odometry_pose)
           for (const Remembered& m : memory_) check(r->odometry_pose->InverseTransform(m.at_odo));
         if (hit) {
@@ -254,10 +275,10 @@ void FusionProcessor::Remember(const RangeFix& r) {
   const SafetyConfig& sc = config_.safety;
   if (!memory_stamp_ || r.stamp > *memory_stamp_) {
     memory_stamp_ = r.stamp;
-    ForEchoPoints(r, config_, [&](Vec2 p) {
+    for (const Vec2& p : echoes_) {
       if (p.Norm() <= sc.memory_range_m + config_.half_length_m)
         memory_.push_back({pose.Transform(p), r.stamp});
-    });
+    }
   }
   const Duration keep = FromSeconds(sc.memory_s);
   const double far = sc.memory_range_m + config_.half_length_m;
@@ -289,6 +310,11 @@ std::vector<Vec2> FusionProcessor::Jambs(const LandmarkFix* l) const {
 
 std::vector<Vec2> FusionProcessor::DoorJambs(const LandmarkFix* l, const RangeFix& r) {
   std::vector<Vec2> j = Jambs(l);
+  // The fix describes the frame's moment; A's latency (and a late frame) has moved the robot
+  // since. With both poses known the jambs are moved to the ranges' pose by odometry.
+  if (!j.empty() && l->odometry_pose && r.odometry_pose) {
+    for (Vec2& p : j) p = r.odometry_pose->InverseTransform(l->odometry_pose->Transform(p));
+  }
   const double keep_s = config_.safety.door_memory_s;
   if (keep_s <= 0 || !r.odometry_pose) return j;
   const Pose2& pose = *r.odometry_pose;
@@ -309,6 +335,39 @@ std::vector<Vec2> FusionProcessor::DoorJambs(const LandmarkFix* l, const RangeFi
   return {a, b};
 }
 
+void FusionProcessor::PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs) {
+  const std::vector<TransducerPose>& ring = Ring(config_);
+  const double cone = config_.safety.jamb_echo_half_angle_rad;
+  const double tol = config_.safety.jamb_echo_tolerance_m;
+  for (int i = 0; i < kRingTransducers; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (!r.valid[u] || !std::isfinite(r.range_m[u])) continue;
+    const TransducerPose& t = ring[u];
+    Vec2 p = t.position_m + UnitFromAngle(t.heading_rad) * r.range_m[u];
+    // A jamb inside this transducer's cone at the echo's range explains it (a wall end echoes
+    // whatever the incidence): the echo is placed at its range in the jamb's direction and
+    // checked as a jamb. On the axis, a jamb beside the door's opening would read as something
+    // in it; the range is the sonar's, which the landmark's estimate of the jamb may miss.
+    const std::size_t guard_jambs = jambs->size();
+    std::optional<Vec2> at_jamb;
+    double best = tol;
+    for (std::size_t k = 0; k < guard_jambs && cone > 0; ++k) {
+      const Vec2 d = (*jambs)[k] - t.position_m;
+      const double bearing = std::atan2(d.y, d.x);
+      const double err = std::abs(d.Norm() - r.range_m[u]);
+      if (std::abs(WrapAngle(bearing - t.heading_rad)) <= cone && err <= best) {
+        best = err;
+        at_jamb = t.position_m + UnitFromAngle(bearing) * r.range_m[u];
+      }
+    }
+    if (at_jamb) {
+      jambs->push_back(*at_jamb);
+    } else {
+      echoes_.push_back(p);
+    }
+  }
+}
+
 double FusionProcessor::NearestEchoY(const RangeFix& r, const std::vector<Vec2>& extra) const {
   double best = std::numeric_limits<double>::infinity(), y = 0.0;
   auto take = [&](Vec2 p) {
@@ -317,7 +376,7 @@ double FusionProcessor::NearestEchoY(const RangeFix& r, const std::vector<Vec2>&
       y = p.y;
     }
   };
-  ForEchoPoints(r, config_, take);
+  for (const Vec2& p : echoes_) take(p);
   for (const Vec2& p : extra) take(p);
   if (r.odometry_pose)
     for (const Remembered& m : memory_) take(r.odometry_pose->InverseTransform(m.at_odo));
@@ -327,12 +386,8 @@ double FusionProcessor::NearestEchoY(const RangeFix& r, const std::vector<Vec2>&
 double FusionProcessor::RememberedPath(const RangeFix& r) const {
   double best = std::numeric_limits<double>::infinity();
   if (!r.odometry_pose) return best;
-  for (const Remembered& m : memory_) {
-    const Vec2 p = r.odometry_pose->InverseTransform(m.at_odo);
-    if (p.x <= 0.0 || std::abs(p.y) > config_.half_width_m + config_.speed.lateral_margin_m)
-      continue;
-    best = std::min(best, std::max(0.0, p.x - config_.half_length_m));
-  }
+  for (const Remembered& m : memory_)
+    best = std::min(best, AheadInPath(r.odometry_pose->InverseTransform(m.at_odo), config_));
   return best;
 }
 
@@ -370,7 +425,7 @@ bool FusionProcessor::SweepHits(Vec2 q, double sign) const {
 bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {
   auto hits = [&](Vec2 q) { return SweepHits(q, sign); };
   bool blocked = false;
-  ForEchoPoints(r, config_, [&](Vec2 p) { blocked = blocked || hits(p); });
+  for (const Vec2& p : echoes_) blocked = blocked || hits(p);
   if (blocked || !r.odometry_pose) return blocked;
   for (const Remembered& m : memory_) {
     if (hits(r.odometry_pose->InverseTransform(m.at_odo))) return true;

@@ -114,6 +114,13 @@ struct SafetyConfig {
   /// come within turn_margin_m of an echo point, a jamb or a remembered point (or nearer to
   /// one already that close). The straight path is the speed rule's. 0 switches it off.
   double arc_reaction_s = 0.2;
+  /// Jamb echoes: a reading whose transducer has a door-guard jamb inside this half-angle of
+  /// its axis, at the reading's range within jamb_echo_tolerance_m, is taken to be that jamb's
+  /// echo: it is placed at its range in the jamb's direction and checked as a jamb (a sonar
+  /// that hears wall ends otherwise reads a door's jambs, on the beam's axis, as something in
+  /// its opening). 0 switches it off.
+  double jamb_echo_half_angle_rad = 0.30;
+  double jamb_echo_tolerance_m = 0.15;
   void Validate() const;
 };
 
@@ -180,8 +187,13 @@ class FusionProcessor {
   // point q (robot frame), or onto any current or remembered echo point.
   bool SweepHits(Vec2 q, double sign) const;
   bool SweepBlocked(const RangeFix& r, double sign) const;
-  // The free path ahead to the nearest remembered echo point (+inf if none).
+  // The free path ahead to the nearest remembered echo point in the path (+inf if none), by
+  // the speed rule's test (the corner margin included).
   double RememberedPath(const RangeFix& r) const;
+  // Fills echoes_ with this tick's echo points (robot frame), each on its transducer's axis,
+  // except the readings a door-guard jamb explains: those are placed at their range in the
+  // jamb's direction and added to `jambs`, to be checked as jambs.
+  void PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs);
   // The lateral offset of the nearest current or remembered echo point, or of `extra` (the
   // jambs) (0 if none).
   double NearestEchoY(const RangeFix& r, const std::vector<Vec2>& extra) const;
@@ -191,6 +203,7 @@ class FusionProcessor {
   std::vector<Vec2> DoorJambs(const LandmarkFix* l, const RangeFix& r);
 
   InputHistory history_;
+  std::vector<Vec2> echoes_;  // this tick's echo points (PlaceEchoes)
   std::vector<Remembered> memory_;
   std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
   struct Door {

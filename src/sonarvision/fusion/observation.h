@@ -62,6 +62,9 @@ struct LandmarkFix {
   double depth_m = -1.0;       ///< distance to the landmark along the optical axis, if known
   double range_m = -1.0;       ///< distance from the camera to the landmark's centre
   TimePoint stamp{};
+  /// The robot's odometry pose when the frame was taken, when A was given one: C moves what
+  /// it places from the fix (the door guard's jambs) to its own, later, pose.
+  std::optional<Pose2> odometry_pose;
   bool seen() const { return source != LandmarkSource::kNone; }
 };
 

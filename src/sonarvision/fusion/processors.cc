@@ -45,6 +45,7 @@ LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& 
   const Pose2 cam{cam_at.x, cam_at.y, odo.pose.heading_rad};
   LandmarkFix fix;
   fix.stamp = stamp;
+  fix.odometry_pose = odo.pose;
   fix.single_circle = d.found == LandmarkFound::kSingle;
   if (d.found == LandmarkFound::kPair) {
     ++detections_;

@@ -246,6 +246,67 @@ TEST(FusionProcessor, DoorGuardRemembersTheJambsAfterTheLandmarkIsLost) {
   EXPECT_GT(run(1.0, 0.7).command.forward_mps, 0.0);   // forgotten after 1 s
 }
 
+// A late landmark fix (the robot drove 0.7 m since its frame): the guard moves the jambs by
+// odometry from the frame's pose to the ranges' pose, and stops before the one now just ahead;
+// without the frame's pose it would place them where the frame saw them, 0.8 m ahead.
+TEST(FusionProcessor, DoorGuardMovesTheJambsOfALateFixByOdometry) {
+  auto step = [](bool with_pose) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.door_memory_s = 0.0;
+    FusionProcessor c(cfg, &p);
+    const double x = 1.0;  // in the frame: the door's wall 1 m ahead, its centre 0.2 m left
+    LandmarkFix l;
+    l.source = LandmarkSource::kDetected;
+    l.left_uv = {-(0.2 + 0.6) / x, -0.3 / x};
+    l.right_uv = {-(0.2 - 0.6) / x, -0.3 / x};
+    l.depth_m = x;
+    l.stamp = At(0.0);
+    if (with_pose) l.odometry_pose = Pose2{0.0, 0.0, 0.0};
+    RangeFix r = Open(0.3);
+    r.odometry_pose = Pose2{0.7, 0.0, 0.0};
+    return c.Step(r, l, At(0.35));
+  };
+  const FusionStep moved = step(true);
+  EXPECT_EQ(moved.command.forward_mps, 0.0);
+  EXPECT_TRUE(moved.safety_acted);
+  EXPECT_GT(step(false).command.forward_mps, 0.0);
+}
+
+// A sonar that hears wall ends: the +30 deg transducer's echo of the left jamb, beside the
+// path, would sit on the beam's axis inside it. Explained by the guard's jamb, it is placed in
+// the jamb's direction and checked as a jamb: the path stays open. A nearer echo in the same
+// direction (the real jamb nearer than the landmark put it) is still stopped for.
+TEST(FusionProcessor, JambEchoesArePlacedInTheJambsDirection) {
+  auto step = [](double cone_rad, double range_m) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.door_guard_half_width_m = 0.30;
+    cfg.safety.jamb_echo_half_angle_rad = cone_rad;
+    FusionProcessor c(cfg, &p);
+    const double x = 0.35;  // a centred door; its jambs at (0.45, +-0.30) in the robot frame
+    LandmarkFix l;
+    l.source = LandmarkSource::kDetected;
+    l.left_uv = {-0.6 / x, -0.3 / x};
+    l.right_uv = {0.6 / x, -0.3 / x};
+    l.depth_m = x;
+    l.stamp = At(0.0);
+    RangeFix r = Open(0.0);
+    r.range_m[2] = range_m;  // +30 deg, at (0.227, 0.079): the left jamb is 0.314 m away
+    return c.Step(r, l, At(0.05));
+  };
+  const FusionStep placed = step(0.30, 0.314);
+  EXPECT_TRUE(std::isinf(placed.path_m));
+  EXPECT_GT(placed.command.forward_mps, 0.1);
+  EXPECT_FALSE(placed.safety_acted);
+  const FusionStep on_axis = step(0.0, 0.314);  // off: on the axis, 0.186 m ahead, in the path
+  EXPECT_NEAR(on_axis.path_m, 0.227 + 0.314 * std::cos(0.5236) - 0.313, 1e-3);
+  EXPECT_LT(on_axis.command.forward_mps, placed.command.forward_mps);
+  const FusionStep nearer = step(0.30, 0.20);  // 0.06 m ahead in the jamb's direction
+  EXPECT_EQ(nearer.command.forward_mps, 0.0);
+  EXPECT_TRUE(nearer.safety_acted);
+}
+
 // A jamb just ahead of the front-left corner, beside the path strip: driving on while turning
 // left brings the corner onto it (the arc check stops forward motion, the turn stays); turning
 // right, or with the check off, the robot drives on.
