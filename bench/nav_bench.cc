@@ -53,12 +53,15 @@ std::vector<RangeFix> Rings(int n) {
 }
 
 // One C cycle: encode, history, policy, speed rule, safety (the defaults: door guard with its
-// memory, corner margin, arc check, escape; the fixes carry a pose moving 4 cm a tick);
-// `memory_s` > 0 adds the echo memory; `session7` switches off what session 8 added (the
-// door memory, the corner margin, the arc check). Counters: p50/p99 in microseconds.
+// memory and the jambs moved by odometry, jamb echoes, corner margin, arc check, escape; the
+// fixes carry a pose moving 4 cm a tick); `memory_s` > 0 adds the echo memory; `session8`
+// switches off what session 9 added (the landmark's pose, jamb echoes); `session7` also what
+// session 8 added (the door memory, the corner margin, the arc check). Counters: p50/p99 in
+// microseconds.
 void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0,
-                bool session7 = false) {
+                bool session7 = false, bool session8 = false) {
   FusionConfig config;
+  if (session7 || session8) config.safety.jamb_echo_half_angle_rad = 0.0;
   if (session7) {
     config.safety.door_guard_half_width_m = 0.30;
     config.safety.door_memory_s = 0.0;
@@ -83,6 +86,7 @@ void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s
     r.stamp = now;
     r.odometry_pose = Pose2{0.04 * static_cast<double>(i & 1023), 0.0, 0.0};
     l.stamp = now;
+    if (!session7 && !session8) l.odometry_pose = Pose2{0.04 * static_cast<double>(i & 1023), 0, 0};
     const auto t0 = std::chrono::steady_clock::now();
     const FusionStep s = c.Step(r, (i & 1) ? std::optional<LandmarkFix>(l) : std::nullopt, now);
     const auto t1 = std::chrono::steady_clock::now();
@@ -110,6 +114,14 @@ void BM_FusionCycle_MlpSession7Safety(benchmark::State& state) {
   CycleBench(state, p, 0.0, true);
 }
 BENCHMARK(BM_FusionCycle_MlpSession7Safety);
+
+// Baseline: the safety layer as session 8 left it (jambs placed where the frame saw them, no
+// jamb echoes).
+void BM_FusionCycle_MlpSession8Safety(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 0.0, false, true);
+}
+BENCHMARK(BM_FusionCycle_MlpSession8Safety);
 
 // The same with the safety layer's echo memory on (6 s, 3 m: up to ~480 remembered points).
 void BM_FusionCycle_MlpEchoMemory(benchmark::State& state) {
