@@ -145,7 +145,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
   w = std::clamp(w, -sp.max_turn_radps, sp.max_turn_radps);
   double v = sp.max_mps;
   // The door guard's jambs (with the safety layer), and the echo points C works with: each
-  // reading on its transducer's axis, or at the jamb that explains it.
+  // reading on its transducer's axis, or, when a jamb explains it, among the jambs.
   const bool guarded = config_.safety.enabled && config_.use_sonar && r != nullptr;
   std::vector<Vec2> jambs = guarded ? DoorJambs(l, *r) : std::vector<Vec2>{};
   echoes_.clear();

@@ -26,6 +26,18 @@ class ConstantPolicy final : public SteeringPolicy {
   bool saw_ranges = false, saw_landmark = false;
 };
 
+// A fix of a landmark seen at t = 0 whose door's wall is depth_m ahead of the camera, square
+// to the robot, its centre centre_left_m to the left (the circles 0.6 m either side, 0.3 m up).
+LandmarkFix DoorAhead(double depth_m, double centre_left_m) {
+  LandmarkFix l;
+  l.source = LandmarkSource::kDetected;
+  l.left_uv = {-(centre_left_m + 0.6) / depth_m, -0.3 / depth_m};
+  l.right_uv = {-(centre_left_m - 0.6) / depth_m, -0.3 / depth_m};
+  l.depth_m = depth_m;
+  l.stamp = At(0.0);
+  return l;
+}
+
 RangeFix Open(double t) {
   RangeFix r;
   r.range_m.fill(5.0);
@@ -199,12 +211,7 @@ TEST(FusionProcessor, DoorGuardStopsBeforeAJambInThePath) {
     cfg.safety.door_guard_half_width_m = guard_m;
     FusionProcessor c(cfg, &p);
     const double x = 0.30;  // the door's wall 0.30 m ahead of the camera
-    LandmarkFix l;
-    l.source = LandmarkSource::kDetected;
-    l.left_uv = {-(door_lateral_m + 0.6) / x, -0.3 / x};
-    l.right_uv = {-(door_lateral_m - 0.6) / x, -0.3 / x};
-    l.depth_m = x;
-    l.stamp = At(0.0);
+    const LandmarkFix l = DoorAhead(x, door_lateral_m);
     return c.Step(Open(0.0), l, At(0.05));
   };
   const FusionStep off_centre = step(0.30, 0.2);  // a jamb 0.1 m right of the centre line
@@ -224,12 +231,7 @@ TEST(FusionProcessor, DoorGuardRemembersTheJambsAfterTheLandmarkIsLost) {
     cfg.safety.door_memory_s = door_memory_s;
     FusionProcessor c(cfg, &p);
     const double x = 1.0;  // the door's wall 1 m ahead of the camera, its centre 0.2 m left
-    LandmarkFix l;
-    l.source = LandmarkSource::kDetected;
-    l.left_uv = {-(0.2 + 0.6) / x, -0.3 / x};
-    l.right_uv = {-(0.2 - 0.6) / x, -0.3 / x};
-    l.depth_m = x;
-    l.stamp = At(0.0);
+    LandmarkFix l = DoorAhead(x, 0.2);
     RangeFix r = Open(0.0);
     r.odometry_pose = Pose2{0.0, 0.0, 0.0};
     const FusionStep seen = c.Step(r, l, At(0.05));
@@ -256,12 +258,7 @@ TEST(FusionProcessor, DoorGuardMovesTheJambsOfALateFixByOdometry) {
     cfg.safety.door_memory_s = 0.0;
     FusionProcessor c(cfg, &p);
     const double x = 1.0;  // in the frame: the door's wall 1 m ahead, its centre 0.2 m left
-    LandmarkFix l;
-    l.source = LandmarkSource::kDetected;
-    l.left_uv = {-(0.2 + 0.6) / x, -0.3 / x};
-    l.right_uv = {-(0.2 - 0.6) / x, -0.3 / x};
-    l.depth_m = x;
-    l.stamp = At(0.0);
+    LandmarkFix l = DoorAhead(x, 0.2);
     if (with_pose) l.odometry_pose = Pose2{0.0, 0.0, 0.0};
     RangeFix r = Open(0.3);
     r.odometry_pose = Pose2{0.7, 0.0, 0.0};
@@ -285,12 +282,7 @@ TEST(FusionProcessor, JambEchoesArePlacedInTheJambsDirection) {
     cfg.safety.jamb_echo_half_angle_rad = cone_rad;
     FusionProcessor c(cfg, &p);
     const double x = 0.35;  // a centred door; its jambs at (0.45, +-0.30) in the robot frame
-    LandmarkFix l;
-    l.source = LandmarkSource::kDetected;
-    l.left_uv = {-0.6 / x, -0.3 / x};
-    l.right_uv = {0.6 / x, -0.3 / x};
-    l.depth_m = x;
-    l.stamp = At(0.0);
+    const LandmarkFix l = DoorAhead(x, 0.0);
     RangeFix r = Open(0.0);
     r.range_m[2] = range_m;  // +30 deg, at (0.227, 0.079): the left jamb is 0.314 m away
     return c.Step(r, l, At(0.05));
@@ -318,12 +310,7 @@ TEST(FusionProcessor, ArcCheckStopsForwardMotionWhoseArcMeetsAJamb) {
     cfg.safety.arc_reaction_s = arc_reaction_s;
     FusionProcessor c(cfg, &p);
     const double x = 0.226;  // jambs at (0.326, 0.30) and (0.326, -0.40) in the robot frame
-    LandmarkFix l;
-    l.source = LandmarkSource::kDetected;
-    l.left_uv = {-0.55 / x, -0.3 / x};
-    l.right_uv = {0.65 / x, -0.3 / x};
-    l.depth_m = x;
-    l.stamp = At(0.0);
+    const LandmarkFix l = DoorAhead(x, -0.05);
     return c.Step(Open(0.0), l, At(0.05));
   };
   const FusionStep left = step(0.5, 0.2);
