@@ -58,9 +58,12 @@ std::vector<RangeFix> Rings(int n) {
 // switches off what session 9 added (the landmark's pose, jamb echoes); `session7` also what
 // session 8 added (the door memory, the corner margin, the arc check). Counters: p50/p99 in
 // microseconds.
+// `session` 7, 8 or 9: the safety layer as that session left it; 0: today's.
 void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0,
-                bool session7 = false, bool session8 = false) {
+                int session = 0) {
+  const bool session7 = session == 7, session8 = session == 8;
   FusionConfig config;
+  if (session != 0) config.safety.sweep_echoes = false;
   if (session7 || session8) config.safety.jamb_echo_half_angle_rad = 0.0;
   if (session7) {
     config.safety.door_guard_half_width_m = 0.30;
@@ -111,7 +114,7 @@ BENCHMARK(BM_FusionCycle_Mlp);
 // Baseline: the safety layer as session 7 left it (no door memory, corner margin, arc check).
 void BM_FusionCycle_MlpSession7Safety(benchmark::State& state) {
   MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, true);
+  CycleBench(state, p, 0.0, 7);
 }
 BENCHMARK(BM_FusionCycle_MlpSession7Safety);
 
@@ -119,9 +122,16 @@ BENCHMARK(BM_FusionCycle_MlpSession7Safety);
 // jamb echoes).
 void BM_FusionCycle_MlpSession8Safety(benchmark::State& state) {
   MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, false, true);
+  CycleBench(state, p, 0.0, 8);
 }
 BENCHMARK(BM_FusionCycle_MlpSession8Safety);
+
+// Baseline: the safety layer as session 9 left it (the sweep checks only remembered points).
+void BM_FusionCycle_MlpSession9Safety(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 0.0, 9);
+}
+BENCHMARK(BM_FusionCycle_MlpSession9Safety);
 
 // The same with the safety layer's echo memory on (6 s, 3 m: up to ~480 remembered points).
 void BM_FusionCycle_MlpEchoMemory(benchmark::State& state) {

@@ -36,37 +36,47 @@ struct NavRunRequest {
 
 void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
   SafetyConfig* s = &fusion->safety;
-  c->add_option("--corner-margin", fusion->speed.corner_margin_m,
-                "Speed rule: an echo near the front corners counts as in the path up to this far "
-                "beside the body (m; at most the lateral margin 0.06: off)")
-      ->capture_default_str();
-  c->add_option("--door-guard", s->door_guard_half_width_m,
-                "Safety layer: take the landmark's door to be this wide either side of its "
-                "centre (m; 0: off) and stop before its jambs")
-      ->capture_default_str();
-  c->add_option("--door-memory", s->door_memory_s,
-                "Safety layer: keep the door guard's jambs this long after the landmark is "
-                "lost, until they are behind the robot (s; 0: off)")
-      ->capture_default_str();
+  // Every option but --echo-memory (off unless given) shows its default.
+  auto opt = [c](const std::string& name, auto& value, const std::string& help) {
+    c->add_option(name, value, help)->capture_default_str();
+  };
+  opt("--lateral-margin", fusion->speed.lateral_margin_m,
+      "Speed rule: an echo counts as in the path up to this far beside the body (m)");
+  opt("--beside-clear", fusion->speed.beside_body_clear,
+      "Speed rule: an echo beside the body, behind its front corners, is not in the "
+      "path (1), or counts at distance 0 within the margin (0)");
+  opt("--corner-margin", fusion->speed.corner_margin_m,
+      "Speed rule: an echo near the front corners counts as in the path up to this far "
+      "beside the body (m; at most the lateral margin 0.06: off)");
+  opt("--door-guard", s->door_guard_half_width_m,
+      "Safety layer: take the landmark's door to be this wide either side of its "
+      "centre (m; 0: off) and stop before its jambs");
+  opt("--door-memory", s->door_memory_s,
+      "Safety layer: keep the door guard's jambs this long after the landmark is "
+      "lost, until they are behind the robot (s; 0: off)");
   c->add_option("--echo-memory", s->memory_s,
                 "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
                 "that swing the body into them");
-  c->add_option("--echo-memory-range", s->memory_range_m,
-                "Safety layer: remember echoes nearer than this to the robot's front (m)")
-      ->capture_default_str();
-  c->add_option("--arc-reaction", s->arc_reaction_s,
-                "Safety layer: refuse forward motion while turning when the body, driven on "
-                "the arc this long and then braked, would touch an echo or jamb (s; 0: off)")
-      ->capture_default_str();
-  c->add_option("--jamb-echo-cone", s->jamb_echo_half_angle_rad,
-                "Safety layer: a reading with a door-guard jamb this near its transducer's axis, "
-                "at its range, is placed in the jamb's direction and checked as one (rad, "
-                "half-angle; 0: off)")
-      ->capture_default_str();
-  c->add_option("--escape-after", s->escape_after_s,
-                "Safety layer: after this long held still, turn in place away from the "
-                "nearest echo (s; 0: off)")
-      ->capture_default_str();
+  opt("--echo-memory-range", s->memory_range_m,
+      "Safety layer: remember echoes nearer than this to the robot's front (m)");
+  opt("--arc-reaction", s->arc_reaction_s,
+      "Safety layer: refuse forward motion while turning when the body, driven on "
+      "the arc this long and then braked, would touch an echo or jamb (s; 0: off)");
+  opt("--jamb-echo-cone", s->jamb_echo_half_angle_rad,
+      "Safety layer: a reading with a door-guard jamb this near its transducer's axis, "
+      "at its range, is placed in the jamb's direction and checked as one (rad, "
+      "half-angle; 0: off)");
+  opt("--sweep-echoes", s->sweep_echoes,
+      "Safety layer: refuse a turn whose sweep would swing the body onto one of this "
+      "tick's echoes (1), or check only remembered ones by the sweep (0)");
+  opt("--echo-arc", s->echo_arc_half_angle_rad,
+      "Safety layer: the forward stop, the sweep and the arc check also take each near "
+      "echo this far either side of its transducer's axis (rad; 0: the axis only)");
+  opt("--echo-arc-range", s->echo_arc_range_m,
+      "Safety layer: the echo arc applies to echoes nearer than this to the front (m)");
+  opt("--escape-after", s->escape_after_s,
+      "Safety layer: after this long held still, turn in place away from the "
+      "nearest echo (s; 0: off)");
 }
 
 void AddFaultOptions(CLI::App* c, NavFaults* f) {

@@ -36,6 +36,9 @@ void SafetyConfig::Validate() const {
   if (!(jamb_echo_half_angle_rad >= 0 && jamb_echo_half_angle_rad < 1.6))
     throw InputError("safety.jamb_echo_half_angle_rad: must be in [0, 1.6)");
   if (!(jamb_echo_tolerance_m >= 0)) throw InputError("safety.jamb_echo_tolerance_m: must be >= 0");
+  if (!(echo_arc_half_angle_rad >= 0 && echo_arc_half_angle_rad < 0.8))
+    throw InputError("safety.echo_arc_half_angle_rad: must be in [0, 0.8)");
+  if (!(echo_arc_range_m >= 0)) throw InputError("safety.echo_arc_range_m: must be >= 0");
   if (!(door_memory_s >= 0)) throw InputError("safety.door_memory_s: must be >= 0");
   if (!(door_memory_range_m > 0)) throw InputError("safety.door_memory_range_m: must be > 0");
   if (!(door_guard_half_width_m >= 0))
@@ -85,6 +88,9 @@ double AheadInPath(Vec2 p, const FusionConfig& c) {
   const SpeedRule& sp = c.speed;
   if (p.x <= 0.0) return std::numeric_limits<double>::infinity();
   const double ahead_m = p.x - c.half_length_m;
+  // Beside the body, behind its front corners: driving straight on passes it (what a turn
+  // would swing into, the sweep and the arc check see).
+  if (c.speed.beside_body_clear && ahead_m < -0.05) return std::numeric_limits<double>::infinity();
   const bool corner = ahead_m >= -0.05 && ahead_m <= sp.corner_zone_m;
   const double margin_m =
       corner ? std::max(sp.lateral_margin_m, sp.corner_margin_m) : sp.lateral_margin_m;
@@ -110,6 +116,7 @@ void FusionProcessor::Reset() {
   history_.Clear();
   memory_.clear();
   echoes_.clear();
+  arc_echoes_.clear();
   memory_stamp_.reset();
   door_.reset();
   held_since_.reset();
@@ -149,6 +156,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
   const bool guarded = config_.safety.enabled && config_.use_sonar && r != nullptr;
   std::vector<Vec2> jambs = guarded ? DoorJambs(l, *r) : std::vector<Vec2>{};
   echoes_.clear();
+  arc_echoes_.clear();
   if (r != nullptr) PlaceEchoes(*r, &jambs);
   if (config_.use_sonar) {
     s.path_m = std::numeric_limits<double>::infinity();
@@ -179,7 +187,10 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
     } else {
       const double brake = v * v / (2 * config_.safety.decel_mps2);
       if (config_.safety.memory_s > 0) Remember(*r);
-      if (v > 0 && std::min(s.path_m, RememberedPath(*r)) < config_.safety.stop_path_m + brake) {
+      double guarded_path_m = std::min(s.path_m, RememberedPath(*r));
+      for (const Vec2& p : arc_echoes_)
+        guarded_path_m = std::min(guarded_path_m, AheadInPath(p, config_));
+      if (v > 0 && guarded_path_m < config_.safety.stop_path_m + brake) {
         act = true;
         s.command.forward_mps = 0.0;
       }
@@ -187,10 +198,11 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       const double reach =
           std::hypot(config_.half_length_m, config_.half_width_m) + config_.safety.turn_margin_m;
       bool left_blocked = false, right_blocked = false;
-      for (const Vec2& p : echoes_) {
-        if (p.x <= 0.0 || p.Norm() > reach) continue;
+      auto side = [&](Vec2 p) {
+        if (p.x <= 0.0 || p.Norm() > reach) return;
         (p.y > 0 ? left_blocked : right_blocked) = true;
-      }
+      };
+      for (const Vec2& p : echoes_) side(p);
       if ((w > 0 && left_blocked) || (w < 0 && right_blocked)) {
         act = true;
         s.command.turn_radps = 0.0;
@@ -207,11 +219,9 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
           s.command.turn_radps = 0.0;
         }
       }
-      if (config_.safety.memory_s > 0) {
-        if (s.command.turn_radps != 0.0 && SweepBlocked(*r, w > 0 ? 1.0 : -1.0)) {
-          act = true;
-          s.command.turn_radps = 0.0;
-        }
+      if (s.command.turn_radps != 0.0 && SweepBlocked(*r, w > 0 ? 1.0 : -1.0)) {
+        act = true;
+        s.command.turn_radps = 0.0;
       }
       // The arc check, once the turn is settled (a refused turn leaves the straight path).
       if (s.command.forward_mps > 0 && s.command.turn_radps != 0.0 &&
@@ -224,6 +234,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         auto check = [&](Vec2 q) { hit = hit || MotionHits(q, forward_m, turn_rad); };
         for (const Vec2& j : jambs) check(j);
         for (const Vec2& p : echoes_) check(p);
+        for (const Vec2& p : arc_echoes_) check(p);
         if (r->odometry_pose)
           for (const Remembered& m : memory_) check(r->odometry_pose->InverseTransform(m.at_odo));
         if (hit) {
@@ -362,8 +373,14 @@ void FusionProcessor::PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs) {
     }
     if (at_jamb) {
       jambs->push_back(*at_jamb);
-    } else {
-      echoes_.push_back(p);
+      continue;
+    }
+    echoes_.push_back(p);
+    const double arc = config_.safety.echo_arc_half_angle_rad;
+    if (arc > 0 && r.range_m[u] < config_.safety.echo_arc_range_m + config_.half_length_m) {
+      for (double side : {-1.0, 1.0})
+        arc_echoes_.push_back(t.position_m +
+                              UnitFromAngle(t.heading_rad + side * arc) * r.range_m[u]);
     }
   }
 }
@@ -425,7 +442,10 @@ bool FusionProcessor::SweepHits(Vec2 q, double sign) const {
 bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {
   auto hits = [&](Vec2 q) { return SweepHits(q, sign); };
   bool blocked = false;
-  for (const Vec2& p : echoes_) blocked = blocked || hits(p);
+  if (config_.safety.sweep_echoes) {
+    for (const Vec2& p : echoes_) blocked = blocked || hits(p);
+    for (const Vec2& p : arc_echoes_) blocked = blocked || hits(p);
+  }
   if (blocked || !r.odometry_pose) return blocked;
   for (const Remembered& m : memory_) {
     if (hits(r.odometry_pose->InverseTransform(m.at_odo))) return true;

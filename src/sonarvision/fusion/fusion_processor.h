@@ -71,6 +71,10 @@ struct SpeedRule {
   /// (docs/experiments.md, session 8).
   double corner_margin_m = 0.10;
   double corner_zone_m = 0.5;
+  /// An echo point beside the body, more than 5 cm behind its front, is not in the path
+  /// (driving straight on passes it); false (the default): it counts at distance 0 when within
+  /// the margin. Measured in session 10 and not kept (docs/experiments.md).
+  bool beside_body_clear = false;
   double door_slow_m = 2.0;
   double door_min_mps = 0.15;
   void Validate() const;
@@ -121,6 +125,16 @@ struct SafetyConfig {
   /// its opening). 0 switches it off.
   double jamb_echo_half_angle_rad = 0.30;
   double jamb_echo_tolerance_m = 0.15;
+  /// Turns are checked against this tick's echo points by the sweep (the body rotated by
+  /// sweep_rad), not only by the side test; false: the sweep checks only remembered points.
+  bool sweep_echoes = true;
+  /// Echo arc: an echo nearer than echo_arc_range_m to the body may come from anywhere in its
+  /// transducer's cone (a wall end, a box corner): the safety layer's forward stop, sweep and
+  /// arc checks also take it at this angle either side of the axis (the speed rule and the
+  /// side test of the turns keep the axis). 0 (the default): the axis only; 0.26 (15 deg,
+  /// half the 30 deg cone) was measured in session 10 and not kept (docs/experiments.md).
+  double echo_arc_half_angle_rad = 0.0;
+  double echo_arc_range_m = 0.6;
   void Validate() const;
 };
 
@@ -203,7 +217,8 @@ class FusionProcessor {
   std::vector<Vec2> DoorJambs(const LandmarkFix* l, const RangeFix& r);
 
   InputHistory history_;
-  std::vector<Vec2> echoes_;  // this tick's echo points (PlaceEchoes)
+  std::vector<Vec2> echoes_;      // this tick's echo points (PlaceEchoes)
+  std::vector<Vec2> arc_echoes_;  // the near ones also taken off their axes (echo arc)
   std::vector<Remembered> memory_;
   std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
   struct Door {

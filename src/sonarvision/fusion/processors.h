@@ -43,6 +43,10 @@ struct VisionProcessorConfig {
   bool predict = true;
   double hold_s = 10.0;       ///< longest prediction after the last detection
   double min_depth_m = 0.05;  ///< a predicted landmark closer than this is dropped
+  /// The prediction's track places each circle at its own depth (from the ratio of their
+  /// image rows); false: both at their mean depth, as before session 10, which holds a wall
+  /// seen at an angle square to the camera (the door guard's jambs then drift by up to 13 cm).
+  bool per_circle_depth = true;
   void Validate() const;
 };
 

@@ -130,6 +130,76 @@ TEST(FusionProcessor, SafetyRefusesMotionIntoNearThingsWhateverThePolicySays) {
   EXPECT_GT(s.command.forward_mps, 0.0);
 }
 
+// An echo 3 cm in front of the bumper, left of the centre line: turning right swings the
+// front-left corner forward onto it, which the side test (it refuses turns toward a side with
+// something near) does not see. The sweep checks this tick's echoes too, not only remembered
+// ones.
+TEST(FusionProcessor, SweepRefusesATurnThatSwingsTheFrontOntoAnEcho) {
+  auto turn = [](bool sweep_echoes) {
+    ConstantPolicy right(-0.5);
+    FusionConfig cfg;
+    EXPECT_TRUE(cfg.safety.sweep_echoes);  // on by default
+    cfg.safety.sweep_echoes = sweep_echoes;
+    FusionProcessor c(cfg, &right);
+    RangeFix r = Open(0.0);
+    r.range_m[2] = 0.135;  // +30 deg transducer at (0.227, 0.079): the point (0.344, 0.147)
+    return c.Step(r, std::nullopt, At(0.05));
+  };
+  const FusionStep on = turn(true);
+  EXPECT_EQ(on.command.turn_radps, 0.0);
+  EXPECT_TRUE(on.safety_acted);
+  EXPECT_DOUBLE_EQ(turn(false).command.turn_radps, -0.5);
+}
+
+// A box corner heard 15 deg off the -50 deg beam's axis, 0.35 m away: on the axis the echo
+// (0.418, -0.387) is beside the path; at the cone's inner edge it is (0.480, -0.320), in the
+// path 0.17 m ahead, nearer than the stop distance at cruise speed. The echo arc stops the
+// robot; the speed rule keeps the axis.
+TEST(FusionProcessor, EchoArcTakesANearEchoAnywhereInItsCone) {
+  auto step = [](double arc_rad) {
+    ConstantPolicy straight(0.0);
+    FusionConfig cfg;
+    EXPECT_EQ(cfg.safety.echo_arc_half_angle_rad, 0.0);  // off by default
+    cfg.safety.echo_arc_half_angle_rad = arc_rad;
+    FusionProcessor c(cfg, &straight);
+    RangeFix r = Open(0.0);
+    r.range_m[6] = 0.35;  // -50 deg transducer at (0.193, -0.119)
+    return c.Step(r, std::nullopt, At(0.05));
+  };
+  const FusionStep on = step(0.26);
+  EXPECT_TRUE(std::isinf(on.path_m));  // the speed rule's path: the axis point is beside it
+  EXPECT_EQ(on.command.forward_mps, 0.0);
+  EXPECT_TRUE(on.safety_acted);
+  const FusionStep off = step(0.0);
+  EXPECT_DOUBLE_EQ(off.command.forward_mps, 0.4);
+  EXPECT_FALSE(off.safety_acted);
+  // Beyond echo_arc_range_m the axis alone counts.
+  ConstantPolicy straight(0.0);
+  FusionConfig near_only;
+  near_only.safety.echo_arc_half_angle_rad = 0.26;
+  near_only.safety.echo_arc_range_m = 0.0;
+  FusionProcessor c(near_only, &straight);
+  RangeFix r = Open(0.0);
+  r.range_m[6] = 0.35;
+  EXPECT_DOUBLE_EQ(c.Step(r, std::nullopt, At(0.05)).command.forward_mps, 0.4);
+}
+
+// A jamb beside the body in a doorway, heard by the +90 deg beam 1.4 cm from the side: by
+// default it counts as in the path at distance 0 (within the lateral margin); with
+// beside_body_clear it does not, since driving straight on passes it.
+TEST(FusionProcessor, BesideBodyClearLetsTheRobotDrivePastAPointBesideIt) {
+  RangeFix r = Open(0.0);
+  r.range_m[0] = 0.13;  // +90 deg transducer at (0.147, 0.136): the point (0.147, 0.266)
+  FusionConfig cfg;
+  EXPECT_FALSE(cfg.speed.beside_body_clear);  // off by default
+  EXPECT_DOUBLE_EQ(PathClearance(r, cfg), 0.0);
+  cfg.speed.beside_body_clear = true;
+  EXPECT_TRUE(std::isinf(PathClearance(r, cfg)));
+  RangeFix ahead = Open(0.0);
+  ahead.range_m[3] = 0.3;  // +10 deg: in front of the bumper, still in the path
+  EXPECT_LT(PathClearance(ahead, cfg), 0.3);
+}
+
 TEST(FusionProcessor, StaleLandmarksAreMissingAndBadPolicyOutputIsIgnored) {
   ConstantPolicy p(std::numeric_limits<double>::quiet_NaN());
   FusionProcessor c({}, &p);

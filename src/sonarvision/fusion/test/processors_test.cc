@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sonarvision/sim/camera.h"
@@ -87,6 +88,43 @@ TEST_F(VisionProcessorTest, PredictsWithOdometryUntilTheHoldRunsOut) {
   VisionProcessor plain(c);
   ASSERT_EQ(See(plain, p, p, 0.0).source, LandmarkSource::kDetected);
   EXPECT_EQ(SeeNothing(plain, q, 0.1).source, LandmarkSource::kNone);
+}
+
+// Seen at an angle (heading 0.3 rad to the wall's normal), the two circles are at different
+// depths. The track keeps each at its own depth (from their rows), so the prediction from a
+// pose square to the wall, 1 m nearer, matches what the camera sees from there; held at one
+// shared depth, the wall would turn with the robot and the far circle's row would be off.
+TEST_F(VisionProcessorTest, PredictionKeepsAWallSeenAtAnAngle) {
+  const Pose2 p{9.0, 2.2, 0.3};
+  const Pose2 q{10.0, 2.55, 0.0};
+  VisionProcessor fresh({});
+  const LandmarkFix real = See(fresh, q, q, 1.0);
+  ASSERT_EQ(real.source, LandmarkSource::kDetected);
+  auto predict = [&](bool per_circle_depth) {
+    VisionProcessorConfig c;
+    EXPECT_TRUE(c.per_circle_depth);  // the default
+    c.per_circle_depth = per_circle_depth;
+    VisionProcessor a(c);
+    EXPECT_EQ(See(a, p, p, 0.0).source, LandmarkSource::kDetected);
+    return SeeNothing(a, q, 1.0);
+  };
+  // Each circle's depth as the door guard reads a fix: in the inverse ratio of the rows.
+  auto depths = [](const LandmarkFix& f) {
+    const double vl = -f.left_uv.y, vr = -f.right_uv.y;
+    return std::pair{2 * f.depth_m * vr / (vl + vr), 2 * f.depth_m * vl / (vl + vr)};
+  };
+  const auto [real_l, real_r] = depths(real);
+  const LandmarkFix pred = predict(true);
+  ASSERT_EQ(pred.source, LandmarkSource::kPredicted);
+  EXPECT_NEAR(pred.left_uv.x, real.left_uv.x, 0.01);
+  EXPECT_NEAR(pred.right_uv.x, real.right_uv.x, 0.01);
+  const auto [pred_l, pred_r] = depths(pred);
+  EXPECT_NEAR(pred_l, real_l, 0.02);
+  EXPECT_NEAR(pred_r, real_r, 0.02);
+  const LandmarkFix shared = predict(false);
+  ASSERT_EQ(shared.source, LandmarkSource::kPredicted);
+  const auto [shared_l, shared_r] = depths(shared);
+  EXPECT_GT(std::max(std::abs(shared_l - real_l), std::abs(shared_r - real_r)), 0.05);
 }
 
 TEST_F(VisionProcessorTest, DropsTheTrackOnceTheLandmarkIsBehind) {
