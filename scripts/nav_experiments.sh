@@ -51,6 +51,10 @@ done
 # The same without placing the jambs' echoes in the jambs' direction (on the beams' axes).
 ev edge-echoes-fusion-no-jamb-echo --controller fusion --runs "$FAULT_RUNS" --seed 1 --edge-echoes \
   --jamb-echo-cone 0
+# Session 10's options, off by default: the echo arc and echoes beside the body left clear.
+ev fusion-echo-arc --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenario door,obstacle --echo-arc 0.26
+ev fusion-beside-clear --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenario door,obstacle \
+  --beside-clear 1
 # A network trained with edge echoes, evaluated with them (fault-free and landmark hidden).
 if [ ! -f "$OUT/nav-fusion-edges.json" ]; then
   "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
