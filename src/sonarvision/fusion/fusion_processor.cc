@@ -301,14 +301,7 @@ void FusionProcessor::Remember(const RangeFix& r) {
 std::vector<Vec2> FusionProcessor::Jambs(const LandmarkFix* l) const {
   const double half = config_.safety.door_guard_half_width_m;
   if (half <= 0 || l == nullptr || !(l->depth_m > 0)) return {};
-  // Both circles are as high above the camera, so their depths are in the inverse ratio of
-  // their image rows; depth_m is their mean.
-  const double vl = -l->left_uv.y, vr = -l->right_uv.y;
-  double xl = l->depth_m, xr = l->depth_m;
-  if (vl > 1e-6 && vr > 1e-6) {
-    xl = 2 * l->depth_m * vr / (vl + vr);
-    xr = 2 * l->depth_m * vl / (vl + vr);
-  }
+  const auto [xl, xr] = l->CircleDepthsM();
   const double f = config_.safety.camera_forward_m;
   const Vec2 L{xl + f, -l->left_uv.x * xl}, R{xr + f, -l->right_uv.x * xr};
   Vec2 along = R - L;

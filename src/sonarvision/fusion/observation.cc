@@ -7,6 +7,12 @@
 
 namespace sv {
 
+std::pair<double, double> LandmarkFix::CircleDepthsM() const {
+  const double vl = -left_uv.y, vr = -right_uv.y;
+  if (!(vl > 1e-6 && vr > 1e-6)) return {depth_m, depth_m};
+  return {2 * depth_m * vr / (vl + vr), 2 * depth_m * vl / (vl + vr)};
+}
+
 int RangeFix::valid_count() const {
   return static_cast<int>(std::count(valid.begin(), valid.end(), true));
 }

@@ -20,6 +20,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sonarvision/core/geometry.h"
@@ -66,6 +67,10 @@ struct LandmarkFix {
   /// it places from the fix (the door guard's jambs) to its own, later, pose.
   std::optional<Pose2> odometry_pose;
   bool seen() const { return source != LandmarkSource::kNone; }
+  /// Each circle's depth along the optical axis (m), left then right. Both circles are as high
+  /// above the camera, so their depths are in the inverse ratio of their image rows, depth_m
+  /// being their mean; with a row on or below the horizon, both are depth_m.
+  std::pair<double, double> CircleDepthsM() const;
 };
 
 struct EncodingConfig {

@@ -60,18 +60,13 @@ LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& 
       fix.depth_m = depth;
       fix.range_m = depth * std::hypot(1.0, 0.5 * (l.x + r.x));
       // Camera frame: x ahead, y left; u is right-positive, v down-positive. The track keeps
-      // each circle at its own depth: both are as high above the camera, so their depths are
-      // in the inverse ratio of their image rows (depth is their mean), as the door guard
-      // reads a fix. At one shared depth the track would hold the door's wall square to the
-      // camera, and a wall seen at an angle would turn as the robot drives on.
-      double xl = depth, xr = depth;
-      const double vl = -l.y, vr = -r.y;
-      if (config_.per_circle_depth && vl > 1e-6 && vr > 1e-6) {
-        xl = 2 * depth * vr / (vl + vr);
-        xr = 2 * depth * vl / (vl + vr);
-      }
-      track_ = Track{cam.Transform({xl, -l.x * xl}), cam.Transform({xr, -r.x * xr}), vl * xl,
-                     vr * xr, stamp};
+      // each circle at its own depth, as the door guard reads a fix. At one shared depth it
+      // would hold the door's wall square to the camera, and a wall seen at an angle would
+      // turn as the robot drives on.
+      const auto [xl, xr] =
+          config_.per_circle_depth ? fix.CircleDepthsM() : std::pair{depth, depth};
+      track_ = Track{cam.Transform({xl, -l.x * xl}), cam.Transform({xr, -r.x * xr}), -l.y * xl,
+                     -r.y * xr, stamp};
       return fix;
     }
   }

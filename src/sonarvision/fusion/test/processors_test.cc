@@ -108,11 +108,8 @@ TEST_F(VisionProcessorTest, PredictionKeepsAWallSeenAtAnAngle) {
     EXPECT_EQ(See(a, p, p, 0.0).source, LandmarkSource::kDetected);
     return SeeNothing(a, q, 1.0);
   };
-  // Each circle's depth as the door guard reads a fix: in the inverse ratio of the rows.
-  auto depths = [](const LandmarkFix& f) {
-    const double vl = -f.left_uv.y, vr = -f.right_uv.y;
-    return std::pair{2 * f.depth_m * vr / (vl + vr), 2 * f.depth_m * vl / (vl + vr)};
-  };
+  // Each circle's depth as the door guard reads a fix.
+  auto depths = [](const LandmarkFix& f) { return f.CircleDepthsM(); };
   const auto [real_l, real_r] = depths(real);
   const LandmarkFix pred = predict(true);
   ASSERT_EQ(pred.source, LandmarkSource::kPredicted);
