@@ -198,11 +198,10 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       const double reach =
           std::hypot(config_.half_length_m, config_.half_width_m) + config_.safety.turn_margin_m;
       bool left_blocked = false, right_blocked = false;
-      auto side = [&](Vec2 p) {
-        if (p.x <= 0.0 || p.Norm() > reach) return;
+      for (const Vec2& p : echoes_) {
+        if (p.x <= 0.0 || p.Norm() > reach) continue;
         (p.y > 0 ? left_blocked : right_blocked) = true;
-      };
-      for (const Vec2& p : echoes_) side(p);
+      }
       if ((w > 0 && left_blocked) || (w < 0 && right_blocked)) {
         act = true;
         s.command.turn_radps = 0.0;
