@@ -64,6 +64,25 @@ ev edge-trained-fusion --controller fusion --model "$OUT/nav-fusion-edges.json" 
   --seed 1 --edge-echoes
 ev edge-trained-hide-both --controller fusion --model "$OUT/nav-fusion-edges.json" \
   --runs "$FAULT_RUNS" --seed 1 --edge-echoes --hide both
+# Session 11's profile for a sonar that hears wall ends: jamb echoes found by their place too,
+# the echo memory (the front beams' only while no door is known, 0.3 m), echoes beside the body
+# clear. A network trained with the profile in the DAgger loop; every row and fault with it.
+WALL_ENDS=(--edge-echoes --echo-memory 6 --echo-memory-range 0.3 --echo-memory-front without-door
+  --jamb-echo-near 0.15 --beside-clear 1)
+if [ ! -f "$OUT/nav-fusion-wall-ends.json" ]; then
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
+    --decay --mlp-seed 1 --jobs "$JOBS" "${WALL_ENDS[@]}" --out "$OUT/nav-fusion-wall-ends.json" 2>/dev/null
+fi
+WE=(--controller fusion --model "$OUT/nav-fusion-wall-ends.json" --seed 1 "${WALL_ENDS[@]}")
+ev wall-ends-fusion "${WE[@]}" --runs "$RUNS"
+ev wall-ends-teacher --controller teacher --seed 1 "${WALL_ENDS[@]}" --runs "$RUNS"
+ev wall-ends-dropout-20 "${WE[@]}" --runs "$FAULT_RUNS" --sonar-dropout 0.2
+ev wall-ends-dead-10deg "${WE[@]}" --runs "$FAULT_RUNS" --dead-transducer 3
+ev wall-ends-false-echo "${WE[@]}" --runs "$FAULT_RUNS" --false-echo-rate 0.02
+ev wall-ends-frame-loss-50 "${WE[@]}" --runs "$FAULT_RUNS" --frame-loss 0.5
+ev wall-ends-frame-delay-300ms "${WE[@]}" --runs "$FAULT_RUNS" --frame-delay 0.3
+ev wall-ends-hide-right "${WE[@]}" --runs "$FAULT_RUNS" --hide right
+ev wall-ends-hide-both "${WE[@]}" --runs "$FAULT_RUNS" --hide both
 # Pure imitation (no DAgger rounds) against the default (5 rounds), the same data seed.
 if [ ! -f "$OUT/nav-fusion-nodagger.json" ]; then
   "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 0 --epochs 100 --decay --mlp-seed 1 \

@@ -1,4 +1,5 @@
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -34,11 +35,21 @@ struct NavRunRequest {
   std::filesystem::path log;
 };
 
+constexpr const char* kSafetyGroup = "Speed rule and safety layer";
+
+const std::map<std::string, SafetyConfig::MemoryFront>& MemoryFrontNames() {
+  static const std::map<std::string, SafetyConfig::MemoryFront> kNames{
+      {"always", SafetyConfig::MemoryFront::kAlways},
+      {"without-door", SafetyConfig::MemoryFront::kWithoutDoor},
+      {"never", SafetyConfig::MemoryFront::kNever}};
+  return kNames;
+}
+
 void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
   SafetyConfig* s = &fusion->safety;
   // Every option but --echo-memory (off unless given) shows its default.
   auto opt = [c](const std::string& name, auto& value, const std::string& help) {
-    c->add_option(name, value, help)->capture_default_str();
+    c->add_option(name, value, help)->capture_default_str()->group(kSafetyGroup);
   };
   opt("--lateral-margin", fusion->speed.lateral_margin_m,
       "Speed rule: an echo counts as in the path up to this far beside the body (m)");
@@ -56,9 +67,16 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
       "lost, until they are behind the robot (s; 0: off)");
   c->add_option("--echo-memory", s->memory_s,
                 "Safety layer: remember echoes this many seconds (0: off) and refuse turns "
-                "that swing the body into them");
+                "that swing the body into them")
+      ->group(kSafetyGroup);
   opt("--echo-memory-range", s->memory_range_m,
       "Safety layer: remember echoes nearer than this to the robot's front (m)");
+  c->add_option("--echo-memory-front", s->memory_front,
+                "Safety layer: remember the front beams' echoes always, without-door (while "
+                "the door guard has no jambs) or never (the +-90 deg ones always)")
+      ->transform(CLI::CheckedTransformer(MemoryFrontNames(), CLI::ignore_case))
+      ->capture_default_str()
+      ->group(kSafetyGroup);
   opt("--arc-reaction", s->arc_reaction_s,
       "Safety layer: refuse forward motion while turning when the body, driven on "
       "the arc this long and then braked, would touch an echo or jamb (s; 0: off)");
@@ -66,6 +84,9 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
       "Safety layer: a reading with a door-guard jamb this near its transducer's axis, "
       "at its range, is placed in the jamb's direction and checked as one (rad, "
       "half-angle; 0: off)");
+  opt("--jamb-echo-near", s->jamb_echo_near_m,
+      "Safety layer: a reading whose point on its transducer's axis is this near a "
+      "door-guard jamb is checked as that jamb (m; 0: off)");
   opt("--sweep-echoes", s->sweep_echoes,
       "Safety layer: refuse a turn whose sweep would swing the body onto one of this "
       "tick's echoes (1), or check only remembered ones by the sweep (0)");
@@ -77,6 +98,19 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
   opt("--escape-after", s->escape_after_s,
       "Safety layer: after this long held still, turn in place away from the "
       "nearest echo (s; 0: off)");
+}
+
+// The speed rule's and safety layer's options given on `app`, by name, as given.
+nlohmann::json SafetyOptionsGiven(const CLI::App& app, const SafetyConfig& s) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const CLI::Option* o : app.get_options(
+           [](const CLI::Option* o) { return o->get_group() == kSafetyGroup && o->count() > 0; }))
+    out[o->get_name()] = o->as<std::string>();
+  if (out.contains("--echo-memory-front")) {
+    for (const auto& [name, value] : MemoryFrontNames())
+      if (value == s.memory_front) out["--echo-memory-front"] = name;
+  }
+  return out;
 }
 
 void AddFaultOptions(CLI::App* c, NavFaults* f) {
@@ -279,6 +313,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
   collect->add_flag("--edge-echoes", co->run.faults.edge_echoes,
                     "Sonar hears wall ends and corners (door jambs, box corners) as point "
                     "reflectors");
+  AddSafetyOptions(collect, &co->run.fusion);
   collect->add_option("--out", *co_out, "Output file: .arff or .csv")->capture_default_str();
   collect->callback([=] {
     *action = [=] {
@@ -342,6 +377,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
                   "Collect with processor A as in the paper (no landmark prediction)");
   train->add_flag("--edge-echoes", tr->collect.run.faults.edge_echoes,
                   "Collect (and run DAgger) with a sonar that hears wall ends and corners");
+  AddSafetyOptions(train, &tr->collect.run.fusion);
   train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
   auto tr_teacher = std::make_shared<std::string>();
   AddTeacherOption(train, tr_teacher.get());
@@ -373,6 +409,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
                            {"dagger_runs", c.dagger_runs}};
         if (*tr_no_predict) prov["collect"]["predict"] = false;
         if (c.collect.run.faults.edge_echoes) prov["collect"]["edge_echoes"] = true;
+        // The speed rule's and safety layer's options given (DAgger drives with them).
+        const nlohmann::json given = SafetyOptionsGiven(*train, c.collect.run.fusion.safety);
+        if (!given.empty()) prov["collect"]["safety"] = given;
         for (const auto& [name, value] : TeacherSettings(c.collect.teacher))
           prov["collect"]["teacher"][name] = value;
         if (!tr_save_data->empty()) WriteArff(r.data, *tr_save_data);

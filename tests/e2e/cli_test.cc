@@ -311,6 +311,16 @@ TEST(Cli, NavRunCollectTrainAndUseAModel) {
   r = RunCli("nav train --data " + (d / "data.arff").string() +
              " --variant sonar-only --epochs 3 --out " + (d / "m.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
+  // Trained with safety options in the DAgger loop: the provenance lists those given.
+  r = RunCli(
+      "nav train --variant sonar-only --runs 1 --dagger 0 --epochs 2 --echo-memory 6 "
+      "--echo-memory-front without-door --out " +
+      (d / "m2.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto prov = nlohmann::json::parse(Slurp(d / "m2.json"))["provenance"]["collect"];
+  EXPECT_EQ(prov["safety"]["--echo-memory"], "6");
+  EXPECT_EQ(prov["safety"]["--echo-memory-front"], "without-door");
+  EXPECT_FALSE(prov["safety"].contains("--door-guard"));  // not given
   r = RunCli("nav run --controller sonar-only --model " + (d / "m.json").string() +
              " --world builtin:door --max-time 5 --json --out " + (d / "run2").string());
   ASSERT_EQ(r.code, 0) << r.out;

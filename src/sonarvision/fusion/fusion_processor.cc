@@ -36,6 +36,7 @@ void SafetyConfig::Validate() const {
   if (!(jamb_echo_half_angle_rad >= 0 && jamb_echo_half_angle_rad < 1.6))
     throw InputError("safety.jamb_echo_half_angle_rad: must be in [0, 1.6)");
   if (!(jamb_echo_tolerance_m >= 0)) throw InputError("safety.jamb_echo_tolerance_m: must be >= 0");
+  if (!(jamb_echo_near_m >= 0)) throw InputError("safety.jamb_echo_near_m: must be >= 0");
   if (!(echo_arc_half_angle_rad >= 0 && echo_arc_half_angle_rad < 0.8))
     throw InputError("safety.echo_arc_half_angle_rad: must be in [0, 0.8)");
   if (!(echo_arc_range_m >= 0)) throw InputError("safety.echo_arc_range_m: must be >= 0");
@@ -116,6 +117,7 @@ void FusionProcessor::Reset() {
   history_.Clear();
   memory_.clear();
   echoes_.clear();
+  echo_front_.clear();
   arc_echoes_.clear();
   memory_stamp_.reset();
   door_.reset();
@@ -155,7 +157,9 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
   // reading on its transducer's axis, or, when a jamb explains it, among the jambs.
   const bool guarded = config_.safety.enabled && config_.use_sonar && r != nullptr;
   std::vector<Vec2> jambs = guarded ? DoorJambs(l, *r) : std::vector<Vec2>{};
+  const bool door_known = !jambs.empty();
   echoes_.clear();
+  echo_front_.clear();
   arc_echoes_.clear();
   if (r != nullptr) PlaceEchoes(*r, &jambs);
   if (config_.use_sonar) {
@@ -186,7 +190,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       s.command = {0.0, 0.0};
     } else {
       const double brake = v * v / (2 * config_.safety.decel_mps2);
-      if (config_.safety.memory_s > 0) Remember(*r);
+      if (config_.safety.memory_s > 0) Remember(*r, door_known);
       double guarded_path_m = std::min(s.path_m, RememberedPath(*r));
       for (const Vec2& p : arc_echoes_)
         guarded_path_m = std::min(guarded_path_m, AheadInPath(p, config_));
@@ -279,16 +283,23 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
   return s;
 }
 
-void FusionProcessor::Remember(const RangeFix& r) {
+void FusionProcessor::Remember(const RangeFix& r, bool door_known) {
   if (!r.odometry_pose) return;
   const Pose2& pose = *r.odometry_pose;
   const SafetyConfig& sc = config_.safety;
   if (!memory_stamp_ || r.stamp > *memory_stamp_) {
     memory_stamp_ = r.stamp;
-    for (const Vec2& p : echoes_) {
-      if (p.Norm() <= sc.memory_range_m + config_.half_length_m)
-        memory_.push_back({pose.Transform(p), r.stamp});
+    using MF = SafetyConfig::MemoryFront;
+    const bool front =
+        sc.memory_front == MF::kAlways || (sc.memory_front == MF::kWithoutDoor && !door_known);
+    for (std::size_t k = 0; k < echoes_.size(); ++k) {
+      if (echo_front_[k] && !front) continue;
+      if (echoes_[k].Norm() <= sc.memory_range_m + config_.half_length_m)
+        memory_.push_back({pose.Transform(echoes_[k]), r.stamp, echo_front_[k]});
     }
+  }
+  if (door_known && sc.memory_front == SafetyConfig::MemoryFront::kWithoutDoor) {
+    std::erase_if(memory_, [](const Remembered& m) { return m.front; });
   }
   const Duration keep = FromSeconds(sc.memory_s);
   const double far = sc.memory_range_m + config_.half_length_m;
@@ -363,11 +374,16 @@ void FusionProcessor::PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs) {
         at_jamb = t.position_m + UnitFromAngle(bearing) * r.range_m[u];
       }
     }
+    const double near = config_.safety.jamb_echo_near_m;
+    for (std::size_t k = 0; k < guard_jambs && near > 0 && !at_jamb; ++k) {
+      if (((*jambs)[k] - p).Norm() <= near) at_jamb = p;
+    }
     if (at_jamb) {
       jambs->push_back(*at_jamb);
       continue;
     }
     echoes_.push_back(p);
+    echo_front_.push_back(std::abs(std::sin(t.heading_rad)) < 0.98);
     const double arc = config_.safety.echo_arc_half_angle_rad;
     if (arc > 0 && r.range_m[u] < config_.safety.echo_arc_range_m + config_.half_length_m) {
       for (double side : {-1.0, 1.0})

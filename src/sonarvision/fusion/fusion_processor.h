@@ -93,6 +93,13 @@ struct SafetyConfig {
   /// memory off; `nav eval --echo-memory 3`.
   double memory_s = 0.0;
   double memory_range_m = 1.0;
+  /// Which front-beam echoes are remembered (the side transducers' always are: +-90 deg, a
+  /// wall beside the robot heard square on, where it is). A front beam's echo, placed on its
+  /// axis, may come from a wall end anywhere in its cone; remembered there it holds the robot
+  /// before a door. kWithoutDoor: only while the door guard has no jambs (and those remembered
+  /// are dropped when it places some); kAlways; kNever.
+  enum class MemoryFront { kAlways, kWithoutDoor, kNever };
+  MemoryFront memory_front = MemoryFront::kAlways;
   double sweep_rad = 0.15;  ///< the turn checked ahead: the body rotated by this much
   /// Door guard (`nav eval --door-guard W`): > 0 takes the landmark's door to be W either side
   /// of its centre, on the line through the two circles, and treats its jambs as echo points
@@ -125,6 +132,11 @@ struct SafetyConfig {
   /// its opening). 0 switches it off.
   double jamb_echo_half_angle_rad = 0.30;
   double jamb_echo_tolerance_m = 0.15;
+  /// A reading whose point on its transducer's axis lies within this distance of a door-guard
+  /// jamb is that jamb's echo too, kept on the axis and checked as a jamb (a side beam hears a
+  /// jamb off its axis, where the guard's estimate, some centimetres off, is outside the
+  /// cone test above). 0 switches it off.
+  double jamb_echo_near_m = 0.0;
   /// Turns are checked against this tick's echo points by the sweep (the body rotated by
   /// sweep_rad), not only by the side test; false: the sweep checks only remembered points.
   bool sweep_echoes = true;
@@ -190,9 +202,11 @@ class FusionProcessor {
   struct Remembered {
     Vec2 at_odo;  // in the odometry frame
     TimePoint stamp;
+    bool front;  // from a front beam (not +-90 deg)
   };
-  // Adds the fix's near echo points to the memory and drops the old and far ones.
-  void Remember(const RangeFix& r);
+  // Adds the fix's near echo points to the memory (the front beams' as memory_front says,
+  // given whether the door guard has jambs) and drops the old and far ones.
+  void Remember(const RangeFix& r, bool door_known);
   // True when driving forward_m along an arc while turning by turn_rad (both may be 0)
   // brings point q (robot frame) within turn_margin_m of the body, or more than 1 cm nearer
   // when it is that close already (sampled along the way).
@@ -218,6 +232,7 @@ class FusionProcessor {
 
   InputHistory history_;
   std::vector<Vec2> echoes_;      // this tick's echo points (PlaceEchoes)
+  std::vector<bool> echo_front_;  // whether each came from a front beam
   std::vector<Vec2> arc_echoes_;  // the near ones also taken off their axes (echo arc)
   std::vector<Remembered> memory_;
   std::optional<TimePoint> memory_stamp_;  // the newest fix remembered

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/teacher.h"
@@ -367,6 +368,77 @@ TEST(FusionProcessor, JambEchoesArePlacedInTheJambsDirection) {
   const FusionStep nearer = step(0.30, 0.20);  // 0.06 m ahead in the jamb's direction
   EXPECT_EQ(nearer.command.forward_mps, 0.0);
   EXPECT_TRUE(nearer.safety_acted);
+}
+
+// A side beam hears the left jamb off its axis: the point on the +50 deg axis lies in the
+// corner zone, 0.07 m ahead and 0.35 m left (in the path by the 0.10 m corner margin), 8 cm
+// from the guard's jamb. jamb_echo_near takes it as that jamb (checked 3 cm beside the body:
+// clear); off (the default), or with no door known, it holds the robot.
+TEST(FusionProcessor, JambEchoNearTakesAnAxisPointNearAGuardJambAsThatJamb) {
+  auto step = [](double near_m, bool landmark) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.door_guard_half_width_m = 0.30;
+    cfg.safety.jamb_echo_half_angle_rad = 0.0;  // the bearing test off: this one alone
+    cfg.safety.jamb_echo_near_m = near_m;
+    FusionProcessor c(cfg, &p);
+    const LandmarkFix l = DoorAhead(0.35, 0.0);  // jambs at (0.45, +-0.30)
+    RangeFix r = Open(0.0);
+    r.range_m[1] = 0.30;  // +50 deg, at (0.193, 0.119): the point (0.386, 0.349)
+    return c.Step(r, landmark ? std::optional<LandmarkFix>(l) : std::nullopt, At(0.05));
+  };
+  EXPECT_EQ(FusionConfig{}.safety.jamb_echo_near_m, 0.0);  // off by default
+  const FusionStep jamb = step(0.15, true);
+  EXPECT_TRUE(std::isinf(jamb.path_m));
+  EXPECT_GT(jamb.command.forward_mps, 0.1);
+  const FusionStep off = step(0.0, true);
+  EXPECT_NEAR(off.path_m, 0.193 + 0.30 * std::cos(0.8727) - 0.313, 1e-3);
+  EXPECT_EQ(off.command.forward_mps, 0.0);
+  EXPECT_NEAR(step(0.15, false).path_m, off.path_m, 1e-9);  // no door: an echo like any other
+  EXPECT_NEAR(step(0.05, true).path_m, off.path_m, 1e-9);   // 8 cm is beyond 5 cm
+}
+
+// memory_front: the front beams' echoes remembered always (the default), only while no door
+// is known (a jamb echo on a beam's axis may lie in the door's opening; remembered, it would
+// hold the robot before the door), or never. The side beams' are always remembered.
+TEST(FusionProcessor, EchoMemoryFrontChoosesWhichFrontEchoesAreKept) {
+  using MF = SafetyConfig::MemoryFront;
+  auto run = [](MF front, bool door) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.memory_s = 6.0;
+    cfg.safety.memory_range_m = 3.0;
+    cfg.safety.memory_front = front;
+    FusionProcessor c(cfg, &p);
+    RangeFix far = Open(0.0);
+    far.range_m[3] = 1.5;  // +10 deg transducer: a point 1.74 m ahead, 0.29 m left
+    far.odometry_pose = Pose2{0.0, 0.0, 0.0};
+    // A door far to the left (its jambs at (3.1, 1.65) and (3.1, 2.35)): known, not in the way.
+    const std::optional<LandmarkFix> l =
+        door ? std::optional<LandmarkFix>(DoorAhead(3.0, 2.0)) : std::nullopt;
+    c.Step(far, l, At(0.05));
+    RangeFix near = Open(3.0);  // 1.35 m on: the point is 0.08 m ahead of the front
+    near.odometry_pose = Pose2{1.35, 0.0, 0.0};
+    return c.Step(near, std::nullopt, At(3.05));
+  };
+  EXPECT_EQ(FusionConfig{}.safety.memory_front, MF::kAlways);  // the default
+  EXPECT_EQ(run(MF::kAlways, true).command.forward_mps, 0.0);
+  EXPECT_EQ(run(MF::kWithoutDoor, false).command.forward_mps, 0.0);
+  EXPECT_GT(run(MF::kWithoutDoor, true).command.forward_mps, 0.0);
+  EXPECT_GT(run(MF::kNever, false).command.forward_mps, 0.0);
+  // The side beams are remembered whatever: the rear-swing case above, with kNever.
+  ConstantPolicy left(0.5);
+  FusionConfig cfg;
+  cfg.safety.memory_s = 3.0;
+  cfg.safety.memory_front = MF::kNever;
+  FusionProcessor c(cfg, &left);
+  RangeFix beside = Open(0.0);
+  beside.range_m[7] = 0.155;  // -90 deg: an echo at y = -0.29
+  beside.odometry_pose = Pose2{0.0, 0.0, 0.0};
+  c.Step(beside, std::nullopt, At(0.05));
+  RangeFix later = Open(1.0);
+  later.odometry_pose = Pose2{0.35, 0.0, 0.0};
+  EXPECT_EQ(c.Step(later, std::nullopt, At(1.05)).command.turn_radps, 0.0);
 }
 
 // A jamb just ahead of the front-left corner, beside the path strip: driving on while turning
