@@ -71,11 +71,17 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
       ->group(kSafetyGroup);
   opt("--echo-memory-range", s->memory_range_m,
       "Safety layer: remember echoes nearer than this to the robot's front (m)");
-  c->add_option("--echo-memory-front", s->memory_front,
-                "Safety layer: remember the front beams' echoes always, without-door (while "
-                "the door guard has no jambs) or never (the +-90 deg ones always)")
-      ->transform(CLI::CheckedTransformer(MemoryFrontNames(), CLI::ignore_case))
-      ->capture_default_str()
+  // A string option (the provenance records it as given), mapped onto the enum.
+  std::string front_default;
+  for (const auto& [name, value] : MemoryFrontNames())
+    if (value == s->memory_front) front_default = name;
+  c->add_option_function<std::string>(
+       "--echo-memory-front",
+       [s](const std::string& name) { s->memory_front = MemoryFrontNames().at(name); },
+       "Safety layer: remember the front beams' echoes always, without-door (while the door "
+       "guard has no jambs) or never (the +-90 deg ones always)")
+      ->check(CLI::IsMember(MemoryFrontNames()))
+      ->default_str(front_default)
       ->group(kSafetyGroup);
   opt("--arc-reaction", s->arc_reaction_s,
       "Safety layer: refuse forward motion while turning when the body, driven on "
@@ -101,15 +107,11 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
 }
 
 // The speed rule's and safety layer's options given on `app`, by name, as given.
-nlohmann::json SafetyOptionsGiven(const CLI::App& app, const SafetyConfig& s) {
+nlohmann::json SafetyOptionsGiven(const CLI::App& app) {
   nlohmann::json out = nlohmann::json::object();
   for (const CLI::Option* o : app.get_options(
            [](const CLI::Option* o) { return o->get_group() == kSafetyGroup && o->count() > 0; }))
     out[o->get_name()] = o->as<std::string>();
-  if (out.contains("--echo-memory-front")) {
-    for (const auto& [name, value] : MemoryFrontNames())
-      if (value == s.memory_front) out["--echo-memory-front"] = name;
-  }
   return out;
 }
 
@@ -410,7 +412,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
         if (*tr_no_predict) prov["collect"]["predict"] = false;
         if (c.collect.run.faults.edge_echoes) prov["collect"]["edge_echoes"] = true;
         // The speed rule's and safety layer's options given (DAgger drives with them).
-        const nlohmann::json given = SafetyOptionsGiven(*train, c.collect.run.fusion.safety);
+        const nlohmann::json given = SafetyOptionsGiven(*train);
         if (!given.empty()) prov["collect"]["safety"] = given;
         for (const auto& [name, value] : TeacherSettings(c.collect.teacher))
           prov["collect"]["teacher"][name] = value;
