@@ -2,7 +2,7 @@
 # The fusion paper's claims as numbers (docs/experiments.md, "Navigation"): every controller
 # on the same random worlds, the fusion controller under each sensor fault, DAgger against
 # pure imitation, and processor A with and without landmark prediction. Deterministic.
-# About an hour on 2 cores with RUNS=200. Models trained here (no DAgger, no prediction)
+# Over an hour on 2 cores with RUNS=200. Models trained here (no DAgger, no prediction)
 # are kept in $OUT and reused: delete them after the teacher or the recipe changes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
