@@ -83,6 +83,38 @@ ev wall-ends-frame-loss-50 "${WE[@]}" --runs "$FAULT_RUNS" --frame-loss 0.5
 ev wall-ends-frame-delay-300ms "${WE[@]}" --runs "$FAULT_RUNS" --frame-delay 0.3
 ev wall-ends-hide-right "${WE[@]}" --runs "$FAULT_RUNS" --hide right
 ev wall-ends-hide-both "${WE[@]}" --runs "$FAULT_RUNS" --hide both
+# Session 12's profile: wall ends heard only within 1 m, the echo memory as in session 11, echoes
+# beside the body clear; a network trained with it; every row and fault (door and pillar worlds).
+CLOSE_ENDS=(--edge-echoes --edge-echo-range 1.0 --echo-memory 6 --echo-memory-range 0.3
+  --echo-memory-front without-door --beside-clear 1)
+if [ ! -f "$OUT/nav-fusion-close-ends.json" ]; then
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
+    --decay --mlp-seed 1 --jobs "$JOBS" "${CLOSE_ENDS[@]}" --out "$OUT/nav-fusion-close-ends.json" 2>/dev/null
+fi
+CE=(--controller fusion --model "$OUT/nav-fusion-close-ends.json" "${CLOSE_ENDS[@]}")
+ev close-ends-fusion "${CE[@]}" --seed 1 --runs "$RUNS"
+ev close-ends-heldout "${CE[@]}" --seed 1001 --runs "$FAULT_RUNS" --scenario door,obstacle
+ev close-ends-teacher --controller teacher "${CLOSE_ENDS[@]}" --seed 1 --runs "$FAULT_RUNS" \
+  --scenario door,obstacle
+CF=("${CE[@]}" --seed 1 --runs "$FAULT_RUNS" --scenario door,obstacle)
+ev close-ends-dropout-20 "${CF[@]}" --sonar-dropout 0.2
+ev close-ends-dead-10deg "${CF[@]}" --dead-transducer 3
+ev close-ends-false-echo "${CF[@]}" --false-echo-rate 0.02
+ev close-ends-frame-loss-50 "${CF[@]}" --frame-loss 0.5
+ev close-ends-frame-delay-300ms "${CF[@]}" --frame-delay 0.3
+ev close-ends-hide-both "${CF[@]}" --hide both
+# A fault mix in training (session 12, not kept): 30 % of the collection and DAgger runs meet one
+# sensor fault; the fault rows with that network.
+if [ ! -f "$OUT/nav-fusion-fault-mix.json" ]; then
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
+    --decay --mlp-seed 1 --jobs "$JOBS" --fault-mix 0.3 --out "$OUT/nav-fusion-fault-mix.json" 2>/dev/null
+fi
+FM=(--controller fusion --model "$OUT/nav-fusion-fault-mix.json" --seed 1 --runs "$FAULT_RUNS"
+  --scenario door,obstacle)
+ev fault-mix-fusion "${FM[@]}"
+ev fault-mix-dead-10deg "${FM[@]}" --dead-transducer 3
+ev fault-mix-false-echo "${FM[@]}" --false-echo-rate 0.02
+ev fault-mix-hide-both "${FM[@]}" --hide both
 # Pure imitation (no DAgger rounds) against the default (5 rounds), the same data seed.
 if [ ! -f "$OUT/nav-fusion-nodagger.json" ]; then
   "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 0 --epochs 100 --decay --mlp-seed 1 \

@@ -115,6 +115,12 @@ nlohmann::json SafetyOptionsGiven(const CLI::App& app) {
   return out;
 }
 
+void AddEdgeRangeOption(CLI::App* c, NavFaults* f) {
+  c->add_option("--edge-echo-range", f->edge_echo_range_m,
+                "With --edge-echoes: wall ends are heard up to this far (m; default: the sonar "
+                "model's 3)");
+}
+
 void AddFaultOptions(CLI::App* c, NavFaults* f) {
   c->add_option("--sonar-dropout", f->sonar_dropout_prob,
                 "Fault: probability of a missed echo per reading (default: the model's 0.02)");
@@ -127,6 +133,7 @@ void AddFaultOptions(CLI::App* c, NavFaults* f) {
   c->add_option("--hide", f->hide, "Fault: hide the landmark's left, right or both circles");
   c->add_flag("--edge-echoes", f->edge_echoes,
               "Sonar hears wall ends and corners (door jambs, box corners) as point reflectors");
+  AddEdgeRangeOption(c, f);
 }
 
 // --teacher-set NAME=VALUE,...: the teacher's rules changed for this command.
@@ -312,9 +319,15 @@ void AddNavCommands(CLI::App& app, Action* action) {
   collect->add_option("--jobs", co->jobs, "Worker threads")->capture_default_str();
   auto co_teacher = std::make_shared<std::string>();
   AddTeacherOption(collect, co_teacher.get());
+  collect
+      ->add_option("--fault-mix", co->fault_mix,
+                   "Share of runs that meet one random sensor fault (dead transducer, "
+                   "dropouts, false echoes, lost or late frames)")
+      ->capture_default_str();
   collect->add_flag("--edge-echoes", co->run.faults.edge_echoes,
                     "Sonar hears wall ends and corners (door jambs, box corners) as point "
                     "reflectors");
+  AddEdgeRangeOption(collect, &co->run.faults);
   AddSafetyOptions(collect, &co->run.fusion);
   collect->add_option("--out", *co_out, "Output file: .arff or .csv")->capture_default_str();
   collect->callback([=] {
@@ -377,8 +390,14 @@ void AddNavCommands(CLI::App& app, Action* action) {
   auto tr_no_predict = std::make_shared<bool>(false);
   train->add_flag("--no-predict", *tr_no_predict,
                   "Collect with processor A as in the paper (no landmark prediction)");
+  train
+      ->add_option("--fault-mix", tr->collect.fault_mix,
+                   "Share of collection and DAgger runs that meet one random sensor fault "
+                   "(dead transducer, dropouts, false echoes, lost or late frames)")
+      ->capture_default_str();
   train->add_flag("--edge-echoes", tr->collect.run.faults.edge_echoes,
                   "Collect (and run DAgger) with a sonar that hears wall ends and corners");
+  AddEdgeRangeOption(train, &tr->collect.run.faults);
   AddSafetyOptions(train, &tr->collect.run.fusion);
   train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
   auto tr_teacher = std::make_shared<std::string>();
@@ -411,6 +430,9 @@ void AddNavCommands(CLI::App& app, Action* action) {
                            {"dagger_runs", c.dagger_runs}};
         if (*tr_no_predict) prov["collect"]["predict"] = false;
         if (c.collect.run.faults.edge_echoes) prov["collect"]["edge_echoes"] = true;
+        if (c.collect.run.faults.edge_echoes && c.collect.run.faults.edge_echo_range_m >= 0)
+          prov["collect"]["edge_echo_range_m"] = c.collect.run.faults.edge_echo_range_m;
+        if (c.collect.fault_mix > 0) prov["collect"]["fault_mix"] = c.collect.fault_mix;
         // The speed rule's and safety layer's options given (DAgger drives with them).
         const nlohmann::json given = SafetyOptionsGiven(*train);
         if (!given.empty()) prov["collect"]["safety"] = given;

@@ -380,7 +380,29 @@ void NavCollectConfig::Validate() const {
   if (runs < 1 || runs > 100000) throw InputError("--runs: must be in [1, 100000]");
   if (jobs < 1 || jobs > 256) throw InputError("--jobs: must be in [1, 256]");
   if (!(perturb_sigma_radps >= 0)) throw InputError("--perturb: must be >= 0");
+  if (!(fault_mix >= 0 && fault_mix <= 1)) throw InputError("--fault-mix: must be in [0, 1]");
   run.Validate();
+}
+
+NavFaults DrawTrainingFault(NavFaults f, Rng& rng) {
+  switch (rng.UniformInt(5)) {
+    case 0:
+      f.dead_transducer = 1 + static_cast<int>(rng.UniformInt(6));
+      break;
+    case 1:
+      f.sonar_dropout_prob = 0.2;
+      break;
+    case 2:
+      f.false_echo_rate_per_m = 0.02;
+      break;
+    case 3:
+      f.frame_loss_prob = 0.5;
+      break;
+    default:
+      f.frame_delay_s = 0.3;
+      break;
+  }
+  return f;
 }
 
 Dataset CollectNavData(const NavCollectConfig& config, const NavController* driver,
@@ -399,6 +421,10 @@ Dataset CollectNavData(const NavCollectConfig& config, const NavController* driv
         std::unique_ptr<SteeringPolicy> d = driver ? driver->make() : nullptr;
         NavRunConfig rc = run;
         rc.seed = jobs[static_cast<std::size_t>(i)].seed;
+        if (config.fault_mix > 0) {
+          Rng draw = Rng(rc.seed).Fork(0xfa017);
+          if (draw.Bernoulli(config.fault_mix)) rc.faults = DrawTrainingFault(rc.faults, draw);
+        }
         NavRunOutput out =
             RunNavigation(jobs[static_cast<std::size_t>(i)].world,
                           d ? *d : static_cast<SteeringPolicy&>(teacher), &teacher, rc);

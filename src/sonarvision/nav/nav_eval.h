@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sonarvision/core/dataset.h"
+#include "sonarvision/core/rng.h"
 #include "sonarvision/fusion/mlp_policy.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_run.h"
@@ -57,11 +58,21 @@ struct NavEvalConfig {
   bool safety = true;
   NavRunConfig run;
   int jobs = 1;
+  /// Fault mix (`--fault-mix P`): each run, with probability P drawn from its seed, meets one
+  /// sensor fault from DrawTrainingFault (added to `run.faults`), so that the learner is also
+  /// shown -- and the teacher labels -- what the faulty sensors give. 0: none.
+  double fault_mix = 0.0;
   /// Non-empty: each run is logged to its own MCAP file beside this path,
   /// STEM-NNNN-WORLD.mcap (see RunLogPath).
   std::filesystem::path log;
   void Validate() const;
 };
+
+/// One sensor fault for a training run, drawn by `rng` with equal odds: a dead front transducer
+/// (1..6), 20 % sonar dropouts, false echoes at 0.02 /m, half the frames lost, or fixes 0.3 s
+/// late -- the fault rows of `nav eval`. The hidden landmark is not among them: the teacher
+/// itself cannot pass a door it does not see (docs/experiments.md).
+NavFaults DrawTrainingFault(NavFaults base, Rng& rng);
 
 /// The log file of run `index` of an evaluation logged to `base`: base "eval.mcap", run 7 in
 /// "nav-door:3" -> "eval-0007-nav-door-3.mcap" in base's folder.
@@ -121,11 +132,21 @@ struct NavCollectConfig {
   TeacherConfig teacher;              ///< the teacher that drives and labels
   NavRunConfig run;
   int jobs = 1;
+  /// Fault mix (`--fault-mix P`): each run, with probability P drawn from its seed, meets one
+  /// sensor fault from DrawTrainingFault (added to `run.faults`), so that the learner is also
+  /// shown -- and the teacher labels -- what the faulty sensors give. 0: none.
+  double fault_mix = 0.0;
   /// Non-empty: each run is logged to its own MCAP file beside this path,
   /// STEM-NNNN-WORLD.mcap (see RunLogPath).
   std::filesystem::path log;
   void Validate() const;
 };
+
+/// One sensor fault for a training run, drawn by `rng` with equal odds: a dead front transducer
+/// (1..6), 20 % sonar dropouts, false echoes at 0.02 /m, half the frames lost, or fixes 0.3 s
+/// late -- the fault rows of `nav eval`. The hidden landmark is not among them: the teacher
+/// itself cannot pass a door it does not see (docs/experiments.md).
+NavFaults DrawTrainingFault(NavFaults base, Rng& rng);
 
 /// The log file of run `index` of an evaluation logged to `base`: base "eval.mcap", run 7 in
 /// "nav-door:3" -> "eval-0007-nav-door-3.mcap" in base's folder.
