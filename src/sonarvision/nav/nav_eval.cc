@@ -422,7 +422,7 @@ Dataset CollectNavData(const NavCollectConfig& config, const NavController* driv
         NavRunConfig rc = run;
         rc.seed = jobs[static_cast<std::size_t>(i)].seed;
         if (config.fault_mix > 0) {
-          Rng draw = Rng(rc.seed).Fork(0xfa017);
+          Rng draw = Rng(rc.seed).Fork(0xfa017);  // a stream of its own, apart from the run's
           if (draw.Bernoulli(config.fault_mix)) rc.faults = DrawTrainingFault(rc.faults, draw);
         }
         NavRunOutput out =

@@ -58,10 +58,6 @@ struct NavEvalConfig {
   bool safety = true;
   NavRunConfig run;
   int jobs = 1;
-  /// Fault mix (`--fault-mix P`): each run, with probability P drawn from its seed, meets one
-  /// sensor fault from DrawTrainingFault (added to `run.faults`), so that the learner is also
-  /// shown -- and the teacher labels -- what the faulty sensors give. 0: none.
-  double fault_mix = 0.0;
   /// Non-empty: each run is logged to its own MCAP file beside this path,
   /// STEM-NNNN-WORLD.mcap (see RunLogPath).
   std::filesystem::path log;
