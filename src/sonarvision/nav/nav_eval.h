@@ -64,12 +64,6 @@ struct NavEvalConfig {
   void Validate() const;
 };
 
-/// One sensor fault for a training run, drawn by `rng` with equal odds: a dead front transducer
-/// (1..6), 20 % sonar dropouts, false echoes at 0.02 /m, half the frames lost, or fixes 0.3 s
-/// late -- the fault rows of `nav eval`. The hidden landmark is not among them: the teacher
-/// itself cannot pass a door it does not see (docs/experiments.md).
-NavFaults DrawTrainingFault(NavFaults base, Rng& rng);
-
 /// The log file of run `index` of an evaluation logged to `base`: base "eval.mcap", run 7 in
 /// "nav-door:3" -> "eval-0007-nav-door-3.mcap" in base's folder.
 std::filesystem::path RunLogPath(const std::filesystem::path& base, int index,
