@@ -128,6 +128,26 @@ if [ ! -f "$OUT/nav-fusion-nopredict.json" ]; then
 fi
 ev fusion-trained-no-predict --controller fusion --model "$OUT/nav-fusion-nopredict.json" \
   --no-predict --runs "$RUNS" --seed 1
+# Session 13: processor A's depth of a wall seen at an angle. The default recipe trained three
+# times (--mlp-seed 1, 2, 3) with the new A and with the old one (--square-depth), each on the
+# first 100 door and pillar worlds, fault-free and under four faults.
+for a in wall square; do
+  for s in 1 2 3; do
+    AF=(); [ "$a" = square ] && AF=(--square-depth)
+    m="$OUT/nav-fusion-$a-s$s.json"
+    if [ ! -f "$m" ]; then
+      "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
+        --decay --mlp-seed "$s" --jobs "$JOBS" "${AF[@]}" --out "$m" 2>/dev/null
+    fi
+    for row in "none:" "dropout:--sonar-dropout 0.2" "dead:--dead-transducer 3" \
+               "false:--false-echo-rate 0.02" "delay:--frame-delay 0.3"; do
+      k=${row%%:*}; f=${row#*:}
+      # shellcheck disable=SC2086
+      ev "depth-$a-s$s-$k" --controller fusion --model "$m" --runs "$FAULT_RUNS" --seed 1 \
+        --scenario door,obstacle "${AF[@]}" $f
+    done
+  done
+done
 # One table of everything.
 python3 - "$OUT" <<'PY'
 import json, sys, pathlib

@@ -29,6 +29,7 @@ struct NavRunRequest {
   std::uint64_t seed = 1;
   bool no_safety = false;
   bool no_predict = false;
+  bool square_depth = false;
   FusionConfig fusion;  ///< the speed rule's and the safety layer's options
   double max_time_s = 0;
   NavFaults faults;
@@ -36,6 +37,9 @@ struct NavRunRequest {
 };
 
 constexpr const char* kSafetyGroup = "Speed rule and safety layer";
+constexpr const char* kSquareDepthHelp =
+    "Processor A takes the landmark's wall as square to the camera (depth = spacing / image "
+    "distance), as before session 13";
 
 const std::map<std::string, SafetyConfig::MemoryFront>& MemoryFrontNames() {
   static const std::map<std::string, SafetyConfig::MemoryFront> kNames{
@@ -174,6 +178,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
   AddSafetyOptions(run, &rr->fusion);
   run->add_flag("--no-predict", rr->no_predict,
                 "Processor A reports only what each frame shows (the paper's A)");
+  run->add_flag("--square-depth", rr->square_depth, kSquareDepthHelp);
   AddFaultOptions(run, &rr->faults);
   run->add_option(
       "--log", rr->log,
@@ -186,6 +191,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       cfg.faults = rr->faults;
       cfg.max_time_s = rr->max_time_s;
       cfg.vision.predict = !rr->no_predict;
+      cfg.vision.wall_depth = !rr->square_depth;
       cfg.fusion = rr->fusion;
       cfg.record_ticks = true;
       const NavController ctl =
@@ -224,6 +230,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
   auto ev_scen = std::make_shared<std::string>("all");
   auto ev_no_safety = std::make_shared<bool>(false);
   auto ev_no_predict = std::make_shared<bool>(false);
+  auto ev_square_depth = std::make_shared<bool>(false);
   auto ev_json = std::make_shared<bool>(false);
   auto ev_pictures = std::make_shared<int>(3);
   auto ev_teacher = std::make_shared<std::string>();
@@ -251,6 +258,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   eval->add_flag("--no-safety", *ev_no_safety, "Disable the safety layer");
   eval->add_flag("--no-predict", *ev_no_predict, "Processor A without landmark prediction");
+  eval->add_flag("--square-depth", *ev_square_depth, kSquareDepthHelp);
   AddSafetyOptions(eval, &ev->run.fusion);
   AddFaultOptions(eval, &ev->run.faults);
   eval->add_flag("--json", *ev_json, "Print the summary as JSON");
@@ -260,6 +268,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       c.scenarios = ParseScenarios(*ev_scen);
       c.safety = !*ev_no_safety;
       c.run.vision.predict = !*ev_no_predict;
+      c.run.vision.wall_depth = !*ev_square_depth;
       c.teacher = ApplyTeacherOverrides(*ev_teacher);
       Progress progress("nav eval " + c.controller, !*ev_json);
       const NavEvalResult r =
@@ -328,11 +337,14 @@ void AddNavCommands(CLI::App& app, Action* action) {
                     "Sonar hears wall ends and corners (door jambs, box corners) as point "
                     "reflectors");
   AddEdgeRangeOption(collect, &co->run.faults);
+  auto co_square_depth = std::make_shared<bool>(false);
+  collect->add_flag("--square-depth", *co_square_depth, kSquareDepthHelp);
   AddSafetyOptions(collect, &co->run.fusion);
   collect->add_option("--out", *co_out, "Output file: .arff or .csv")->capture_default_str();
   collect->callback([=] {
     *action = [=] {
       NavCollectConfig c = *co;
+      c.run.vision.wall_depth = !*co_square_depth;
       c.scenarios = ParseScenarios(*co_scen);
       c.teacher = ApplyTeacherOverrides(*co_teacher);
       Progress progress("nav collect", true);
@@ -398,6 +410,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
   train->add_flag("--edge-echoes", tr->collect.run.faults.edge_echoes,
                   "Collect (and run DAgger) with a sonar that hears wall ends and corners");
   AddEdgeRangeOption(train, &tr->collect.run.faults);
+  auto tr_square_depth = std::make_shared<bool>(false);
+  train->add_flag("--square-depth", *tr_square_depth, kSquareDepthHelp);
   AddSafetyOptions(train, &tr->collect.run.fusion);
   train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
   auto tr_teacher = std::make_shared<std::string>();
@@ -406,6 +420,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
     *action = [=] {
       NavTrainConfig c = *tr;
       c.collect.run.vision.predict = !*tr_no_predict;
+      c.collect.run.vision.wall_depth = !*tr_square_depth;
       c.collect.teacher = ApplyTeacherOverrides(*tr_teacher);
       NavTrainResult r;
       nlohmann::json prov;
@@ -429,6 +444,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
                            {"dagger_rounds", c.dagger_rounds},
                            {"dagger_runs", c.dagger_runs}};
         if (*tr_no_predict) prov["collect"]["predict"] = false;
+        if (*tr_square_depth) prov["collect"]["square_depth"] = true;
         if (c.collect.run.faults.edge_echoes) prov["collect"]["edge_echoes"] = true;
         if (c.collect.run.faults.edge_echoes && c.collect.run.faults.edge_echo_range_m >= 0)
           prov["collect"]["edge_echo_range_m"] = c.collect.run.faults.edge_echo_range_m;

@@ -314,10 +314,11 @@ TEST(Cli, NavRunCollectTrainAndUseAModel) {
   // Trained with safety options in the DAgger loop: the provenance lists those given.
   r = RunCli(
       "nav train --variant sonar-only --runs 1 --dagger 0 --epochs 2 --echo-memory 6 "
-      "--echo-memory-front without-door --out " +
+      "--echo-memory-front without-door --square-depth --out " +
       (d / "m2.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto prov = nlohmann::json::parse(Slurp(d / "m2.json"))["provenance"]["collect"];
+  EXPECT_EQ(prov["square_depth"], true);  // collected with the old A (session 13)
   EXPECT_EQ(prov["safety"]["--echo-memory"], "6");
   EXPECT_EQ(prov["safety"]["--echo-memory-front"], "without-door");
   EXPECT_FALSE(prov["safety"].contains("--door-guard"));  // not given

@@ -1,5 +1,6 @@
 #include "sonarvision/fusion/processors.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sonarvision/core/error.h"
@@ -33,6 +34,29 @@ LandmarkFix VisionProcessor::Process(const CameraFrame& frame) {
   return Process(m, frame.odometry, frame.stamp);
 }
 
+namespace {
+
+// The landmark's mean depth from the circles' image positions l, r (normalised: u right, v
+// down), for a level camera and two circles at one height: circle i lies at depth k / |v_i|
+// and lateral -u_i k / |v_i|, and k (the circles' height above the camera) is the one that
+// puts them `spacing` apart on the floor plan. `square`, spacing / image distance, is right
+// only for a wall square to the camera; seen at an angle the circles are nearer each other in
+// the image and it reads the wall too far (by 3-5 % at 25 degrees). It is kept when the rows
+// cannot tell the depths apart (circles at the camera's height, or above and below it) or
+// disagree with it by more than a wall seen from the side could explain.
+double WallDepth(Vec2 l, Vec2 r, double spacing, double square) {
+  if (!(l.y * r.y > 0) || std::min(std::abs(l.y), std::abs(r.y)) < 1e-3) return square;
+  const double al = 1.0 / std::abs(l.y), ar = 1.0 / std::abs(r.y);
+  const double apart = std::hypot(al - ar, r.x * ar - l.x * al);
+  if (!(apart > 1e-9)) return square;
+  const double k = spacing / apart;
+  const double depth = 0.5 * k * (al + ar);
+  if (!std::isfinite(depth) || depth > 1.1 * square || depth < 0.6 * square) return square;
+  return depth;
+}
+
+}  // namespace
+
 LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& odo,
                                      TimePoint stamp) {
   ++frames_;
@@ -53,7 +77,8 @@ LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& 
     const Vec2 r{(d.circles[1].center_px.x - cx) / f, (d.circles[1].center_px.y - cy) / f};
     const double du = std::hypot(r.x - l.x, r.y - l.y);
     if (du > 1e-6) {
-      const double depth = config_.landmark_spacing_m / du;
+      double depth = config_.landmark_spacing_m / du;
+      if (config_.wall_depth) depth = WallDepth(l, r, config_.landmark_spacing_m, depth);
       fix.source = LandmarkSource::kDetected;
       fix.left_uv = l;
       fix.right_uv = r;

@@ -3,12 +3,13 @@
 // sensor's data into what processor C fuses.
 //
 // A (VisionProcessor): a camera frame -> a LandmarkFix. It runs the landmark detector and,
-// when both circles are found, places them in the odometry frame (depth from their known
-// spacing). On frames where the landmark is not detected it can predict where the circles are
-// now by moving the last detection with odometry (kPredicted), for at most hold_s seconds and
-// while the landmark is still ahead of the camera. The paper names this as its limitation ("if
-// the robot misses the landmark, detecting it again is difficult") and as future work; with
-// predict = false, A reports only what the current frame shows, as in the paper.
+// when both circles are found, places them in the odometry frame (each at the depth its image
+// row gives, scaled so that they lie their known spacing apart). On frames where the landmark is
+// not detected it can predict where the circles are now by moving the last detection with odometry
+// (kPredicted), for at most hold_s seconds and while the landmark is still ahead of the camera. The
+// paper names this as its limitation ("if the robot misses the landmark, detecting it again is
+// difficult") and as future work; with predict = false, A reports only what the current frame
+// shows, as in the paper.
 //
 // B (SonarProcessor): range readings -> a RangeFix: the paper's min-of-5 no-echo filter per
 // transducer; a transducer whose newest reading is older than max_reading_age is invalid.
@@ -47,6 +48,12 @@ struct VisionProcessorConfig {
   /// image rows); false: both at their mean depth, as before session 10, which holds a wall
   /// seen at an angle square to the camera (the door guard's jambs then drift by up to 13 cm).
   bool per_circle_depth = true;
+  /// The depth scale puts the two circles, each at its own depth from its image row,
+  /// landmark_spacing_m apart on the floor plan (a level camera, circles at one height);
+  /// false: spacing / their distance in the image, as before session 13, which takes the
+  /// wall as square to the camera and reads a wall seen at 25 degrees 3-5 % too far (the door
+  /// guard's jambs then lie 10-15 cm beyond the real ones).
+  bool wall_depth = true;
   void Validate() const;
 };
 

@@ -116,12 +116,50 @@ TEST_F(VisionProcessorTest, PredictionKeepsAWallSeenAtAnAngle) {
   EXPECT_NEAR(pred.left_uv.x, real.left_uv.x, 0.01);
   EXPECT_NEAR(pred.right_uv.x, real.right_uv.x, 0.01);
   const auto [pred_l, pred_r] = depths(pred);
-  EXPECT_NEAR(pred_l, real_l, 0.02);
-  EXPECT_NEAR(pred_r, real_r, 0.02);
+  // Within 3 cm: from p, with the landmark off the image's centre, the detection reads each
+  // circle up to 2.5 cm far.
+  EXPECT_NEAR(pred_l, real_l, 0.03);
+  EXPECT_NEAR(pred_r, real_r, 0.03);
   const LandmarkFix shared = predict(false);
   ASSERT_EQ(shared.source, LandmarkSource::kPredicted);
   const auto [shared_l, shared_r] = depths(shared);
   EXPECT_GT(std::max(std::abs(shared_l - real_l), std::abs(shared_r - real_r)), 0.05);
+}
+
+// Seen at an angle to the wall's normal, with the landmark ahead, each circle's depth in the
+// detected fix is its true depth in the camera frame within 1.5 cm, from square on to
+// 0.5 rad (builtin:door: circles at x = 12, y = 2.6 +- 0.6). Taken as square to the camera
+// (spacing / image distance), the wall reads more than 8 cm too far from 0.3 rad on.
+TEST_F(VisionProcessorTest, DepthOfAWallSeenAtAnAngle) {
+  for (const double distance_m : {2.4, 3.0}) {
+    for (const double heading_rad : {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}) {
+      SCOPED_TRACE(::testing::Message() << distance_m << " m, " << heading_rad << " rad");
+      // The camera `distance_m` from the door's centre, looking at it.
+      const Vec2 cam_at = Vec2{12.0, 2.6} - UnitFromAngle(heading_rad) * distance_m;
+      const Pose2 cam{cam_at.x, cam_at.y, heading_rad};
+      const Vec2 centre = cam_at - UnitFromAngle(heading_rad) * 0.1;
+      const Pose2 p{centre.x, centre.y, heading_rad};
+      const double true_l = cam.InverseTransform({12.0, 3.2}).x;
+      const double true_r = cam.InverseTransform({12.0, 2.0}).x;
+      auto detect = [&](bool wall_depth) {
+        VisionProcessorConfig c;
+        EXPECT_TRUE(c.wall_depth);  // the default
+        c.wall_depth = wall_depth;
+        VisionProcessor a(c);
+        const LandmarkFix f = See(a, p, p, 0.0);
+        EXPECT_EQ(f.source, LandmarkSource::kDetected);
+        return f.CircleDepthsM();
+      };
+      const auto [wall_l, wall_r] = detect(true);
+      EXPECT_NEAR(wall_l, true_l, 0.015);
+      EXPECT_NEAR(wall_r, true_r, 0.015);
+      if (heading_rad >= 0.3) {
+        const auto [square_l, square_r] = detect(false);
+        EXPECT_GT(square_l - true_l, 0.08);
+        EXPECT_GT(square_r - true_r, 0.08);
+      }
+    }
+  }
 }
 
 TEST_F(VisionProcessorTest, DropsTheTrackOnceTheLandmarkIsBehind) {
