@@ -41,7 +41,8 @@ namespace {
 // and lateral -u_i k / |v_i|, and k (the circles' height above the camera) is the one that
 // puts them `spacing` apart on the floor plan. `square`, spacing / image distance, is right
 // only for a wall square to the camera; seen at an angle the circles are nearer each other in
-// the image and it reads the wall too far (by 3-5 % at 25 degrees). It is kept when the rows
+// the image and it reads the wall too far (8-25 cm at 0.3-0.4 rad from 2.4-3 m; unit test
+// VisionProcessorTest.DepthOfAWallSeenAtAnAngle). It is kept when the rows
 // cannot tell the depths apart (circles at the camera's height, or above and below it) or
 // disagree with it by more than a wall seen from the side could explain.
 double WallDepth(Vec2 l, Vec2 r, double spacing, double square) {

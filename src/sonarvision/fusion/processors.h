@@ -51,8 +51,8 @@ struct VisionProcessorConfig {
   /// The depth scale puts the two circles, each at its own depth from its image row,
   /// landmark_spacing_m apart on the floor plan (a level camera, circles at one height);
   /// false: spacing / their distance in the image, as before session 13, which takes the
-  /// wall as square to the camera and reads a wall seen at 25 degrees 3-5 % too far (the door
-  /// guard's jambs then lie 10-15 cm beyond the real ones).
+  /// wall as square to the camera and reads a wall seen at 0.3-0.4 rad 8-25 cm too far from
+  /// 2.4-3 m (the door guard's jambs then lie 10-15 cm beyond the real ones).
   bool wall_depth = true;
   void Validate() const;
 };
