@@ -148,6 +148,19 @@ for a in wall square; do
     done
   done
 done
+# Session 14: the dead-end hold (on by default). The default model with it off, under the
+# landmark partly hidden and the faults whose contacts were doors met without a door known;
+# and the hold needing no lone circle (it then also stops before a pillar met first).
+for row in "hide-right:--hide right" "dropout:--sonar-dropout 0.2" "dead:--dead-transducer 3" \
+           "false:--false-echo-rate 0.02"; do
+  k=${row%%:*}; f=${row#*:}
+  # shellcheck disable=SC2086
+  ev "dead-end-off-$k" --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-end-hold 0 $f
+done
+ev dead-end-no-circle --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenario door,obstacle \
+  --dead-end-circle 0
+ev dead-end-no-circle-hide-both --controller fusion --runs "$FAULT_RUNS" --seed 1 \
+  --scenario door,obstacle --dead-end-circle 0 --hide both
 # One table of everything.
 python3 - "$OUT" <<'PY'
 import json, sys, pathlib

@@ -108,6 +108,16 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
   opt("--escape-after", s->escape_after_s,
       "Safety layer: after this long held still, turn in place away from the "
       "nearest echo (s; 0: off)");
+  opt("--dead-end-hold", s->dead_end_hold,
+      "Safety layer: with one landmark circle seen without the other lately and no door "
+      "known, refuse forward motion once the path ahead is short, until the door is "
+      "known (1), or not (0); camera controllers");
+  opt("--dead-end", s->dead_end_m, "Safety layer: the dead-end hold's path ahead (m)");
+  opt("--dead-end-circle", s->dead_end_circle_s,
+      "Safety layer: the dead-end hold needs a lone circle seen this recently (s; 0: "
+      "none needed)");
+  opt("--dead-end-circle-range", s->dead_end_circle_m,
+      "Safety layer: ... and this near the robot, moved by odometry since (m)");
 }
 
 // The speed rule's and safety layer's options given on `app`, by name, as given.

@@ -282,6 +282,22 @@ TEST(Cli, NavEvalReportsTheContractKeys) {
   EXPECT_EQ(full["runs_detail"].size(), 2u);
 }
 
+// Fig. 7a: the landmark's right circle hidden. The robot comes to the wall with one circle
+// seen and no door known; the dead-end hold keeps it from squeezing into the door whose jambs
+// the sonar cannot hear. Without the hold (--dead-end-hold 0) the same run touches a jamb.
+TEST(Cli, NavRunWithACircleHiddenHoldsBeforeTheDoor) {
+  Result r = RunCli("nav run --world builtin:door --hide right --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["collisions"].get<int>(), 0);
+  EXPECT_FALSE(j["door_passed"].get<bool>());
+  EXPECT_GE(j["safety_interventions"].get<int>(), 1);
+  r = RunCli("nav run --world builtin:door --hide right --dead-end-hold 0 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["collisions"].get<int>(), 1);
+}
+
 TEST(Cli, NavRunCollectTrainAndUseAModel) {
   const fs::path d = TempDir("nav_train");
   Result r = RunCli("nav run --controller teacher --world builtin:door --json --out " +

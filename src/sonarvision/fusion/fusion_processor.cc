@@ -40,6 +40,9 @@ void SafetyConfig::Validate() const {
   if (!(echo_arc_half_angle_rad >= 0 && echo_arc_half_angle_rad < 0.8))
     throw InputError("safety.echo_arc_half_angle_rad: must be in [0, 0.8)");
   if (!(echo_arc_range_m >= 0)) throw InputError("safety.echo_arc_range_m: must be >= 0");
+  if (!(dead_end_m >= 0)) throw InputError("safety.dead_end_m: must be >= 0");
+  if (!(dead_end_circle_s >= 0)) throw InputError("safety.dead_end_circle_s: must be >= 0");
+  if (!(dead_end_circle_m > 0)) throw InputError("safety.dead_end_circle_m: must be > 0");
   if (!(door_memory_s >= 0)) throw InputError("safety.door_memory_s: must be >= 0");
   if (!(door_memory_range_m > 0)) throw InputError("safety.door_memory_range_m: must be > 0");
   if (!(door_guard_half_width_m >= 0))
@@ -124,6 +127,8 @@ void FusionProcessor::Reset() {
   held_since_.reset();
   escape_sign_ = 0.0;
   acting_ = false;
+  dead_end_ = false;
+  lone_.reset();
   warmed_up_ = false;
   interventions_ = safety_ticks_ = ticks_ = 0;
 }
@@ -143,6 +148,15 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
                              : nullptr;
   s.ranges_fresh = r != nullptr;
   s.landmark_fresh = l != nullptr;
+  if (config_.use_camera && landmark && landmark->single_circle && landmark->lone_depth_m > 0 &&
+      now - landmark->stamp <= config_.max_landmark_age &&
+      (!lone_ || landmark->stamp > lone_->stamp)) {
+    const double d = landmark->lone_depth_m;
+    const Vec2 p{d + config_.safety.camera_forward_m, -landmark->lone_uv.x * d};
+    lone_ = landmark->odometry_pose
+                ? LoneCircle{landmark->odometry_pose->Transform(p), true, landmark->stamp}
+                : LoneCircle{p, false, landmark->stamp};
+  }
   history_.Push(Encode(r, l, config_.encoding));
   s.inputs = history_.inputs();
   const SpeedRule& sp = config_.speed;
@@ -197,6 +211,31 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       if (v > 0 && guarded_path_m < config_.safety.stop_path_m + brake) {
         act = true;
         s.command.forward_mps = 0.0;
+      }
+      if (config_.safety.dead_end_hold && config_.use_camera) {
+        const SafetyConfig& sc = config_.safety;
+        // Without a lone circle needed, the sonar's path decides; with one, also the distance
+        // to the circle's wall (the sonar may look through the door it flanks).
+        bool blocked = sc.dead_end_circle_s <= 0 && guarded_path_m <= sc.dead_end_m;
+        if (sc.dead_end_circle_s > 0 && lone_ &&
+            now - lone_->stamp <= FromSeconds(sc.dead_end_circle_s)) {
+          const Vec2 at = !lone_->odo        ? lone_->at
+                          : r->odometry_pose ? r->odometry_pose->InverseTransform(lone_->at)
+                                             : Vec2{-1e9, 0.0};
+          // Ahead of the front: a circle beside or behind marks a door the robot is in or past.
+          const double ahead_m = at.x - config_.half_length_m;
+          blocked = ahead_m > 0 && at.Norm() <= sc.dead_end_circle_m &&
+                    std::min(guarded_path_m, ahead_m) <= sc.dead_end_m;
+        }
+        if (door_known) {
+          dead_end_ = false;
+        } else if (blocked) {
+          dead_end_ = true;
+        }
+        if (dead_end_ && s.command.forward_mps > 0) {
+          act = true;
+          s.command.forward_mps = 0.0;
+        }
       }
       // The body's corners sweep a circle when it turns.
       const double reach =

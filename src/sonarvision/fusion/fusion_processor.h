@@ -147,6 +147,23 @@ struct SafetyConfig {
   /// half the 30 deg cone) was measured in session 10 and not kept (docs/experiments.md).
   double echo_arc_half_angle_rad = 0.0;
   double echo_arc_range_m = 0.6;
+  /// Dead-end hold (controllers with a camera): when A has seen one of the landmark's circles
+  /// without the other within dead_end_circle_s, no door is known, and the path ahead is
+  /// shorter than dead_end_m, forward motion is refused until the door guard has a door.
+  /// Turning in place stays allowed (it may bring the pair into view). A lone circle means a
+  /// door is near whose jambs the robot cannot place: one circle outside the 48 deg view as the
+  /// robot comes to the wall off the landmark's centre, or hidden (Fig. 7a). The default sonar
+  /// hears no wall end, so the robot would turn toward the most open direction -- that door --
+  /// and squeeze in askew past a jamb it never heard (docs/experiments.md, session 14).
+  /// dead_end_circle_s 0: the hold needs no lone circle (it then also stops before a pillar met
+  /// before the landmark is in range).
+  bool dead_end_hold = true;
+  double dead_end_m = 1.0;
+  double dead_end_circle_s = 10.0;
+  /// The lone circle must lie ahead of the robot's front and this near its centre (moved by
+  /// odometry since it was seen): a circle seen at the edge of detection, 3-4 m away, does not
+  /// hold a robot that a false echo slows there, nor one behind a robot inside the door.
+  double dead_end_circle_m = 2.0;
   void Validate() const;
 };
 
@@ -244,7 +261,14 @@ class FusionProcessor {
   std::optional<TimePoint> held_since_;  // held still by the safety layer since
   double escape_sign_ = 0.0;             // the escape turn's side (+1 left), 0 none
   bool acting_ = false;
-  bool warmed_up_ = false;  // fresh ranges have arrived at least once
+  bool dead_end_ = false;  // the dead-end hold has latched
+  struct LoneCircle {
+    Vec2 at;   // in the odometry frame (the robot frame of its fix without one)
+    bool odo;  // whether `at` is in the odometry frame
+    TimePoint stamp;
+  };
+  std::optional<LoneCircle> lone_;  // the last circle A saw without the other
+  bool warmed_up_ = false;          // fresh ranges have arrived at least once
   int interventions_ = 0, safety_ticks_ = 0, ticks_ = 0;
 };
 

@@ -59,9 +59,13 @@ const char* ToString(LandmarkSource s);
 struct LandmarkFix {
   LandmarkSource source = LandmarkSource::kNone;
   bool single_circle = false;  ///< the detector saw exactly one circle
-  Vec2 left_uv, right_uv;      ///< normalised image coordinates (see the file comment)
-  double depth_m = -1.0;       ///< distance to the landmark along the optical axis, if known
-  double range_m = -1.0;       ///< distance from the camera to the landmark's centre
+  /// That lone circle: its normalised image position and its depth along the optical axis
+  /// from its apparent radius (-1 when there is none).
+  Vec2 lone_uv;
+  double lone_depth_m = -1.0;
+  Vec2 left_uv, right_uv;  ///< normalised image coordinates (see the file comment)
+  double depth_m = -1.0;   ///< distance to the landmark along the optical axis, if known
+  double range_m = -1.0;   ///< distance from the camera to the landmark's centre
   TimePoint stamp{};
   /// The robot's odometry pose when the frame was taken, when A was given one: C moves what
   /// it places from the fix (the door guard's jambs) to its own, later, pose.

@@ -20,6 +20,7 @@ void VisionProcessorConfig::Validate() const {
   detector.Validate();
   if (!(intrinsics.focal_px > 0)) throw InputError("vision: intrinsics.focal_px: must be > 0");
   if (!(landmark_spacing_m > 0)) throw InputError("vision: landmark_spacing_m: must be > 0");
+  if (!(landmark_radius_m > 0)) throw InputError("vision: landmark_radius_m: must be > 0");
   if (!(hold_s >= 0)) throw InputError("vision: hold_s: must be >= 0");
   if (!(min_depth_m > 0)) throw InputError("vision: min_depth_m: must be > 0");
 }
@@ -72,6 +73,11 @@ LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& 
   fix.stamp = stamp;
   fix.odometry_pose = odo.pose;
   fix.single_circle = d.found == LandmarkFound::kSingle;
+  if (fix.single_circle && !d.circles.empty() && d.circles[0].radius_px > 0) {
+    const DetectedCircle& c = d.circles[0];
+    fix.lone_uv = {(c.center_px.x - cx) / f, (c.center_px.y - cy) / f};
+    fix.lone_depth_m = config_.landmark_radius_m * f / c.radius_px;
+  }
   if (d.found == LandmarkFound::kPair) {
     ++detections_;
     const Vec2 l{(d.circles[0].center_px.x - cx) / f, (d.circles[0].center_px.y - cy) / f};

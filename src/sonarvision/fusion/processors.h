@@ -41,6 +41,7 @@ struct VisionProcessorConfig {
   CameraIntrinsics intrinsics{359.36, 160.0, 120.0};  ///< the simulator's camera (48 deg)
   double camera_forward_m = 0.10;                     ///< camera ahead of the robot's centre
   double landmark_spacing_m = 1.2;
+  double landmark_radius_m = 0.15;  ///< a lone circle's depth comes from its apparent size
   bool predict = true;
   double hold_s = 10.0;       ///< longest prediction after the last detection
   double min_depth_m = 0.05;  ///< a predicted landmark closer than this is dropped

@@ -527,6 +527,70 @@ TEST(FusionProcessor, EscapeTurnsAwayFromTheNearestEchoWhenHeldStill) {
   EXPECT_DOUBLE_EQ(own.command.turn_radps, -0.2);
 }
 
+// A frame in which A saw one circle only, straight ahead at depth_m, taken at t.
+LandmarkFix LoneCircle(double depth_m, double t) {
+  LandmarkFix l;
+  l.single_circle = true;
+  l.lone_uv = {0.0, -0.3 / depth_m};
+  l.lone_depth_m = depth_m;
+  l.stamp = At(t);
+  return l;
+}
+
+TEST(FusionProcessor, DeadEndHoldWaitsForTheDoorAfterALoneCircle) {
+  ConstantPolicy p(0.0);
+  RangeFix wall = Open(0.0);
+  wall.range_m[3] = 0.9;  // a path of 0.82 m
+  {
+    FusionProcessor c({}, &p);
+    // No circle seen: the path is short but nothing says a door is near.
+    EXPECT_GT(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
+    // A lone circle 3.5 m away (detection's edge) holds nothing either.
+    wall.stamp = At(0.1);
+    EXPECT_GT(c.Step(wall, LoneCircle(3.5, 0.1), At(0.15)).command.forward_mps, 0.0);
+    // One 1.5 m ahead does: the door it flanks is near and unknown.
+    wall.stamp = At(0.2);
+    const FusionStep held = c.Step(wall, LoneCircle(1.5, 0.2), At(0.25));
+    EXPECT_EQ(held.command.forward_mps, 0.0);
+    EXPECT_TRUE(held.safety_acted);
+    // Latched: an open path (the sonar looking through that door) does not release it ...
+    const FusionStep open = c.Step(Open(0.3), std::nullopt, At(0.35));
+    EXPECT_EQ(open.command.forward_mps, 0.0);
+    EXPECT_TRUE(open.safety_acted);
+    // ... the door does, once A sees both circles.
+    LandmarkFix pair = DoorAhead(2.0, 0.0);
+    pair.stamp = At(0.4);
+    const FusionStep go = c.Step(Open(0.4), pair, At(0.45));
+    EXPECT_GT(go.command.forward_mps, 0.0);
+    EXPECT_FALSE(go.safety_acted);
+  }
+  {
+    FusionConfig cfg;
+    cfg.safety.dead_end_hold = false;
+    FusionProcessor c(cfg, &p);
+    wall.stamp = At(0.2);
+    EXPECT_GT(c.Step(wall, LoneCircle(1.5, 0.2), At(0.25)).command.forward_mps, 0.0);
+  }
+  {
+    // Needing no lone circle, the short path alone latches it.
+    FusionConfig cfg;
+    cfg.safety.dead_end_circle_s = 0.0;
+    FusionProcessor c(cfg, &p);
+    wall.stamp = At(0.0);
+    EXPECT_EQ(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
+    EXPECT_EQ(c.Step(Open(0.1), std::nullopt, At(0.15)).command.forward_mps, 0.0);
+  }
+  {
+    // Sonar-only has no camera to tell it a door is near: never held.
+    FusionConfig cfg;
+    cfg.use_camera = false;
+    cfg.safety.dead_end_circle_s = 0.0;
+    FusionProcessor c(cfg, &p);
+    wall.stamp = At(0.0);
+    EXPECT_GT(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
+  }
+}
+
 TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
   TeacherPolicy t;
   FusionInputs x{};

@@ -162,6 +162,28 @@ TEST_F(VisionProcessorTest, DepthOfAWallSeenAtAnAngle) {
   }
 }
 
+// 2-2.4 m from the wall, facing the right circle (12, 2.0), the left one is outside the 48 deg
+// view: A reports that lone circle, at its depth from its apparent radius and straight ahead.
+// (Nearer than about 1.7 m its top leaves the band of rows the detector searches.)
+TEST_F(VisionProcessorTest, ReportsALoneCircleAtItsDepth) {
+  for (const double distance_m : {2.0, 2.2, 2.4}) {
+    SCOPED_TRACE(::testing::Message() << distance_m << " m");
+    VisionProcessor a({});
+    const Pose2 p{12.0 - 0.1 - distance_m, 2.0, 0.0};
+    const LandmarkFix f = See(a, p, p, 0.0);
+    EXPECT_EQ(f.source, LandmarkSource::kNone);
+    ASSERT_TRUE(f.single_circle);
+    EXPECT_NEAR(f.lone_depth_m, distance_m, 0.05 * distance_m);
+    EXPECT_NEAR(f.lone_uv.x, 0.0, 0.01);
+    EXPECT_LT(f.lone_uv.y, 0.0);  // above the horizon
+  }
+  VisionProcessor a({});
+  const Pose2 p{8.9, 2.6, 0.0};  // both circles in view: no lone one
+  const LandmarkFix f = See(a, p, p, 0.0);
+  EXPECT_FALSE(f.single_circle);
+  EXPECT_LT(f.lone_depth_m, 0.0);
+}
+
 TEST_F(VisionProcessorTest, DropsTheTrackOnceTheLandmarkIsBehind) {
   VisionProcessor a({});
   const Pose2 p{8.9, 2.6, 0.0};
