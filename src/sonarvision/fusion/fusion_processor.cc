@@ -217,11 +217,11 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         // Without a lone circle needed, the sonar's path decides; with one, also the distance
         // to the circle's wall (the sonar may look through the door it flanks).
         bool blocked = sc.dead_end_circle_s <= 0 && guarded_path_m <= sc.dead_end_m;
-        if (sc.dead_end_circle_s > 0 && lone_ &&
+        // The lone circle in this fix's frame (by odometry; unknown without a pose to move by).
+        const bool odo_ok = lone_ && (!lone_->odo || r->odometry_pose);
+        if (sc.dead_end_circle_s > 0 && odo_ok &&
             now - lone_->stamp <= FromSeconds(sc.dead_end_circle_s)) {
-          const Vec2 at = !lone_->odo        ? lone_->at
-                          : r->odometry_pose ? r->odometry_pose->InverseTransform(lone_->at)
-                                             : Vec2{-1e9, 0.0};
+          const Vec2 at = lone_->odo ? r->odometry_pose->InverseTransform(lone_->at) : lone_->at;
           // Ahead of the front: a circle beside or behind marks a door the robot is in or past.
           const double ahead_m = at.x - config_.half_length_m;
           blocked = ahead_m > 0 && at.Norm() <= sc.dead_end_circle_m &&
