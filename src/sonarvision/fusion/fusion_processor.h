@@ -148,8 +148,9 @@ struct SafetyConfig {
   double echo_arc_half_angle_rad = 0.0;
   double echo_arc_range_m = 0.6;
   /// Dead-end hold (controllers with a camera): when A has seen one of the landmark's circles
-  /// without the other within dead_end_circle_s, no door is known, and the path ahead is
-  /// shorter than dead_end_m, forward motion is refused until the door guard has a door.
+  /// without the other within dead_end_circle_s, no door is known, and the path ahead or that
+  /// circle's wall is nearer than dead_end_m, forward motion is refused until the door guard
+  /// has a door.
   /// Turning in place stays allowed (it may bring the pair into view). A lone circle means a
   /// door is near whose jambs the robot cannot place: one circle outside the 48 deg view as the
   /// robot comes to the wall off the landmark's centre, or hidden (Fig. 7a). The default sonar
