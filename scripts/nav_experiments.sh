@@ -161,6 +161,41 @@ ev dead-end-no-circle --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenar
   --dead-end-circle 0
 ev dead-end-no-circle-hide-both --controller fusion --runs "$FAULT_RUNS" --seed 1 \
   --scenario door,obstacle --dead-end-circle 0 --hide both
+# Session 15: a circle cut by the frame's edge is not a circle (the default). Session 14's
+# model is the default recipe trained with --edge-circles; it is measured with the old detector
+# and with the new one, on the first 100 door and pillar worlds, fault-free and under faults.
+m="$OUT/nav-fusion-edge-circles.json"
+if [ ! -f "$m" ]; then
+  "$BIN" nav train --variant fusion --runs 40 --seed 1000 --dagger 5 --dagger-runs 20 --epochs 100 \
+    --decay --mlp-seed 1 --jobs "$JOBS" --edge-circles --out "$m" 2>/dev/null
+fi
+for a in edge inside; do
+  AF=(); [ "$a" = edge ] && AF=(--edge-circles)
+  for row in "none:" "dropout:--sonar-dropout 0.2" "dead:--dead-transducer 3" \
+             "false:--false-echo-rate 0.02" "loss:--frame-loss 0.5" "delay:--frame-delay 0.3"; do
+    k=${row%%:*}; f=${row#*:}
+    # shellcheck disable=SC2086
+    ev "frame-edge-s14-model-$a-$k" --controller fusion --model "$m" --runs "$FAULT_RUNS" --seed 1 \
+      --scenario door,obstacle "${AF[@]}" $f
+  done
+done
+# The stall escape (off by default): the default model with --escape-stall 3, and with the
+# side beams' echo memory as well, fault-free and under faults.
+for row in "none:" "dropout:--sonar-dropout 0.2" "dead:--dead-transducer 3" \
+           "false:--false-echo-rate 0.02" "loss:--frame-loss 0.5" "delay:--frame-delay 0.3" \
+           "hide-both:--hide both" "hide-right:--hide right"; do
+  k=${row%%:*}; f=${row#*:}
+  # shellcheck disable=SC2086
+  ev "escape-stall-3-$k" --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenario door,obstacle \
+    --escape-stall 3 $f
+done
+for row in "none:" "dead:--dead-transducer 3" "false:--false-echo-rate 0.02"; do
+  k=${row%%:*}; f=${row#*:}
+  # shellcheck disable=SC2086
+  ev "escape-stall-3-side-memory-$k" --controller fusion --runs "$FAULT_RUNS" --seed 1 \
+    --scenario door,obstacle --escape-stall 3 --echo-memory 6 --echo-memory-range 0.3 \
+    --echo-memory-front never $f
+done
 # One table of everything.
 python3 - "$OUT" <<'PY'
 import json, sys, pathlib

@@ -21,6 +21,16 @@
 namespace sv::cli {
 namespace {
 
+/// Processor A's options that give back an earlier A (for measuring what changed).
+struct VisionFlags {
+  bool square_depth = false;
+  bool edge_circles = false;
+  void ApplyTo(VisionProcessorConfig* v) const {
+    v->wall_depth = !square_depth;
+    v->detector.inside_frame = !edge_circles;
+  }
+};
+
 struct NavRunRequest {
   std::string world = "builtin:door";
   std::string controller = "fusion";
@@ -29,7 +39,7 @@ struct NavRunRequest {
   std::uint64_t seed = 1;
   bool no_safety = false;
   bool no_predict = false;
-  bool square_depth = false;
+  VisionFlags vision;
   FusionConfig fusion;  ///< the speed rule's and the safety layer's options
   double max_time_s = 0;
   NavFaults faults;
@@ -40,6 +50,13 @@ constexpr const char* kSafetyGroup = "Speed rule and safety layer";
 constexpr const char* kSquareDepthHelp =
     "Processor A takes the landmark's wall as square to the camera (depth = spacing / image "
     "distance), as before session 13";
+
+void AddVisionFlags(CLI::App* app, VisionFlags* f) {
+  app->add_flag("--square-depth", f->square_depth, kSquareDepthHelp);
+  app->add_flag("--edge-circles", f->edge_circles,
+                "Processor A's detector keeps a circle cut by the frame's side edge (its centroid "
+                "biased inward), as before session 15");
+}
 
 const std::map<std::string, SafetyConfig::MemoryFront>& MemoryFrontNames() {
   static const std::map<std::string, SafetyConfig::MemoryFront> kNames{
@@ -108,6 +125,10 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
   opt("--escape-after", s->escape_after_s,
       "Safety layer: after this long held still, turn in place away from the "
       "nearest echo (s; 0: off)");
+  opt("--escape-stall", s->escape_stall_s,
+      "Safety layer: forward motion refused this long while the policy's turns are allowed "
+      "also starts the escape, which keeps its turn until forward motion is allowed (s; 0: "
+      "off)");
   opt("--dead-end-hold", s->dead_end_hold,
       "Safety layer: with one landmark circle seen without the other lately and no door "
       "known, refuse forward motion once the path ahead is short, until the door is "
@@ -188,7 +209,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
   AddSafetyOptions(run, &rr->fusion);
   run->add_flag("--no-predict", rr->no_predict,
                 "Processor A reports only what each frame shows (the paper's A)");
-  run->add_flag("--square-depth", rr->square_depth, kSquareDepthHelp);
+  AddVisionFlags(run, &rr->vision);
   AddFaultOptions(run, &rr->faults);
   run->add_option(
       "--log", rr->log,
@@ -201,7 +222,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       cfg.faults = rr->faults;
       cfg.max_time_s = rr->max_time_s;
       cfg.vision.predict = !rr->no_predict;
-      cfg.vision.wall_depth = !rr->square_depth;
+      rr->vision.ApplyTo(&cfg.vision);
       cfg.fusion = rr->fusion;
       cfg.record_ticks = true;
       const NavController ctl =
@@ -240,7 +261,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
   auto ev_scen = std::make_shared<std::string>("all");
   auto ev_no_safety = std::make_shared<bool>(false);
   auto ev_no_predict = std::make_shared<bool>(false);
-  auto ev_square_depth = std::make_shared<bool>(false);
+  auto ev_vision = std::make_shared<VisionFlags>();
   auto ev_json = std::make_shared<bool>(false);
   auto ev_pictures = std::make_shared<int>(3);
   auto ev_teacher = std::make_shared<std::string>();
@@ -268,7 +289,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   eval->add_flag("--no-safety", *ev_no_safety, "Disable the safety layer");
   eval->add_flag("--no-predict", *ev_no_predict, "Processor A without landmark prediction");
-  eval->add_flag("--square-depth", *ev_square_depth, kSquareDepthHelp);
+  AddVisionFlags(eval, ev_vision.get());
   AddSafetyOptions(eval, &ev->run.fusion);
   AddFaultOptions(eval, &ev->run.faults);
   eval->add_flag("--json", *ev_json, "Print the summary as JSON");
@@ -278,7 +299,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       c.scenarios = ParseScenarios(*ev_scen);
       c.safety = !*ev_no_safety;
       c.run.vision.predict = !*ev_no_predict;
-      c.run.vision.wall_depth = !*ev_square_depth;
+      ev_vision->ApplyTo(&c.run.vision);
       c.teacher = ApplyTeacherOverrides(*ev_teacher);
       Progress progress("nav eval " + c.controller, !*ev_json);
       const NavEvalResult r =
@@ -347,14 +368,14 @@ void AddNavCommands(CLI::App& app, Action* action) {
                     "Sonar hears wall ends and corners (door jambs, box corners) as point "
                     "reflectors");
   AddEdgeRangeOption(collect, &co->run.faults);
-  auto co_square_depth = std::make_shared<bool>(false);
-  collect->add_flag("--square-depth", *co_square_depth, kSquareDepthHelp);
+  auto co_vision = std::make_shared<VisionFlags>();
+  AddVisionFlags(collect, co_vision.get());
   AddSafetyOptions(collect, &co->run.fusion);
   collect->add_option("--out", *co_out, "Output file: .arff or .csv")->capture_default_str();
   collect->callback([=] {
     *action = [=] {
       NavCollectConfig c = *co;
-      c.run.vision.wall_depth = !*co_square_depth;
+      co_vision->ApplyTo(&c.run.vision);
       c.scenarios = ParseScenarios(*co_scen);
       c.teacher = ApplyTeacherOverrides(*co_teacher);
       Progress progress("nav collect", true);
@@ -420,8 +441,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
   train->add_flag("--edge-echoes", tr->collect.run.faults.edge_echoes,
                   "Collect (and run DAgger) with a sonar that hears wall ends and corners");
   AddEdgeRangeOption(train, &tr->collect.run.faults);
-  auto tr_square_depth = std::make_shared<bool>(false);
-  train->add_flag("--square-depth", *tr_square_depth, kSquareDepthHelp);
+  auto tr_vision = std::make_shared<VisionFlags>();
+  AddVisionFlags(train, tr_vision.get());
   AddSafetyOptions(train, &tr->collect.run.fusion);
   train->add_option("--out", *tr_out, "Model file to write")->capture_default_str();
   auto tr_teacher = std::make_shared<std::string>();
@@ -430,7 +451,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
     *action = [=] {
       NavTrainConfig c = *tr;
       c.collect.run.vision.predict = !*tr_no_predict;
-      c.collect.run.vision.wall_depth = !*tr_square_depth;
+      tr_vision->ApplyTo(&c.collect.run.vision);
       c.collect.teacher = ApplyTeacherOverrides(*tr_teacher);
       NavTrainResult r;
       nlohmann::json prov;
@@ -454,7 +475,8 @@ void AddNavCommands(CLI::App& app, Action* action) {
                            {"dagger_rounds", c.dagger_rounds},
                            {"dagger_runs", c.dagger_runs}};
         if (*tr_no_predict) prov["collect"]["predict"] = false;
-        if (*tr_square_depth) prov["collect"]["square_depth"] = true;
+        if (tr_vision->square_depth) prov["collect"]["square_depth"] = true;
+        if (tr_vision->edge_circles) prov["collect"]["edge_circles"] = true;
         if (c.collect.run.faults.edge_echoes) prov["collect"]["edge_echoes"] = true;
         if (c.collect.run.faults.edge_echoes && c.collect.run.faults.edge_echo_range_m >= 0)
           prov["collect"]["edge_echo_range_m"] = c.collect.run.faults.edge_echo_range_m;

@@ -182,6 +182,9 @@ rosport::LandmarkValue ToValue(const LandmarkFix& f, double camera_forward_m) {
   v.stamp_s = ToSeconds(f.stamp);
   v.source = ToString(f.source);
   v.single_circle = f.single_circle;
+  v.lone_u = f.lone_uv.x;
+  v.lone_v = f.lone_uv.y;
+  v.lone_depth_m = f.lone_depth_m;
   v.left_u = f.left_uv.x;
   v.left_v = f.left_uv.y;
   v.right_u = f.right_uv.x;
@@ -266,7 +269,7 @@ int RunBridge(rosport::Node& node) {
       robot.TakeRanges();  // published on the way
       if (std::optional<CameraFrame> f = robot.TakeFrame()) {
         const LandmarkFix fix = a.Process(*f);
-        if (fix.seen()) node.PublishLandmark(ToValue(fix, cam.forward_m));
+        if (fix.seen() || fix.single_circle) node.PublishLandmark(ToValue(fix, cam.forward_m));
       }
       const std::optional<rosport::TwistValue> tw = node.LatestTwist(p.cmd_vel_timeout_s);
       if (tw) {
@@ -282,7 +285,8 @@ int RunBridge(rosport::Node& node) {
         seen_step = s->sequence;
       }
       if (auto f = rt->LastLandmark(); f && f->sequence != seen_fix) {
-        if (f->value.seen()) node.PublishLandmark(ToValue(f->value, cam.forward_m));
+        if (f->value.seen() || f->value.single_circle)
+          node.PublishLandmark(ToValue(f->value, cam.forward_m));
         seen_fix = f->sequence;
       }
       if (node.LatestTwist(p.cmd_vel_timeout_s) && ignored_twists++ == 0)

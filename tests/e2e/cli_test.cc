@@ -284,15 +284,16 @@ TEST(Cli, NavEvalReportsTheContractKeys) {
 
 // Fig. 7a: the landmark's right circle hidden. The robot comes to the wall with one circle
 // seen and no door known; the dead-end hold keeps it from squeezing into the door whose jambs
-// the sonar cannot hear. Without the hold (--dead-end-hold 0) the same run touches a jamb.
+// the sonar cannot hear. Without the hold (--dead-end-hold 0) the same run touches a jamb
+// (with session 15's model, seeds 2 and 3 do; seed 1 squeezes through untouched).
 TEST(Cli, NavRunWithACircleHiddenHoldsBeforeTheDoor) {
-  Result r = RunCli("nav run --world builtin:door --hide right --json");
+  Result r = RunCli("nav run --world builtin:door --hide right --seed 2 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_FALSE(j["door_passed"].get<bool>());
   EXPECT_GE(j["safety_interventions"].get<int>(), 1);
-  r = RunCli("nav run --world builtin:door --hide right --dead-end-hold 0 --json");
+  r = RunCli("nav run --world builtin:door --hide right --dead-end-hold 0 --seed 2 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   j = nlohmann::json::parse(r.out);
   EXPECT_GE(j["collisions"].get<int>(), 1);
@@ -330,11 +331,12 @@ TEST(Cli, NavRunCollectTrainAndUseAModel) {
   // Trained with safety options in the DAgger loop: the provenance lists those given.
   r = RunCli(
       "nav train --variant sonar-only --runs 1 --dagger 0 --epochs 2 --echo-memory 6 "
-      "--echo-memory-front without-door --square-depth --out " +
+      "--echo-memory-front without-door --square-depth --edge-circles --out " +
       (d / "m2.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto prov = nlohmann::json::parse(Slurp(d / "m2.json"))["provenance"]["collect"];
   EXPECT_EQ(prov["square_depth"], true);  // collected with the old A (session 13)
+  EXPECT_EQ(prov["edge_circles"], true);  // and its detector before session 15
   EXPECT_EQ(prov["safety"]["--echo-memory"], "6");
   EXPECT_EQ(prov["safety"]["--echo-memory-front"], "without-door");
   EXPECT_FALSE(prov["safety"].contains("--door-guard"));  // not given

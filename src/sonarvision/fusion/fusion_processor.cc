@@ -32,6 +32,7 @@ void SafetyConfig::Validate() const {
   if (!(sweep_rad > 0 && sweep_rad < 1.0)) throw InputError("safety.sweep_rad: must be in (0, 1)");
   if (!(escape_after_s >= 0)) throw InputError("safety.escape_after_s: must be >= 0");
   if (!(escape_turn_radps > 0)) throw InputError("safety.escape_turn_radps: must be > 0");
+  if (!(escape_stall_s >= 0)) throw InputError("safety.escape_stall_s: must be >= 0");
   if (!(arc_reaction_s >= 0)) throw InputError("safety.arc_reaction_s: must be >= 0");
   if (!(jamb_echo_half_angle_rad >= 0 && jamb_echo_half_angle_rad < 1.6))
     throw InputError("safety.jamb_echo_half_angle_rad: must be in [0, 1.6)");
@@ -125,6 +126,7 @@ void FusionProcessor::Reset() {
   memory_stamp_.reset();
   door_.reset();
   held_since_.reset();
+  stalled_since_.reset();
   escape_sign_ = 0.0;
   acting_ = false;
   dead_end_ = false;
@@ -287,14 +289,28 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       // Escape: held with neither forward motion nor a turn for escape_after_s, turn in place
       // away from the nearest echo point, to a side whose sweep is clear.
       // (The speed rule's own stop counts: an echo within stop_m ahead and the turn refused.)
+      // A stall (forward refused, the policy's turns allowed) lasting escape_stall_s starts it
+      // too, and it then keeps the turn until forward motion is allowed.
+      const SafetyConfig& sc = config_.safety;
       const bool held =
           (v > 0 || w != 0.0) && s.command.forward_mps == 0.0 && s.command.turn_radps == 0.0;
-      if (!held || config_.safety.escape_after_s <= 0) {
+      const bool stalled = (v > 0 || w != 0.0) && s.command.forward_mps == 0.0;
+      const bool off = sc.escape_after_s <= 0;
+      if (!held || off) {
         held_since_.reset();
-        escape_sign_ = 0.0;
       } else if (!held_since_) {
         held_since_ = now;
-      } else if (now - *held_since_ >= FromSeconds(config_.safety.escape_after_s)) {
+      }
+      if (!stalled || off || sc.escape_stall_s <= 0) {
+        stalled_since_.reset();
+      } else if (!stalled_since_) {
+        stalled_since_ = now;
+      }
+      const bool held_escape = held_since_ && now - *held_since_ >= FromSeconds(sc.escape_after_s);
+      const bool stall_escape =
+          stalled_since_ && now - *stalled_since_ >= FromSeconds(sc.escape_stall_s);
+      if (!held && !stall_escape) escape_sign_ = 0.0;
+      if (held_escape || stall_escape) {
         auto clear = [&](double sign) {
           if (sign > 0 ? left_blocked : right_blocked) return false;
           for (const Vec2& j : jambs)
@@ -305,7 +321,9 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
           const double away = NearestEchoY(*r, jambs) > 0 ? -1.0 : 1.0;
           escape_sign_ = clear(away) ? away : clear(-away) ? -away : 0.0;
         }
-        s.command.turn_radps = escape_sign_ * config_.safety.escape_turn_radps;
+        const double turn = escape_sign_ * config_.safety.escape_turn_radps;
+        if (stall_escape && turn != s.command.turn_radps) act = true;  // overrides the policy
+        s.command.turn_radps = turn;
       }
     }
     if (r != nullptr) warmed_up_ = true;

@@ -120,6 +120,10 @@ struct SafetyConfig {
   /// whose sweep is clear. 0 switches it off.
   double escape_after_s = 1.0;
   double escape_turn_radps = 0.4;
+  /// Stall escape: forward motion refused for this long while the policy's small turns are
+  /// allowed (it dithers before a jamb it does not turn away from) also starts the escape,
+  /// which then overrides the policy's turn until forward motion is allowed again. 0: off.
+  double escape_stall_s = 0.0;
   /// Arc check: forward motion while turning is refused when the body, driven along the
   /// command's arc for arc_reaction_s and then braked at decel_mps2 (still turning), would
   /// come within turn_margin_m of an echo point, a jamb or a remembered point (or nearer to
@@ -258,9 +262,10 @@ class FusionProcessor {
     Vec2 left_odo, right_odo;
     TimePoint stamp;
   };
-  std::optional<Door> door_;             // the last jambs placed, in the odometry frame
-  std::optional<TimePoint> held_since_;  // held still by the safety layer since
-  double escape_sign_ = 0.0;             // the escape turn's side (+1 left), 0 none
+  std::optional<Door> door_;                // the last jambs placed, in the odometry frame
+  std::optional<TimePoint> held_since_;     // held still by the safety layer since
+  std::optional<TimePoint> stalled_since_;  // forward motion refused since
+  double escape_sign_ = 0.0;                // the escape turn's side (+1 left), 0 none
   bool acting_ = false;
   bool dead_end_ = false;  // the dead-end hold has latched
   struct LoneCircle {

@@ -282,7 +282,7 @@ RunLog::RunLog(const std::filesystem::path& path, const World& world, const std:
   ch_->landmark = channel(
       run_topics::kLandmark, "sv.LandmarkFix",
       Obj("sv.LandmarkFix",
-          R"("t_s":{"type":"number"},"source":{"type":"string"},"single_circle":{"type":"boolean"},"left_uv":{"type":"array"},"right_uv":{"type":"array"},"depth_m":{"type":"number"},"range_m":{"type":"number"})"));
+          R"("t_s":{"type":"number"},"source":{"type":"string"},"single_circle":{"type":"boolean"},"left_uv":{"type":"array"},"right_uv":{"type":"array"},"depth_m":{"type":"number"},"range_m":{"type":"number"},"lone_uv":{"type":"array"},"lone_depth_m":{"type":"number"})"));
   ch_->fusion = channel(
       run_topics::kFusion, "sv.FusionStep",
       Obj("sv.FusionStep",
@@ -397,7 +397,9 @@ void RunLog::DoLandmark(double t, const LandmarkFix& f) {
                   {"left_uv", {f.left_uv.x, f.left_uv.y}},
                   {"right_uv", {f.right_uv.x, f.right_uv.y}},
                   {"depth_m", f.depth_m},
-                  {"range_m", f.range_m}};
+                  {"range_m", f.range_m},
+                  {"lone_uv", {f.lone_uv.x, f.lone_uv.y}},
+                  {"lone_depth_m", f.lone_depth_m}};
   w_->Write(ch_->landmark, Ns(t), j.dump());
 }
 

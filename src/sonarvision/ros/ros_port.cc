@@ -147,10 +147,13 @@ std_msgs::Float32MultiArray Labelled(const std::string& label, std::vector<float
 
 std_msgs::Float32MultiArray ToLandmarkArray(const LandmarkValue& v) {
   return Labelled(
-      "left_u,left_v,right_u,right_v,depth_m,range_m,single_circle,detected",
+      "left_u,left_v,right_u,right_v,depth_m,range_m,single_circle,detected,lone_u,lone_v,"
+      "lone_depth_m",
       {static_cast<float>(v.left_u), static_cast<float>(v.left_v), static_cast<float>(v.right_u),
        static_cast<float>(v.right_v), static_cast<float>(v.depth_m), static_cast<float>(v.range_m),
-       v.single_circle ? 1.0f : 0.0f, v.source == "detected" ? 1.0f : 0.0f});
+       v.single_circle ? 1.0f : 0.0f, v.source == "detected" ? 1.0f : 0.0f,
+       static_cast<float>(v.lone_u), static_cast<float>(v.lone_v),
+       static_cast<float>(v.lone_depth_m)});
 }
 
 std_msgs::Float32MultiArray ToDecisionArray(const DecisionValue& v) {

@@ -88,6 +88,7 @@ struct LandmarkValue {
   double stamp_s = 0;
   std::string source;  ///< "detected" or "predicted"
   bool single_circle = false;
+  double lone_u = 0, lone_v = 0, lone_depth_m = -1;  ///< the single circle, its depth by its size
   double left_u = 0, left_v = 0, right_u = 0, right_v = 0;  ///< normalised image coordinates
   double depth_m = -1, range_m = -1;
   bool has_position = false;  ///< range known: x_m, y_m is the centre in base_link

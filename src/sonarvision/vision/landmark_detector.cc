@@ -109,8 +109,8 @@ void CheckImage(const cv::Mat& bgr) {
 }
 }  // namespace
 
-LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>& comps,
-                                               int rows) const {
+LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>& comps, int rows,
+                                               int cols) const {
   const LandmarkDetectorConfig& c = config_;
   LandmarkDetection d;
   Band(rows, &d.band_top, &d.band_bottom);
@@ -120,6 +120,8 @@ LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>
   for (const ComponentStats& s : comps) {
     // Strictly inside the band: a component touching its edge rows may extend beyond them.
     if (s.top <= d.band_top || s.top + s.height - 1 >= d.band_bottom) continue;
+    // Likewise clear of the frame's side columns: a circle cut by the frame's edge is not one.
+    if (c.inside_frame && (s.left <= 0 || s.left + s.width >= cols)) continue;
     if (s.pixels < min_px || s.pixels > max_px) continue;
     const double lx = s.width, ly = s.height;
     const double ratio = lx >= ly ? ly / lx : lx / ly;  // eq. (1)
@@ -191,7 +193,7 @@ LandmarkDetection LandmarkDetector::DetectReference(const cv::Mat& bgr) const {
     s.cy = centroids.at<double>(i, 1);
     comps.push_back(s);
   }
-  return ApplyRules(comps, bgr.rows);
+  return ApplyRules(comps, bgr.rows, bgr.cols);
 }
 
 LandmarkDetection LandmarkDetector::Detect(const cv::Mat& bgr) const {
@@ -283,7 +285,7 @@ LandmarkDetection LandmarkDetector::Detect(const cv::Mat& bgr) const {
     s.cy = static_cast<double>(a.sy) / a.pixels;
     comps.push_back(s);
   }
-  return ApplyRules(comps, bgr.rows);
+  return ApplyRules(comps, bgr.rows, bgr.cols);
 }
 
 void EstimateLandmarkPose(const CameraIntrinsics& cam, const LandmarkGeometry& g,

@@ -3,12 +3,13 @@
 // found by colour segmentation and connected components, filtered by the paper's rules.
 //
 // Steps: blue segmentation (HSV thresholds), connected components (8-connected), then the
-// rules: a component must lie strictly inside a band of rows around the vanishing point; its
-// shape ratio (eq. 1: the shorter bounding-box side over the longer) must exceed 0.7; its
-// pixel count must lie within [min, max]; its fill (pixels over bounding-box area: 0.785 for a
-// disc, 1 for a square) must look like a disc. Among the accepted circles the best pair of
-// similar size, roughly level and plausibly spaced is the landmark; one accepted circle is a
-// "single"; none is "none". Noise removal is the pixel-count floor: specks never pass it.
+// rules: a component must lie strictly inside a band of rows around the vanishing point and
+// clear of the frame's side columns; its shape ratio (eq. 1: the shorter bounding-box side
+// over the longer) must exceed 0.7; its pixel count must lie within [min, max]; its fill
+// (pixels over bounding-box area: 0.785 for a disc, 1 for a square) must look like a disc. Among
+// the accepted circles the best pair of similar size, roughly level and plausibly spaced is the
+// landmark; one accepted circle is a "single"; none is "none". Noise removal is the pixel-count
+// floor: specks never pass it.
 //
 // Two implementations give identical detections (tested): DetectReference(), the plain OpenCV
 // composition a user would write (cvtColor to HSV, inRange, connectedComponentsWithStats over
@@ -45,6 +46,11 @@ struct LandmarkDetectorConfig {
   int min_pixels = 250;
   int max_pixels = 4000;
   double min_fill = 0.62, max_fill = 0.92;
+  /// A component touching the frame's first or last column may extend beyond the frame: its
+  /// centroid and size are cut inward (a circle at the edge of the view reads too near the
+  /// image centre, and the pair's spacing too small), so it is not a circle. false: kept, as
+  /// before session 15.
+  bool inside_frame = true;
   // The pair.
   double max_radius_ratio = 1.5;
   double max_dy_over_radius = 0.7;
@@ -103,7 +109,8 @@ class LandmarkDetector {
   /// The plain OpenCV composition, for comparison and benchmarks.
   LandmarkDetection DetectReference(const cv::Mat& bgr) const;
   /// The rules applied to component statistics of an image of the given size.
-  LandmarkDetection ApplyRules(const std::vector<ComponentStats>& components, int rows) const;
+  LandmarkDetection ApplyRules(const std::vector<ComponentStats>& components, int rows,
+                               int cols) const;
   const LandmarkDetectorConfig& config() const { return config_; }
 
  private:

@@ -489,31 +489,37 @@ TEST(FusionProcessor, EchoMemoryStopsBeforeARememberedPointInThePath) {
   EXPECT_GT(run(2.0).command.forward_mps, 0.0);  // forgotten after 2 s
 }
 
+// The robot drove 1.35 m toward a point heard 1.74 m ahead (remembered, now 0.08 m before its
+// front), with an echo 0.37 m to its left; the last step after until_s more seconds there.
+FusionStep BeforeARememberedPoint(FusionConfig cfg, double policy_w, double until_s) {
+  ConstantPolicy p(policy_w);
+  cfg.safety.memory_s = 30.0;
+  cfg.safety.memory_range_m = 3.0;
+  FusionProcessor c(cfg, &p);
+  RangeFix far = Open(0.0);
+  far.range_m[3] = 1.5;  // +10 deg: a point 1.74 m ahead, 0.29 m left, in the path
+  far.odometry_pose = Pose2{0.0, 0.0, 0.0};
+  c.Step(far, std::nullopt, At(0.05));
+  RangeFix near = Open(1.0);
+  near.range_m[0] = 0.2;  // +90 deg: an echo 0.37 m from the centre, left of the path
+  near.odometry_pose = Pose2{1.35, 0.0, 0.0};
+  FusionStep s;
+  for (double t = 1.0; t <= 1.0 + until_s + 1e-9; t += 0.1) {
+    near.stamp = At(t);
+    s = c.Step(near, std::nullopt, At(t + 0.02));
+  }
+  return s;
+}
+
 // Held still by the safety layer (forward refused before a remembered point, the policy's
 // left turn refused by an echo within the turning radius), the robot turns in place away from
 // the nearest echo after escape_after_s; never while the policy's own turn is allowed, and not
 // at all when the escape is off.
 TEST(FusionProcessor, EscapeTurnsAwayFromTheNearestEchoWhenHeldStill) {
   auto run = [](double escape_after_s, double w, double until_s) {
-    ConstantPolicy p(w);
     FusionConfig cfg;
-    cfg.safety.memory_s = 30.0;
-    cfg.safety.memory_range_m = 3.0;
     cfg.safety.escape_after_s = escape_after_s;
-    FusionProcessor c(cfg, &p);
-    RangeFix far = Open(0.0);
-    far.range_m[3] = 1.5;  // +10 deg: a point 1.74 m ahead, 0.29 m left, in the path
-    far.odometry_pose = Pose2{0.0, 0.0, 0.0};
-    c.Step(far, std::nullopt, At(0.05));
-    RangeFix near = Open(1.0);
-    near.range_m[0] = 0.2;  // +90 deg: an echo 0.37 m from the centre, left of the path
-    near.odometry_pose = Pose2{1.35, 0.0, 0.0};
-    FusionStep s;
-    for (double t = 1.0; t <= 1.0 + until_s + 1e-9; t += 0.1) {
-      near.stamp = At(t);
-      s = c.Step(near, std::nullopt, At(t + 0.02));
-    }
-    return s;
+    return BeforeARememberedPoint(cfg, w, until_s);
   };
   const FusionStep early = run(1.0, 0.5, 0.5);  // left refused, not yet escaping
   EXPECT_EQ(early.command, (DriveCommand{0.0, 0.0}));
@@ -525,6 +531,26 @@ TEST(FusionProcessor, EscapeTurnsAwayFromTheNearestEchoWhenHeldStill) {
   EXPECT_EQ(run(0.0, 0.5, 1.5).command, (DriveCommand{0.0, 0.0}));  // escape off
   const FusionStep own = run(1.0, -0.2, 1.5);                       // the policy's own turn
   EXPECT_DOUBLE_EQ(own.command.turn_radps, -0.2);
+}
+
+// Forward refused before a remembered point while the policy's small right turn is allowed:
+// the plain escape never starts (the robot is not held still). With the stall escape on, after
+// escape_stall_s the escape's turn replaces the policy's.
+TEST(FusionProcessor, StallEscapeOverridesSmallTurnsThatGetNowhere) {
+  auto run = [](double escape_stall_s, double until_s) {
+    FusionConfig cfg;
+    cfg.safety.escape_stall_s = escape_stall_s;
+    return BeforeARememberedPoint(cfg, -0.05, until_s);
+  };
+  EXPECT_EQ(FusionConfig{}.safety.escape_stall_s, 0.0);  // off by default
+  const FusionStep before = run(3.0, 2.5);
+  EXPECT_EQ(before.command.forward_mps, 0.0);
+  EXPECT_DOUBLE_EQ(before.command.turn_radps, -0.05);  // the policy's turn
+  const FusionStep after = run(3.0, 3.5);
+  EXPECT_EQ(after.command.forward_mps, 0.0);
+  EXPECT_DOUBLE_EQ(after.command.turn_radps, -0.4);  // the escape, away from the left echo
+  EXPECT_TRUE(after.safety_acted);
+  EXPECT_DOUBLE_EQ(run(0.0, 3.5).command.turn_radps, -0.05);  // off
 }
 
 // A frame in which A saw one circle only, straight ahead at depth_m, taken at t.

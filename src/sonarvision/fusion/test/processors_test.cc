@@ -90,12 +90,12 @@ TEST_F(VisionProcessorTest, PredictsWithOdometryUntilTheHoldRunsOut) {
   EXPECT_EQ(SeeNothing(plain, q, 0.1).source, LandmarkSource::kNone);
 }
 
-// Seen at an angle (heading 0.3 rad to the wall's normal), the two circles are at different
+// Seen at an angle (heading 0.25 rad to the wall's normal), the two circles are at different
 // depths. The track keeps each at its own depth (from their rows), so the prediction from a
 // pose square to the wall, 1 m nearer, matches what the camera sees from there; held at one
 // shared depth, the wall would turn with the robot and the far circle's row would be off.
 TEST_F(VisionProcessorTest, PredictionKeepsAWallSeenAtAnAngle) {
-  const Pose2 p{9.0, 2.2, 0.3};
+  const Pose2 p{9.0, 2.2, 0.25};
   const Pose2 q{10.0, 2.55, 0.0};
   VisionProcessor fresh({});
   const LandmarkFix real = See(fresh, q, q, 1.0);
@@ -116,10 +116,11 @@ TEST_F(VisionProcessorTest, PredictionKeepsAWallSeenAtAnAngle) {
   EXPECT_NEAR(pred.left_uv.x, real.left_uv.x, 0.01);
   EXPECT_NEAR(pred.right_uv.x, real.right_uv.x, 0.01);
   const auto [pred_l, pred_r] = depths(pred);
-  // Within 3 cm: from p, with the landmark off the image's centre, the detection reads each
-  // circle up to 2.5 cm far.
-  EXPECT_NEAR(pred_l, real_l, 0.03);
-  EXPECT_NEAR(pred_r, real_r, 0.03);
+  // Within 1 cm (0.2 cm when written). Until session 15 this test looked from 0.3 rad, where
+  // the right circle is cut by the frame's edge: the detection then read each circle up to
+  // 2.5 cm far, and the test allowed 3 cm.
+  EXPECT_NEAR(pred_l, real_l, 0.01);
+  EXPECT_NEAR(pred_r, real_r, 0.01);
   const LandmarkFix shared = predict(false);
   ASSERT_EQ(shared.source, LandmarkSource::kPredicted);
   const auto [shared_l, shared_r] = depths(shared);
@@ -160,6 +161,44 @@ TEST_F(VisionProcessorTest, DepthOfAWallSeenAtAnAngle) {
       }
     }
   }
+}
+
+// The camera 2.9 m before the door's centre, turning left until the right circle (12, 2.0)
+// leaves the 48 deg view: while it is cut by the frame's edge, the pair A detects (if any) has
+// each circle at its true depth within 2 cm. With the cut circle kept (as before session 15),
+// its centroid lies inward and the wall reads more than 5 cm too far at some heading (printed
+// while writing the test: 0.3 cm at 0.16 rad, the last pair with the default; 3.1 cm at 0.18
+// and 6.5 cm at 0.19 rad with the cut circle kept).
+TEST_F(VisionProcessorTest, ACircleCutByTheFrameEdgeDoesNotBiasTheDepth) {
+  double worst_kept_m = 0.0;
+  int pairs = 0;
+  for (int k = 0; k <= 10; ++k) {
+    const double heading_rad = 0.12 + 0.01 * k;
+    SCOPED_TRACE(::testing::Message() << heading_rad << " rad");
+    const Pose2 cam{9.1, 2.6, heading_rad};
+    const Vec2 centre = cam.position() - UnitFromAngle(heading_rad) * 0.1;
+    const Pose2 p{centre.x, centre.y, heading_rad};
+    const double true_l = cam.InverseTransform({12.0, 3.2}).x;
+    const double true_r = cam.InverseTransform({12.0, 2.0}).x;
+    for (const bool inside_frame : {true, false}) {
+      VisionProcessorConfig c;
+      EXPECT_TRUE(c.detector.inside_frame);  // the default
+      c.detector.inside_frame = inside_frame;
+      VisionProcessor a(c);
+      const LandmarkFix f = See(a, p, p, 0.0);
+      if (f.source != LandmarkSource::kDetected) continue;
+      const auto [l, r] = f.CircleDepthsM();
+      const double err = std::max(std::abs(l - true_l), std::abs(r - true_r));
+      if (inside_frame) {
+        ++pairs;
+        EXPECT_LT(err, 0.02);
+      } else {
+        worst_kept_m = std::max(worst_kept_m, err);
+      }
+    }
+  }
+  EXPECT_GE(pairs, 3);  // the pair is seen until its circle reaches the edge
+  EXPECT_GT(worst_kept_m, 0.05);
 }
 
 // 2-2.4 m from the wall, facing the right circle (12, 2.0), the left one is outside the 48 deg

@@ -43,6 +43,12 @@ TEST(RunLog, EveryCallIsAMessageWithItsNumbersToSixDecimals) {
     f.range_m.fill(5.0);
     f.valid.fill(true);
     log.Filtered(1.65, f);
+    LandmarkFix l;
+    l.source = LandmarkSource::kDetected;
+    l.single_circle = true;
+    l.lone_uv = {0.25, -0.1};
+    l.lone_depth_m = 2.05;
+    log.Landmark(1.66, l);
     log.Event(1.7, "warning", "test", "a \"quoted\" message");
     log.Close();
     EXPECT_THROW(log.Pose(2.0, {}), InternalError);
@@ -68,6 +74,10 @@ TEST(RunLog, EveryCallIsAMessageWithItsNumbersToSixDecimals) {
   EXPECT_DOUBLE_EQ(m["/cmd_vel"][0]["turn_radps"].get<double>(), -0.25);
   ASSERT_EQ(m["/sonar/filtered"].size(), 1u);
   EXPECT_EQ(m["/sonar/filtered"][0]["range_m"].size(), 8u);
+  ASSERT_EQ(m["/landmark"].size(), 1u);
+  EXPECT_EQ(m["/landmark"][0]["single_circle"], true);
+  EXPECT_DOUBLE_EQ(m["/landmark"][0]["lone_uv"][0].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(m["/landmark"][0]["lone_depth_m"].get<double>(), 2.05);
   ASSERT_EQ(m["/events"].size(), 1u);
   EXPECT_EQ(m["/events"][0]["message"], "a \"quoted\" message");
   EXPECT_EQ(m["/events"][0]["level"], 3);

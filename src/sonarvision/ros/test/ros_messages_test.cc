@@ -107,10 +107,20 @@ TEST(RosMessages, LandmarkAndDecisionArraysAreLabelled) {
   l.has_position = true;
   l.x_m = 3.3;
   const std_msgs::Float32MultiArray a = ToLandmarkArray(l);
-  ASSERT_EQ(a.data.size(), 8u);
-  EXPECT_EQ(a.layout.dim.at(0).size, 8u);
+  ASSERT_EQ(a.data.size(), 11u);
+  EXPECT_EQ(a.layout.dim.at(0).size, 11u);
   EXPECT_FLOAT_EQ(a.data[5], 3.2f);
   EXPECT_FLOAT_EQ(a.data[7], 1.0f);
+  EXPECT_FLOAT_EQ(a.data[10], -1.0f);  // no lone circle
+  l.source = "predicted";
+  l.single_circle = true;
+  l.lone_u = 0.2;
+  l.lone_depth_m = 2.1;
+  const std_msgs::Float32MultiArray lone = ToLandmarkArray(l);
+  EXPECT_FLOAT_EQ(lone.data[6], 1.0f);
+  EXPECT_FLOAT_EQ(lone.data[8], 0.2f);
+  EXPECT_FLOAT_EQ(lone.data[10], 2.1f);
+  EXPECT_NE(lone.layout.dim.at(0).label.find(",lone_depth_m"), std::string::npos);
   EXPECT_DOUBLE_EQ(ToLandmarkPoint(l, ros::Time(1)).point.x, 3.3);
   DecisionValue d;
   d.inputs.assign(36, 0.5f);

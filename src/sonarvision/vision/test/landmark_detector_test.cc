@@ -86,6 +86,35 @@ TEST(LandmarkDetector, OnlyInsideTheBandAroundTheVanishingPoint) {
   EXPECT_EQ(LandmarkDetector(cfg).Detect(edge).found, LandmarkFound::kPair);
 }
 
+// Two blue circles of radius 12 px on row 90, centred on columns x0 and x1.
+cv::Mat TwoCircles(int x0, int x1) {
+  cv::Mat img = Blank();
+  for (const int x : {x0, x1}) cv::circle(img, {x, 90}, 12, kBlue, cv::FILLED);
+  return img;
+}
+
+TEST(LandmarkDetector, ACircleCutByTheFrameEdgeIsNotOne) {
+  // The right circle's disc reaches 6 px past the last column: the visible part still passes
+  // the shape-ratio and fill rules, but its centroid lies inside the true centre.
+  const cv::Mat img = TwoCircles(277, 313);
+  const auto d = Detector().Detect(img);
+  ASSERT_EQ(d.found, LandmarkFound::kSingle);
+  EXPECT_NEAR(d.circles[0].center_px.x, 277.5, 0.01);
+  EXPECT_TRUE(SameDetection(d, Detector().DetectReference(img)));
+  // The same on the left edge.
+  const cv::Mat left = TwoCircles(8, 44);
+  EXPECT_EQ(Detector().Detect(left).found, LandmarkFound::kSingle);
+  EXPECT_TRUE(SameDetection(Detector().Detect(left), Detector().DetectReference(left)));
+  // Kept as before session 15: the pair, its right circle's centroid biased inward.
+  LandmarkDetectorConfig cfg;
+  cfg.inside_frame = false;
+  const auto kept = LandmarkDetector(cfg).Detect(img);
+  ASSERT_EQ(kept.found, LandmarkFound::kPair);
+  EXPECT_LT(kept.circles[1].center_px.x, 313.5 - 1.5);
+  // One pixel clear of the edge (columns 294..318) is inside the frame.
+  EXPECT_EQ(Detector().Detect(TwoCircles(270, 306)).found, LandmarkFound::kPair);
+}
+
 TEST(LandmarkDetector, RejectsDistractors) {
   cv::Mat img = Blank();
   cv::rectangle(img, {60, 80}, {80, 100}, kBlue, cv::FILLED);   // blue square: fill 1.0
