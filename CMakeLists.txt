@@ -61,7 +61,9 @@ endif()
 if(SONARVISION_BUILD_TESTS AND SONARVISION_BUILD_APPS)
   add_subdirectory(tests/e2e)
 endif()
-if(SONARVISION_BUILD_TESTS)
+# The Weka oracle (label "oracle") runs in the Release tree only: the sanitizer trees run the
+# unit tests, so they do not build it.
+if(SONARVISION_BUILD_TESTS AND NOT SONARVISION_SANITIZE)
   add_subdirectory(tests/weka)
 endif()
 if(SONARVISION_BUILD_TESTS)

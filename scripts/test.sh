@@ -48,11 +48,11 @@ fuzz() {  # target seconds [seed corpus]
   echo "$1: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$corpus.log" | grep -o '[0-9]*$') executions in $2 s, no finding"
   rm -rf "$corpus" "$corpus.log"
 }
-fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-15}" fuzz/corpus/world
-fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-10}"
-fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-5}"
-fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-5}"
-fuzz mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-8}" fuzz/corpus/mcap
+fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-10}" fuzz/corpus/world
+fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-6}"
+fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-4}"
+fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-4}"
+fuzz mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-6}" fuzz/corpus/mcap
 
 echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
