@@ -35,8 +35,9 @@ sensor_msgs::Image ToImage(const ImageValue& v, const std::string& frame_id, ros
 sensor_msgs::CompressedImage ToJpeg(const std::vector<std::uint8_t>& jpeg,
                                     const std::string& frame_id, ros::Time stamp);
 geometry_msgs::PointStamped ToLandmarkPoint(const LandmarkValue& v, ros::Time stamp);
-/// [left_u, left_v, right_u, right_v, depth_m, range_m, single_circle, detected (1) or
-/// predicted (0), lone_u, lone_v, lone_depth_m (-1: no lone circle)], labelled in the layout.
+/// [left_u, left_v, right_u, right_v, depth_m, range_m, single_circle, detected (1) or not
+/// (0: predicted, or a lone circle only), lone_u, lone_v, lone_depth_m (-1: no lone circle)],
+/// labelled in the layout.
 std_msgs::Float32MultiArray ToLandmarkArray(const LandmarkValue& v);
 /// The 36 inputs, then the policy's turn, the command's forward and turn, safety_acted, path_m.
 std_msgs::Float32MultiArray ToDecisionArray(const DecisionValue& v);
