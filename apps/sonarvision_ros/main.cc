@@ -177,6 +177,9 @@ class PublishingRobot final : public RangeSource, public FrameSource, public Dri
   rosport::Node& node_;
 };
 
+/// A fix worth publishing: the landmark seen (or predicted), or one of its circles alone.
+bool Publishable(const LandmarkFix& f) { return f.seen() || f.single_circle; }
+
 rosport::LandmarkValue ToValue(const LandmarkFix& f, double camera_forward_m) {
   rosport::LandmarkValue v;
   v.stamp_s = ToSeconds(f.stamp);
@@ -269,7 +272,7 @@ int RunBridge(rosport::Node& node) {
       robot.TakeRanges();  // published on the way
       if (std::optional<CameraFrame> f = robot.TakeFrame()) {
         const LandmarkFix fix = a.Process(*f);
-        if (fix.seen() || fix.single_circle) node.PublishLandmark(ToValue(fix, cam.forward_m));
+        if (Publishable(fix)) node.PublishLandmark(ToValue(fix, cam.forward_m));
       }
       const std::optional<rosport::TwistValue> tw = node.LatestTwist(p.cmd_vel_timeout_s);
       if (tw) {
@@ -285,8 +288,7 @@ int RunBridge(rosport::Node& node) {
         seen_step = s->sequence;
       }
       if (auto f = rt->LastLandmark(); f && f->sequence != seen_fix) {
-        if (f->value.seen() || f->value.single_circle)
-          node.PublishLandmark(ToValue(f->value, cam.forward_m));
+        if (Publishable(f->value)) node.PublishLandmark(ToValue(f->value, cam.forward_m));
         seen_fix = f->sequence;
       }
       if (node.LatestTwist(p.cmd_vel_timeout_s) && ignored_twists++ == 0)

@@ -321,7 +321,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
           const double away = NearestEchoY(*r, jambs) > 0 ? -1.0 : 1.0;
           escape_sign_ = clear(away) ? away : clear(-away) ? -away : 0.0;
         }
-        const double turn = escape_sign_ * config_.safety.escape_turn_radps;
+        const double turn = escape_sign_ * sc.escape_turn_radps;
         if (stall_escape && turn != s.command.turn_radps) act = true;  // overrides the policy
         s.command.turn_radps = turn;
       }
