@@ -2,6 +2,9 @@ cmake_minimum_required(VERSION 3.25)
 project(sonarvision VERSION 0.1.0 LANGUAGES CXX)
 
 option(SONARVISION_BUILD_TESTS "Build the GoogleTest suites" ON)
+# scripts/test.sh runs the unit tests in its ASan+UBSan tree and turns them off in the Release
+# tree, which then builds the CLI's end-to-end, the Weka-oracle, the ROS and the format tests.
+option(SONARVISION_UNIT_TESTS "Build the modules' unit tests (with SONARVISION_BUILD_TESTS)" ON)
 option(SONARVISION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SONARVISION_BUILD_APPS "Build the sonarvision CLI" ON)
 option(SONARVISION_WERROR "Treat warnings as errors" OFF)

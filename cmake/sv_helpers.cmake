@@ -36,7 +36,7 @@ endfunction()
 
 # sv_add_test(<module> <unit> [DEPS ...]) builds test/<unit>_test.cc of the module.
 function(sv_add_test module unit)
-  if(NOT SONARVISION_BUILD_TESTS)
+  if(NOT SONARVISION_BUILD_TESTS OR NOT SONARVISION_UNIT_TESTS)
     return()
   endif()
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})

@@ -41,5 +41,5 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSONARVISION_WERROR="${SONARVISION_WERROR:-OFF}" \
-  -DSONARVISION_ROS="$ros" >/dev/null
+  -DSONARVISION_ROS="$ros" ${SONARVISION_UNIT_TESTS:+-DSONARVISION_UNIT_TESTS="$SONARVISION_UNIT_TESTS"} >/dev/null
 cmake --build build -j "$(nproc)"

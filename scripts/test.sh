@@ -2,11 +2,13 @@
 # The whole test suite: set up and build (warnings are errors), then
 #   1. the ASan+UBSan build of the unit tests, and the TSan build of the threaded ones,
 #   2. a short libFuzzer run of each parser (clang): worlds, ARCOS, NXT, MJPEG, MCAP,
-#   3. every test of the Release build under ctest: unit, end-to-end (the ROS 1 node's too: the
-#      test set-up builds it) and the clang-format check.
+#   3. every test of the Release build under ctest: end-to-end (the ROS 1 node's too: the test
+#      set-up builds it), the Weka oracle, the ROS messages and the clang-format check. The
+#      modules' unit tests run once, in step 1: the Release tree does not build them
+#      (SONARVISION_UNIT_TESTS=OFF; `cmake -B build -DSONARVISION_UNIT_TESTS=ON` puts them back).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SONARVISION_WERROR=ON SONARVISION_ROS=ON bash scripts/setup.sh
+SONARVISION_WERROR=ON SONARVISION_ROS=ON SONARVISION_UNIT_TESTS=OFF bash scripts/setup.sh
 jobs=$(nproc)
 
 # Foxglove's own MCAP reader (@mcap/core, from npm) reads back every log the tests write.
