@@ -58,12 +58,14 @@ std::vector<RangeFix> Rings(int n) {
 // switches off what session 9 added (the landmark's pose, jamb echoes); `session7` also what
 // session 8 added (the door memory, the corner margin, the arc check). Counters: p50/p99 in
 // microseconds.
-// `session` 7, 8 or 9: the safety layer as that session left it; 0: today's.
+// `session` 7, 8, 9 or 15: the safety layer as that session left it (15: without the echo
+// joins); 0: today's.
 void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0,
                 int session = 0) {
   const bool session7 = session == 7, session8 = session == 8;
   FusionConfig config;
-  if (session != 0) config.safety.sweep_echoes = false;
+  if (session != 0 && session < 10) config.safety.sweep_echoes = false;
+  if (session != 0 && session < 16) config.safety.join_range_m = 0.0;
   if (session7 || session8) config.safety.jamb_echo_half_angle_rad = 0.0;
   if (session7) {
     config.safety.door_guard_half_width_m = 0.30;
@@ -132,6 +134,12 @@ void BM_FusionCycle_MlpSession9Safety(benchmark::State& state) {
   CycleBench(state, p, 0.0, 9);
 }
 BENCHMARK(BM_FusionCycle_MlpSession9Safety);
+
+void BM_FusionCycle_MlpSession15Safety(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 0.0, 15);
+}
+BENCHMARK(BM_FusionCycle_MlpSession15Safety);
 
 // The same with the safety layer's echo memory on (6 s, 3 m: up to ~480 remembered points).
 void BM_FusionCycle_MlpEchoMemory(benchmark::State& state) {

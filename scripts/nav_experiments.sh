@@ -38,6 +38,10 @@ ev fault-hide-both-edge-echoes --controller fusion --runs "$FAULT_RUNS" --seed 1
 ev fault-hide-both-edge-echoes-memory --controller fusion --runs "$FAULT_RUNS" --seed 1 --hide both \
   --edge-echoes --echo-memory 6 --echo-memory-range 3
 ev fault-dead-10deg --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-transducer 3
+# Session 16: the echo joins off, with the default model (trained with them on).
+ev fault-dead-10deg-no-join --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-transducer 3 \
+  --join-echoes 0 --scenario door,obstacle
+ev fusion-no-join --controller fusion --runs "$RUNS" --seed 1 --join-echoes 0 --scenario door,obstacle
 ev fault-dropout-20 --controller fusion --runs "$FAULT_RUNS" --seed 1 --sonar-dropout 0.2
 ev fault-false-echo --controller fusion --runs "$FAULT_RUNS" --seed 1 --false-echo-rate 0.02
 ev fault-frame-loss-50 --controller fusion --runs "$FAULT_RUNS" --seed 1 --frame-loss 0.5

@@ -122,6 +122,11 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
       "echo this far either side of its transducer's axis (rad; 0: the axis only)");
   opt("--echo-arc-range", s->echo_arc_range_m,
       "Safety layer: the echo arc applies to echoes nearer than this to the front (m)");
+  opt("--join-echoes", s->join_range_m,
+      "Safety layer: two adjacent beams' readings shorter than this, on their axes at most "
+      "--join-gap apart, are one thing: the forward stop, the sweep and the arc check take "
+      "the segment between them as solid (m; 0: off)");
+  opt("--join-gap", s->join_gap_m, "Safety layer: the echo joins' longest segment (m)");
   opt("--escape-after", s->escape_after_s,
       "Safety layer: after this long held still, turn in place away from the "
       "nearest echo (s; 0: off)");

@@ -285,15 +285,16 @@ TEST(Cli, NavEvalReportsTheContractKeys) {
 // Fig. 7a: the landmark's right circle hidden. The robot comes to the wall with one circle
 // seen and no door known; the dead-end hold keeps it from squeezing into the door whose jambs
 // the sonar cannot hear. Without the hold (--dead-end-hold 0) the same run touches a jamb
-// (with session 15's model, seeds 2 and 3 do; seed 1 squeezes through untouched).
+// (with session 16's model, seeds 4, 5, 7 and 8 of 1..8 do; the others squeeze through
+// untouched).
 TEST(Cli, NavRunWithACircleHiddenHoldsBeforeTheDoor) {
-  Result r = RunCli("nav run --world builtin:door --hide right --seed 2 --json");
+  Result r = RunCli("nav run --world builtin:door --hide right --seed 4 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_FALSE(j["door_passed"].get<bool>());
   EXPECT_GE(j["safety_interventions"].get<int>(), 1);
-  r = RunCli("nav run --world builtin:door --hide right --dead-end-hold 0 --seed 2 --json");
+  r = RunCli("nav run --world builtin:door --hide right --dead-end-hold 0 --seed 4 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   j = nlohmann::json::parse(r.out);
   EXPECT_GE(j["collisions"].get<int>(), 1);

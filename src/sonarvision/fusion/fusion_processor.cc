@@ -1,6 +1,7 @@
 #include "sonarvision/fusion/fusion_processor.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -41,6 +42,8 @@ void SafetyConfig::Validate() const {
   if (!(echo_arc_half_angle_rad >= 0 && echo_arc_half_angle_rad < 0.8))
     throw InputError("safety.echo_arc_half_angle_rad: must be in [0, 0.8)");
   if (!(echo_arc_range_m >= 0)) throw InputError("safety.echo_arc_range_m: must be >= 0");
+  if (!(join_range_m >= 0)) throw InputError("safety.join_range_m: must be >= 0");
+  if (!(join_gap_m >= 0)) throw InputError("safety.join_gap_m: must be >= 0");
   if (!(dead_end_m >= 0)) throw InputError("safety.dead_end_m: must be >= 0");
   if (!(dead_end_circle_s >= 0)) throw InputError("safety.dead_end_circle_s: must be >= 0");
   if (!(dead_end_circle_m > 0)) throw InputError("safety.dead_end_circle_m: must be > 0");
@@ -410,6 +413,7 @@ void FusionProcessor::PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs) {
   const std::vector<TransducerPose>& ring = Ring(config_);
   const double cone = config_.safety.jamb_echo_half_angle_rad;
   const double tol = config_.safety.jamb_echo_tolerance_m;
+  std::array<std::optional<Vec2>, kRingTransducers> near_axis;  // for the echo joins
   for (int i = 0; i < kRingTransducers; ++i) {
     const auto u = static_cast<std::size_t>(i);
     if (!r.valid[u] || !std::isfinite(r.range_m[u])) continue;
@@ -441,12 +445,20 @@ void FusionProcessor::PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs) {
     }
     echoes_.push_back(p);
     echo_front_.push_back(std::abs(std::sin(t.heading_rad)) < 0.98);
+    if (r.range_m[u] < config_.safety.join_range_m) near_axis[u] = p;
     const double arc = config_.safety.echo_arc_half_angle_rad;
     if (arc > 0 && r.range_m[u] < config_.safety.echo_arc_range_m + config_.half_length_m) {
       for (double side : {-1.0, 1.0})
         arc_echoes_.push_back(t.position_m +
                               UnitFromAngle(t.heading_rad + side * arc) * r.range_m[u]);
     }
+  }
+  // The echo joins, between neighbours in the ring's order (+90 deg .. -90 deg).
+  for (std::size_t i = 0; i + 1 < near_axis.size(); ++i) {
+    if (!near_axis[i] || !near_axis[i + 1]) continue;
+    const Vec2 a = *near_axis[i], b = *near_axis[i + 1];
+    if ((b - a).Norm() > config_.safety.join_gap_m) continue;
+    for (double f : {0.25, 0.5, 0.75}) arc_echoes_.push_back(a + (b - a) * f);
   }
 }
 

@@ -151,6 +151,12 @@ struct SafetyConfig {
   /// half the 30 deg cone) was measured in session 10 and not kept (docs/experiments.md).
   double echo_arc_half_angle_rad = 0.0;
   double echo_arc_range_m = 0.6;
+  /// Echo joins: two adjacent transducers' readings both shorter than join_range_m, placed on
+  /// their axes at most join_gap_m apart, come from one thing between them (a pillar's corner
+  /// the beam between them, a dead or silent one, misses): the forward stop, the sweep and the
+  /// arc check also take the segment between the two points as solid. 0: off.
+  double join_range_m = 0.3;
+  double join_gap_m = 0.2;
   /// Dead-end hold (controllers with a camera): when A has seen one of the landmark's circles
   /// without the other within dead_end_circle_s, no door is known, and the path ahead or that
   /// circle's wall is nearer than dead_end_m, forward motion is refused until the door guard
@@ -242,7 +248,8 @@ class FusionProcessor {
   double RememberedPath(const RangeFix& r) const;
   // Fills echoes_ with this tick's echo points (robot frame), each on its transducer's axis,
   // except the readings a door-guard jamb explains: those are placed at their range in the
-  // jamb's direction and added to `jambs`, to be checked as jambs.
+  // jamb's direction and added to `jambs`, to be checked as jambs; and arc_echoes_ with the
+  // echo arc's points and the points along each echo join.
   void PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs);
   // The lateral offset of the nearest current or remembered echo point, or of `extra` (the
   // jambs) (0 if none).
@@ -255,7 +262,7 @@ class FusionProcessor {
   InputHistory history_;
   std::vector<Vec2> echoes_;      // this tick's echo points (PlaceEchoes)
   std::vector<bool> echo_front_;  // whether each came from a front beam
-  std::vector<Vec2> arc_echoes_;  // the near ones also taken off their axes (echo arc)
+  std::vector<Vec2> arc_echoes_;  // off-axis points: the echo arc's and the echo joins
   std::vector<Remembered> memory_;
   std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
   struct Door {
