@@ -157,10 +157,11 @@ TEST(FusionProcessor, SweepRefusesATurnThatSwingsTheFrontOntoAnEcho) {
 // 0.199 m and 0.167 m away) and in the dead beam's blind spot. Turning right in place swings
 // the front-left corner onto it; on their axes neither echo is in the sweep, their join is.
 TEST(FusionProcessor, EchoJoinTakesTheSegmentBetweenTwoNearNeighboursAsSolid) {
-  auto turn = [](double join_range_m, double range1_m) {
+  auto turn = [](double join_range_m, double range1_m, double join_gap_m = 0.2) {
     ConstantPolicy right(-0.31);
     FusionConfig cfg;
     cfg.safety.join_range_m = join_range_m;
+    cfg.safety.join_gap_m = join_gap_m;
     cfg.safety.escape_after_s = 0.0;
     FusionProcessor c(cfg, &right);
     RangeFix r = Open(0.0);
@@ -170,22 +171,15 @@ TEST(FusionProcessor, EchoJoinTakesTheSegmentBetweenTwoNearNeighboursAsSolid) {
     return c.Step(r, std::nullopt, At(0.05));
   };
   EXPECT_EQ(FusionConfig{}.safety.join_range_m, 0.3);  // on by default
+  EXPECT_EQ(FusionConfig{}.safety.join_gap_m, 0.2);
   const FusionStep on = turn(0.3, 0.199);
   EXPECT_EQ(on.command.turn_radps, 0.0);
   EXPECT_TRUE(on.safety_acted);
   EXPECT_DOUBLE_EQ(turn(0.0, 0.199).command.turn_radps, -0.31);
   // Readings at or beyond the join's range are not joined (the +50 deg one at 0.3 m).
   EXPECT_DOUBLE_EQ(turn(0.3, 0.3).command.turn_radps, -0.31);
-  // Nor points farther apart than join_gap_m.
-  ConstantPolicy right(-0.31);
-  FusionConfig short_gap;
-  short_gap.safety.join_gap_m = 0.1;  // the two points are 0.12 m apart
-  short_gap.safety.escape_after_s = 0.0;
-  FusionProcessor c(short_gap, &right);
-  RangeFix r = Open(0.0);
-  r.range_m[1] = 0.199;
-  r.range_m[2] = 0.167;
-  EXPECT_DOUBLE_EQ(c.Step(r, std::nullopt, At(0.05)).command.turn_radps, -0.31);
+  // Nor points farther apart than join_gap_m (these two are 0.12 m apart).
+  EXPECT_DOUBLE_EQ(turn(0.3, 0.199, 0.1).command.turn_radps, -0.31);
 }
 
 // A box corner heard 15 deg off the -50 deg beam's axis, 0.35 m away: on the axis the echo
