@@ -20,7 +20,8 @@
 // and a turn either way is refused when the body rotated by sweep_rad would cover an echo
 // point, current or remembered from the last memory_s seconds (a skid-steer robot's rear
 // swings out: turning left near something passed on the right hits it); the door guard's
-// jambs, placed from the landmark (and remembered once it is lost), count as echo points;
+// jambs, placed from the landmark (and remembered once it is lost), count as echo points, and
+// so do points between two adjacent beams' near echoes (echo joins: one thing spans them);
 // held still for escape_after_s, the
 // robot turns in place away from the nearest echo point; and everything stops while no fresh
 // ranges exist (a dead sonar link is never driven through).
