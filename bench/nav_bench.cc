@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -58,14 +59,19 @@ std::vector<RangeFix> Rings(int n) {
 // switches off what session 9 added (the landmark's pose, jamb echoes); `session7` also what
 // session 8 added (the door memory, the corner margin, the arc check). Counters: p50/p99 in
 // microseconds.
-// `session` 7, 8, 9 or 15: the safety layer as that session left it (15: without the echo
-// joins); 0: today's.
+// `session` 7, 8, 9, 15 or 16: the safety layer as that session left it (15: without the echo
+// joins; 16: without the floor memory); 0: today's. Every other tick brings A's fix, which
+// carries the visual sonar's scan of a wall across the way at x = 6 m, as the robot drives
+// from x = 2.5 m to 5.5 m and over again: a foot every 2 cm across the view while the wall is
+// 1.2-3 m from the camera. `landmark` false: the fix sees no landmark, so no door is known
+// and the floor memory's points (the wall's, once under the view) are checked.
 void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0,
-                int session = 0) {
+                int session = 0, bool landmark = true) {
   const bool session7 = session == 7, session8 = session == 8;
   FusionConfig config;
   if (session != 0 && session < 10) config.safety.sweep_echoes = false;
   if (session != 0 && session < 16) config.safety.join_range_m = 0.0;
+  if (session != 0 && session < 17) config.safety.floor_memory_m = 0.0;
   if (session7 || session8) config.safety.jamb_echo_half_angle_rad = 0.0;
   if (session7) {
     config.safety.door_guard_half_width_m = 0.30;
@@ -82,6 +88,23 @@ void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s
   l.left_uv = {-0.2, -0.1};
   l.right_uv = {0.2, -0.1};
   l.depth_m = 3.0;
+  if (!landmark) l.source = LandmarkSource::kNone;
+  l.floor.scanned = true;
+  l.floor.camera_x_m = 0.1;
+  l.floor.near_depth_m = 1.2;
+  l.floor.far_depth_m = 3.0;
+  l.floor.half_fov_rad = 0.42;
+  auto pose_at = [](std::size_t i) {
+    return Pose2{2.5 + 0.04 * static_cast<double>(i % 75), 0, 0};
+  };
+  auto wall_scan = [&](const Pose2& p) {
+    l.floor.points_m.clear();
+    const double depth = 6.0 - p.x_m - l.floor.camera_x_m;
+    if (depth < l.floor.near_depth_m || depth > l.floor.far_depth_m) return;
+    for (double y = -1.2; y <= 1.2; y += 0.02)
+      if (std::abs(std::atan2(y, depth)) <= l.floor.half_fov_rad)
+        l.floor.points_m.push_back({depth + l.floor.camera_x_m, y});
+  };
   std::vector<double> us;
   us.reserve(1 << 20);
   std::size_t i = 0;
@@ -89,9 +112,10 @@ void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s
     RangeFix r = rings[i & 255];
     const TimePoint now = TimePoint(std::chrono::milliseconds(100 * static_cast<int>(i)));
     r.stamp = now;
-    r.odometry_pose = Pose2{0.04 * static_cast<double>(i & 1023), 0.0, 0.0};
+    r.odometry_pose = pose_at(i);
     l.stamp = now;
-    if (!session7 && !session8) l.odometry_pose = Pose2{0.04 * static_cast<double>(i & 1023), 0, 0};
+    if (!session7 && !session8) l.odometry_pose = r.odometry_pose;
+    wall_scan(*r.odometry_pose);
     const auto t0 = std::chrono::steady_clock::now();
     const FusionStep s = c.Step(r, (i & 1) ? std::optional<LandmarkFix>(l) : std::nullopt, now);
     const auto t1 = std::chrono::steady_clock::now();
@@ -140,6 +164,27 @@ void BM_FusionCycle_MlpSession15Safety(benchmark::State& state) {
   CycleBench(state, p, 0.0, 15);
 }
 BENCHMARK(BM_FusionCycle_MlpSession15Safety);
+
+// Baseline: the safety layer as session 16 left it (no floor memory).
+void BM_FusionCycle_MlpSession16Safety(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 0.0, 16);
+}
+BENCHMARK(BM_FusionCycle_MlpSession16Safety);
+
+// No landmark, so no door known: the floor memory's points are in use.
+void BM_FusionCycle_MlpNoLandmark(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 0.0, 0, false);
+}
+BENCHMARK(BM_FusionCycle_MlpNoLandmark);
+
+// Its baseline: the same without the floor memory (session 16).
+void BM_FusionCycle_MlpNoLandmarkSession16Safety(benchmark::State& state) {
+  MlpPolicy p = Network();
+  CycleBench(state, p, 0.0, 16, false);
+}
+BENCHMARK(BM_FusionCycle_MlpNoLandmarkSession16Safety);
 
 // The same with the safety layer's echo memory on (6 s, 3 m: up to ~480 remembered points).
 void BM_FusionCycle_MlpEchoMemory(benchmark::State& state) {
@@ -210,6 +255,53 @@ void BM_VisionProcessor_Frame(benchmark::State& state) {
 }
 BENCHMARK(BM_VisionProcessor_Frame);
 
+// Baseline: A as session 16 left it, without the visual sonar's floor scan.
+void BM_VisionProcessor_FrameNoFloorScan(benchmark::State& state) {
+  const Approach& a = DoorFrames();
+  VisionProcessorConfig cfg;
+  cfg.floor_scan.enabled = false;
+  VisionProcessor v(cfg);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i % a.images.size();
+    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
+    OdometryReading o;
+    o.pose = a.poses[k];
+    benchmark::DoNotOptimize(v.Process(m, o, TimePoint(std::chrono::milliseconds(66 * i))));
+    ++i;
+  }
+}
+BENCHMARK(BM_VisionProcessor_FrameNoFloorScan);
+
+// A's visual sonar alone: the fast scan (only the sampled columns' pixels) ...
+void BM_FloorScan(benchmark::State& state) {
+  const Approach& a = DoorFrames();
+  const CameraConfig cc;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i % a.images.size();
+    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
+    benchmark::DoNotOptimize(ScanFloor(m, {}, {cc.focal_px(), cc.cx(), cc.cy()}, cc.height_m));
+    ++i;
+  }
+}
+BENCHMARK(BM_FloorScan);
+
+// ... and its baseline, the plain OpenCV composition (inRange over the rows, then the mask).
+void BM_FloorScanOpenCvBaseline(benchmark::State& state) {
+  const Approach& a = DoorFrames();
+  const CameraConfig cc;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i % a.images.size();
+    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
+    benchmark::DoNotOptimize(
+        ScanFloorReference(m, {}, {cc.focal_px(), cc.cx(), cc.cy()}, cc.height_m));
+    ++i;
+  }
+}
+BENCHMARK(BM_FloorScanOpenCvBaseline);
+
 // Baseline for A: the plain OpenCV detector composition on the same frames.
 void BM_VisionProcessor_FrameOpenCvBaseline(benchmark::State& state) {
   const Approach& a = DoorFrames();
@@ -226,10 +318,15 @@ BENCHMARK(BM_VisionProcessor_FrameOpenCvBaseline);
 
 // Closed loop in virtual time: whole runs of the teacher in builtin:door. Counter
 // x_real_time: simulated seconds per wall second, one core. Arg 1: without camera noise
-// (ImageEffects off); arg 0: the default run.
+// (ImageEffects off); arg 0: the default run; arg 2: the default run without A's floor scan
+// and C's floor memory (session 16).
 void BM_Nav_ClosedLoop(benchmark::State& state) {
   NavRunConfig c;
   if (state.range(0) == 1) c.image_noise_sigma = 0.0;
+  if (state.range(0) == 2) {
+    c.vision.floor_scan.enabled = false;
+    c.fusion.safety.floor_memory_m = 0.0;
+  }
   double sim_s = 0;
   for (auto _ : state) {
     TeacherPolicy t;
@@ -238,7 +335,7 @@ void BM_Nav_ClosedLoop(benchmark::State& state) {
   }
   state.counters["x_real_time"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Nav_ClosedLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Nav_ClosedLoop)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sv::bench

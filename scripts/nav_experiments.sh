@@ -152,19 +152,32 @@ for a in wall square; do
     done
   done
 done
-# Session 14: the dead-end hold (on by default). The default model with it off, under the
+# Session 17: the floor memory (processor A's visual sonar; on by default, and the dead-end hold
+# off), with the default model: the memory off, and the hold back on, fault-free and under faults.
+for row in "none:" "dropout:--sonar-dropout 0.2" "dead:--dead-transducer 3" \
+           "false:--false-echo-rate 0.02" "hide-right:--hide right" "hide-both:--hide both"; do
+  k=${row%%:*}; f=${row#*:}
+  # shellcheck disable=SC2086
+  ev "no-floor-memory-$k" --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenario door,obstacle \
+    --floor-memory 0 $f
+  # shellcheck disable=SC2086
+  ev "dead-end-hold-$k" --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenario door,obstacle \
+    --dead-end-hold 1 $f
+done
+# Session 14: the dead-end hold (on by default until session 17). The default model with it off, under the
 # landmark partly hidden and the faults whose contacts were doors met without a door known;
 # and the hold needing no lone circle (it then also stops before a pillar met first).
 for row in "hide-right:--hide right" "dropout:--sonar-dropout 0.2" "dead:--dead-transducer 3" \
            "false:--false-echo-rate 0.02"; do
   k=${row%%:*}; f=${row#*:}
   # shellcheck disable=SC2086
-  ev "dead-end-off-$k" --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-end-hold 0 $f
+  ev "dead-end-off-$k" --controller fusion --runs "$FAULT_RUNS" --seed 1 --dead-end-hold 0 \
+    --floor-memory 0 $f
 done
 ev dead-end-no-circle --controller fusion --runs "$FAULT_RUNS" --seed 1 --scenario door,obstacle \
-  --dead-end-circle 0
+  --dead-end-hold 1 --dead-end-circle 0 --floor-memory 0
 ev dead-end-no-circle-hide-both --controller fusion --runs "$FAULT_RUNS" --seed 1 \
-  --scenario door,obstacle --dead-end-circle 0 --hide both
+  --scenario door,obstacle --dead-end-hold 1 --dead-end-circle 0 --floor-memory 0 --hide both
 # Session 15: a circle cut by the frame's edge is not a circle (the default). Session 14's
 # model is the default recipe trained with --edge-circles; it is measured with the old detector
 # and with the new one, on the first 100 door and pillar worlds, fault-free and under faults.

@@ -127,6 +127,12 @@ void AddSafetyOptions(CLI::App* c, FusionConfig* fusion) {
       "--join-gap apart, are one thing: the forward stop, the sweep and the arc check take "
       "the segment between them as solid (m; 0: off)");
   opt("--join-gap", s->join_gap_m, "Safety layer: the echo joins' longest segment (m)");
+  opt("--floor-memory", s->floor_memory_m,
+      "Safety layer: keep the feet of walls, jambs and pillars that processor A's visual "
+      "sonar finds on the floor until seen again or this much farther driven, and while no "
+      "door is known refuse motion that would meet them (m; 0: off); camera controllers");
+  opt("--floor-range", s->floor_range_m,
+      "Safety layer: the floor memory's points within this far of the robot's centre count (m)");
   opt("--escape-after", s->escape_after_s,
       "Safety layer: after this long held still, turn in place away from the "
       "nearest echo (s; 0: off)");

@@ -43,6 +43,7 @@ TEST(Cli, HelpEverywhere) {
                           "robot run",
                           "landmark",
                           "landmark detect",
+                          "landmark floor",
                           "landmark eval",
                           "demo",
                           "nav",
@@ -127,6 +128,36 @@ TEST(Cli, WorldCommandDescribesAndDumps) {
   const Result y = RunCli("sim world random:4 --yaml");
   EXPECT_EQ(y.code, 0);
   EXPECT_NE(y.out.find("# random world, seed 4"), std::string::npos);
+}
+
+// The visual sonar on a rendered view of builtin:door's end wall, 1.9 m ahead of the camera:
+// its foot either side of the 0.75 m door (2.225-2.975 m; the camera at y = 2.2).
+TEST(Cli, RenderThenScanTheFloor) {
+  const fs::path d = TempDir("floor");
+  ASSERT_EQ(
+      RunCli("sim render --world builtin:door --pose 10,2.2,0 --out " + (d / "f.png").string())
+          .code,
+      0);
+  const Result r = RunCli("landmark floor " + (d / "f.png").string() + " --json --annotate " +
+                          (d / "a.png").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_GT(j["feet"].size(), 30u);
+  for (const auto& p : j["feet"]) {
+    EXPECT_NEAR(p["depth_m"].get<double>(), 1.9, 0.04);
+    const double y = 2.2 + p["left_m"].get<double>();
+    EXPECT_FALSE(y > 2.235 && y < 2.965) << y;
+  }
+  EXPECT_EQ(j["near_columns"].get<int>(), 0);
+  EXPECT_TRUE(fs::exists(d / "a.png"));
+  // Another floor colour: the floor itself is then a wall in every column.
+  const auto other = nlohmann::json::parse(
+      RunCli("landmark floor " + (d / "f.png").string() + " --json --floor-bgr 200 50 50").out);
+  EXPECT_TRUE(other["feet"].empty());
+  EXPECT_EQ(other["near_columns"].get<int>(), 80);
+  const Result bad = RunCli("landmark floor " + (d / "f.png").string() + " --floor-bgr 1 2 300");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out, "sonarvision: error: floor_scan.floor_bgr: each channel must be 0..255\n");
 }
 
 TEST(Cli, RenderThenDetectTheLandmark) {
@@ -282,22 +313,34 @@ TEST(Cli, NavEvalReportsTheContractKeys) {
   EXPECT_EQ(full["runs_detail"].size(), 2u);
 }
 
-// Fig. 7a: the landmark's right circle hidden. The robot comes to the wall with one circle
-// seen and no door known; the dead-end hold keeps it from squeezing into the door whose jambs
-// the sonar cannot hear. Without the hold (--dead-end-hold 0) the same run touches a jamb
-// (with session 16's model, seeds 4, 5, 7 and 8 of 1..8 do; the others squeeze through
-// untouched).
-TEST(Cli, NavRunWithACircleHiddenHoldsBeforeTheDoor) {
-  Result r = RunCli("nav run --world builtin:door --hide right --seed 4 --json");
+// Figs. 7a and 7b: the landmark's circles hidden. The robot comes to the wall with no door
+// known, and the sonar does not hear the jambs of the door it turns to. The floor memory
+// (processor A's visual sonar: the jambs' feet, seen from 1.2-3 m) keeps it off them, and in
+// seed 2 it finds its way through untouched. Without the memory the same runs touch a jamb
+// (with session 17's model, all of seeds 1..8 do with both circles hidden). Session 14's
+// dead-end hold, without the memory, stops it before the door instead.
+TEST(Cli, NavRunWithTheLandmarkHiddenKeepsOffTheJambsItSaw) {
+  for (const std::string hide : {"both", "right"}) {
+    SCOPED_TRACE(hide);
+    const std::string run = "nav run --world builtin:door --seed 2 --json --hide " + hide;
+    Result r = RunCli(run);
+    ASSERT_EQ(r.code, 0) << r.out;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["collisions"].get<int>(), 0);
+    EXPECT_TRUE(j["door_passed"].get<bool>());
+    EXPECT_GE(j["safety_interventions"].get<int>(), 1);
+    r = RunCli(run + " --floor-memory 0");
+    ASSERT_EQ(r.code, 0) << r.out;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_GE(j["collisions"].get<int>(), 1);
+  }
+  Result r = RunCli(
+      "nav run --world builtin:door --seed 2 --json --hide right --floor-memory 0 --dead-end-hold "
+      "1");
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["collisions"].get<int>(), 0);
   EXPECT_FALSE(j["door_passed"].get<bool>());
-  EXPECT_GE(j["safety_interventions"].get<int>(), 1);
-  r = RunCli("nav run --world builtin:door --hide right --dead-end-hold 0 --seed 4 --json");
-  ASSERT_EQ(r.code, 0) << r.out;
-  j = nlohmann::json::parse(r.out);
-  EXPECT_GE(j["collisions"].get<int>(), 1);
 }
 
 TEST(Cli, NavRunCollectTrainAndUseAModel) {

@@ -43,6 +43,8 @@ void SafetyConfig::Validate() const {
     throw InputError("safety.echo_arc_half_angle_rad: must be in [0, 0.8)");
   if (!(echo_arc_range_m >= 0)) throw InputError("safety.echo_arc_range_m: must be >= 0");
   if (!(join_range_m >= 0)) throw InputError("safety.join_range_m: must be >= 0");
+  if (!(floor_memory_m >= 0)) throw InputError("safety.floor_memory_m: must be >= 0");
+  if (!(floor_range_m > 0)) throw InputError("safety.floor_range_m: must be > 0");
   if (!(join_gap_m >= 0)) throw InputError("safety.join_gap_m: must be >= 0");
   if (!(dead_end_m >= 0)) throw InputError("safety.dead_end_m: must be >= 0");
   if (!(dead_end_circle_s >= 0)) throw InputError("safety.dead_end_circle_s: must be >= 0");
@@ -127,6 +129,11 @@ void FusionProcessor::Reset() {
   echo_front_.clear();
   arc_echoes_.clear();
   memory_stamp_.reset();
+  floor_memory_.clear();
+  floor_stamp_.reset();
+  floor_pose_.reset();
+  floor_driven_m_ = 0.0;
+  floor_.clear();
   door_.reset();
   held_since_.reset();
   stalled_since_.reset();
@@ -181,6 +188,13 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
   echo_front_.clear();
   arc_echoes_.clear();
   if (r != nullptr) PlaceEchoes(*r, &jambs);
+  floor_.clear();
+  if (guarded && config_.use_camera && config_.safety.floor_memory_m > 0) {
+    if (landmark && landmark->floor.scanned && landmark->odometry_pose &&
+        now - landmark->stamp <= config_.max_landmark_age)
+      RememberFloor(*landmark);
+    if (!door_known && r->odometry_pose) PlaceFloor(*r->odometry_pose);
+  }
   if (config_.use_sonar) {
     s.path_m = std::numeric_limits<double>::infinity();
     for (const Vec2& p : echoes_) s.path_m = std::min(s.path_m, AheadInPath(p, config_));
@@ -212,6 +226,8 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       if (config_.safety.memory_s > 0) Remember(*r, door_known);
       double guarded_path_m = std::min(s.path_m, RememberedPath(*r));
       for (const Vec2& p : arc_echoes_)
+        guarded_path_m = std::min(guarded_path_m, AheadInPath(p, config_));
+      for (const Vec2& p : floor_)
         guarded_path_m = std::min(guarded_path_m, AheadInPath(p, config_));
       if (v > 0 && guarded_path_m < config_.safety.stop_path_m + brake) {
         act = true;
@@ -282,6 +298,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         for (const Vec2& j : jambs) check(j);
         for (const Vec2& p : echoes_) check(p);
         for (const Vec2& p : arc_echoes_) check(p);
+        for (const Vec2& p : floor_) check(p);
         if (r->odometry_pose)
           for (const Remembered& m : memory_) check(r->odometry_pose->InverseTransform(m.at_odo));
         if (hit) {
@@ -366,6 +383,38 @@ void FusionProcessor::Remember(const RangeFix& r, bool door_known) {
   std::erase_if(memory_, [&](const Remembered& m) {
     return r.stamp - m.stamp > keep || (m.at_odo - pose.position()).Norm() > far;
   });
+}
+
+void FusionProcessor::RememberFloor(const LandmarkFix& l) {
+  if (floor_stamp_ && l.stamp <= *floor_stamp_) return;
+  floor_stamp_ = l.stamp;
+  const Pose2& pose = *l.odometry_pose;
+  if (floor_pose_) {
+    floor_driven_m_ +=
+        (pose.position() - floor_pose_->position()).Norm() +
+        config_.half_width_m * std::abs(WrapAngle(pose.heading_rad - floor_pose_->heading_rad));
+  }
+  floor_pose_ = pose;
+  // What this frame looked at again replaces what was remembered there (0.03 rad in from the
+  // view's sides, where a column may just miss a point).
+  std::erase_if(floor_memory_, [&](const FloorPoint& m) {
+    return l.floor.Covers(pose.InverseTransform(m.at_odo), 0.03);
+  });
+  for (const Vec2& p : l.floor.points_m)
+    floor_memory_.push_back({pose.Transform(p), floor_driven_m_});
+  const double keep = config_.safety.floor_memory_m;
+  const double far = l.floor.far_depth_m + l.floor.camera_x_m + 0.5;
+  std::erase_if(floor_memory_, [&](const FloorPoint& m) {
+    return floor_driven_m_ - m.driven_m > keep || (m.at_odo - pose.position()).Norm() > far;
+  });
+}
+
+void FusionProcessor::PlaceFloor(const Pose2& pose) {
+  const double reach = config_.safety.floor_range_m;
+  for (const FloorPoint& m : floor_memory_) {
+    const Vec2 q = pose.InverseTransform(m.at_odo);
+    if (q.Norm() <= reach) floor_.push_back(q);
+  }
 }
 
 std::vector<Vec2> FusionProcessor::Jambs(const LandmarkFix* l) const {
@@ -472,6 +521,7 @@ double FusionProcessor::NearestEchoY(const RangeFix& r, const std::vector<Vec2>&
   };
   for (const Vec2& p : echoes_) take(p);
   for (const Vec2& p : extra) take(p);
+  for (const Vec2& p : floor_) take(p);
   if (r.odometry_pose)
     for (const Remembered& m : memory_) take(r.odometry_pose->InverseTransform(m.at_odo));
   return y;
@@ -523,6 +573,7 @@ bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {
     for (const Vec2& p : echoes_) blocked = blocked || hits(p);
     for (const Vec2& p : arc_echoes_) blocked = blocked || hits(p);
   }
+  for (const Vec2& p : floor_) blocked = blocked || hits(p);
   if (blocked || !r.odometry_pose) return blocked;
   for (const Remembered& m : memory_) {
     if (hits(r.odometry_pose->InverseTransform(m.at_odo))) return true;

@@ -158,6 +158,16 @@ struct SafetyConfig {
   /// arc check also take the segment between the two points as solid. 0: off.
   double join_range_m = 0.3;
   double join_gap_m = 0.2;
+  /// Floor memory (controllers with a camera): the feet A's visual sonar finds (walls, jambs,
+  /// pillars standing on the floor, LandmarkFix::floor) are kept in the odometry frame until a
+  /// newer frame looks at their place again or the robot has driven floor_memory_m since (its
+  /// odometry drifts with the way driven, turns counted at half_width_m per radian), and
+  /// while no door is known the forward stop, the sweep and the arc check take those within
+  /// floor_range_m of the robot's centre as solid. The camera sees the floor only from about
+  /// 1.2 m on; what it saw there is what the robot meets later, in the sonar's blind spots: a
+  /// jamb beside an unmarked door, a wall met at an angle that mirrors the beams away. 0: off.
+  double floor_memory_m = 4.0;
+  double floor_range_m = 1.5;
   /// Dead-end hold (controllers with a camera): when A has seen one of the landmark's circles
   /// without the other within dead_end_circle_s, no door is known, and the path ahead or that
   /// circle's wall is nearer than dead_end_m, forward motion is refused until the door guard
@@ -169,7 +179,9 @@ struct SafetyConfig {
   /// and squeeze in askew past a jamb it never heard (docs/experiments.md, session 14).
   /// dead_end_circle_s 0: the hold needs no lone circle (it then also stops before a pillar met
   /// before the landmark is in range).
-  bool dead_end_hold = true;
+  /// Off by default since session 17: the floor memory keeps the robot off the jambs it would
+  /// squeeze past, and the hold cost 60 of 200 doors with a circle hidden (docs/experiments.md).
+  bool dead_end_hold = false;
   double dead_end_m = 1.0;
   double dead_end_circle_s = 10.0;
   /// The lone circle must lie ahead of the robot's front and this near its centre (moved by
@@ -255,6 +267,11 @@ class FusionProcessor {
   // The lateral offset of the nearest current or remembered echo point, or of `extra` (the
   // jambs) (0 if none).
   double NearestEchoY(const RangeFix& r, const std::vector<Vec2>& extra) const;
+  // Updates the floor memory from a fresh fix's visual-sonar scan (once per frame): the points
+  // the scan's view covers are replaced by what it found there.
+  void RememberFloor(const LandmarkFix& l);
+  // The remembered floor points within floor_range_m, in the robot frame at `pose`.
+  void PlaceFloor(const Pose2& pose);
   // The door guard's two jamb points in the robot frame (empty when off or no landmark).
   std::vector<Vec2> Jambs(const LandmarkFix* l) const;
   // Jambs(l), or, when the landmark is lost, the remembered ones (which it updates).
@@ -266,6 +283,15 @@ class FusionProcessor {
   std::vector<Vec2> arc_echoes_;  // off-axis points: the echo arc's and the echo joins
   std::vector<Remembered> memory_;
   std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
+  struct FloorPoint {
+    Vec2 at_odo;
+    double driven_m;  // floor_driven_m_ when it was seen
+  };
+  std::vector<FloorPoint> floor_memory_;
+  std::optional<TimePoint> floor_stamp_;  // the newest frame remembered
+  std::optional<Pose2> floor_pose_;       // its odometry pose
+  double floor_driven_m_ = 0.0;           // way driven (and turned) over the frames remembered
+  std::vector<Vec2> floor_;               // this tick's floor points in use (robot frame)
   struct Door {
     Vec2 left_odo, right_odo;
     TimePoint stamp;

@@ -13,6 +13,13 @@ std::pair<double, double> LandmarkFix::CircleDepthsM() const {
   return {2 * depth_m * vr / (vl + vr), 2 * depth_m * vl / (vl + vr)};
 }
 
+bool FloorView::Covers(Vec2 p, double margin_rad) const {
+  if (!scanned) return false;
+  const double x = p.x - camera_x_m;
+  if (x < near_depth_m || x > far_depth_m) return false;
+  return std::abs(std::atan2(p.y, x)) <= half_fov_rad - margin_rad;
+}
+
 int RangeFix::valid_count() const {
   return static_cast<int>(std::count(valid.begin(), valid.end(), true));
 }

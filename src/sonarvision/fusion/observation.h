@@ -55,6 +55,20 @@ enum class LandmarkSource {
 };
 const char* ToString(LandmarkSource s);
 
+/// What A's visual sonar saw in one frame (vision/floor_scan.h): the feet of things standing on
+/// the floor, in the robot frame at the frame's pose, and the part of the floor the scan
+/// covers (depths along the camera's axis, from the camera x_m ahead of the robot's centre).
+struct FloorView {
+  bool scanned = false;
+  std::vector<Vec2> points_m;
+  double camera_x_m = 0.0;
+  double near_depth_m = 0.0, far_depth_m = 0.0;
+  double half_fov_rad = 0.0;
+  /// True when robot-frame point p (at the frame's pose) lies where this scan looked: inside
+  /// the view, margin_rad in from its sides, between the near and far depths.
+  bool Covers(Vec2 p, double margin_rad) const;
+};
+
 /// Processor A's output for one camera frame, stamped with the frame's capture time.
 struct LandmarkFix {
   LandmarkSource source = LandmarkSource::kNone;
@@ -70,6 +84,7 @@ struct LandmarkFix {
   /// The robot's odometry pose when the frame was taken, when A was given one: C moves what
   /// it places from the fix (the door guard's jambs) to its own, later, pose.
   std::optional<Pose2> odometry_pose;
+  FloorView floor;  ///< the visual sonar's scan of this frame (scanned = false: none)
   bool seen() const { return source != LandmarkSource::kNone; }
   /// Each circle's depth along the optical axis (m), left then right. Both circles are as high
   /// above the camera, so their depths are in the inverse ratio of their image rows, depth_m

@@ -23,6 +23,8 @@ void VisionProcessorConfig::Validate() const {
   if (!(landmark_radius_m > 0)) throw InputError("vision: landmark_radius_m: must be > 0");
   if (!(hold_s >= 0)) throw InputError("vision: hold_s: must be >= 0");
   if (!(min_depth_m > 0)) throw InputError("vision: min_depth_m: must be > 0");
+  floor_scan.Validate();
+  if (!(camera_height_m > 0)) throw InputError("vision: camera_height_m: must be > 0");
 }
 
 VisionProcessor::VisionProcessor(VisionProcessorConfig config)
@@ -72,6 +74,17 @@ LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& 
   LandmarkFix fix;
   fix.stamp = stamp;
   fix.odometry_pose = odo.pose;
+  if (config_.floor_scan.enabled) {
+    const FloorScan scan = ScanFloor(bgr, config_.floor_scan, {f, cx, cy}, config_.camera_height_m);
+    FloorView& fv = fix.floor;
+    fv.scanned = true;
+    fv.camera_x_m = config_.camera_forward_m;
+    fv.near_depth_m = scan.near_depth_m;
+    fv.far_depth_m = scan.far_depth_m;
+    fv.half_fov_rad = scan.half_fov_rad;
+    fv.points_m.reserve(scan.points_m.size());
+    for (const Vec2& p : scan.points_m) fv.points_m.push_back({p.x + fv.camera_x_m, p.y});
+  }
   fix.single_circle = d.found == LandmarkFound::kSingle;
   if (fix.single_circle && !d.circles.empty() && d.circles[0].radius_px > 0) {
     const DetectedCircle& c = d.circles[0];

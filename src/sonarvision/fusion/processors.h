@@ -28,6 +28,7 @@
 #include "sonarvision/fusion/observation.h"
 #include "sonarvision/robot/robot.h"
 #include "sonarvision/sonar/filter.h"
+#include "sonarvision/vision/floor_scan.h"
 #include "sonarvision/vision/landmark_detector.h"
 
 namespace sv {
@@ -55,6 +56,10 @@ struct VisionProcessorConfig {
   /// wall as square to the camera and reads a wall seen at 0.3-0.4 rad 8-25 cm too far from
   /// 2.4-3 m (the door guard's jambs then lie 10-15 cm beyond the real ones).
   bool wall_depth = true;
+  /// The visual sonar (vision/floor_scan.h): each frame's floor-boundary points go with the
+  /// fix (LandmarkFix::floor) for the safety layer's floor memory. Needs a level camera.
+  FloorScanConfig floor_scan;
+  double camera_height_m = 0.40;  ///< the simulator's camera
   void Validate() const;
 };
 

@@ -132,6 +132,9 @@ VisionProcessorConfig NavVisionConfig(const NavRunConfig& cfg) {
   VisionProcessorConfig v = cfg.vision;
   v.intrinsics = {cfg.camera.focal_px(), cfg.camera.cx(), cfg.camera.cy()};
   v.camera_forward_m = cfg.camera.forward_m;
+  v.camera_height_m = cfg.camera.height_m;
+  // The visual sonar reads depth from the image row of a level camera only.
+  if (cfg.camera.pitch.radians() != 0.0) v.floor_scan.enabled = false;
   return v;
 }
 

@@ -597,8 +597,10 @@ TEST(FusionProcessor, DeadEndHoldWaitsForTheDoorAfterALoneCircle) {
   ConstantPolicy p(0.0);
   RangeFix wall = Open(0.0);
   wall.range_m[3] = 0.9;  // a path of 0.82 m
+  FusionConfig on;
+  on.safety.dead_end_hold = true;  // off by default since session 17 (the floor memory)
   {
-    FusionProcessor c({}, &p);
+    FusionProcessor c(on, &p);
     // No circle seen: the path is short but nothing says a door is near.
     EXPECT_GT(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
     // A lone circle 3.5 m away (detection's edge) holds nothing either.
@@ -621,15 +623,15 @@ TEST(FusionProcessor, DeadEndHoldWaitsForTheDoorAfterALoneCircle) {
     EXPECT_FALSE(go.safety_acted);
   }
   {
-    FusionConfig cfg;
-    cfg.safety.dead_end_hold = false;
+    const FusionConfig cfg;
+    EXPECT_FALSE(cfg.safety.dead_end_hold);
     FusionProcessor c(cfg, &p);
     wall.stamp = At(0.2);
     EXPECT_GT(c.Step(wall, LoneCircle(1.5, 0.2), At(0.25)).command.forward_mps, 0.0);
   }
   {
     // Needing no lone circle, the short path alone latches it.
-    FusionConfig cfg;
+    FusionConfig cfg = on;
     cfg.safety.dead_end_circle_s = 0.0;
     FusionProcessor c(cfg, &p);
     wall.stamp = At(0.0);
@@ -645,6 +647,67 @@ TEST(FusionProcessor, DeadEndHoldWaitsForTheDoorAfterALoneCircle) {
     wall.stamp = At(0.0);
     EXPECT_GT(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
   }
+}
+
+// A frame with no landmark whose visual sonar found `points` (robot frame), taken at `pose`.
+LandmarkFix FloorFrame(double t, Pose2 pose, std::vector<Vec2> points) {
+  LandmarkFix l;
+  l.stamp = At(t);
+  l.odometry_pose = pose;
+  l.floor.scanned = true;
+  l.floor.points_m = std::move(points);
+  l.floor.camera_x_m = 0.1;
+  l.floor.near_depth_m = 1.2;
+  l.floor.far_depth_m = 3.0;
+  l.floor.half_fov_rad = 0.42;
+  return l;
+}
+
+TEST(FusionProcessor, FloorMemoryStopsBeforeAJambTheCameraSawAndTheSonarDoesNot) {
+  // A jamb's foot seen 1.5 m ahead, 0.2 m right of the centre line; the sonar hears nothing.
+  // After 1.1 m it lies 0.09 m before the front, below the camera's view: remembered.
+  const Vec2 jamb{1.5, -0.2};
+  auto forward_at = [&](double memory_m, const std::vector<LandmarkFix>& frames, Pose2 at,
+                        std::optional<LandmarkFix> now_frame = std::nullopt) {
+    ConstantPolicy p(0.0);
+    FusionConfig cfg;
+    cfg.safety.floor_memory_m = memory_m;
+    FusionProcessor c(cfg, &p);
+    double t = 0.0;
+    for (const LandmarkFix& f : frames) {
+      t = ToSeconds(f.stamp.time_since_epoch());
+      RangeFix r = Open(t);
+      r.odometry_pose = *f.odometry_pose;
+      c.Step(r, f, At(t + 0.05));
+    }
+    RangeFix r = Open(t + 0.5);
+    r.odometry_pose = at;
+    return c.Step(r, now_frame, At(t + 0.55)).command.forward_mps;
+  };
+  const Pose2 start{0.0, 0.0, 0.0}, near{1.1, 0.0, 0.0};
+  const std::vector<LandmarkFix> seen{FloorFrame(0.0, start, {jamb})};
+  EXPECT_EQ(FusionConfig{}.safety.floor_memory_m, 4.0);  // on by default
+  EXPECT_DOUBLE_EQ(forward_at(4.0, seen, start), 0.4);   // 1.5 m away: cruise
+  EXPECT_EQ(forward_at(4.0, seen, near), 0.0);           // held before it
+  EXPECT_GT(forward_at(0.0, seen, near), 0.0);           // off: the sonar's open path
+  // A later frame from the same place that sees floor there replaces it.
+  EXPECT_GT(forward_at(4.0, {seen[0], FloorFrame(0.1, start, {})}, near), 0.0);
+  // ... but not one that cannot see it: the jamb 0.4 m ahead of the front is under its view.
+  EXPECT_EQ(forward_at(4.0, seen, near, FloorFrame(0.5, near, {})), 0.0);
+  // Forgotten after 4 m of driving and turning (turns in place away from it, counted at the
+  // half-width per radian: a quarter turn 0.40 m, then half turns 0.79 m each).
+  std::vector<LandmarkFix> turns = seen;
+  for (int k = 1; k <= 6; ++k)
+    turns.push_back(FloorFrame(0.1 * k, {0.0, 0.0, k % 2 ? 1.5708 : -1.5708}, {}));
+  EXPECT_GT(forward_at(4.0, turns, near), 0.0);
+  turns.pop_back();
+  turns.pop_back();  // 2.8 m: still kept
+  EXPECT_EQ(forward_at(4.0, turns, near), 0.0);
+  // Once the door guard has a door, its jambs decide (the memory is not used).
+  LandmarkFix door = DoorAhead(0.5, 0.0);
+  door.stamp = At(0.45);
+  door.odometry_pose = near;
+  EXPECT_GT(forward_at(4.0, seen, near, door), 0.0);
 }
 
 TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
