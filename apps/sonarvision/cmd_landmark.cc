@@ -1,3 +1,5 @@
+#include <array>
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -136,11 +138,19 @@ void AddLandmarkCommands(CLI::App& app, Action* action) {
         const double f = fa->focal_px > 0 ? fa->focal_px : cc.focal_px() * img.cols / cc.width;
         const CameraIntrinsics k{f, img.cols / 2.0, img.rows / 2.0};
         const FloorScan scan = ScanFloor(img, fa->scan, k, fa->camera_height_m);
+        // The colour of the bottom rows' middle third: the floor, when nothing stands near.
+        const int rows = std::min(8, img.rows), w3 = std::max(1, img.cols / 3);
+        const cv::Scalar bottom =
+            cv::mean(img(cv::Rect((img.cols - w3) / 2, img.rows - rows, w3, rows)));
+        const std::array<int, 3> bottom_bgr{static_cast<int>(std::lround(bottom[0])),
+                                            static_cast<int>(std::lround(bottom[1])),
+                                            static_cast<int>(std::lround(bottom[2]))};
         nlohmann::json pts = nlohmann::json::array();
         for (const Vec2& p : scan.points_m) pts.push_back({{"depth_m", p.x}, {"left_m", p.y}});
         all.push_back({{"image", path},
                        {"feet", pts},
                        {"near_columns", scan.near_columns},
+                       {"bottom_bgr", bottom_bgr},
                        {"near_depth_m", scan.near_depth_m},
                        {"far_depth_m", scan.far_depth_m}});
         if (!fa->annotate.empty()) {
@@ -158,7 +168,8 @@ void AddLandmarkCommands(CLI::App& app, Action* action) {
           std::cout << path << ": " << scan.points_m.size() << " feet";
           if (!scan.points_m.empty()) std::cout << ", the nearest " << nearest << " m ahead";
           std::cout << "; " << scan.near_columns << " columns with something nearer than "
-                    << scan.near_depth_m << " m\n";
+                    << scan.near_depth_m << " m; the bottom rows' colour (B G R) " << bottom_bgr[0]
+                    << " " << bottom_bgr[1] << " " << bottom_bgr[2] << "\n";
         }
       }
       if (fa->json) std::cout << (all.size() == 1 ? all[0] : all).dump(2) << "\n";

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -40,6 +41,9 @@ struct RobotRunRequest {
   std::uint64_t seed = 1;
   bool json = false;
   std::filesystem::path log;
+  /// Processor A's visual sonar: the floor's colour (B, G, R; the simulator's by default).
+  std::array<int, 3> floor_bgr = FloorScanConfig{}.floor_bgr;
+  double floor_memory_m = SafetyConfig{}.floor_memory_m;
 };
 
 // Camera frames with the odometry read as they are taken (a webcam knows nothing of wheels),
@@ -182,7 +186,9 @@ int RunRobot(const RobotRunRequest& r) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   } else {
-    const NavRunConfig defaults;
+    NavRunConfig defaults;
+    defaults.vision.floor_scan.floor_bgr = r.floor_bgr;
+    defaults.fusion.safety.floor_memory_m = r.floor_memory_m;
     std::unique_ptr<SteeringPolicy> policy = nav->make();
     VisionProcessor a(NavVisionConfig(defaults));
     SonarProcessor b(defaults.sonar);
@@ -309,6 +315,13 @@ void AddRobotCommands(CLI::App& app, Action* action) {
   run->add_option(
       "--log", req->log,
       "Record the run as an MCAP log: odometry, sonar, camera, A/B/C, commands, events");
+  run->add_option("--floor-bgr", req->floor_bgr,
+                  "Processor A's visual sonar: the floor's colour, B G R (0-255 each; set it "
+                  "for your floor: `landmark floor FRAME` prints a frame's bottom colour)")
+      ->capture_default_str();
+  run->add_option("--floor-memory", req->floor_memory_m,
+                  "Safety layer: the floor memory's reach in metres driven (0: off)")
+      ->capture_default_str();
   run->add_flag("--json", req->json, "Print the run summary as JSON");
   run->callback([=] { *action = [=] { return RunRobot(*req); }; });
 }

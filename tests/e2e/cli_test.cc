@@ -149,6 +149,12 @@ TEST(Cli, RenderThenScanTheFloor) {
     EXPECT_FALSE(y > 2.235 && y < 2.965) << y;
   }
   EXPECT_EQ(j["near_columns"].get<int>(), 0);
+  // The floor 1.2 m ahead: its colour (120, 114, 104 RGB) shaded by 1 / (1 + 0.03 d).
+  const std::vector<int> bottom = j["bottom_bgr"].get<std::vector<int>>();
+  ASSERT_EQ(bottom.size(), 3u);
+  EXPECT_NEAR(bottom[0], 100, 2);
+  EXPECT_NEAR(bottom[1], 110, 2);
+  EXPECT_NEAR(bottom[2], 116, 2);
   EXPECT_TRUE(fs::exists(d / "a.png"));
   // Another floor colour: the floor itself is then a wall in every column.
   const auto other = nlohmann::json::parse(
