@@ -236,6 +236,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       rr->vision.ApplyTo(&cfg.vision);
       cfg.fusion = rr->fusion;
       cfg.record_ticks = true;
+      cfg.record_floor_feet = true;
       const NavController ctl =
           MakeNavController(rr->controller, rr->model, ApplyTeacherOverrides(*rr_teacher));
       cfg.fusion = FusionConfigFor(rr->controller, cfg.fusion, !rr->no_safety);
@@ -251,6 +252,7 @@ void AddNavCommands(CLI::App& app, Action* action) {
       TrajectoryPictureOptions po;
       po.title = rr->world + " - " + rr->controller;
       po.cones_every_s = 4.0;
+      po.marks_m = out.floor_feet_world_m;
       WriteTrajectoryPictures(out.world, out.trace, Pioneer3AtFrontRing(), po,
                               rr->out / "trajectory.png", rr->out / "trajectory.svg");
       WriteFileAtomic(rr->out / "run.json", j.dump(2) + "\n");

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <set>
+#include <utility>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/sim/world_io.h"
@@ -207,6 +209,7 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
                            SteeringPolicy* labeler, const NavRunConfig& cfg, RunLog* log) {
   cfg.Validate();
   NavRunOutput out;
+  std::set<std::pair<long, long>> feet_cells;  // the 5 cm cells floor_feet_world_m has
   const std::optional<NavLayout> layout = NavLayoutForSpec(world_spec);
   World world = LoadWorld(world_spec);
   DoorWatch door(world, world_spec);
@@ -280,6 +283,12 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
       if (rig.Capture(&frame)) {
         const cv::Mat mat(frame.height, frame.width, CV_8UC3, frame.data.data());
         const LandmarkFix fix = a.Process(mat, sim.robot(0).Odometry(), now);
+        for (const Vec2& p : cfg.record_floor_feet ? fix.floor.points_m : std::vector<Vec2>{}) {
+          const Vec2 w = truth.pose.Transform(p);
+          const auto cell = std::make_pair(static_cast<long>(std::floor(w.x / 0.05)),
+                                           static_cast<long>(std::floor(w.y / 0.05)));
+          if (feet_cells.insert(cell).second) out.floor_feet_world_m.push_back(w);
+        }
         if (log) {
           log->Image(t, frame);
           log->Landmark(t, fix);

@@ -76,8 +76,9 @@ struct NavRunConfig {
   /// Exploration noise while collecting (a piecewise-constant turn offset, rad/s).
   double perturb_sigma_radps = 0.0;
   double perturb_period_s = 1.5;
-  bool record_samples = false;  ///< keep (inputs, label) of every C tick with its inputs
-  bool record_ticks = false;    ///< keep a NavTick per C tick
+  bool record_samples = false;     ///< keep (inputs, label) of every C tick with its inputs
+  bool record_ticks = false;       ///< keep a NavTick per C tick
+  bool record_floor_feet = false;  ///< keep NavRunOutput::floor_feet_world_m
   std::uint64_t seed = 1;
   void Validate() const;
 };
@@ -128,6 +129,9 @@ struct NavRunOutput {
   NavRunMetrics metrics;
   World world;
   RunResult trace;  ///< one robot, for trajectory pictures
+  /// Every foot A's visual sonar found over the run, placed in the world by the robot's true
+  /// pose when its frame was taken, one per 5 cm cell (for the pictures).
+  std::vector<Vec2> floor_feet_world_m;
   std::vector<NavSample> samples;
   std::vector<NavTick> ticks;
 };

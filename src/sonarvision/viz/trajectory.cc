@@ -184,6 +184,13 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
       cairo_fill(cr);
     }
   }
+  // Marked points (e.g. the visual sonar's feet).
+  cairo_set_source_rgba(cr, 0.0, 0.55, 0.55, 0.8);
+  for (const Vec2& p : o.marks_m) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    cairo_arc(cr, f.X(p.x), f.Y(p.y), 2.0, 0, 2 * kPi);
+    cairo_fill(cr);
+  }
   // Paths and beams.
   static const Rgb kPathColors[] = {{30, 90, 200}, {200, 40, 140}, {20, 150, 120}, {150, 100, 20}};
   for (std::size_t ri = 0; ri < run.robots.size(); ++ri) {

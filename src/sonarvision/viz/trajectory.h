@@ -1,7 +1,7 @@
 #pragma once
 // Trajectory pictures (PNG and SVG, the same drawing): walls, doors, landmarks, boxes (sudden
-// ones dashed), the occupancy map, each robot's path, and at intervals the robot with its eight
-// sonar beams drawn to the range they read (as the fusion paper's Fig. 8).
+// ones dashed), the occupancy map, marked points, each robot's path, and at intervals the robot
+// with its eight sonar beams drawn to the range they read (as the fusion paper's Fig. 8).
 
 #include <filesystem>
 #include <string>
@@ -17,6 +17,9 @@ struct TrajectoryPictureOptions {
   double cones_every_s = 3.0;  ///< draw the robot and its sonar beams this often (0 = never)
   double cone_deg = 30.0;
   std::string title;  ///< a line of text at the top
+  /// Points to mark (world frame), small teal dots under the paths: e.g. the feet of walls
+  /// and jambs processor A's visual sonar found (NavRunOutput::floor_feet_world_m).
+  std::vector<Vec2> marks_m;
   void Validate() const;
 };
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -48,6 +49,16 @@ TEST(Trajectory, DrawsWallsLandmarkAndPath) {
   EXPECT_LT(blue[2], 60);
   const cv::Vec3b empty = px(5.0, 4.0);  // outside the corridor, far from everything
   EXPECT_EQ(empty, cv::Vec3b(255, 255, 255));
+  // A marked point there is drawn teal; a NaN one is skipped.
+  o.marks_m = {{5.0, 4.0}, {std::nan(""), 1.0}};
+  WriteTrajectoryPictures(w, run, Pioneer3AtFrontRing(), o, dir / "m.png", {});
+  const cv::Mat marked = cv::imread((dir / "m.png").string());
+  ASSERT_FALSE(marked.empty());
+  const int mc = static_cast<int>(30 + 5.0 * ppm),
+            mr = static_cast<int>(marked.rows - 30 - 4.0 * ppm);
+  const cv::Vec3b teal = marked.at<cv::Vec3b>(mr, mc);
+  EXPECT_GT(teal[0], teal[2] + 80);  // BGR: blue and green over red
+  EXPECT_GT(teal[1], teal[2] + 80);
   std::ifstream svg(dir / "t.svg");
   std::stringstream ss;
   ss << svg.rdbuf();
