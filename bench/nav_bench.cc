@@ -238,28 +238,11 @@ const Approach& DoorFrames() {
   return a;
 }
 
-// A: one frame (detection, placing the circles, prediction when not detected).
-void BM_VisionProcessor_Frame(benchmark::State& state) {
-  const Approach& a = DoorFrames();
-  VisionProcessor v({});
-  std::size_t i = 0;
-  for (auto _ : state) {
-    CameraFrame f;
-    const std::size_t k = i % a.images.size();
-    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
-    OdometryReading o;
-    o.pose = a.poses[k];
-    benchmark::DoNotOptimize(v.Process(m, o, TimePoint(std::chrono::milliseconds(66 * i))));
-    ++i;
-  }
-}
-BENCHMARK(BM_VisionProcessor_Frame);
-
-// Baseline: A as session 16 left it, without the visual sonar's floor scan.
-void BM_VisionProcessor_FrameNoFloorScan(benchmark::State& state) {
+// A on the door-approach frames, with or without its visual sonar.
+void FrameBench(benchmark::State& state, bool floor_scan) {
   const Approach& a = DoorFrames();
   VisionProcessorConfig cfg;
-  cfg.floor_scan.enabled = false;
+  cfg.floor_scan.enabled = floor_scan;
   VisionProcessor v(cfg);
   std::size_t i = 0;
   for (auto _ : state) {
@@ -271,35 +254,37 @@ void BM_VisionProcessor_FrameNoFloorScan(benchmark::State& state) {
     ++i;
   }
 }
+
+// A: one frame (detection, placing the circles, prediction when not detected, the visual
+// sonar).
+void BM_VisionProcessor_Frame(benchmark::State& state) { FrameBench(state, true); }
+BENCHMARK(BM_VisionProcessor_Frame);
+
+// Baseline: A as session 16 left it, without the visual sonar's floor scan.
+void BM_VisionProcessor_FrameNoFloorScan(benchmark::State& state) { FrameBench(state, false); }
 BENCHMARK(BM_VisionProcessor_FrameNoFloorScan);
 
-// A's visual sonar alone: the fast scan (only the sampled columns' pixels) ...
-void BM_FloorScan(benchmark::State& state) {
+// A's visual sonar alone on the same frames, through `scan`.
+template <typename Scan>
+void ScanBench(benchmark::State& state, Scan&& scan) {
   const Approach& a = DoorFrames();
   const CameraConfig cc;
+  const CameraIntrinsics k{cc.focal_px(), cc.cx(), cc.cy()};
   std::size_t i = 0;
   for (auto _ : state) {
-    const std::size_t k = i % a.images.size();
-    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
-    benchmark::DoNotOptimize(ScanFloor(m, {}, {cc.focal_px(), cc.cx(), cc.cy()}, cc.height_m));
+    const std::size_t n = i % a.images.size();
+    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[n].data.data()));
+    benchmark::DoNotOptimize(scan(m, FloorScanConfig{}, k, cc.height_m));
     ++i;
   }
 }
+
+// The fast scan (only the sampled columns' pixels) ...
+void BM_FloorScan(benchmark::State& state) { ScanBench(state, ScanFloor); }
 BENCHMARK(BM_FloorScan);
 
 // ... and its baseline, the plain OpenCV composition (inRange over the rows, then the mask).
-void BM_FloorScanOpenCvBaseline(benchmark::State& state) {
-  const Approach& a = DoorFrames();
-  const CameraConfig cc;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const std::size_t k = i % a.images.size();
-    const cv::Mat m(240, 320, CV_8UC3, const_cast<std::uint8_t*>(a.images[k].data.data()));
-    benchmark::DoNotOptimize(
-        ScanFloorReference(m, {}, {cc.focal_px(), cc.cx(), cc.cy()}, cc.height_m));
-    ++i;
-  }
-}
+void BM_FloorScanOpenCvBaseline(benchmark::State& state) { ScanBench(state, ScanFloorReference); }
 BENCHMARK(BM_FloorScanOpenCvBaseline);
 
 // Baseline for A: the plain OpenCV detector composition on the same frames.
