@@ -283,11 +283,13 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
       if (rig.Capture(&frame)) {
         const cv::Mat mat(frame.height, frame.width, CV_8UC3, frame.data.data());
         const LandmarkFix fix = a.Process(mat, sim.robot(0).Odometry(), now);
-        for (const Vec2& p : cfg.record_floor_feet ? fix.floor.points_m : std::vector<Vec2>{}) {
-          const Vec2 w = truth.pose.Transform(p);
-          const auto cell = std::make_pair(static_cast<long>(std::floor(w.x / 0.05)),
-                                           static_cast<long>(std::floor(w.y / 0.05)));
-          if (feet_cells.insert(cell).second) out.floor_feet_world_m.push_back(w);
+        if (cfg.record_floor_feet) {
+          for (const Vec2& p : fix.floor.points_m) {
+            const Vec2 w = truth.pose.Transform(p);
+            const auto cell = std::make_pair(static_cast<long>(std::floor(w.x / 0.05)),
+                                             static_cast<long>(std::floor(w.y / 0.05)));
+            if (feet_cells.insert(cell).second) out.floor_feet_world_m.push_back(w);
+          }
         }
         if (log) {
           log->Image(t, frame);
