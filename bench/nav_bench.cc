@@ -53,34 +53,35 @@ std::vector<RangeFix> Rings(int n) {
   return v;
 }
 
-// One C cycle: encode, history, policy, speed rule, safety (the defaults: door guard with its
-// memory and the jambs moved by odometry, jamb echoes, corner margin, arc check, escape; the
-// fixes carry a pose moving 4 cm a tick); `memory_s` > 0 adds the echo memory; `session8`
-// switches off what session 9 added (the landmark's pose, jamb echoes); `session7` also what
-// session 8 added (the door memory, the corner margin, the arc check). Counters: p50/p99 in
-// microseconds.
-// `session` 7, 8, 9, 15 or 16: the safety layer as that session left it (15: without the echo
-// joins; 16: without the floor memory); 0: today's. Every other tick brings A's fix, which
-// carries the visual sonar's scan of a wall across the way at x = 6 m, as the robot drives
-// from x = 2.5 m to 5.5 m and over again: a foot every 2 cm across the view while the wall is
-// 1.2-3 m from the camera. `landmark` false: the fix sees no landmark, so no door is known
-// and the floor memory's points (the wall's, once under the view) are checked.
-void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s = 0.0,
-                int session = 0, bool landmark = true) {
-  const bool session7 = session == 7, session8 = session == 8;
+// What of the safety layer a cycle benchmark runs.
+enum class Safety {
+  kDefault,             // the default profile's
+  kWithoutFloorMemory,  // the same without the floor memory
+  kMinimal,  // the door guard alone: no door memory, corner margin, arc check, jamb echoes,
+             // echo joins or floor memory, jambs placed where the frame saw them
+};
+
+// One C cycle: encode, history, policy, speed rule, safety (by default: the door guard with its
+// memory and the jambs moved by odometry, jamb echoes, corner margin, arc check, echo joins,
+// floor memory, escape; the fixes carry a pose moving 4 cm a tick). Counters: p50/p99 in
+// microseconds. Every other tick brings A's fix, which carries the visual sonar's scan of a
+// wall across the way at x = 6 m, as the robot drives from x = 2.5 m to 5.5 m and over again:
+// a foot every 2 cm across the view while the wall is 1.2-3 m from the camera. `landmark`
+// false: the fix sees no landmark, so no door is known and the floor memory's points (the
+// wall's, once under the view) are checked.
+void CycleBench(benchmark::State& state, SteeringPolicy& policy, Safety safety = Safety::kDefault,
+                bool landmark = true) {
+  const bool minimal = safety == Safety::kMinimal;
   FusionConfig config;
-  if (session != 0 && session < 10) config.safety.sweep_echoes = false;
-  if (session != 0 && session < 16) config.safety.join_range_m = 0.0;
-  if (session != 0 && session < 17) config.safety.floor_memory_m = 0.0;
-  if (session7 || session8) config.safety.jamb_echo_half_angle_rad = 0.0;
-  if (session7) {
+  if (safety != Safety::kDefault) config.safety.floor_memory_m = 0.0;
+  if (minimal) {
+    config.safety.join_range_m = 0.0;
+    config.safety.jamb_echo_half_angle_rad = 0.0;
     config.safety.door_guard_half_width_m = 0.30;
     config.safety.door_memory_s = 0.0;
     config.safety.arc_reaction_s = 0.0;
     config.speed.corner_margin_m = 0.0;
   }
-  config.safety.memory_s = memory_s;
-  config.safety.memory_range_m = 3.0;
   FusionProcessor c(config, &policy);
   const auto rings = Rings(256);
   LandmarkFix l;
@@ -114,7 +115,7 @@ void CycleBench(benchmark::State& state, SteeringPolicy& policy, double memory_s
     r.stamp = now;
     r.odometry_pose = pose_at(i);
     l.stamp = now;
-    if (!session7 && !session8) l.odometry_pose = r.odometry_pose;
+    if (!minimal) l.odometry_pose = r.odometry_pose;
     wall_scan(*r.odometry_pose);
     const auto t0 = std::chrono::steady_clock::now();
     const FusionStep s = c.Step(r, (i & 1) ? std::optional<LandmarkFix>(l) : std::nullopt, now);
@@ -137,61 +138,33 @@ void BM_FusionCycle_Mlp(benchmark::State& state) {
 }
 BENCHMARK(BM_FusionCycle_Mlp);
 
-// Baseline: the safety layer as session 7 left it (no door memory, corner margin, arc check).
-void BM_FusionCycle_MlpSession7Safety(benchmark::State& state) {
+// Baseline: the door guard alone (Safety::kMinimal).
+void BM_FusionCycle_MlpMinimalSafety(benchmark::State& state) {
   MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, 7);
+  CycleBench(state, p, Safety::kMinimal);
 }
-BENCHMARK(BM_FusionCycle_MlpSession7Safety);
+BENCHMARK(BM_FusionCycle_MlpMinimalSafety);
 
-// Baseline: the safety layer as session 8 left it (jambs placed where the frame saw them, no
-// jamb echoes).
-void BM_FusionCycle_MlpSession8Safety(benchmark::State& state) {
+// Baseline: the default safety layer without the floor memory.
+void BM_FusionCycle_MlpWithoutFloorMemory(benchmark::State& state) {
   MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, 8);
+  CycleBench(state, p, Safety::kWithoutFloorMemory);
 }
-BENCHMARK(BM_FusionCycle_MlpSession8Safety);
-
-// Baseline: the safety layer as session 9 left it (the sweep checks only remembered points).
-void BM_FusionCycle_MlpSession9Safety(benchmark::State& state) {
-  MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, 9);
-}
-BENCHMARK(BM_FusionCycle_MlpSession9Safety);
-
-void BM_FusionCycle_MlpSession15Safety(benchmark::State& state) {
-  MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, 15);
-}
-BENCHMARK(BM_FusionCycle_MlpSession15Safety);
-
-// Baseline: the safety layer as session 16 left it (no floor memory).
-void BM_FusionCycle_MlpSession16Safety(benchmark::State& state) {
-  MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, 16);
-}
-BENCHMARK(BM_FusionCycle_MlpSession16Safety);
+BENCHMARK(BM_FusionCycle_MlpWithoutFloorMemory);
 
 // No landmark, so no door known: the floor memory's points are in use.
 void BM_FusionCycle_MlpNoLandmark(benchmark::State& state) {
   MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, 0, false);
+  CycleBench(state, p, Safety::kDefault, false);
 }
 BENCHMARK(BM_FusionCycle_MlpNoLandmark);
 
-// Its baseline: the same without the floor memory (session 16).
-void BM_FusionCycle_MlpNoLandmarkSession16Safety(benchmark::State& state) {
+// Its baseline: the same without the floor memory.
+void BM_FusionCycle_MlpNoLandmarkWithoutFloorMemory(benchmark::State& state) {
   MlpPolicy p = Network();
-  CycleBench(state, p, 0.0, 16, false);
+  CycleBench(state, p, Safety::kWithoutFloorMemory, false);
 }
-BENCHMARK(BM_FusionCycle_MlpNoLandmarkSession16Safety);
-
-// The same with the safety layer's echo memory on (6 s, 3 m: up to ~480 remembered points).
-void BM_FusionCycle_MlpEchoMemory(benchmark::State& state) {
-  MlpPolicy p = Network();
-  CycleBench(state, p, 6.0);
-}
-BENCHMARK(BM_FusionCycle_MlpEchoMemory);
+BENCHMARK(BM_FusionCycle_MlpNoLandmarkWithoutFloorMemory);
 
 // Baseline: the same cycle with the rule-based teacher as the policy.
 void BM_FusionCycle_Teacher(benchmark::State& state) {
@@ -260,7 +233,7 @@ void FrameBench(benchmark::State& state, bool floor_scan) {
 void BM_VisionProcessor_Frame(benchmark::State& state) { FrameBench(state, true); }
 BENCHMARK(BM_VisionProcessor_Frame);
 
-// Baseline: A as session 16 left it, without the visual sonar's floor scan.
+// Baseline: A without the visual sonar's floor scan.
 void BM_VisionProcessor_FrameNoFloorScan(benchmark::State& state) { FrameBench(state, false); }
 BENCHMARK(BM_VisionProcessor_FrameNoFloorScan);
 
@@ -304,7 +277,7 @@ BENCHMARK(BM_VisionProcessor_FrameOpenCvBaseline);
 // Closed loop in virtual time: whole runs of the teacher in builtin:door. Counter
 // x_real_time: simulated seconds per wall second, one core. Arg 1: without camera noise
 // (ImageEffects off); arg 0: the default run; arg 2: the default run without A's floor scan
-// and C's floor memory (session 16).
+// and C's floor memory.
 void BM_Nav_ClosedLoop(benchmark::State& state) {
   NavRunConfig c;
   if (state.range(0) == 1) c.image_noise_sigma = 0.0;

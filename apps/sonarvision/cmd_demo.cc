@@ -4,12 +4,14 @@
 
 #include "commands.h"
 #include "nav_figures.h"
+#include "profile_options.h"
 
 namespace sv::cli {
 
 void AddDemoCommand(CLI::App& app, Action* action) {
   auto req = std::make_shared<NavFiguresRequest>();
   auto json = std::make_shared<bool>(false);
+  auto profile = std::make_shared<ProfileOptions>();
   CLI::App* demo = app.add_subcommand(
       "demo",
       "The main job on built-in defaults: the fusion controller passes the landmark's door, "
@@ -18,12 +20,15 @@ void AddDemoCommand(CLI::App& app, Action* action) {
   demo->add_option("--controller", req->controller, "fusion, sonar-only, vision-only or teacher")
       ->capture_default_str();
   demo->add_option("--model", req->model, "Model file (default: data/models/nav-VARIANT.json)");
+  AddProfileOptions(demo, profile.get());
   demo->add_option("--seed", req->seed, "Seed of the runs")->capture_default_str();
   demo->add_flag("--json", *json, "Print the summary as JSON");
   demo->callback([=] {
     *action = [=] {
       const auto t0 = std::chrono::steady_clock::now();
-      const nlohmann::json j = MakeNavFigures(*req);
+      NavFiguresRequest r = *req;
+      r.profile = profile->Resolve();
+      const nlohmann::json j = MakeNavFigures(r);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       if (*json) {

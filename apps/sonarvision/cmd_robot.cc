@@ -15,6 +15,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "profile_options.h"
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
@@ -41,9 +42,7 @@ struct RobotRunRequest {
   std::uint64_t seed = 1;
   bool json = false;
   std::filesystem::path log;
-  /// Processor A's visual sonar: the floor's colour (B, G, R; the simulator's by default).
-  std::array<int, 3> floor_bgr = FloorScanConfig{}.floor_bgr;
-  double floor_memory_m = SafetyConfig{}.floor_memory_m;
+  ProfileOptions profile;  ///< the controller's processors (e.g. vision.floor_scan.floor_bgr)
 };
 
 // Camera frames with the odometry read as they are taken (a webcam knows nothing of wheels),
@@ -112,8 +111,12 @@ int RunRobot(const RobotRunRequest& r) {
   if (!(r.duration_s >= 0 && std::isfinite(r.duration_s)))
     throw InputError("--duration: must be >= 0 seconds");
   const bool wander = r.controller == "wander";
+  const ControllerProfile profile = r.profile.Resolve();
   std::optional<NavController> nav;
-  if (!wander) nav = MakeNavController(r.controller, r.model);  // names the bad controller
+  if (!wander) {
+    nav = MakeNavController(r.controller, r.model, profile);  // names the bad controller
+    NoteInputMismatches(*nav, profile);
+  }
   std::filesystem::create_directories(r.out);
   FileEventLog file_log(r.out / "events.log", /*echo_stderr=*/true);
   WallClock clock;
@@ -187,12 +190,11 @@ int RunRobot(const RobotRunRequest& r) {
     }
   } else {
     NavRunConfig defaults;
-    defaults.vision.floor_scan.floor_bgr = r.floor_bgr;
-    defaults.fusion.safety.floor_memory_m = r.floor_memory_m;
+    ApplyProfile(profile, r.controller, &defaults);
     std::unique_ptr<SteeringPolicy> policy = nav->make();
     VisionProcessor a(NavVisionConfig(defaults));
     SonarProcessor b(defaults.sonar);
-    FusionProcessor c(FusionConfigFor(r.controller, defaults.fusion, true), policy.get());
+    FusionProcessor c(defaults.fusion, policy.get());
     RealtimeConfig rc;
     rc.b_period = FromSeconds(defaults.timing.b_period_s);
     rc.c_period = FromSeconds(defaults.timing.c_period_s);
@@ -315,13 +317,7 @@ void AddRobotCommands(CLI::App& app, Action* action) {
   run->add_option(
       "--log", req->log,
       "Record the run as an MCAP log: odometry, sonar, camera, A/B/C, commands, events");
-  run->add_option("--floor-bgr", req->floor_bgr,
-                  "Processor A's visual sonar: the floor's colour, B G R (0-255 each; set it "
-                  "for your floor: `landmark floor FRAME` prints a frame's bottom colour)")
-      ->capture_default_str();
-  run->add_option("--floor-memory", req->floor_memory_m,
-                  "Safety layer: the floor memory's reach in metres driven (0: off)")
-      ->capture_default_str();
+  AddProfileOptions(run, &req->profile);
   run->add_flag("--json", req->json, "Print the run summary as JSON");
   run->callback([=] { *action = [=] { return RunRobot(*req); }; });
 }

@@ -8,10 +8,10 @@
 namespace sv::cli {
 
 nlohmann::json MakeNavFigures(const NavFiguresRequest& req) {
-  const NavController ctl = MakeNavController(req.controller, req.model);
+  const NavController ctl = MakeNavController(req.controller, req.model, req.profile);
   NavRunConfig cfg;
   cfg.seed = req.seed;
-  cfg.fusion = FusionConfigFor(req.controller, cfg.fusion, true);
+  ApplyProfile(req.profile, req.controller, &cfg);
   std::filesystem::create_directories(req.out);
   nlohmann::json j;
   j["controller"] = req.controller;

@@ -5,10 +5,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sonarvision/fusion/profile.h"
+
 namespace sv::cli {
 
 struct NavFiguresRequest {
   std::string controller = "fusion";
+  ControllerProfile profile;
   std::filesystem::path model;  ///< empty: the default model of the controller
   std::filesystem::path out = "demo-out";
   std::uint64_t seed = 1;

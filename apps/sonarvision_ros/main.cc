@@ -19,6 +19,7 @@
 #include "sonarvision/drivers/camera_source.h"
 #include "sonarvision/drivers/event_log.h"
 #include "sonarvision/drivers/pioneer.h"
+#include "sonarvision/fusion/profile.h"
 #include "sonarvision/fusion/realtime.h"
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/nav/sim_robot.h"
@@ -49,7 +50,9 @@ Parameters (private, ~name):
   _cmd_vel_timeout:=0.5      teleop: stop when no Twist came for this long (s)
   _bag:=FILE.bag             record what is published (JPEG images, not raw ones)
   _seed:=1  _host_baud:=-1  _jpeg_quality:=90
-Options: --master-wait S (how long to wait for the master, default 10 s), --help
+Options: --master-wait S (how long to wait for the master, default 10 s),
+  --profile NAME|FILE (the controller profile: default, paper or a YAML file),
+  --set KEY=VALUE (one profile key, repeatable), --help
 
 Publishes: sonar/range_0..7 (sensor_msgs/Range, frames sonar_0..7: +90, +50, +30, +10, -10,
   -30, -50, -90 deg), odom (nav_msgs/Odometry), tf (odom->base_link), tf_static (base_link->
@@ -225,18 +228,19 @@ std::vector<rosport::Mount> SonarMounts(const std::vector<TransducerPose>& ring)
   return m;
 }
 
-int RunBridge(rosport::Node& node) {
+int RunBridge(rosport::Node& node, const ControllerProfile& profile) {
   const rosport::Parameters& p = node.parameters();
   const bool teleop = p.controller == "teleop";
   std::optional<NavController> nav;
-  if (!teleop) nav = MakeNavController(p.controller, p.model);  // names a bad controller
+  if (!teleop) nav = MakeNavController(p.controller, p.model, profile);  // names a bad one
   RobotSession session(p);
   PublishingRobot robot(session, node);
   const CameraConfig& cam = session.camera_config();
   node.SetMounts(SonarMounts(robot.Transducers()),
                  {"camera", cam.forward_m, 0.0, cam.height_m, 0.0, -cam.pitch.radians()});
 
-  const NavRunConfig defaults;
+  NavRunConfig defaults;
+  ApplyProfile(profile, teleop ? "fusion" : p.controller, &defaults);
   VisionProcessor a(NavVisionConfig(defaults));
   SonarProcessor b(defaults.sonar);
   std::unique_ptr<SteeringPolicy> policy;
@@ -244,8 +248,7 @@ int RunBridge(rosport::Node& node) {
   std::unique_ptr<RealtimeFusion> rt;
   if (!teleop) {
     policy = nav->make();
-    c = std::make_unique<FusionProcessor>(FusionConfigFor(p.controller, defaults.fusion, true),
-                                          policy.get());
+    c = std::make_unique<FusionProcessor>(defaults.fusion, policy.get());
     RealtimeConfig rc;
     rc.b_period = FromSeconds(defaults.timing.b_period_s);
     rc.c_period = FromSeconds(defaults.timing.c_period_s);
@@ -336,6 +339,8 @@ int main(int argc, char** argv) {
   // Our own options come out of argv; the rest (remappings, _param:=value) go to ROS.
   std::vector<char*> ros_args{argv[0]};
   double master_wait_s = 10;
+  std::string profile_name;
+  std::vector<std::string> settings;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       std::cout << sv::kHelp;
@@ -351,14 +356,24 @@ int main(int argc, char** argv) {
       ++i;
       continue;
     }
+    if (std::strcmp(argv[i], "--profile") == 0 || std::strcmp(argv[i], "--set") == 0) {
+      if (i + 1 >= argc) {
+        std::cerr << "sonarvision_ros: error: " << argv[i] << ": needs a value\n";
+        return 2;
+      }
+      (argv[i][2] == 'p' ? profile_name : settings.emplace_back()) = argv[i + 1];
+      ++i;
+      continue;
+    }
     ros_args.push_back(argv[i]);
   }
   int ros_argc = static_cast<int>(ros_args.size());
   sv::cli::InterruptFlag();  // SIGINT/SIGTERM finish the bag instead of killing the node
   try {
+    const sv::ControllerProfile profile = sv::ResolveProfile(profile_name, settings);
     std::unique_ptr<sv::rosport::Node> node =
         sv::rosport::StartNode(ros_argc, ros_args.data(), "sonarvision", master_wait_s);
-    return sv::RunBridge(*node);
+    return sv::RunBridge(*node, profile);
   } catch (const std::exception& e) {
     std::cerr << "sonarvision_ros: error: " << e.what() << "\n";
     return 2;

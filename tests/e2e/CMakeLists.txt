@@ -10,6 +10,20 @@ add_dependencies(e2e_cli_test sonarvision)
 add_test(NAME e2e_cli_test COMMAND e2e_cli_test)
 set_tests_properties(e2e_cli_test PROPERTIES LABELS "e2e" TIMEOUT 600)
 
+# Controller profiles, and the default results kept bit for bit (tests/golden/).
+add_executable(e2e_profile_test profile_test.cc)
+target_link_libraries(e2e_profile_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(e2e_profile_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>"
+                           SV_DATA="${PROJECT_SOURCE_DIR}/data"
+                           SV_GOLDEN="${PROJECT_SOURCE_DIR}/tests/golden")
+sv_target_defaults(e2e_profile_test)
+add_dependencies(e2e_profile_test sonarvision)
+foreach(case ShowDiffAndTheShippedOnes BadProfilesAndSettingsAreLocatedOneLineErrors
+             TheRemovedExperimentsHaveNoOptions DefaultResultsAreTheGoldenOnes)
+  add_test(NAME e2e_profile_${case} COMMAND e2e_profile_test --gtest_filter=Profiles.${case})
+  set_tests_properties(e2e_profile_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
+endforeach()
+
 # robot run against sim serve: real links, real time (each corridor run takes ~45 s of wall
 # time, so the cases are separate ctest entries that run side by side).
 add_executable(e2e_robot_test robot_test.cc)

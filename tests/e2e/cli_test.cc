@@ -52,6 +52,10 @@ TEST(Cli, HelpEverywhere) {
                           "nav collect",
                           "nav train",
                           "nav figures",
+                          "nav soak",
+                          "nav profile",
+                          "nav profile show",
+                          "nav profile diff",
                           "shapes",
                           "shapes features",
                           "shapes scenario",
@@ -304,7 +308,7 @@ TEST(Cli, NavEvalReportsTheContractKeys) {
   const fs::path d = TempDir("nav_eval");
   const Result r = RunCli(
       "nav eval --world random --scenario door --runs 2 --controller fusion "
-      "--seed 3 --pictures 1 --out " +
+      "--seed 3 --out " +
       d.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -314,7 +318,8 @@ TEST(Cli, NavEvalReportsTheContractKeys) {
   EXPECT_LE(j["door_pass_rate"].get<double>(), 1.0);
   EXPECT_EQ(j["door_runs"].get<int>(), 2);
   EXPECT_TRUE(fs::exists(d / "summary.md"));
-  EXPECT_TRUE(fs::exists(d / "nav-door-3.png"));
+  EXPECT_TRUE(fs::exists(d / "nav-door-3.png"));  // the first runs' pictures
+  EXPECT_TRUE(fs::exists(d / "nav-door-4.png"));
   const auto full = nlohmann::json::parse(Slurp(d / "summary.json"));
   EXPECT_EQ(full["runs_detail"].size(), 2u);
 }
@@ -323,8 +328,7 @@ TEST(Cli, NavEvalReportsTheContractKeys) {
 // known, and the sonar does not hear the jambs of the door it turns to. The floor memory
 // (processor A's visual sonar: the jambs' feet, seen from 1.2-3 m) keeps it off them, and in
 // seed 2 it finds its way through untouched. Without the memory the same runs touch a jamb
-// (with session 17's model, all of seeds 1..8 do with both circles hidden). Session 14's
-// dead-end hold, without the memory, stops it before the door instead.
+// (with the default model, all of seeds 1..8 do with both circles hidden).
 TEST(Cli, NavRunWithTheLandmarkHiddenKeepsOffTheJambsItSaw) {
   for (const std::string hide : {"both", "right"}) {
     SCOPED_TRACE(hide);
@@ -335,18 +339,11 @@ TEST(Cli, NavRunWithTheLandmarkHiddenKeepsOffTheJambsItSaw) {
     EXPECT_EQ(j["collisions"].get<int>(), 0);
     EXPECT_TRUE(j["door_passed"].get<bool>());
     EXPECT_GE(j["safety_interventions"].get<int>(), 1);
-    r = RunCli(run + " --floor-memory 0");
+    r = RunCli(run + " --set safety.floor_memory_m=0");
     ASSERT_EQ(r.code, 0) << r.out;
     j = nlohmann::json::parse(r.out);
     EXPECT_GE(j["collisions"].get<int>(), 1);
   }
-  Result r = RunCli(
-      "nav run --world builtin:door --seed 2 --json --hide right --floor-memory 0 --dead-end-hold "
-      "1");
-  ASSERT_EQ(r.code, 0) << r.out;
-  auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["collisions"].get<int>(), 0);
-  EXPECT_FALSE(j["door_passed"].get<bool>());
 }
 
 TEST(Cli, NavRunCollectTrainAndUseAModel) {
@@ -378,18 +375,33 @@ TEST(Cli, NavRunCollectTrainAndUseAModel) {
   r = RunCli("nav train --data " + (d / "data.arff").string() +
              " --variant sonar-only --epochs 3 --out " + (d / "m.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  // Trained with safety options in the DAgger loop: the provenance lists those given.
+  // Trained under a changed profile: the model records the whole effective profile, `nav
+  // profile show --model` prints it, and a run whose profile differs from it in a field of
+  // the network's inputs says so.
   r = RunCli(
-      "nav train --variant sonar-only --runs 1 --dagger 0 --epochs 2 --echo-memory 6 "
-      "--echo-memory-front without-door --square-depth --edge-circles --out " +
+      "nav train --variant sonar-only --runs 1 --dagger 0 --epochs 2 --set safety.door_guard_m=0.4 "
+      "--set vision.predict=false --out " +
       (d / "m2.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto prov = nlohmann::json::parse(Slurp(d / "m2.json"))["provenance"]["collect"];
-  EXPECT_EQ(prov["square_depth"], true);  // collected with the old A (session 13)
-  EXPECT_EQ(prov["edge_circles"], true);  // and its detector before session 15
-  EXPECT_EQ(prov["safety"]["--echo-memory"], "6");
-  EXPECT_EQ(prov["safety"]["--echo-memory-front"], "without-door");
-  EXPECT_FALSE(prov["safety"].contains("--door-guard"));  // not given
+  const auto prov = nlohmann::json::parse(Slurp(d / "m2.json"))["provenance"];
+  EXPECT_EQ(prov["profile"]["safety"]["door_guard_m"], 0.4);
+  EXPECT_EQ(prov["profile"]["vision"]["predict"], false);
+  EXPECT_EQ(prov["profile"]["teacher"]["avoid_m"], 1.8);  // every key, not only those given
+  r = RunCli("nav profile show --model " + (d / "m2.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\n  door_guard_m: 0.4  #"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\n  predict: false  #"), std::string::npos) << r.out;
+  r = RunCli("nav run --controller sonar-only --model " + (d / "m2.json").string() +
+             " --world builtin:door --max-time 2 --out " + (d / "run4").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("vision.predict: the model was trained with false, this run has true"),
+            std::string::npos)
+      << r.out;
+  r = RunCli("nav run --controller sonar-only --model " + (d / "m2.json").string() +
+             " --world builtin:door --max-time 2 --set vision.predict=false --out " +
+             (d / "run5").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("note:"), std::string::npos) << r.out;
   r = RunCli("nav run --controller sonar-only --model " + (d / "m.json").string() +
              " --world builtin:door --max-time 5 --json --out " + (d / "run2").string());
   ASSERT_EQ(r.code, 0) << r.out;

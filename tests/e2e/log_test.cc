@@ -105,8 +105,8 @@ TEST(Log, SimRunWithTheCameraAndNavEvalOneFilePerRun) {
   EXPECT_EQ(Count(info, "/camera/image"), frames);  // every recorded frame is in the log
   EXPECT_GE(frames, 75);                            // 15 Hz for 5 s
   EXPECT_EQ(Count(info, "/robot/pose"), 50);
-  r = RunCli("nav eval --runs 2 --scenario door --seed 3 --jobs 2 --pictures 0 --out " +
-             (d / "eval").string() + " --log " + (d / "eval.mcap").string());
+  r = RunCli("nav eval --runs 2 --scenario door --seed 3 --jobs 2 --out " + (d / "eval").string() +
+             " --log " + (d / "eval.mcap").string());
   ASSERT_EQ(r.code, 0) << r.out;
   int files = 0;
   for (const auto& e : fs::directory_iterator(d)) {

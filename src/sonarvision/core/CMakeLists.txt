@@ -1,4 +1,5 @@
-sv_add_library(core SOURCES rng.cc atomic_file.cc geometry.cc row_features.cc)
+sv_add_library(core SOURCES rng.cc atomic_file.cc geometry.cc row_features.cc data_dir.cc)
+target_compile_definitions(sonarvision_core PRIVATE SONARVISION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sv_add_test(core geometry)
 sv_add_test(core rng)
 sv_add_test(core atomic_file)

@@ -28,31 +28,20 @@ void SafetyConfig::Validate() const {
   if (!(stop_path_m >= 0)) throw InputError("safety.stop_path_m: must be >= 0");
   if (!(turn_margin_m >= 0)) throw InputError("safety.turn_margin_m: must be >= 0");
   if (!(decel_mps2 > 0)) throw InputError("safety.decel_mps2: must be > 0");
-  if (!(memory_s >= 0)) throw InputError("safety.memory_s: must be >= 0");
-  if (!(memory_range_m > 0)) throw InputError("safety.memory_range_m: must be > 0");
   if (!(sweep_rad > 0 && sweep_rad < 1.0)) throw InputError("safety.sweep_rad: must be in (0, 1)");
   if (!(escape_after_s >= 0)) throw InputError("safety.escape_after_s: must be >= 0");
   if (!(escape_turn_radps > 0)) throw InputError("safety.escape_turn_radps: must be > 0");
-  if (!(escape_stall_s >= 0)) throw InputError("safety.escape_stall_s: must be >= 0");
   if (!(arc_reaction_s >= 0)) throw InputError("safety.arc_reaction_s: must be >= 0");
   if (!(jamb_echo_half_angle_rad >= 0 && jamb_echo_half_angle_rad < 1.6))
-    throw InputError("safety.jamb_echo_half_angle_rad: must be in [0, 1.6)");
+    throw InputError("safety.jamb_echo_cone_rad: must be in [0, 1.6)");
   if (!(jamb_echo_tolerance_m >= 0)) throw InputError("safety.jamb_echo_tolerance_m: must be >= 0");
-  if (!(jamb_echo_near_m >= 0)) throw InputError("safety.jamb_echo_near_m: must be >= 0");
-  if (!(echo_arc_half_angle_rad >= 0 && echo_arc_half_angle_rad < 0.8))
-    throw InputError("safety.echo_arc_half_angle_rad: must be in [0, 0.8)");
-  if (!(echo_arc_range_m >= 0)) throw InputError("safety.echo_arc_range_m: must be >= 0");
-  if (!(join_range_m >= 0)) throw InputError("safety.join_range_m: must be >= 0");
+  if (!(join_range_m >= 0)) throw InputError("safety.join_echoes_m: must be >= 0");
   if (!(floor_memory_m >= 0)) throw InputError("safety.floor_memory_m: must be >= 0");
   if (!(floor_range_m > 0)) throw InputError("safety.floor_range_m: must be > 0");
   if (!(join_gap_m >= 0)) throw InputError("safety.join_gap_m: must be >= 0");
-  if (!(dead_end_m >= 0)) throw InputError("safety.dead_end_m: must be >= 0");
-  if (!(dead_end_circle_s >= 0)) throw InputError("safety.dead_end_circle_s: must be >= 0");
-  if (!(dead_end_circle_m > 0)) throw InputError("safety.dead_end_circle_m: must be > 0");
   if (!(door_memory_s >= 0)) throw InputError("safety.door_memory_s: must be >= 0");
   if (!(door_memory_range_m > 0)) throw InputError("safety.door_memory_range_m: must be > 0");
-  if (!(door_guard_half_width_m >= 0))
-    throw InputError("safety.door_guard_half_width_m: must be >= 0");
+  if (!(door_guard_half_width_m >= 0)) throw InputError("safety.door_guard_m: must be >= 0");
 }
 
 void FusionConfig::Validate() const {
@@ -98,9 +87,6 @@ double AheadInPath(Vec2 p, const FusionConfig& c) {
   const SpeedRule& sp = c.speed;
   if (p.x <= 0.0) return std::numeric_limits<double>::infinity();
   const double ahead_m = p.x - c.half_length_m;
-  // Beside the body, behind its front corners: driving straight on passes it (what a turn
-  // would swing into, the sweep and the arc check see).
-  if (c.speed.beside_body_clear && ahead_m < -0.05) return std::numeric_limits<double>::infinity();
   const bool corner = ahead_m >= -0.05 && ahead_m <= sp.corner_zone_m;
   const double margin_m =
       corner ? std::max(sp.lateral_margin_m, sp.corner_margin_m) : sp.lateral_margin_m;
@@ -124,11 +110,8 @@ FusionProcessor::FusionProcessor(FusionConfig config, SteeringPolicy* policy)
 
 void FusionProcessor::Reset() {
   history_.Clear();
-  memory_.clear();
   echoes_.clear();
-  echo_front_.clear();
-  arc_echoes_.clear();
-  memory_stamp_.reset();
+  join_echoes_.clear();
   floor_memory_.clear();
   floor_stamp_.reset();
   floor_pose_.reset();
@@ -136,11 +119,8 @@ void FusionProcessor::Reset() {
   floor_.clear();
   door_.reset();
   held_since_.reset();
-  stalled_since_.reset();
   escape_sign_ = 0.0;
   acting_ = false;
-  dead_end_ = false;
-  lone_.reset();
   warmed_up_ = false;
   interventions_ = safety_ticks_ = ticks_ = 0;
 }
@@ -160,15 +140,6 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
                              : nullptr;
   s.ranges_fresh = r != nullptr;
   s.landmark_fresh = l != nullptr;
-  if (config_.use_camera && landmark && landmark->single_circle && landmark->lone_depth_m > 0 &&
-      now - landmark->stamp <= config_.max_landmark_age &&
-      (!lone_ || landmark->stamp > lone_->stamp)) {
-    const double d = landmark->lone_depth_m;
-    const Vec2 p{d + config_.safety.camera_forward_m, -landmark->lone_uv.x * d};
-    lone_ = landmark->odometry_pose
-                ? LoneCircle{landmark->odometry_pose->Transform(p), true, landmark->stamp}
-                : LoneCircle{p, false, landmark->stamp};
-  }
   history_.Push(Encode(r, l, config_.encoding));
   s.inputs = history_.inputs();
   const SpeedRule& sp = config_.speed;
@@ -185,8 +156,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
   std::vector<Vec2> jambs = guarded ? DoorJambs(l, *r) : std::vector<Vec2>{};
   const bool door_known = !jambs.empty();
   echoes_.clear();
-  echo_front_.clear();
-  arc_echoes_.clear();
+  join_echoes_.clear();
   if (r != nullptr) PlaceEchoes(*r, &jambs);
   floor_.clear();
   if (guarded && config_.use_camera && config_.safety.floor_memory_m > 0) {
@@ -223,40 +193,14 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       s.command = {0.0, 0.0};
     } else {
       const double brake = v * v / (2 * config_.safety.decel_mps2);
-      if (config_.safety.memory_s > 0) Remember(*r, door_known);
-      double guarded_path_m = std::min(s.path_m, RememberedPath(*r));
-      for (const Vec2& p : arc_echoes_)
+      double guarded_path_m = s.path_m;
+      for (const Vec2& p : join_echoes_)
         guarded_path_m = std::min(guarded_path_m, AheadInPath(p, config_));
       for (const Vec2& p : floor_)
         guarded_path_m = std::min(guarded_path_m, AheadInPath(p, config_));
       if (v > 0 && guarded_path_m < config_.safety.stop_path_m + brake) {
         act = true;
         s.command.forward_mps = 0.0;
-      }
-      if (config_.safety.dead_end_hold && config_.use_camera) {
-        const SafetyConfig& sc = config_.safety;
-        // Without a lone circle needed, the sonar's path decides; with one, also the distance
-        // to the circle's wall (the sonar may look through the door it flanks).
-        bool blocked = sc.dead_end_circle_s <= 0 && guarded_path_m <= sc.dead_end_m;
-        // The lone circle in this fix's frame (by odometry; unknown without a pose to move by).
-        const bool odo_ok = lone_ && (!lone_->odo || r->odometry_pose);
-        if (sc.dead_end_circle_s > 0 && odo_ok &&
-            now - lone_->stamp <= FromSeconds(sc.dead_end_circle_s)) {
-          const Vec2 at = lone_->odo ? r->odometry_pose->InverseTransform(lone_->at) : lone_->at;
-          // Ahead of the front: a circle beside or behind marks a door the robot is in or past.
-          const double ahead_m = at.x - config_.half_length_m;
-          blocked = ahead_m > 0 && at.Norm() <= sc.dead_end_circle_m &&
-                    std::min(guarded_path_m, ahead_m) <= sc.dead_end_m;
-        }
-        if (door_known) {
-          dead_end_ = false;
-        } else if (blocked) {
-          dead_end_ = true;
-        }
-        if (dead_end_ && s.command.forward_mps > 0) {
-          act = true;
-          s.command.forward_mps = 0.0;
-        }
       }
       // The body's corners sweep a circle when it turns.
       const double reach =
@@ -282,7 +226,7 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
           s.command.turn_radps = 0.0;
         }
       }
-      if (s.command.turn_radps != 0.0 && SweepBlocked(*r, w > 0 ? 1.0 : -1.0)) {
+      if (s.command.turn_radps != 0.0 && SweepBlocked(w > 0 ? 1.0 : -1.0)) {
         act = true;
         s.command.turn_radps = 0.0;
       }
@@ -297,10 +241,8 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
         auto check = [&](Vec2 q) { hit = hit || MotionHits(q, forward_m, turn_rad); };
         for (const Vec2& j : jambs) check(j);
         for (const Vec2& p : echoes_) check(p);
-        for (const Vec2& p : arc_echoes_) check(p);
+        for (const Vec2& p : join_echoes_) check(p);
         for (const Vec2& p : floor_) check(p);
-        if (r->odometry_pose)
-          for (const Remembered& m : memory_) check(r->odometry_pose->InverseTransform(m.at_odo));
         if (hit) {
           act = true;
           s.command.forward_mps = 0.0;
@@ -309,41 +251,28 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
       // Escape: held with neither forward motion nor a turn for escape_after_s, turn in place
       // away from the nearest echo point, to a side whose sweep is clear.
       // (The speed rule's own stop counts: an echo within stop_m ahead and the turn refused.)
-      // A stall (forward refused, the policy's turns allowed) lasting escape_stall_s starts it
-      // too, and it then keeps the turn until forward motion is allowed.
       const SafetyConfig& sc = config_.safety;
       const bool held =
           (v > 0 || w != 0.0) && s.command.forward_mps == 0.0 && s.command.turn_radps == 0.0;
-      const bool stalled = (v > 0 || w != 0.0) && s.command.forward_mps == 0.0;
-      const bool off = sc.escape_after_s <= 0;
-      if (!held || off) {
+      if (!held || sc.escape_after_s <= 0) {
         held_since_.reset();
       } else if (!held_since_) {
         held_since_ = now;
       }
-      if (!stalled || off || sc.escape_stall_s <= 0) {
-        stalled_since_.reset();
-      } else if (!stalled_since_) {
-        stalled_since_ = now;
-      }
-      const bool held_escape = held_since_ && now - *held_since_ >= FromSeconds(sc.escape_after_s);
-      const bool stall_escape =
-          stalled_since_ && now - *stalled_since_ >= FromSeconds(sc.escape_stall_s);
-      if (!held && !stall_escape) escape_sign_ = 0.0;
-      if (held_escape || stall_escape) {
+      const bool escape = held_since_ && now - *held_since_ >= FromSeconds(sc.escape_after_s);
+      if (!held) escape_sign_ = 0.0;
+      if (escape) {
         auto clear = [&](double sign) {
           if (sign > 0 ? left_blocked : right_blocked) return false;
           for (const Vec2& j : jambs)
             if (SweepHits(j, sign)) return false;
-          return !SweepBlocked(*r, sign);
+          return !SweepBlocked(sign);
         };
         if (escape_sign_ == 0.0 || !clear(escape_sign_)) {
-          const double away = NearestEchoY(*r, jambs) > 0 ? -1.0 : 1.0;
+          const double away = NearestEchoY(jambs) > 0 ? -1.0 : 1.0;
           escape_sign_ = clear(away) ? away : clear(-away) ? -away : 0.0;
         }
-        const double turn = escape_sign_ * sc.escape_turn_radps;
-        if (stall_escape && turn != s.command.turn_radps) act = true;  // overrides the policy
-        s.command.turn_radps = turn;
+        s.command.turn_radps = escape_sign_ * sc.escape_turn_radps;
       }
     }
     if (r != nullptr) warmed_up_ = true;
@@ -358,31 +287,6 @@ FusionStep FusionProcessor::Step(const std::optional<RangeFix>& ranges,
     acting_ = act;
   }
   return s;
-}
-
-void FusionProcessor::Remember(const RangeFix& r, bool door_known) {
-  if (!r.odometry_pose) return;
-  const Pose2& pose = *r.odometry_pose;
-  const SafetyConfig& sc = config_.safety;
-  if (!memory_stamp_ || r.stamp > *memory_stamp_) {
-    memory_stamp_ = r.stamp;
-    using MF = SafetyConfig::MemoryFront;
-    const bool front =
-        sc.memory_front == MF::kAlways || (sc.memory_front == MF::kWithoutDoor && !door_known);
-    for (std::size_t k = 0; k < echoes_.size(); ++k) {
-      if (echo_front_[k] && !front) continue;
-      if (echoes_[k].Norm() <= sc.memory_range_m + config_.half_length_m)
-        memory_.push_back({pose.Transform(echoes_[k]), r.stamp, echo_front_[k]});
-    }
-  }
-  if (door_known && sc.memory_front == SafetyConfig::MemoryFront::kWithoutDoor) {
-    std::erase_if(memory_, [](const Remembered& m) { return m.front; });
-  }
-  const Duration keep = FromSeconds(sc.memory_s);
-  const double far = sc.memory_range_m + config_.half_length_m;
-  std::erase_if(memory_, [&](const Remembered& m) {
-    return r.stamp - m.stamp > keep || (m.at_odo - pose.position()).Norm() > far;
-  });
 }
 
 void FusionProcessor::RememberFloor(const LandmarkFix& l) {
@@ -484,34 +388,23 @@ void FusionProcessor::PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs) {
         at_jamb = t.position_m + UnitFromAngle(bearing) * r.range_m[u];
       }
     }
-    const double near = config_.safety.jamb_echo_near_m;
-    for (std::size_t k = 0; k < guard_jambs && near > 0 && !at_jamb; ++k) {
-      if (((*jambs)[k] - p).Norm() <= near) at_jamb = p;
-    }
     if (at_jamb) {
       jambs->push_back(*at_jamb);
       continue;
     }
     echoes_.push_back(p);
-    echo_front_.push_back(std::abs(std::sin(t.heading_rad)) < 0.98);
     if (r.range_m[u] < config_.safety.join_range_m) near_axis[u] = p;
-    const double arc = config_.safety.echo_arc_half_angle_rad;
-    if (arc > 0 && r.range_m[u] < config_.safety.echo_arc_range_m + config_.half_length_m) {
-      for (double side : {-1.0, 1.0})
-        arc_echoes_.push_back(t.position_m +
-                              UnitFromAngle(t.heading_rad + side * arc) * r.range_m[u]);
-    }
   }
   // The echo joins, between neighbours in the ring's order (+90 deg .. -90 deg).
   for (std::size_t i = 0; i + 1 < near_axis.size(); ++i) {
     if (!near_axis[i] || !near_axis[i + 1]) continue;
     const Vec2 a = *near_axis[i], b = *near_axis[i + 1];
     if ((b - a).Norm() > config_.safety.join_gap_m) continue;
-    for (double f : {0.25, 0.5, 0.75}) arc_echoes_.push_back(a + (b - a) * f);
+    for (double f : {0.25, 0.5, 0.75}) join_echoes_.push_back(a + (b - a) * f);
   }
 }
 
-double FusionProcessor::NearestEchoY(const RangeFix& r, const std::vector<Vec2>& extra) const {
+double FusionProcessor::NearestEchoY(const std::vector<Vec2>& extra) const {
   double best = std::numeric_limits<double>::infinity(), y = 0.0;
   auto take = [&](Vec2 p) {
     if (p.Norm() < best) {
@@ -522,17 +415,7 @@ double FusionProcessor::NearestEchoY(const RangeFix& r, const std::vector<Vec2>&
   for (const Vec2& p : echoes_) take(p);
   for (const Vec2& p : extra) take(p);
   for (const Vec2& p : floor_) take(p);
-  if (r.odometry_pose)
-    for (const Remembered& m : memory_) take(r.odometry_pose->InverseTransform(m.at_odo));
   return y;
-}
-
-double FusionProcessor::RememberedPath(const RangeFix& r) const {
-  double best = std::numeric_limits<double>::infinity();
-  if (!r.odometry_pose) return best;
-  for (const Remembered& m : memory_)
-    best = std::min(best, AheadInPath(r.odometry_pose->InverseTransform(m.at_odo), config_));
-  return best;
 }
 
 bool FusionProcessor::MotionHits(Vec2 q, double forward_m, double turn_rad) const {
@@ -566,19 +449,13 @@ bool FusionProcessor::SweepHits(Vec2 q, double sign) const {
   return MotionHits(q, 0.0, sign * config_.safety.sweep_rad);
 }
 
-bool FusionProcessor::SweepBlocked(const RangeFix& r, double sign) const {
+bool FusionProcessor::SweepBlocked(double sign) const {
   auto hits = [&](Vec2 q) { return SweepHits(q, sign); };
   bool blocked = false;
-  if (config_.safety.sweep_echoes) {
-    for (const Vec2& p : echoes_) blocked = blocked || hits(p);
-    for (const Vec2& p : arc_echoes_) blocked = blocked || hits(p);
-  }
+  for (const Vec2& p : echoes_) blocked = blocked || hits(p);
+  for (const Vec2& p : join_echoes_) blocked = blocked || hits(p);
   for (const Vec2& p : floor_) blocked = blocked || hits(p);
-  if (blocked || !r.odometry_pose) return blocked;
-  for (const Remembered& m : memory_) {
-    if (hits(r.odometry_pose->InverseTransform(m.at_odo))) return true;
-  }
-  return false;
+  return blocked;
 }
 
 }  // namespace sv

@@ -18,8 +18,8 @@
 // distance at the current command); a turn toward a side is refused while an echo point on
 // that side, ahead of the axle, lies within the body's turning radius (plus turn_margin_m),
 // and a turn either way is refused when the body rotated by sweep_rad would cover an echo
-// point, current or remembered from the last memory_s seconds (a skid-steer robot's rear
-// swings out: turning left near something passed on the right hits it); the door guard's
+// point (a skid-steer robot's rear swings out: turning left near something on the right hits
+// it); the door guard's
 // jambs, placed from the landmark (and remembered once it is lost), count as echo points, and
 // so do points between two adjacent beams' near echoes (echo joins: one thing spans them);
 // held still for escape_after_s, the
@@ -69,13 +69,9 @@ struct SpeedRule {
   /// the front) count as in the path up to corner_margin_m beside the body: a wall met at an
   /// angle is heard only by the side beams, beside the path, until a corner is at it. At most
   /// lateral_margin_m: off. The default 0.10 m was chosen on nav-obstacle:1..200
-  /// (docs/experiments.md, session 8).
+  /// (docs/experiments.md).
   double corner_margin_m = 0.10;
   double corner_zone_m = 0.5;
-  /// An echo point beside the body, more than 5 cm behind its front, is not in the path
-  /// (driving straight on passes it); false (the default): it counts at distance 0 when within
-  /// the margin. Measured in session 10 and not kept (docs/experiments.md).
-  bool beside_body_clear = false;
   double door_slow_m = 2.0;
   double door_min_mps = 0.15;
   void Validate() const;
@@ -86,27 +82,12 @@ struct SafetyConfig {
   double stop_path_m = 0.10;  ///< refuse forward motion when the path is shorter than this
   double decel_mps2 = 0.6;    ///< braking distance v^2 / (2 a) is added
   double turn_margin_m = 0.03;
-  /// Echo memory: echo points nearer than memory_range_m are kept in the odometry frame for
-  /// memory_s (from fixes that carry an odometry pose), so that a turn is refused when it
-  /// would swing the body -- its rear too, which no front sonar sees -- into something the
-  /// robot has driven past, and forward motion is refused before a remembered point in the
-  /// path (a jamb seen from afar, no longer heard up close). 0 (the default) switches the
-  /// memory off; `nav eval --echo-memory 3`.
-  double memory_s = 0.0;
-  double memory_range_m = 1.0;
-  /// Which front-beam echoes are remembered (the side transducers' always are: +-90 deg, a
-  /// wall beside the robot heard square on, where it is). A front beam's echo, placed on its
-  /// axis, may come from a wall end anywhere in its cone; remembered there it holds the robot
-  /// before a door. kWithoutDoor: only while the door guard has no jambs (and those remembered
-  /// are dropped when it places some); kAlways; kNever.
-  enum class MemoryFront { kAlways, kWithoutDoor, kNever };
-  MemoryFront memory_front = MemoryFront::kAlways;
   double sweep_rad = 0.15;  ///< the turn checked ahead: the body rotated by this much
-  /// Door guard (`nav eval --door-guard W`): > 0 takes the landmark's door to be W either side
-  /// of its centre, on the line through the two circles, and treats its jambs as echo points
+  /// Door guard (profile key safety.door_guard_m): > 0 takes the landmark's door to be W either
+  /// side of its centre, on the line through the two circles, and treats its jambs as echo points
   /// (the sonar hears no jamb edge); 0 switches it off. The default 0.35 m is the narrowest
   /// door of the navigation worlds (0.70 m): with the jambs remembered (door_memory_s) a
-  /// narrower guard holds the robot at most doors (docs/experiments.md, session 8).
+  /// narrower guard holds the robot at most doors (docs/experiments.md).
   double door_guard_half_width_m = 0.35;
   double camera_forward_m = 0.10;  ///< where the landmark fixes are measured from
   /// The door guard keeps the last jambs it placed in the odometry frame (from fixes that
@@ -121,14 +102,10 @@ struct SafetyConfig {
   /// whose sweep is clear. 0 switches it off.
   double escape_after_s = 1.0;
   double escape_turn_radps = 0.4;
-  /// Stall escape: forward motion refused for this long while the policy's small turns are
-  /// allowed (it dithers before a jamb it does not turn away from) also starts the escape,
-  /// which then overrides the policy's turn until forward motion is allowed again. 0: off.
-  double escape_stall_s = 0.0;
   /// Arc check: forward motion while turning is refused when the body, driven along the
   /// command's arc for arc_reaction_s and then braked at decel_mps2 (still turning), would
-  /// come within turn_margin_m of an echo point, a jamb or a remembered point (or nearer to
-  /// one already that close). The straight path is the speed rule's. 0 switches it off.
+  /// come within turn_margin_m of an echo, join, floor or jamb point (or nearer to one
+  /// already that close). The straight path is the speed rule's. 0 switches it off.
   double arc_reaction_s = 0.2;
   /// Jamb echoes: a reading whose transducer has a door-guard jamb inside this half-angle of
   /// its axis, at the reading's range within jamb_echo_tolerance_m, is taken to be that jamb's
@@ -137,21 +114,6 @@ struct SafetyConfig {
   /// its opening). 0 switches it off.
   double jamb_echo_half_angle_rad = 0.30;
   double jamb_echo_tolerance_m = 0.15;
-  /// A reading whose point on its transducer's axis lies within this distance of a door-guard
-  /// jamb is that jamb's echo too, kept on the axis and checked as a jamb (a side beam hears a
-  /// jamb off its axis, where the guard's estimate, some centimetres off, is outside the
-  /// cone test above). 0 switches it off.
-  double jamb_echo_near_m = 0.0;
-  /// Turns are checked against this tick's echo points by the sweep (the body rotated by
-  /// sweep_rad), not only by the side test; false: the sweep checks only remembered points.
-  bool sweep_echoes = true;
-  /// Echo arc: an echo nearer than echo_arc_range_m to the body may come from anywhere in its
-  /// transducer's cone (a wall end, a box corner): the safety layer's forward stop, sweep and
-  /// arc checks also take it at this angle either side of the axis (the speed rule and the
-  /// side test of the turns keep the axis). 0 (the default): the axis only; 0.26 (15 deg,
-  /// half the 30 deg cone) was measured in session 10 and not kept (docs/experiments.md).
-  double echo_arc_half_angle_rad = 0.0;
-  double echo_arc_range_m = 0.6;
   /// Echo joins: two adjacent transducers' readings both shorter than join_range_m, placed on
   /// their axes at most join_gap_m apart, come from one thing between them (a pillar's corner
   /// the beam between them, a dead or silent one, misses): the forward stop, the sweep and the
@@ -168,26 +130,6 @@ struct SafetyConfig {
   /// jamb beside an unmarked door, a wall met at an angle that mirrors the beams away. 0: off.
   double floor_memory_m = 4.0;
   double floor_range_m = 1.5;
-  /// Dead-end hold (controllers with a camera): when A has seen one of the landmark's circles
-  /// without the other within dead_end_circle_s, no door is known, and the path ahead or that
-  /// circle's wall is nearer than dead_end_m, forward motion is refused until the door guard
-  /// has a door.
-  /// Turning in place stays allowed (it may bring the pair into view). A lone circle means a
-  /// door is near whose jambs the robot cannot place: one circle outside the 48 deg view as the
-  /// robot comes to the wall off the landmark's centre, or hidden (Fig. 7a). The default sonar
-  /// hears no wall end, so the robot would turn toward the most open direction -- that door --
-  /// and squeeze in askew past a jamb it never heard (docs/experiments.md, session 14).
-  /// dead_end_circle_s 0: the hold needs no lone circle (it then also stops before a pillar met
-  /// before the landmark is in range).
-  /// Off by default since session 17: the floor memory keeps the robot off the jambs it would
-  /// squeeze past, and the hold cost 60 of 200 doors with a circle hidden (docs/experiments.md).
-  bool dead_end_hold = false;
-  double dead_end_m = 1.0;
-  double dead_end_circle_s = 10.0;
-  /// The lone circle must lie ahead of the robot's front and this near its centre (moved by
-  /// odometry since it was seen): a circle seen at the edge of detection, 3-4 m away, does not
-  /// hold a robot that a false echo slows there, nor one behind a robot inside the door.
-  double dead_end_circle_m = 2.0;
   void Validate() const;
 };
 
@@ -240,33 +182,22 @@ class FusionProcessor {
  private:
   FusionConfig config_;
   SteeringPolicy* policy_;
-  struct Remembered {
-    Vec2 at_odo;  // in the odometry frame
-    TimePoint stamp;
-    bool front;  // from a front beam (not +-90 deg)
-  };
-  // Adds the fix's near echo points to the memory (the front beams' as memory_front says,
-  // given whether the door guard has jambs) and drops the old and far ones.
-  void Remember(const RangeFix& r, bool door_known);
   // True when driving forward_m along an arc while turning by turn_rad (both may be 0)
   // brings point q (robot frame) within turn_margin_m of the body, or more than 1 cm nearer
   // when it is that close already (sampled along the way).
   bool MotionHits(Vec2 q, double forward_m, double turn_rad) const;
   // True when turning toward `sign` (+1 left, -1 right) by sweep_rad would swing the body onto
-  // point q (robot frame), or onto any current or remembered echo point.
+  // point q (robot frame); SweepBlocked: onto any of this tick's echo, join or floor points.
   bool SweepHits(Vec2 q, double sign) const;
-  bool SweepBlocked(const RangeFix& r, double sign) const;
-  // The free path ahead to the nearest remembered echo point in the path (+inf if none), by
-  // the speed rule's test (the corner margin included).
-  double RememberedPath(const RangeFix& r) const;
+  bool SweepBlocked(double sign) const;
   // Fills echoes_ with this tick's echo points (robot frame), each on its transducer's axis,
   // except the readings a door-guard jamb explains: those are placed at their range in the
-  // jamb's direction and added to `jambs`, to be checked as jambs; and arc_echoes_ with the
-  // echo arc's points and the points along each echo join.
+  // jamb's direction and added to `jambs`, to be checked as jambs; and join_echoes_ with the
+  // points along each echo join.
   void PlaceEchoes(const RangeFix& r, std::vector<Vec2>* jambs);
-  // The lateral offset of the nearest current or remembered echo point, or of `extra` (the
-  // jambs) (0 if none).
-  double NearestEchoY(const RangeFix& r, const std::vector<Vec2>& extra) const;
+  // The lateral offset of the nearest echo or floor point, or of `extra` (the jambs) (0 if
+  // none).
+  double NearestEchoY(const std::vector<Vec2>& extra) const;
   // Updates the floor memory from a fresh fix's visual-sonar scan (once per frame): the points
   // the scan's view covers are replaced by what it found there.
   void RememberFloor(const LandmarkFix& l);
@@ -278,11 +209,8 @@ class FusionProcessor {
   std::vector<Vec2> DoorJambs(const LandmarkFix* l, const RangeFix& r);
 
   InputHistory history_;
-  std::vector<Vec2> echoes_;      // this tick's echo points (PlaceEchoes)
-  std::vector<bool> echo_front_;  // whether each came from a front beam
-  std::vector<Vec2> arc_echoes_;  // off-axis points: the echo arc's and the echo joins
-  std::vector<Remembered> memory_;
-  std::optional<TimePoint> memory_stamp_;  // the newest fix remembered
+  std::vector<Vec2> echoes_;       // this tick's echo points (PlaceEchoes)
+  std::vector<Vec2> join_echoes_;  // points along the echo joins
   struct FloorPoint {
     Vec2 at_odo;
     double driven_m;  // floor_driven_m_ when it was seen
@@ -296,19 +224,11 @@ class FusionProcessor {
     Vec2 left_odo, right_odo;
     TimePoint stamp;
   };
-  std::optional<Door> door_;                // the last jambs placed, in the odometry frame
-  std::optional<TimePoint> held_since_;     // held still by the safety layer since
-  std::optional<TimePoint> stalled_since_;  // forward motion refused since
-  double escape_sign_ = 0.0;                // the escape turn's side (+1 left), 0 none
+  std::optional<Door> door_;             // the last jambs placed, in the odometry frame
+  std::optional<TimePoint> held_since_;  // held still by the safety layer since
+  double escape_sign_ = 0.0;             // the escape turn's side (+1 left), 0 none
   bool acting_ = false;
-  bool dead_end_ = false;  // the dead-end hold has latched
-  struct LoneCircle {
-    Vec2 at;   // in the odometry frame (the robot frame of its fix without one)
-    bool odo;  // whether `at` is in the odometry frame
-    TimePoint stamp;
-  };
-  std::optional<LoneCircle> lone_;  // the last circle A saw without the other
-  bool warmed_up_ = false;          // fresh ranges have arrived at least once
+  bool warmed_up_ = false;  // fresh ranges have arrived at least once
   int interventions_ = 0, safety_ticks_ = 0, ticks_ = 0;
 };
 

@@ -97,7 +97,12 @@ MlpPolicy MlpPolicy::FromJson(const std::string& text, const std::string& source
   }
   Mlp net = Mlp::FromJson(need("mlp").dump(), source + ": mlp");
   try {
-    return MlpPolicy(std::move(net), variant);
+    MlpPolicy p(std::move(net), variant);
+    if (j.contains("provenance")) {
+      if (!j["provenance"].is_object()) throw InputError("provenance: must be an object");
+      p.provenance_ = std::make_shared<const std::string>(j["provenance"].dump());
+    }
+    return p;
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }

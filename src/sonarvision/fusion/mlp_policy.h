@@ -4,6 +4,8 @@
 // A navigation model is a small versioned JSON file: {"format": "sonarvision-nav-model",
 // "version": 1, "variant": "fusion" | "sonar-only" | "vision-only", "inputs": [names of the
 // inputs it reads, a subset of FusionInputNames()], "mlp": <the nn model>, "provenance": {...}}.
+// The provenance holds how the model was made: the collection and network settings, the rounds,
+// and under "profile" the whole controller profile it was trained with (fusion/profile.h).
 // The network is 37-15-1 for the fusion variant (36 inputs + bias, 15 hidden, one linear
 // output: the turn rate in rad/s); the variants read their part of the inputs only.
 //
@@ -13,6 +15,7 @@
 // @endcode
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,11 +41,14 @@ class MlpPolicy final : public SteeringPolicy {
   static MlpPolicy FromJson(const std::string& text, const std::string& source);
   /// `provenance_json` is a JSON object (e.g. the training command and seed).
   std::string ToJson(const std::string& provenance_json = "{}") const;
+  /// The provenance object of the file it was loaded from ("{}" when built in memory).
+  const std::string& provenance_json() const { return *provenance_; }
   void Save(const std::filesystem::path& path, const std::string& provenance_json = "{}") const;
 
  private:
   Mlp net_;
   std::string variant_;
+  std::shared_ptr<const std::string> provenance_ = std::make_shared<const std::string>("{}");
   std::vector<int> subset_;
   std::vector<double> row_;
 };

@@ -97,8 +97,8 @@ LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& 
     const Vec2 r{(d.circles[1].center_px.x - cx) / f, (d.circles[1].center_px.y - cy) / f};
     const double du = std::hypot(r.x - l.x, r.y - l.y);
     if (du > 1e-6) {
-      double depth = config_.landmark_spacing_m / du;
-      if (config_.wall_depth) depth = WallDepth(l, r, config_.landmark_spacing_m, depth);
+      const double depth =
+          WallDepth(l, r, config_.landmark_spacing_m, config_.landmark_spacing_m / du);
       fix.source = LandmarkSource::kDetected;
       fix.left_uv = l;
       fix.right_uv = r;
@@ -108,8 +108,7 @@ LandmarkFix VisionProcessor::Process(const cv::Mat& bgr, const OdometryReading& 
       // each circle at its own depth, as the door guard reads a fix. At one shared depth it
       // would hold the door's wall square to the camera, and a wall seen at an angle would
       // turn as the robot drives on.
-      const auto [xl, xr] =
-          config_.per_circle_depth ? fix.CircleDepthsM() : std::pair{depth, depth};
+      const auto [xl, xr] = fix.CircleDepthsM();
       track_ = Track{cam.Transform({xl, -l.x * xl}), cam.Transform({xr, -r.x * xr}), -l.y * xl,
                      -r.y * xr, stamp};
       return fix;

@@ -46,16 +46,6 @@ struct VisionProcessorConfig {
   bool predict = true;
   double hold_s = 10.0;       ///< longest prediction after the last detection
   double min_depth_m = 0.05;  ///< a predicted landmark closer than this is dropped
-  /// The prediction's track places each circle at its own depth (from the ratio of their
-  /// image rows); false: both at their mean depth, as before session 10, which holds a wall
-  /// seen at an angle square to the camera (the door guard's jambs then drift by up to 13 cm).
-  bool per_circle_depth = true;
-  /// The depth scale puts the two circles, each at its own depth from its image row,
-  /// landmark_spacing_m apart on the floor plan (a level camera, circles at one height);
-  /// false: spacing / their distance in the image, as before session 13, which takes the
-  /// wall as square to the camera and reads a wall seen at 0.3-0.4 rad 8-25 cm too far from
-  /// 2.4-3 m (the door guard's jambs then lie 10-15 cm beyond the real ones).
-  bool wall_depth = true;
   /// The visual sonar (vision/floor_scan.h): each frame's floor-boundary points go with the
   /// fix (LandmarkFix::floor) for the safety layer's floor memory. Needs a level camera.
   FloorScanConfig floor_scan;

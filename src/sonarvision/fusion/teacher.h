@@ -43,9 +43,9 @@
 namespace sv {
 
 // Defaults: the obstacle-avoidance settings (avoid_m, avoid_gain, block_m, gap_gain,
-// max_turn_radps) were chosen by a search over `nav eval --controller teacher --teacher-set`
-// on worlds nav-obstacle:41..100 and nav-door:41..70, checked on nav-obstacle:101..200; gentle
-// early swerves (from 1.8 m, at most 0.4 rad/s) pass a pillar where sharp late ones (from
+// max_turn_radps) were chosen by a search over `nav eval --controller teacher` (profile keys
+// teacher.*) on worlds nav-obstacle:41..100 and nav-door:41..70, checked on nav-obstacle:101..200;
+// gentle early swerves (from 1.8 m, at most 0.4 rad/s) pass a pillar where sharp late ones (from
 // 1.3 m, 0.75 rad/s) turned the robot into the corridor wall and back the way it came
 // (docs/experiments.md).
 struct TeacherConfig {
@@ -71,12 +71,6 @@ struct TeacherConfig {
   double door_max_turn_radps = 0.75;  ///< the limit while following the door's axis (rule 1)
   void Validate() const;
 };
-
-/// The teacher's settings by name ("landmark_gain", ... as the fields), for reports.
-std::vector<std::pair<std::string, double>> TeacherSettings(const TeacherConfig& c);
-/// `base` with "name=value,name=value" applied (`nav eval|collect|train --teacher-set`);
-/// InputError naming an unknown setting or a value that is not a finite number.
-TeacherConfig ApplyTeacherOverrides(const std::string& text, TeacherConfig base = {});
 
 class TeacherPolicy final : public SteeringPolicy {
  public:

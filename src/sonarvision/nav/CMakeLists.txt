@@ -2,7 +2,6 @@ sv_add_library(nav SOURCES nav_run.cc nav_eval.cc realtime_run.cc sim_robot.cc r
   PUBLIC_DEPS sonarvision::sim sonarvision::fusion sonarvision::nn sonarvision::log sonarvision::core
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS opencv_core opencv_imgcodecs Threads::Threads)
-target_compile_definitions(sonarvision_nav PRIVATE SONARVISION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sv_add_test(nav nav_run)
 sv_add_test(nav realtime_run)
 sv_add_test(nav sim_robot)

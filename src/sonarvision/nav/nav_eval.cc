@@ -12,47 +12,61 @@
 #include <sstream>
 #include <thread>
 
+#include "sonarvision/core/data_dir.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/run_log.h"
 #include "sonarvision/sim/world_io.h"
 
-#ifndef SONARVISION_SOURCE_DIR
-#define SONARVISION_SOURCE_DIR "."
-#endif
-
 namespace sv {
 
 std::filesystem::path DefaultNavModelPath(const std::string& variant) {
-  const std::string file = "nav-" + variant + ".json";
-  if (const char* d = std::getenv("SV_DATA_DIR"); d != nullptr && *d != '\0')
-    return std::filesystem::path(d) / "models" / file;
-  return std::filesystem::path(SONARVISION_SOURCE_DIR) / "data" / "models" / file;
+  return DataDir() / "models" / ("nav-" + variant + ".json");
 }
 
 NavController MakeNavController(const std::string& name, const std::filesystem::path& model,
-                                const TeacherConfig& teacher) {
+                                const ControllerProfile& profile) {
   NavController c;
   c.name = name;
   if (name == "teacher") {
-    c.make = [teacher] { return std::make_unique<TeacherPolicy>(teacher); };
+    const TeacherConfig teacher = profile.teacher;
+    const FusionConfig geometry = profile.fusion;
+    c.make = [teacher, geometry] { return std::make_unique<TeacherPolicy>(teacher, geometry); };
     return c;
   }
   InputSubset(name);  // throws for an unknown name
-  const std::filesystem::path path = model.empty() ? DefaultNavModelPath(name) : model;
-  auto proto = std::make_shared<MlpPolicy>(MlpPolicy::Load(path));
+  c.model = model.empty() ? DefaultNavModelPath(name) : model;
+  auto proto = std::make_shared<MlpPolicy>(MlpPolicy::Load(c.model));
   if (proto->variant() != name) {
-    throw InputError(path.string() + ": a '" + proto->variant() + "' model, not '" + name + "'");
+    throw InputError(c.model.string() + ": a '" + proto->variant() + "' model, not '" + name + "'");
   }
+  c.trained_with = TrainingProfile(*proto, c.model.string());
   c.make = [proto] { return std::make_unique<MlpPolicy>(*proto); };
   return c;
 }
 
-FusionConfig FusionConfigFor(const std::string& controller, FusionConfig base, bool safety) {
+FusionConfig FusionConfigFor(const std::string& controller, FusionConfig base) {
   base.use_sonar = controller != "vision-only";
   base.use_camera = controller != "sonar-only";
-  base.safety.enabled = safety;
   return base;
+}
+
+void ApplyProfile(const ControllerProfile& profile, const std::string& controller,
+                  NavRunConfig* run) {
+  run->vision = profile.vision;
+  run->sonar = profile.sonar;
+  run->fusion = FusionConfigFor(controller, profile.fusion);
+}
+
+std::vector<std::string> InputProfileMismatches(const NavController& controller,
+                                                const ControllerProfile& profile) {
+  std::vector<std::string> out;
+  if (!controller.trained_with) return out;
+  for (const ProfileDifference& d : DiffProfiles(*controller.trained_with, profile)) {
+    if (!d.input) continue;
+    out.push_back(d.key + ": the model was trained with " + d.a + ", this run has " + d.b);
+  }
+  return out;
 }
 
 std::vector<NavWorldKind> ParseScenarios(const std::string& text) {
@@ -212,12 +226,12 @@ NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
                                  const std::function<void(int, int)>& progress) {
   config.Validate();
   const auto wall0 = std::chrono::steady_clock::now();
-  const NavController ctl = MakeNavController(config.controller, config.model, config.teacher);
+  const NavController ctl = MakeNavController(config.controller, config.model, config.profile);
   NavRunConfig run = config.run;
-  run.fusion = FusionConfigFor(config.controller, run.fusion, config.safety);
+  ApplyProfile(config.profile, config.controller, &run);
   const std::vector<Job> jobs = Jobs(config.world, config.scenarios, config.runs, config.seed);
   NavEvalResult r;
-  r.controller = config.controller + (config.safety ? "" : " (no safety)");
+  r.controller = config.controller + (run.fusion.safety.enabled ? "" : " (no safety)");
   r.faults = run.faults.Describe();
   r.runs.resize(jobs.size());
   ParallelFor(
@@ -380,29 +394,7 @@ void NavCollectConfig::Validate() const {
   if (runs < 1 || runs > 100000) throw InputError("--runs: must be in [1, 100000]");
   if (jobs < 1 || jobs > 256) throw InputError("--jobs: must be in [1, 256]");
   if (!(perturb_sigma_radps >= 0)) throw InputError("--perturb: must be >= 0");
-  if (!(fault_mix >= 0 && fault_mix <= 1)) throw InputError("--fault-mix: must be in [0, 1]");
   run.Validate();
-}
-
-NavFaults DrawTrainingFault(NavFaults f, Rng& rng) {
-  switch (rng.UniformInt(5)) {
-    case 0:
-      f.dead_transducer = 1 + static_cast<int>(rng.UniformInt(6));
-      break;
-    case 1:
-      f.sonar_dropout_prob = 0.2;
-      break;
-    case 2:
-      f.false_echo_rate_per_m = 0.02;
-      break;
-    case 3:
-      f.frame_loss_prob = 0.5;
-      break;
-    default:
-      f.frame_delay_s = 0.3;
-      break;
-  }
-  return f;
 }
 
 Dataset CollectNavData(const NavCollectConfig& config, const NavController* driver,
@@ -413,18 +405,14 @@ Dataset CollectNavData(const NavCollectConfig& config, const NavController* driv
   NavRunConfig run = config.run;
   run.record_samples = true;
   run.perturb_sigma_radps = config.perturb_sigma_radps;
-  run.fusion = FusionConfigFor(driver ? driver->name : "teacher", run.fusion, true);
+  ApplyProfile(config.profile, driver ? driver->name : "teacher", &run);
   ParallelFor(
       static_cast<int>(jobs.size()), config.jobs,
       [&](int i) {
-        TeacherPolicy teacher(config.teacher);
+        TeacherPolicy teacher(config.profile.teacher, config.profile.fusion);
         std::unique_ptr<SteeringPolicy> d = driver ? driver->make() : nullptr;
         NavRunConfig rc = run;
         rc.seed = jobs[static_cast<std::size_t>(i)].seed;
-        if (config.fault_mix > 0) {
-          Rng draw = Rng(rc.seed).Fork(0xfa017);  // a stream of its own, apart from the run's
-          if (draw.Bernoulli(config.fault_mix)) rc.faults = DrawTrainingFault(rc.faults, draw);
-        }
         NavRunOutput out =
             RunNavigation(jobs[static_cast<std::size_t>(i)].world,
                           d ? *d : static_cast<SteeringPolicy&>(teacher), &teacher, rc);

@@ -16,32 +16,46 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sonarvision/core/dataset.h"
 #include "sonarvision/core/rng.h"
 #include "sonarvision/fusion/mlp_policy.h"
+#include "sonarvision/fusion/profile.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_run.h"
 #include "sonarvision/nn/mlp.h"
 
 namespace sv {
 
-/// A controller by name: "teacher", or a network variant ("fusion", "sonar-only",
-/// "vision-only") loaded from a model file. make() gives each thread its own policy.
+/// A controller by name: "teacher" (the profile's teacher rules), or a network variant
+/// ("fusion", "sonar-only", "vision-only") loaded from a model file. make() gives each thread
+/// its own policy.
 struct NavController {
   std::string name;
   std::function<std::unique_ptr<SteeringPolicy>()> make;
+  /// The path of the model file (empty for the teacher) and the profile it was trained with
+  /// (none for the teacher, or a model file that records none).
+  std::filesystem::path model;
+  std::optional<ControllerProfile> trained_with;
 };
 NavController MakeNavController(const std::string& name, const std::filesystem::path& model,
-                                const TeacherConfig& teacher = {});
-/// The model file a variant uses by default: $SV_DATA_DIR/models/nav-VARIANT.json when
-/// SV_DATA_DIR is set, else data/models/nav-VARIANT.json under the source tree of the build.
+                                const ControllerProfile& profile = {});
+/// The model file a variant uses by default: DataDir()/models/nav-VARIANT.json.
 std::filesystem::path DefaultNavModelPath(const std::string& variant);
 /// C's configuration for a controller: the camera-only variant gets no sonar, the sonar-only
-/// one no camera; `safety` switches the safety layer.
-FusionConfig FusionConfigFor(const std::string& controller, FusionConfig base, bool safety);
+/// one no camera.
+FusionConfig FusionConfigFor(const std::string& controller, FusionConfig base);
+/// `run` with the profile's processors A, B and C for `controller` (FusionConfigFor).
+void ApplyProfile(const ControllerProfile& profile, const std::string& controller,
+                  NavRunConfig* run);
+/// One line per field that changes the network's inputs and differs between the model's
+/// training profile and `profile` ("vision.predict: the model was trained with true, this run
+/// has false"); empty for the teacher or a model that records no profile.
+std::vector<std::string> InputProfileMismatches(const NavController& controller,
+                                                const ControllerProfile& profile);
 
 /// Scenario names: "door", "plain", "obstacle"; "all" is the three.
 std::vector<NavWorldKind> ParseScenarios(const std::string& text);
@@ -54,9 +68,8 @@ struct NavEvalConfig {
   std::uint64_t seed = 1;
   std::string controller = "fusion";
   std::filesystem::path model;  ///< empty: DefaultNavModelPath
-  TeacherConfig teacher;        ///< the rules of the "teacher" controller
-  bool safety = true;
-  NavRunConfig run;
+  ControllerProfile profile;    ///< processors A, B and C, and the teacher's rules
+  NavRunConfig run;             ///< the rest of a run (faults, timing, simulator)
   int jobs = 1;
   /// Non-empty: each run is logged to its own MCAP file beside this path,
   /// STEM-NNNN-WORLD.mcap (see RunLogPath).
@@ -119,29 +132,14 @@ struct NavCollectConfig {
   std::vector<NavWorldKind> scenarios = {NavWorldKind::kDoor, NavWorldKind::kPlain,
                                          NavWorldKind::kObstacle};
   double perturb_sigma_radps = 0.25;  ///< exploration noise on the executed turn
-  TeacherConfig teacher;              ///< the teacher that drives and labels
-  NavRunConfig run;
+  ControllerProfile profile;          ///< processors A, B, C and the teacher that labels
+  NavRunConfig run;                   ///< the rest of a run (faults, timing, simulator)
   int jobs = 1;
-  /// Fault mix (`--fault-mix P`): each run, with probability P drawn from its seed, meets one
-  /// sensor fault from DrawTrainingFault (added to `run.faults`), so that the learner is also
-  /// shown -- and the teacher labels -- what the faulty sensors give. 0: none.
-  double fault_mix = 0.0;
   /// Non-empty: each run is logged to its own MCAP file beside this path,
   /// STEM-NNNN-WORLD.mcap (see RunLogPath).
   std::filesystem::path log;
   void Validate() const;
 };
-
-/// One sensor fault for a training run, drawn by `rng` with equal odds: a dead front transducer
-/// (1..6), 20 % sonar dropouts, false echoes at 0.02 /m, half the frames lost, or fixes 0.3 s
-/// late -- the fault rows of `nav eval`. The hidden landmark is not among them: the teacher
-/// itself cannot pass a door it does not see (docs/experiments.md).
-NavFaults DrawTrainingFault(NavFaults base, Rng& rng);
-
-/// The log file of run `index` of an evaluation logged to `base`: base "eval.mcap", run 7 in
-/// "nav-door:3" -> "eval-0007-nav-door-3.mcap" in base's folder.
-std::filesystem::path RunLogPath(const std::filesystem::path& base, int index,
-                                 const std::string& world);
 
 /// Rows: the 36 inputs and the teacher's turn ("fusion" header). `driver` null: the teacher
 /// drives; else `driver` drives under `driver_fusion` and the teacher labels.

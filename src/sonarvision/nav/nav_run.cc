@@ -22,8 +22,6 @@ void NavFaults::Validate() const {
     throw InputError("--frame-delay: must be in [0, 10] s");
   if (!(hide.empty() || hide == "left" || hide == "right" || hide == "both"))
     throw InputError("--hide: must be left, right or both");
-  if (!(edge_echo_range_m < 0 || (edge_echo_range_m > 0 && edge_echo_range_m <= 5)))
-    throw InputError("--edge-echo-range: must be in (0, 5] m");
 }
 
 bool NavFaults::any() const {
@@ -54,10 +52,6 @@ std::string NavFaults::Describe() const {
   }
   if (!hide.empty()) add("hide=" + hide);
   if (edge_echoes) add("edge_echoes");
-  if (edge_echoes && edge_echo_range_m >= 0) {
-    std::snprintf(buf, sizeof buf, "edge_echo_range=%.2fm", edge_echo_range_m);
-    add(buf);
-  }
   return s.empty() ? "none" : s;
 }
 
@@ -126,7 +120,6 @@ SimConfig NavSimConfig(const NavRunConfig& cfg) {
   if (cfg.faults.false_echo_rate_per_m >= 0)
     c.sonar.false_echo_rate_per_m = cfg.faults.false_echo_rate_per_m;
   if (cfg.faults.edge_echoes) c.sonar.edge_echoes = true;
-  if (cfg.faults.edge_echo_range_m >= 0) c.sonar.edge_range_m = cfg.faults.edge_echo_range_m;
   return c;
 }
 

@@ -42,9 +42,6 @@ struct NavFaults {
   /// The sonar hears wall ends and corners (door jambs, box corners) as point reflectors
   /// (SonarModelConfig::edge_echoes); off in the default navigation runs, see docs.
   bool edge_echoes = false;
-  /// How far those wall ends are heard (m; < 0: the sonar model's 3 m). An edge's echo is
-  /// weaker than a plane's, so a shorter reach is the more cautious model of it.
-  double edge_echo_range_m = -1.0;
   void Validate() const;
   bool any() const;
   std::string Describe() const;  ///< "none" or e.g. "dead_transducer=3"

@@ -120,8 +120,10 @@ LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>
   for (const ComponentStats& s : comps) {
     // Strictly inside the band: a component touching its edge rows may extend beyond them.
     if (s.top <= d.band_top || s.top + s.height - 1 >= d.band_bottom) continue;
-    // Likewise clear of the frame's side columns: a circle cut by the frame's edge is not one.
-    if (c.inside_frame && (s.left <= 0 || s.left + s.width >= cols)) continue;
+    // Likewise clear of the frame's side columns: a circle cut by the frame's edge is not one
+    // (its centroid and size are cut inward: it reads too near the image centre, and the
+    // pair's spacing too small).
+    if (s.left <= 0 || s.left + s.width >= cols) continue;
     if (s.pixels < min_px || s.pixels > max_px) continue;
     const double lx = s.width, ly = s.height;
     const double ratio = lx >= ly ? ly / lx : lx / ly;  // eq. (1)

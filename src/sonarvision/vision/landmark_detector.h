@@ -46,11 +46,6 @@ struct LandmarkDetectorConfig {
   int min_pixels = 250;
   int max_pixels = 4000;
   double min_fill = 0.62, max_fill = 0.92;
-  /// A component touching the frame's first or last column may extend beyond the frame: its
-  /// centroid and size are cut inward (a circle at the edge of the view reads too near the
-  /// image centre, and the pair's spacing too small), so it is not a circle. false: kept, as
-  /// before session 15.
-  bool inside_frame = true;
   // The pair.
   double max_radius_ratio = 1.5;
   double max_dy_over_radius = 0.7;

@@ -133,23 +133,19 @@ TEST(FusionProcessor, SafetyRefusesMotionIntoNearThingsWhateverThePolicySays) {
 
 // An echo 3 cm in front of the bumper, left of the centre line: turning right swings the
 // front-left corner forward onto it, which the side test (it refuses turns toward a side with
-// something near) does not see. The sweep checks this tick's echoes too, not only remembered
-// ones.
+// something near) does not see; the sweep does.
 TEST(FusionProcessor, SweepRefusesATurnThatSwingsTheFrontOntoAnEcho) {
-  auto turn = [](bool sweep_echoes) {
+  auto turn = [](double range_m) {
     ConstantPolicy right(-0.5);
-    FusionConfig cfg;
-    EXPECT_TRUE(cfg.safety.sweep_echoes);  // on by default
-    cfg.safety.sweep_echoes = sweep_echoes;
-    FusionProcessor c(cfg, &right);
+    FusionProcessor c({}, &right);
     RangeFix r = Open(0.0);
-    r.range_m[2] = 0.135;  // +30 deg transducer at (0.227, 0.079): the point (0.344, 0.147)
+    r.range_m[2] = range_m;  // +30 deg transducer at (0.227, 0.079)
     return c.Step(r, std::nullopt, At(0.05));
   };
-  const FusionStep on = turn(true);
+  const FusionStep on = turn(0.135);  // the point (0.344, 0.147)
   EXPECT_EQ(on.command.turn_radps, 0.0);
   EXPECT_TRUE(on.safety_acted);
-  EXPECT_DOUBLE_EQ(turn(false).command.turn_radps, -0.5);
+  EXPECT_DOUBLE_EQ(turn(0.6).command.turn_radps, -0.5);  // farther: clear of the sweep
 }
 
 // nav-obstacle:66 with the +10 deg transducer dead: a pillar's corner 1.7 cm before the
@@ -180,55 +176,6 @@ TEST(FusionProcessor, EchoJoinTakesTheSegmentBetweenTwoNearNeighboursAsSolid) {
   EXPECT_DOUBLE_EQ(turn(0.3, 0.3).command.turn_radps, -0.31);
   // Nor points farther apart than join_gap_m (these two are 0.12 m apart).
   EXPECT_DOUBLE_EQ(turn(0.3, 0.199, 0.1).command.turn_radps, -0.31);
-}
-
-// A box corner heard 15 deg off the -50 deg beam's axis, 0.35 m away: on the axis the echo
-// (0.418, -0.387) is beside the path; at the cone's inner edge it is (0.480, -0.320), in the
-// path 0.17 m ahead, nearer than the stop distance at cruise speed. The echo arc stops the
-// robot; the speed rule keeps the axis.
-TEST(FusionProcessor, EchoArcTakesANearEchoAnywhereInItsCone) {
-  auto step = [](double arc_rad) {
-    ConstantPolicy straight(0.0);
-    FusionConfig cfg;
-    EXPECT_EQ(cfg.safety.echo_arc_half_angle_rad, 0.0);  // off by default
-    cfg.safety.echo_arc_half_angle_rad = arc_rad;
-    FusionProcessor c(cfg, &straight);
-    RangeFix r = Open(0.0);
-    r.range_m[6] = 0.35;  // -50 deg transducer at (0.193, -0.119)
-    return c.Step(r, std::nullopt, At(0.05));
-  };
-  const FusionStep on = step(0.26);
-  EXPECT_TRUE(std::isinf(on.path_m));  // the speed rule's path: the axis point is beside it
-  EXPECT_EQ(on.command.forward_mps, 0.0);
-  EXPECT_TRUE(on.safety_acted);
-  const FusionStep off = step(0.0);
-  EXPECT_DOUBLE_EQ(off.command.forward_mps, 0.4);
-  EXPECT_FALSE(off.safety_acted);
-  // Beyond echo_arc_range_m the axis alone counts.
-  ConstantPolicy straight(0.0);
-  FusionConfig near_only;
-  near_only.safety.echo_arc_half_angle_rad = 0.26;
-  near_only.safety.echo_arc_range_m = 0.0;
-  FusionProcessor c(near_only, &straight);
-  RangeFix r = Open(0.0);
-  r.range_m[6] = 0.35;
-  EXPECT_DOUBLE_EQ(c.Step(r, std::nullopt, At(0.05)).command.forward_mps, 0.4);
-}
-
-// A jamb beside the body in a doorway, heard by the +90 deg beam 1.4 cm from the side: by
-// default it counts as in the path at distance 0 (within the lateral margin); with
-// beside_body_clear it does not, since driving straight on passes it.
-TEST(FusionProcessor, BesideBodyClearLetsTheRobotDrivePastAPointBesideIt) {
-  RangeFix r = Open(0.0);
-  r.range_m[0] = 0.13;  // +90 deg transducer at (0.147, 0.136): the point (0.147, 0.266)
-  FusionConfig cfg;
-  EXPECT_FALSE(cfg.speed.beside_body_clear);  // off by default
-  EXPECT_DOUBLE_EQ(PathClearance(r, cfg), 0.0);
-  cfg.speed.beside_body_clear = true;
-  EXPECT_TRUE(std::isinf(PathClearance(r, cfg)));
-  RangeFix ahead = Open(0.0);
-  ahead.range_m[3] = 0.3;  // +10 deg: in front of the bumper, still in the path
-  EXPECT_LT(PathClearance(ahead, cfg), 0.3);
 }
 
 TEST(FusionProcessor, StaleLandmarksAreMissingAndBadPolicyOutputIsIgnored) {
@@ -275,32 +222,6 @@ TEST(FusionProcessor, ConfigErrorsNameTheField) {
     EXPECT_EQ(std::string(e.what()), "speed: need 0 <= stop_m < slow_m");
   }
   EXPECT_THROW(FusionProcessor(FusionConfig{}, nullptr), InputError);
-}
-
-// Something passed on the right sits beside the rear once the robot has moved on: a left turn
-// would swing the rear into it (skid steering), a right turn swings the rear away.
-TEST(FusionProcessor, EchoMemoryRefusesTurnsThatSwingTheRearIntoWhatWasPassed) {
-  auto run = [](double memory_s, double w, bool with_pose) {
-    ConstantPolicy p(w);
-    FusionConfig cfg;
-    cfg.safety.memory_s = memory_s;
-    FusionProcessor c(cfg, &p);
-    RangeFix beside = Open(0.0);
-    beside.range_m[7] = 0.155;  // -90 deg transducer at (0.147, -0.136): echo at y = -0.29
-    if (with_pose) beside.odometry_pose = Pose2{0.0, 0.0, 0.0};
-    c.Step(beside, std::nullopt, At(0.05));
-    RangeFix later = Open(1.0);  // 0.35 m on, nothing beside the front any more
-    if (with_pose) later.odometry_pose = Pose2{0.35, 0.0, 0.0};
-    return c.Step(later, std::nullopt, At(1.05));
-  };
-  const FusionStep left = run(3.0, 0.5, true);
-  EXPECT_EQ(left.command.turn_radps, 0.0);
-  EXPECT_TRUE(left.safety_acted);
-  EXPECT_GT(left.command.forward_mps, 0.0);  // only the turn is refused
-  EXPECT_LT(run(3.0, -0.5, true).command.turn_radps, -0.4);
-  EXPECT_GT(run(0.0, 0.5, true).command.turn_radps, 0.4);   // memory off
-  EXPECT_GT(run(3.0, 0.5, false).command.turn_radps, 0.4);  // no odometry, no memory
-  EXPECT_GT(run(0.5, 0.5, true).command.turn_radps, 0.4);   // forgotten after 0.5 s
 }
 
 // The sonar hears no jamb edge: the door guard puts the jambs where the landmark says the door
@@ -400,77 +321,6 @@ TEST(FusionProcessor, JambEchoesArePlacedInTheJambsDirection) {
   EXPECT_TRUE(nearer.safety_acted);
 }
 
-// A side beam hears the left jamb off its axis: the point on the +50 deg axis lies in the
-// corner zone, 0.07 m ahead and 0.35 m left (in the path by the 0.10 m corner margin), 8 cm
-// from the guard's jamb. jamb_echo_near takes it as that jamb (checked 3 cm beside the body:
-// clear); off (the default), or with no door known, it holds the robot.
-TEST(FusionProcessor, JambEchoNearTakesAnAxisPointNearAGuardJambAsThatJamb) {
-  auto step = [](double near_m, bool landmark) {
-    ConstantPolicy p(0.0);
-    FusionConfig cfg;
-    cfg.safety.door_guard_half_width_m = 0.30;
-    cfg.safety.jamb_echo_half_angle_rad = 0.0;  // the bearing test off: this one alone
-    cfg.safety.jamb_echo_near_m = near_m;
-    FusionProcessor c(cfg, &p);
-    const LandmarkFix l = DoorAhead(0.35, 0.0);  // jambs at (0.45, +-0.30)
-    RangeFix r = Open(0.0);
-    r.range_m[1] = 0.30;  // +50 deg, at (0.193, 0.119): the point (0.386, 0.349)
-    return c.Step(r, landmark ? std::optional<LandmarkFix>(l) : std::nullopt, At(0.05));
-  };
-  EXPECT_EQ(FusionConfig{}.safety.jamb_echo_near_m, 0.0);  // off by default
-  const FusionStep jamb = step(0.15, true);
-  EXPECT_TRUE(std::isinf(jamb.path_m));
-  EXPECT_GT(jamb.command.forward_mps, 0.1);
-  const FusionStep off = step(0.0, true);
-  EXPECT_NEAR(off.path_m, 0.193 + 0.30 * std::cos(0.8727) - 0.313, 1e-3);
-  EXPECT_EQ(off.command.forward_mps, 0.0);
-  EXPECT_NEAR(step(0.15, false).path_m, off.path_m, 1e-9);  // no door: an echo like any other
-  EXPECT_NEAR(step(0.05, true).path_m, off.path_m, 1e-9);   // 8 cm is beyond 5 cm
-}
-
-// memory_front: the front beams' echoes remembered always (the default), only while no door
-// is known (a jamb echo on a beam's axis may lie in the door's opening; remembered, it would
-// hold the robot before the door), or never. The side beams' are always remembered.
-TEST(FusionProcessor, EchoMemoryFrontChoosesWhichFrontEchoesAreKept) {
-  using MF = SafetyConfig::MemoryFront;
-  auto run = [](MF front, bool door) {
-    ConstantPolicy p(0.0);
-    FusionConfig cfg;
-    cfg.safety.memory_s = 6.0;
-    cfg.safety.memory_range_m = 3.0;
-    cfg.safety.memory_front = front;
-    FusionProcessor c(cfg, &p);
-    RangeFix far = Open(0.0);
-    far.range_m[3] = 1.5;  // +10 deg transducer: a point 1.74 m ahead, 0.29 m left
-    far.odometry_pose = Pose2{0.0, 0.0, 0.0};
-    // A door far to the left (its jambs at (3.1, 1.65) and (3.1, 2.35)): known, not in the way.
-    const std::optional<LandmarkFix> l =
-        door ? std::optional<LandmarkFix>(DoorAhead(3.0, 2.0)) : std::nullopt;
-    c.Step(far, l, At(0.05));
-    RangeFix near = Open(3.0);  // 1.35 m on: the point is 0.08 m ahead of the front
-    near.odometry_pose = Pose2{1.35, 0.0, 0.0};
-    return c.Step(near, std::nullopt, At(3.05));
-  };
-  EXPECT_EQ(FusionConfig{}.safety.memory_front, MF::kAlways);  // the default
-  EXPECT_EQ(run(MF::kAlways, true).command.forward_mps, 0.0);
-  EXPECT_EQ(run(MF::kWithoutDoor, false).command.forward_mps, 0.0);
-  EXPECT_GT(run(MF::kWithoutDoor, true).command.forward_mps, 0.0);
-  EXPECT_GT(run(MF::kNever, false).command.forward_mps, 0.0);
-  // The side beams are remembered whatever: the rear-swing case above, with kNever.
-  ConstantPolicy left(0.5);
-  FusionConfig cfg;
-  cfg.safety.memory_s = 3.0;
-  cfg.safety.memory_front = MF::kNever;
-  FusionProcessor c(cfg, &left);
-  RangeFix beside = Open(0.0);
-  beside.range_m[7] = 0.155;  // -90 deg: an echo at y = -0.29
-  beside.odometry_pose = Pose2{0.0, 0.0, 0.0};
-  c.Step(beside, std::nullopt, At(0.05));
-  RangeFix later = Open(1.0);
-  later.odometry_pose = Pose2{0.35, 0.0, 0.0};
-  EXPECT_EQ(c.Step(later, std::nullopt, At(1.05)).command.turn_radps, 0.0);
-}
-
 // A jamb just ahead of the front-left corner, beside the path strip: driving on while turning
 // left brings the corner onto it (the arc check stops forward motion, the turn stays); turning
 // right, or with the check off, the robot drives on.
@@ -495,61 +345,25 @@ TEST(FusionProcessor, ArcCheckStopsForwardMotionWhoseArcMeetsAJamb) {
   EXPECT_GT(step(0.5, 0.0).command.forward_mps, 0.1);  // the check off
 }
 
-// A jamb heard from afar goes silent up close (the beam then passes through the door): the
-// memory keeps it and forward motion stops before it.
-TEST(FusionProcessor, EchoMemoryStopsBeforeARememberedPointInThePath) {
-  auto run = [](double memory_s) {
-    ConstantPolicy p(0.0);
-    FusionConfig cfg;
-    cfg.safety.memory_s = memory_s;
-    cfg.safety.memory_range_m = 3.0;
-    FusionProcessor c(cfg, &p);
-    RangeFix far = Open(0.0);
-    far.range_m[3] = 1.5;  // +10 deg transducer: a point 1.74 m ahead, 0.29 m left
-    far.odometry_pose = Pose2{0.0, 0.0, 0.0};
-    c.Step(far, std::nullopt, At(0.05));
-    RangeFix near = Open(3.0);  // 1.35 m on: the point is 0.08 m ahead of the front
-    near.odometry_pose = Pose2{1.35, 0.0, 0.0};
-    return c.Step(near, std::nullopt, At(3.05));
-  };
-  const FusionStep on = run(6.0);
-  EXPECT_EQ(on.command.forward_mps, 0.0);
-  EXPECT_TRUE(on.safety_acted);
-  EXPECT_GT(run(0.0).command.forward_mps, 0.0);  // memory off: nothing is heard
-  EXPECT_GT(run(2.0).command.forward_mps, 0.0);  // forgotten after 2 s
-}
-
-// The robot drove 1.35 m toward a point heard 1.74 m ahead (remembered, now 0.08 m before its
-// front), with an echo 0.37 m to its left; the last step after until_s more seconds there.
-FusionStep BeforeARememberedPoint(FusionConfig cfg, double policy_w, double until_s) {
-  ConstantPolicy p(policy_w);
-  cfg.safety.memory_s = 30.0;
-  cfg.safety.memory_range_m = 3.0;
-  FusionProcessor c(cfg, &p);
-  RangeFix far = Open(0.0);
-  far.range_m[3] = 1.5;  // +10 deg: a point 1.74 m ahead, 0.29 m left, in the path
-  far.odometry_pose = Pose2{0.0, 0.0, 0.0};
-  c.Step(far, std::nullopt, At(0.05));
-  RangeFix near = Open(1.0);
-  near.range_m[0] = 0.2;  // +90 deg: an echo 0.37 m from the centre, left of the path
-  near.odometry_pose = Pose2{1.35, 0.0, 0.0};
-  FusionStep s;
-  for (double t = 1.0; t <= 1.0 + until_s + 1e-9; t += 0.1) {
-    near.stamp = At(t);
-    s = c.Step(near, std::nullopt, At(t + 0.02));
-  }
-  return s;
-}
-
-// Held still by the safety layer (forward refused before a remembered point, the policy's
-// left turn refused by an echo within the turning radius), the robot turns in place away from
-// the nearest echo after escape_after_s; never while the policy's own turn is allowed, and not
-// at all when the escape is off.
+// Held still by the safety layer (an echo just before the front stops it, the policy's left
+// turn is refused by an echo beside the left front), the robot turns in place away from the
+// nearest echo after escape_after_s; never while the policy's own turn is allowed, and not at
+// all when the escape is off.
 TEST(FusionProcessor, EscapeTurnsAwayFromTheNearestEchoWhenHeldStill) {
   auto run = [](double escape_after_s, double w, double until_s) {
     FusionConfig cfg;
     cfg.safety.escape_after_s = escape_after_s;
-    return BeforeARememberedPoint(cfg, w, until_s);
+    ConstantPolicy p(w);
+    FusionProcessor c(cfg, &p);
+    RangeFix r = Open(0.0);
+    r.range_m[3] = 0.2;  // +10 deg: just before the front, left of the centre line
+    r.range_m[0] = 0.2;  // +90 deg: beside the body on the left
+    FusionStep s;
+    for (double t = 0.0; t <= until_s + 1e-9; t += 0.1) {
+      r.stamp = At(t);
+      s = c.Step(r, std::nullopt, At(t + 0.02));
+    }
+    return s;
   };
   const FusionStep early = run(1.0, 0.5, 0.5);  // left refused, not yet escaping
   EXPECT_EQ(early.command, (DriveCommand{0.0, 0.0}));
@@ -561,92 +375,6 @@ TEST(FusionProcessor, EscapeTurnsAwayFromTheNearestEchoWhenHeldStill) {
   EXPECT_EQ(run(0.0, 0.5, 1.5).command, (DriveCommand{0.0, 0.0}));  // escape off
   const FusionStep own = run(1.0, -0.2, 1.5);                       // the policy's own turn
   EXPECT_DOUBLE_EQ(own.command.turn_radps, -0.2);
-}
-
-// Forward refused before a remembered point while the policy's small right turn is allowed:
-// the plain escape never starts (the robot is not held still). With the stall escape on, after
-// escape_stall_s the escape's turn replaces the policy's.
-TEST(FusionProcessor, StallEscapeOverridesSmallTurnsThatGetNowhere) {
-  auto run = [](double escape_stall_s, double until_s) {
-    FusionConfig cfg;
-    cfg.safety.escape_stall_s = escape_stall_s;
-    return BeforeARememberedPoint(cfg, -0.05, until_s);
-  };
-  EXPECT_EQ(FusionConfig{}.safety.escape_stall_s, 0.0);  // off by default
-  const FusionStep before = run(3.0, 2.5);
-  EXPECT_EQ(before.command.forward_mps, 0.0);
-  EXPECT_DOUBLE_EQ(before.command.turn_radps, -0.05);  // the policy's turn
-  const FusionStep after = run(3.0, 3.5);
-  EXPECT_EQ(after.command.forward_mps, 0.0);
-  EXPECT_DOUBLE_EQ(after.command.turn_radps, -0.4);  // the escape, away from the left echo
-  EXPECT_TRUE(after.safety_acted);
-  EXPECT_DOUBLE_EQ(run(0.0, 3.5).command.turn_radps, -0.05);  // off
-}
-
-// A frame in which A saw one circle only, straight ahead at depth_m, taken at t.
-LandmarkFix LoneCircle(double depth_m, double t) {
-  LandmarkFix l;
-  l.single_circle = true;
-  l.lone_uv = {0.0, -0.3 / depth_m};
-  l.lone_depth_m = depth_m;
-  l.stamp = At(t);
-  return l;
-}
-
-TEST(FusionProcessor, DeadEndHoldWaitsForTheDoorAfterALoneCircle) {
-  ConstantPolicy p(0.0);
-  RangeFix wall = Open(0.0);
-  wall.range_m[3] = 0.9;  // a path of 0.82 m
-  FusionConfig on;
-  on.safety.dead_end_hold = true;  // off by default since session 17 (the floor memory)
-  {
-    FusionProcessor c(on, &p);
-    // No circle seen: the path is short but nothing says a door is near.
-    EXPECT_GT(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
-    // A lone circle 3.5 m away (detection's edge) holds nothing either.
-    wall.stamp = At(0.1);
-    EXPECT_GT(c.Step(wall, LoneCircle(3.5, 0.1), At(0.15)).command.forward_mps, 0.0);
-    // One 1.5 m ahead does: the door it flanks is near and unknown.
-    wall.stamp = At(0.2);
-    const FusionStep held = c.Step(wall, LoneCircle(1.5, 0.2), At(0.25));
-    EXPECT_EQ(held.command.forward_mps, 0.0);
-    EXPECT_TRUE(held.safety_acted);
-    // Latched: an open path (the sonar looking through that door) does not release it ...
-    const FusionStep open = c.Step(Open(0.3), std::nullopt, At(0.35));
-    EXPECT_EQ(open.command.forward_mps, 0.0);
-    EXPECT_TRUE(open.safety_acted);
-    // ... the door does, once A sees both circles.
-    LandmarkFix pair = DoorAhead(2.0, 0.0);
-    pair.stamp = At(0.4);
-    const FusionStep go = c.Step(Open(0.4), pair, At(0.45));
-    EXPECT_GT(go.command.forward_mps, 0.0);
-    EXPECT_FALSE(go.safety_acted);
-  }
-  {
-    const FusionConfig cfg;
-    EXPECT_FALSE(cfg.safety.dead_end_hold);
-    FusionProcessor c(cfg, &p);
-    wall.stamp = At(0.2);
-    EXPECT_GT(c.Step(wall, LoneCircle(1.5, 0.2), At(0.25)).command.forward_mps, 0.0);
-  }
-  {
-    // Needing no lone circle, the short path alone latches it.
-    FusionConfig cfg = on;
-    cfg.safety.dead_end_circle_s = 0.0;
-    FusionProcessor c(cfg, &p);
-    wall.stamp = At(0.0);
-    EXPECT_EQ(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
-    EXPECT_EQ(c.Step(Open(0.1), std::nullopt, At(0.15)).command.forward_mps, 0.0);
-  }
-  {
-    // Sonar-only has no camera to tell it a door is near: never held.
-    FusionConfig cfg;
-    cfg.use_camera = false;
-    cfg.safety.dead_end_circle_s = 0.0;
-    FusionProcessor c(cfg, &p);
-    wall.stamp = At(0.0);
-    EXPECT_GT(c.Step(wall, std::nullopt, At(0.05)).command.forward_mps, 0.0);
-  }
 }
 
 // A frame with no landmark whose visual sonar found `points` (robot frame), taken at `pose`.
@@ -738,31 +466,6 @@ TEST(Teacher, HeadsForTheDoorAxisAndRoundObstacles) {
   EXPECT_NEAR(t.TurnRadps(x, &c, nullptr), 0.0, 1e-9);
   c.range_m[0] = 0.6;  // nearer the left wall: turn right
   EXPECT_LT(t.TurnRadps(x, &c, nullptr), 0.0);
-}
-
-TEST(Teacher, SettingsChangeByNameAndBadOnesAreOneLine) {
-  const TeacherConfig c = ApplyTeacherOverrides("avoid_m=2.0, ,gap_gain=0.5");
-  EXPECT_DOUBLE_EQ(c.avoid_m, 2.0);
-  EXPECT_DOUBLE_EQ(c.gap_gain, 0.5);
-  EXPECT_DOUBLE_EQ(c.block_m, TeacherConfig{}.block_m);
-  const auto named = TeacherSettings(c);
-  EXPECT_EQ(named.size(), 20u);
-  EXPECT_EQ(named.front().first, "landmark_gain");
-  auto error = [](const std::string& text) {
-    try {
-      ApplyTeacherOverrides(text);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_EQ(error("avoid=1"), "--teacher-set: no teacher setting 'avoid'");
-  EXPECT_EQ(error("avoid_m"), "--teacher-set: 'avoid_m' is not NAME=VALUE");
-  EXPECT_EQ(error("avoid_m=1.5x"), "--teacher-set: avoid_m: '1.5x' is not a finite number");
-  EXPECT_EQ(error("avoid_m=nan"), "--teacher-set: avoid_m: 'nan' is not a finite number");
-  EXPECT_EQ(error("avoid_m="), "--teacher-set: avoid_m: '' is not a finite number");
-  // The settings are checked together: a block distance past the avoid distance is refused.
-  EXPECT_EQ(error("block_m=2.5"), "teacher: need turn_in_place_m < block_m <= avoid_m");
 }
 
 }  // namespace

@@ -92,45 +92,34 @@ TEST_F(VisionProcessorTest, PredictsWithOdometryUntilTheHoldRunsOut) {
 
 // Seen at an angle (heading 0.25 rad to the wall's normal), the two circles are at different
 // depths. The track keeps each at its own depth (from their rows), so the prediction from a
-// pose square to the wall, 1 m nearer, matches what the camera sees from there; held at one
-// shared depth, the wall would turn with the robot and the far circle's row would be off.
+// pose square to the wall, 1 m nearer, matches what the camera sees from there.
 TEST_F(VisionProcessorTest, PredictionKeepsAWallSeenAtAnAngle) {
   const Pose2 p{9.0, 2.2, 0.25};
   const Pose2 q{10.0, 2.55, 0.0};
   VisionProcessor fresh({});
   const LandmarkFix real = See(fresh, q, q, 1.0);
   ASSERT_EQ(real.source, LandmarkSource::kDetected);
-  auto predict = [&](bool per_circle_depth) {
-    VisionProcessorConfig c;
-    EXPECT_TRUE(c.per_circle_depth);  // the default
-    c.per_circle_depth = per_circle_depth;
-    VisionProcessor a(c);
+  auto predict = [&] {
+    VisionProcessor a({});
     EXPECT_EQ(See(a, p, p, 0.0).source, LandmarkSource::kDetected);
     return SeeNothing(a, q, 1.0);
   };
   // Each circle's depth as the door guard reads a fix.
   auto depths = [](const LandmarkFix& f) { return f.CircleDepthsM(); };
   const auto [real_l, real_r] = depths(real);
-  const LandmarkFix pred = predict(true);
+  const LandmarkFix pred = predict();
   ASSERT_EQ(pred.source, LandmarkSource::kPredicted);
   EXPECT_NEAR(pred.left_uv.x, real.left_uv.x, 0.01);
   EXPECT_NEAR(pred.right_uv.x, real.right_uv.x, 0.01);
   const auto [pred_l, pred_r] = depths(pred);
-  // Within 1 cm (0.2 cm when written). Until session 15 this test looked from 0.3 rad, where
-  // the right circle is cut by the frame's edge: the detection then read each circle up to
-  // 2.5 cm far, and the test allowed 3 cm.
+  // Within 1 cm (0.2 cm when written).
   EXPECT_NEAR(pred_l, real_l, 0.01);
   EXPECT_NEAR(pred_r, real_r, 0.01);
-  const LandmarkFix shared = predict(false);
-  ASSERT_EQ(shared.source, LandmarkSource::kPredicted);
-  const auto [shared_l, shared_r] = depths(shared);
-  EXPECT_GT(std::max(std::abs(shared_l - real_l), std::abs(shared_r - real_r)), 0.05);
 }
 
 // Seen at an angle to the wall's normal, with the landmark ahead, each circle's depth in the
 // detected fix is its true depth in the camera frame within 1.5 cm, from square on to
-// 0.5 rad (builtin:door: circles at x = 12, y = 2.6 +- 0.6). Taken as square to the camera
-// (spacing / image distance), the wall reads more than 8 cm too far from 0.3 rad on.
+// 0.5 rad (builtin:door: circles at x = 12, y = 2.6 +- 0.6).
 TEST_F(VisionProcessorTest, DepthOfAWallSeenAtAnAngle) {
   for (const double distance_m : {2.4, 3.0}) {
     for (const double heading_rad : {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}) {
@@ -142,35 +131,21 @@ TEST_F(VisionProcessorTest, DepthOfAWallSeenAtAnAngle) {
       const Pose2 p{centre.x, centre.y, heading_rad};
       const double true_l = cam.InverseTransform({12.0, 3.2}).x;
       const double true_r = cam.InverseTransform({12.0, 2.0}).x;
-      auto detect = [&](bool wall_depth) {
-        VisionProcessorConfig c;
-        EXPECT_TRUE(c.wall_depth);  // the default
-        c.wall_depth = wall_depth;
-        VisionProcessor a(c);
-        const LandmarkFix f = See(a, p, p, 0.0);
-        EXPECT_EQ(f.source, LandmarkSource::kDetected);
-        return f.CircleDepthsM();
-      };
-      const auto [wall_l, wall_r] = detect(true);
+      VisionProcessor a({});
+      const LandmarkFix f = See(a, p, p, 0.0);
+      EXPECT_EQ(f.source, LandmarkSource::kDetected);
+      const auto [wall_l, wall_r] = f.CircleDepthsM();
       EXPECT_NEAR(wall_l, true_l, 0.015);
       EXPECT_NEAR(wall_r, true_r, 0.015);
-      if (heading_rad >= 0.3) {
-        const auto [square_l, square_r] = detect(false);
-        EXPECT_GT(square_l - true_l, 0.08);
-        EXPECT_GT(square_r - true_r, 0.08);
-      }
     }
   }
 }
 
 // The camera 2.9 m before the door's centre, turning left until the right circle (12, 2.0)
 // leaves the 48 deg view: while it is cut by the frame's edge, the pair A detects (if any) has
-// each circle at its true depth within 2 cm. With the cut circle kept (as before session 15),
-// its centroid lies inward and the wall reads more than 5 cm too far at some heading (printed
-// while writing the test: 0.3 cm at 0.16 rad, the last pair with the default; 3.1 cm at 0.18
-// and 6.5 cm at 0.19 rad with the cut circle kept).
+// each circle at its true depth within 2 cm (a cut circle is not a circle: its centroid would
+// lie inward).
 TEST_F(VisionProcessorTest, ACircleCutByTheFrameEdgeDoesNotBiasTheDepth) {
-  double worst_kept_m = 0.0;
   int pairs = 0;
   for (int k = 0; k <= 10; ++k) {
     const double heading_rad = 0.12 + 0.01 * k;
@@ -180,25 +155,14 @@ TEST_F(VisionProcessorTest, ACircleCutByTheFrameEdgeDoesNotBiasTheDepth) {
     const Pose2 p{centre.x, centre.y, heading_rad};
     const double true_l = cam.InverseTransform({12.0, 3.2}).x;
     const double true_r = cam.InverseTransform({12.0, 2.0}).x;
-    for (const bool inside_frame : {true, false}) {
-      VisionProcessorConfig c;
-      EXPECT_TRUE(c.detector.inside_frame);  // the default
-      c.detector.inside_frame = inside_frame;
-      VisionProcessor a(c);
-      const LandmarkFix f = See(a, p, p, 0.0);
-      if (f.source != LandmarkSource::kDetected) continue;
-      const auto [l, r] = f.CircleDepthsM();
-      const double err = std::max(std::abs(l - true_l), std::abs(r - true_r));
-      if (inside_frame) {
-        ++pairs;
-        EXPECT_LT(err, 0.02);
-      } else {
-        worst_kept_m = std::max(worst_kept_m, err);
-      }
-    }
+    VisionProcessor a({});
+    const LandmarkFix f = See(a, p, p, 0.0);
+    if (f.source != LandmarkSource::kDetected) continue;
+    const auto [l, r] = f.CircleDepthsM();
+    ++pairs;
+    EXPECT_LT(std::max(std::abs(l - true_l), std::abs(r - true_r)), 0.02);
   }
   EXPECT_GE(pairs, 3);  // the pair is seen until its circle reaches the edge
-  EXPECT_GT(worst_kept_m, 0.05);
 }
 
 // 2-2.4 m from the wall, facing the right circle (12, 2.0), the left one is outside the 48 deg

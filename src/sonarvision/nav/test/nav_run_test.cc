@@ -92,22 +92,12 @@ TEST(NavRun, FaultsAreAppliedAndReported) {
   }
 }
 
-TEST(NavRun, EdgeEchoRangeReachesTheSonarModelAndTheReport) {
+TEST(NavRun, EdgeEchoesReachTheSonarModelAndTheReport) {
   NavRunConfig c;
   EXPECT_FALSE(NavSimConfig(c).sonar.edge_echoes);  // off in the navigation runs
   c.faults.edge_echoes = true;
-  const double model_m = NavSimConfig(c).sonar.edge_range_m;
-  EXPECT_EQ(c.faults.Describe(), "edge_echoes");
-  c.faults.edge_echo_range_m = 1.0;
   EXPECT_TRUE(NavSimConfig(c).sonar.edge_echoes);
-  EXPECT_EQ(NavSimConfig(c).sonar.edge_range_m, 1.0);
-  EXPECT_NE(model_m, 1.0);
-  EXPECT_EQ(c.faults.Describe(), "edge_echoes,edge_echo_range=1.00m");
-  NavFaults bad;
-  for (double v : {0.0, 5.5, std::nan("")}) {
-    bad.edge_echo_range_m = v;
-    EXPECT_THROW(bad.Validate(), InputError) << v;
-  }
+  EXPECT_EQ(c.faults.Describe(), "edge_echoes");
 }
 
 TEST(NavRun, HideLandmarkLeavesOneCircleAsAPlainDecal) {
@@ -132,43 +122,6 @@ TEST(NavEval, SummaryCountsDoorsOnlyWhereTheLandmarkMarksOne) {
   EXPECT_EQ(s.collisions, 2);
   EXPECT_EQ(s.runs_with_collision, 1);
   EXPECT_DOUBLE_EQ(s.centre_offset_mean_m, 0.1);
-}
-
-TEST(NavTrain, AFaultMixDrawsEachSensorFaultFromTheRunSeed) {
-  // Every draw is one of the five fault rows of nav eval, and all five come up.
-  Rng rng(7);
-  int dead = 0, dropout = 0, false_echo = 0, loss = 0, delay = 0;
-  for (int i = 0; i < 200; ++i) {
-    const NavFaults f = DrawTrainingFault({}, rng);
-    f.Validate();
-    const int kinds = (f.dead_transducer >= 0) + (f.sonar_dropout_prob >= 0) +
-                      (f.false_echo_rate_per_m >= 0) + (f.frame_loss_prob > 0) +
-                      (f.frame_delay_s > 0);
-    ASSERT_EQ(kinds, 1) << f.Describe();
-    EXPECT_TRUE(f.hide.empty());
-    if (f.dead_transducer >= 0) {
-      EXPECT_GE(f.dead_transducer, 1);  // a front transducer, not a side one
-      EXPECT_LE(f.dead_transducer, 6);
-    }
-    dead += f.dead_transducer >= 0;
-    dropout += f.sonar_dropout_prob >= 0;
-    false_echo += f.false_echo_rate_per_m >= 0;
-    loss += f.frame_loss_prob > 0;
-    delay += f.frame_delay_s > 0;
-  }
-  for (int n : {dead, dropout, false_echo, loss, delay}) EXPECT_GT(n, 20);
-  // In a collection the mix changes what the runs meet, and the same seed the same way.
-  NavCollectConfig c;
-  c.runs = 2;
-  c.scenarios = {NavWorldKind::kDoor};
-  c.run.max_time_s = 6;
-  const Dataset clean = CollectNavData(c, nullptr);
-  c.fault_mix = 1.0;
-  const Dataset faulty = CollectNavData(c, nullptr);
-  EXPECT_NE(clean.rows, faulty.rows);
-  EXPECT_EQ(faulty.rows, CollectNavData(c, nullptr).rows);
-  c.fault_mix = 1.5;
-  EXPECT_THROW(c.Validate(), InputError);
 }
 
 TEST(NavTrain, TheModelIsAPureFunctionOfItsSeeds) {

@@ -105,12 +105,6 @@ TEST(LandmarkDetector, ACircleCutByTheFrameEdgeIsNotOne) {
   const cv::Mat left = TwoCircles(8, 44);
   EXPECT_EQ(Detector().Detect(left).found, LandmarkFound::kSingle);
   EXPECT_TRUE(SameDetection(Detector().Detect(left), Detector().DetectReference(left)));
-  // Kept as before session 15: the pair, its right circle's centroid biased inward.
-  LandmarkDetectorConfig cfg;
-  cfg.inside_frame = false;
-  const auto kept = LandmarkDetector(cfg).Detect(img);
-  ASSERT_EQ(kept.found, LandmarkFound::kPair);
-  EXPECT_LT(kept.circles[1].center_px.x, 313.5 - 1.5);
   // One pixel clear of the edge (columns 294..318) is inside the frame.
   EXPECT_EQ(Detector().Detect(TwoCircles(270, 306)).found, LandmarkFound::kPair);
 }
