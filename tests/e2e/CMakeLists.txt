@@ -61,3 +61,13 @@ if(SONARVISION_ROS)
     set_tests_properties(e2e_ros_${case} PROPERTIES LABELS "e2e;ros" TIMEOUT 300)
   endforeach()
 endif()
+
+# The golden cases (tests/golden/cases.txt): every output file of small runs of each command
+# compared by SHA-256 with what the code gave before (scripts/golden.py).
+file(STRINGS ${PROJECT_SOURCE_DIR}/tests/golden/cases.txt golden_lines REGEX "^[a-z]")
+foreach(line ${golden_lines})
+  string(REGEX REPLACE " *\\|.*" "" case "${line}")
+  add_test(NAME golden_${case}
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/golden.py $<TARGET_FILE:sonarvision> check ${case})
+  set_tests_properties(golden_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
+endforeach()
