@@ -54,7 +54,7 @@ TEST(Profiles, BadProfilesAndSettingsAreLocatedOneLineErrors) {
   const fs::path d = TempDir("profile_bad");
   { std::ofstream(d / "p.yaml") << "# a wider door guard\nsafety:\n  door_gard_m: 0.4\n"; }
   const std::string out = " --out " + (d / "out").string();
-  for (const std::string cmd :
+  for (const std::string& cmd :
        {"nav eval --runs 1" + out, "nav run" + out,
         "nav collect --runs 1 --out " + (d / "x.arff").string(),
         "nav train --runs 1 --out " + (d / "m.json").string(), std::string("nav soak --duration 1"),

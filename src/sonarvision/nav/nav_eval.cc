@@ -14,6 +14,7 @@
 
 #include "sonarvision/core/data_dir.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/parallel.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/run_log.h"
 #include "sonarvision/sim/world_io.h"
@@ -102,38 +103,6 @@ std::uint64_t RunSeed(std::uint64_t seed, int scenario, int k) {
   return Rng(seed)
       .Fork(static_cast<std::uint64_t>(scenario) * 1000003ull + static_cast<std::uint64_t>(k))
       .NextU64();
-}
-
-// Runs f(i) for i in [0, n) on `jobs` threads; results land by index (deterministic).
-template <typename F>
-void ParallelFor(int n, int jobs, F&& f, const std::function<void(int, int)>& progress) {
-  std::atomic<int> next{0}, done{0};
-  std::mutex mu;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (;;) {
-      const int i = next.fetch_add(1);
-      if (i >= n) return;
-      try {
-        f(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        next.store(n);
-        return;
-      }
-      const int d = done.fetch_add(1) + 1;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(mu);
-        progress(d, n);
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
 }
 
 double Quantile(std::vector<double> v, double q) {
@@ -525,7 +494,9 @@ NavTrainResult TrainNavModel(const NavTrainConfig& config,
     dc.seed = config.collect.seed + 100000ull * static_cast<std::uint64_t>(round + 1);
     dc.perturb_sigma_radps = 0.0;
     auto proto = std::make_shared<MlpPolicy>(*result.policy);
-    NavController learner{config.variant, [proto] { return std::make_unique<MlpPolicy>(*proto); }};
+    NavController learner;
+    learner.name = config.variant;
+    learner.make = [proto] { return std::make_unique<MlpPolicy>(*proto); };
     const Dataset more = CollectNavData(dc, &learner);
     say("round " + std::to_string(round + 1) + ": the learner drove, " +
         std::to_string(more.rows.size()) + " rows labelled by the teacher");
