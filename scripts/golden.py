@@ -37,6 +37,7 @@ def digest(path, out):
     data = path.read_bytes()
     if path.suffix in (".json", ".md", ".txt", ".csv", ".arff", ".xml"):
         data = data.replace(str(out).encode(), b"{out}")  # paths printed into the results
+        data = data.replace(str(ROOT).encode(), b"{root}")  # the checkout's, e.g. data files
     if path.suffix == ".json":
         data = json.dumps(without_wall(json.loads(data)), sort_keys=True).encode()
     return hashlib.sha256(data).hexdigest()

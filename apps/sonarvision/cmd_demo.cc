@@ -3,10 +3,33 @@
 #include <iostream>
 
 #include "commands.h"
-#include "nav_figures.h"
+#include "nav_commands.h"
 #include "profile_options.h"
+#include "sonarvision/nav/nav_outputs.h"
 
 namespace sv::cli {
+
+void AddNavFiguresCommand(CLI::App* nav, Action* action) {
+  auto fr = std::make_shared<NavFiguresRequest>();
+  auto profile = std::make_shared<ProfileOptions>();
+  fr->out = "nav-figures";
+  CLI::App* figures = nav->add_subcommand("figures", "Remake the paper's Figs. 8 and 10");
+  figures->add_option("--controller", fr->controller, "fusion, sonar-only, vision-only or teacher")
+      ->capture_default_str();
+  figures->add_option("--model", fr->model, "Model file (default: data/models/nav-VARIANT.json)");
+  AddProfileOptions(figures, profile.get());
+  figures->add_option("--seed", fr->seed, "Seed of the runs")->capture_default_str();
+  figures->add_option("--out", fr->out, "Output directory")->capture_default_str();
+  figures->callback([=] {
+    *action = [=] {
+      NavFiguresRequest req = *fr;
+      req.profile = profile->Resolve();
+      const nlohmann::json j = MakeNavFigures(req);
+      for (const auto& p : j["pictures"]) std::cout << "wrote " << p.get<std::string>() << "\n";
+      return 0;
+    };
+  });
+}
 
 void AddDemoCommand(CLI::App& app, Action* action) {
   auto req = std::make_shared<NavFiguresRequest>();

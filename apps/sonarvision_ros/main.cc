@@ -64,23 +64,6 @@ Publishes: sonar/range_0..7 (sensor_msgs/Range, frames sonar_0..7: +90, +50, +30
 Subscribes: cmd_vel (geometry_msgs/Twist; NaN or infinite fields are ignored).
 )";
 
-// Frames of a real camera, with the odometry read as each is taken.
-class CameraWithOdometry final : public FrameSource {
- public:
-  CameraWithOdometry(CameraSource* camera, const OdometrySource& odometry)
-      : camera_(camera), odometry_(odometry) {}
-  std::optional<CameraFrame> TakeFrame() override {
-    if (camera_ == nullptr) return std::nullopt;
-    std::optional<CameraFrame> f = camera_->TakeFrame();
-    if (f) f->odometry = odometry_.Odometry();
-    return f;
-  }
-
- private:
-  CameraSource* camera_;
-  const OdometrySource& odometry_;
-};
-
 // The robot the node runs: a simulated one in process, or a Pioneer over a link.
 class RobotSession {
  public:

@@ -17,6 +17,7 @@
 //   while (auto f = cam->TakeFrame()) Process(f->image);
 // @endcode
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -37,5 +38,29 @@ class CameraSource : public FrameSource {
 
 /// Opens a source; throws InputError naming the spec when it is missing or unreadable.
 std::unique_ptr<CameraSource> OpenCameraSource(const std::string& spec, const Clock& clock);
+
+/// A camera's frames with the robot's odometry read as each is taken (a webcam knows nothing of
+/// wheels), for processor A; `on_frame`, when given, sees every frame (a log). No camera (null):
+/// no frames.
+class CameraWithOdometry final : public FrameSource {
+ public:
+  CameraWithOdometry(CameraSource* camera, const OdometrySource& odometry,
+                     std::function<void(const CameraFrame&)> on_frame = {})
+      : camera_(camera), odometry_(odometry), on_frame_(std::move(on_frame)) {}
+  std::optional<CameraFrame> TakeFrame() override {
+    if (camera_ == nullptr) return std::nullopt;
+    std::optional<CameraFrame> f = camera_->TakeFrame();
+    if (f) {
+      f->odometry = odometry_.Odometry();
+      if (on_frame_) on_frame_(*f);
+    }
+    return f;
+  }
+
+ private:
+  CameraSource* camera_;
+  const OdometrySource& odometry_;
+  std::function<void(const CameraFrame&)> on_frame_;
+};
 
 }  // namespace sv

@@ -46,8 +46,7 @@ namespace sv {
 // max_turn_radps) were chosen by a search over `nav eval --controller teacher` (profile keys
 // teacher.*) on worlds nav-obstacle:41..100 and nav-door:41..70, checked on nav-obstacle:101..200;
 // gentle early swerves (from 1.8 m, at most 0.4 rad/s) pass a pillar where sharp late ones (from
-// 1.3 m, 0.75 rad/s) turned the robot into the corridor wall and back the way it came
-// (docs/experiments.md).
+// 1.3 m, 0.75 rad/s) turned the robot into the corridor wall and back the way it came.
 struct TeacherConfig {
   double landmark_gain = 1.5;
   double landmark_repulsion = 0.5;  ///< share of rule 2's repulsion added to the axis steering
@@ -83,6 +82,15 @@ class TeacherPolicy final : public SteeringPolicy {
  private:
   // Rules 1 and 2, before the side guard.
   double Steer(const FusionInputs& inputs, const RangeFix* ranges, const LandmarkFix* landmark);
+  // Transducer i's range, the maximum when it (or the fix) is missing.
+  double Range(const RangeFix* ranges, int i) const;
+  // Rule 2's repulsion from the echo points ahead (0 without ranges).
+  double Repulsion(const RangeFix* ranges) const;
+  // The heading (rad) of the most open forward direction, for going round.
+  double MostOpenDirection(const RangeFix* ranges) const;
+  // Rule 1: the turn that follows the door's axis, or goes round what is in the way.
+  double FollowDoor(const LandmarkFix& landmark, double path, double repulsion,
+                    double best_angle) const;
 
   TeacherConfig config_;
   FusionConfig geometry_;

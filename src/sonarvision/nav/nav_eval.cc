@@ -21,53 +21,11 @@
 
 namespace sv {
 
-std::filesystem::path DefaultNavModelPath(const std::string& variant) {
-  return DataDir() / "models" / ("nav-" + variant + ".json");
-}
-
-NavController MakeNavController(const std::string& name, const std::filesystem::path& model,
-                                const ControllerProfile& profile) {
-  NavController c;
-  c.name = name;
-  if (name == "teacher") {
-    const TeacherConfig teacher = profile.teacher;
-    const FusionConfig geometry = profile.fusion;
-    c.make = [teacher, geometry] { return std::make_unique<TeacherPolicy>(teacher, geometry); };
-    return c;
-  }
-  InputSubset(name);  // throws for an unknown name
-  c.model = model.empty() ? DefaultNavModelPath(name) : model;
-  auto proto = std::make_shared<MlpPolicy>(MlpPolicy::Load(c.model));
-  if (proto->variant() != name) {
-    throw InputError(c.model.string() + ": a '" + proto->variant() + "' model, not '" + name + "'");
-  }
-  c.trained_with = TrainingProfile(*proto, c.model.string());
-  c.make = [proto] { return std::make_unique<MlpPolicy>(*proto); };
-  return c;
-}
-
-FusionConfig FusionConfigFor(const std::string& controller, FusionConfig base) {
-  base.use_sonar = controller != "vision-only";
-  base.use_camera = controller != "sonar-only";
-  return base;
-}
-
 void ApplyProfile(const ControllerProfile& profile, const std::string& controller,
                   NavRunConfig* run) {
   run->vision = profile.vision;
   run->sonar = profile.sonar;
   run->fusion = FusionConfigFor(controller, profile.fusion);
-}
-
-std::vector<std::string> InputProfileMismatches(const NavController& controller,
-                                                const ControllerProfile& profile) {
-  std::vector<std::string> out;
-  if (!controller.trained_with) return out;
-  for (const ProfileDifference& d : DiffProfiles(*controller.trained_with, profile)) {
-    if (!d.input) continue;
-    out.push_back(d.key + ": the model was trained with " + d.a + ", this run has " + d.b);
-  }
-  return out;
 }
 
 std::vector<NavWorldKind> ParseScenarios(const std::string& text) {

@@ -22,6 +22,7 @@
 
 #include "sonarvision/core/dataset.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/fusion/controller.h"
 #include "sonarvision/fusion/mlp_policy.h"
 #include "sonarvision/fusion/profile.h"
 #include "sonarvision/fusion/teacher.h"
@@ -30,33 +31,9 @@
 
 namespace sv {
 
-/// A controller by name: "teacher" (the profile's teacher rules), or a network variant
-/// ("fusion", "sonar-only", "vision-only") loaded from a model file. make() gives each thread
-/// its own policy.
-struct NavController {
-  std::string name;
-  std::function<std::unique_ptr<SteeringPolicy>()> make;
-  /// The path of the model file (empty for the teacher) and the profile it was trained with
-  /// (none for the teacher, or a model file that records none).
-  std::filesystem::path model;
-  std::optional<ControllerProfile> trained_with;
-};
-NavController MakeNavController(const std::string& name, const std::filesystem::path& model,
-                                const ControllerProfile& profile = {});
-/// The model file a variant uses by default: DataDir()/models/nav-VARIANT.json.
-std::filesystem::path DefaultNavModelPath(const std::string& variant);
-/// C's configuration for a controller: the camera-only variant gets no sonar, the sonar-only
-/// one no camera.
-FusionConfig FusionConfigFor(const std::string& controller, FusionConfig base);
 /// `run` with the profile's processors A, B and C for `controller` (FusionConfigFor).
 void ApplyProfile(const ControllerProfile& profile, const std::string& controller,
                   NavRunConfig* run);
-/// One line per field that changes the network's inputs and differs between the model's
-/// training profile and `profile` ("vision.predict: the model was trained with true, this run
-/// has false"); empty for the teacher or a model that records no profile.
-std::vector<std::string> InputProfileMismatches(const NavController& controller,
-                                                const ControllerProfile& profile);
-
 /// Scenario names: "door", "plain", "obstacle"; "all" is the three.
 std::vector<NavWorldKind> ParseScenarios(const std::string& text);
 

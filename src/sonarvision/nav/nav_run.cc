@@ -76,7 +76,7 @@ SimConfig DefaultNavSimConfig() {
   // Edge and corner echoes are a scenario too (NavFaults::edge_echoes): with them the front
   // sonars hear a door's jambs inside their 30 deg cones from 3 m down to 0.75 m, and the
   // speed rule and safety layer, which place each echo on its transducer's axis, read a
-  // 0.75 m door as blocked (docs/experiments.md, "Edge echoes").
+  // 0.75 m door as blocked (docs/results.md, "Edge echoes").
   c.sonar.edge_echoes = false;
   return c;
 }
@@ -123,14 +123,15 @@ SimConfig NavSimConfig(const NavRunConfig& cfg) {
   return c;
 }
 
+CameraGeometry NavCameraGeometry(const CameraConfig& camera) {
+  return {{camera.focal_px(), camera.cx(), camera.cy()},
+          camera.forward_m,
+          camera.height_m,
+          camera.pitch.radians()};
+}
+
 VisionProcessorConfig NavVisionConfig(const NavRunConfig& cfg) {
-  VisionProcessorConfig v = cfg.vision;
-  v.intrinsics = {cfg.camera.focal_px(), cfg.camera.cx(), cfg.camera.cy()};
-  v.camera_forward_m = cfg.camera.forward_m;
-  v.camera_height_m = cfg.camera.height_m;
-  // The visual sonar reads depth from the image row of a level camera only.
-  if (cfg.camera.pitch.radians() != 0.0) v.floor_scan.enabled = false;
-  return v;
+  return VisionConfigForCamera(cfg.vision, NavCameraGeometry(cfg.camera));
 }
 
 void ApplyTransducerFault(const NavFaults& f, double max_range_m, RangeReading* r) {
@@ -198,225 +199,294 @@ bool DoorWatch::Update(const Pose2& pose, double t_s) {
   return false;
 }
 
-NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver,
-                           SteeringPolicy* labeler, const NavRunConfig& cfg, RunLog* log) {
-  cfg.Validate();
-  NavRunOutput out;
-  std::set<std::pair<long, long>> feet_cells;  // the 5 cm cells floor_feet_world_m has
-  const std::optional<NavLayout> layout = NavLayoutForSpec(world_spec);
-  World world = LoadWorld(world_spec);
-  DoorWatch door(world, world_spec);
-  world = HideLandmark(std::move(world), cfg.faults.hide);
-  if (world.robots.empty()) throw InputError(world_spec + ": the world has no robot");
+namespace {
 
-  NavRig rig(world, cfg, driver);
-  Simulator& sim = rig.sim;
-  VisionProcessor& a = rig.a;
-  SonarProcessor& b = rig.b;
-  FusionProcessor& c = rig.c;
+// One run's loop in virtual time: the simulator steps, and at their rates B filters, A takes
+// frames, C decides; what each produces reaches the next with its latency.
+class NavLoop {
+ public:
+  NavLoop(const std::string& world_spec, SteeringPolicy& driver, SteeringPolicy* labeler,
+          const NavRunConfig& cfg, RunLog* log)
+      : cfg_(cfg),
+        log_(log),
+        labeler_(labeler),
+        layout_(NavLayoutForSpec(world_spec)),
+        world_(LoadWorld(world_spec)),
+        door_(world_, world_spec),
+        rig_((world_ = HideLandmark(std::move(world_), cfg.faults.hide), CheckRobot(world_spec)),
+             cfg, driver),
+        start_(rig_.sim.now()) {
+    NavRunMetrics& m = out_.metrics;
+    m.world = world_spec;
+    m.controller = driver.name();
+    m.faults = cfg.faults.Describe();
+    m.seed = cfg.seed;
+    m.has_door = door_.present();
+    max_time_s_ = cfg.max_time_s;
+    if (max_time_s_ <= 0) max_time_s_ = (layout_ ? layout_->length_m : 15.0) / 0.25 + 20.0;
+    const NavTiming& T = cfg.timing;
+    b_period_ = FromSeconds(T.b_period_s);
+    c_period_ = FromSeconds(T.c_period_s);
+    frame_period_ = FromSeconds(1.0 / T.camera_rate_hz);
+    a_latency_ = FromSeconds(T.a_latency_s);
+    a_delay_ = FromSeconds(T.a_latency_s + cfg.faults.frame_delay_s);
+    b_latency_ = FromSeconds(T.b_latency_s);
+    trace_period_ = FromSeconds(cfg.trace_period_s);
+    next_b_ = next_c_ = next_frame_ = a_free_ = next_trace_ = next_perturb_ = start_;
+    out_.trace.robots.resize(1);
+  }
 
-  NavRunMetrics& m = out.metrics;
-  m.world = world_spec;
-  m.controller = driver.name();
-  m.faults = cfg.faults.Describe();
-  m.seed = cfg.seed;
-  m.has_door = door.present();
-  double max_time = cfg.max_time_s;
-  if (max_time <= 0) max_time = (layout ? layout->length_m : 15.0) / 0.25 + 20.0;
+  NavRunOutput Run() {
+    for (;;) {
+      const TimePoint now = rig_.sim.now();
+      const double t = ToSeconds(now - start_);
+      StepSonar(now, t);
+      StepCamera(now, t);
+      if (now >= next_c_) StepC(now, t);
+      WatchObstacle(t);
+      if (now >= next_trace_) Trace(t);
+      if (Ended(t)) break;
+      rig_.sim.Step();
+    }
+    return Finish();
+  }
 
-  const NavTiming& T = cfg.timing;
-  const Duration b_period = FromSeconds(T.b_period_s), c_period = FromSeconds(T.c_period_s);
-  const Duration frame_period = FromSeconds(1.0 / T.camera_rate_hz);
-  const Duration a_latency = FromSeconds(T.a_latency_s);
-  const Duration a_delay = FromSeconds(T.a_latency_s + cfg.faults.frame_delay_s);
-  const Duration b_latency = FromSeconds(T.b_latency_s);
-  const Duration trace_period = FromSeconds(cfg.trace_period_s);
+ private:
+  const World& CheckRobot(const std::string& world_spec) const {
+    if (world_.robots.empty()) throw InputError(world_spec + ": the world has no robot");
+    return world_;
+  }
 
-  const TimePoint start = sim.now();
-  TimePoint next_b = start, next_c = start, next_frame = start, a_free = start, next_trace = start,
-            next_perturb = start;
-  std::deque<std::pair<TimePoint, RangeFix>> b_pending;
-  std::deque<std::pair<TimePoint, LandmarkFix>> a_pending;
-  std::optional<RangeFix> b_out;
-  std::optional<LandmarkFix> a_out;
-  LatestRanges latest(kRingTransducers);
-  double perturb = 0.0;
-  bool obstacle_seen_appear = false;
-  double centre_sum = 0.0;
-  int centre_n = 0;
-  ImageBgr frame;
-  std::deque<std::pair<double, Vec2>> progress;  // (t, position) for the stuck test
-  out.trace.robots.resize(1);
-
-  for (;;) {
-    const TimePoint now = sim.now();
-    const double t = ToSeconds(now - start);
-    const RobotTruth& truth = sim.truth(0);
-    // Sonar readings, through the faults, to B.
+  // Sonar readings, through the faults, to B; B's fixes at its rate, out after its latency.
+  void StepSonar(TimePoint now, double t) {
+    Simulator& sim = rig_.sim;
     for (RangeReading r : sim.robot(0).TakeRanges()) {
-      ApplyTransducerFault(cfg.faults, cfg.sim.sonar.max_range_m, &r);
-      latest.Add(r);
-      b.Add(r);
-      if (log) log->Range(ToSeconds(r.stamp - start), r);
+      ApplyTransducerFault(cfg_.faults, cfg_.sim.sonar.max_range_m, &r);
+      latest_.Add(r);
+      rig_.b.Add(r);
+      if (log_) log_->Range(ToSeconds(r.stamp - start_), r);
     }
-    if (now >= next_b) {
-      RangeFix fix = b.Fix(now);
+    if (now >= next_b_) {
+      RangeFix fix = rig_.b.Fix(now);
       fix.odometry_pose = sim.robot(0).Odometry().pose;
-      b_pending.emplace_back(now + b_latency, fix);
-      if (log) log->Filtered(t, b_pending.back().second);
-      next_b += b_period;
+      b_pending_.emplace_back(now + b_latency_, fix);
+      if (log_) log_->Filtered(t, b_pending_.back().second);
+      next_b_ += b_period_;
     }
-    while (!b_pending.empty() && b_pending.front().first <= now) {
-      b_out = b_pending.front().second;
-      b_pending.pop_front();
+    while (!b_pending_.empty() && b_pending_.front().first <= now) {
+      b_out_ = b_pending_.front().second;
+      b_pending_.pop_front();
     }
-    // Camera frames to A, when A is free.
-    if (now >= next_frame && now >= a_free) {
-      next_frame = now + frame_period;
-      if (rig.Capture(&frame)) {
-        const cv::Mat mat(frame.height, frame.width, CV_8UC3, frame.data.data());
-        const LandmarkFix fix = a.Process(mat, sim.robot(0).Odometry(), now);
-        if (cfg.record_floor_feet) {
-          for (const Vec2& p : fix.floor.points_m) {
-            const Vec2 w = truth.pose.Transform(p);
-            const auto cell = std::make_pair(static_cast<long>(std::floor(w.x / 0.05)),
-                                             static_cast<long>(std::floor(w.y / 0.05)));
-            if (feet_cells.insert(cell).second) out.floor_feet_world_m.push_back(w);
-          }
-        }
-        if (log) {
-          log->Image(t, frame);
-          log->Landmark(t, fix);
-        }
-        if (fix.source == LandmarkSource::kDetected && m.first_detection_m < 0 &&
-            !sim.world().landmarks.empty()) {
-          m.first_detection_m =
-              (rig.camera.CameraPose(truth.pose).position() - sim.world().landmarks[0].center)
-                  .Norm();
-        }
-        a_pending.emplace_back(now + a_delay, fix);
-        a_free = now + a_latency;
+  }
+
+  // Camera frames to A, when A is free; A's fixes out after its latency.
+  void StepCamera(TimePoint now, double t) {
+    if (now >= next_frame_ && now >= a_free_) {
+      next_frame_ = now + frame_period_;
+      if (rig_.Capture(&frame_)) Process(now, t);
+    }
+    while (!a_pending_.empty() && a_pending_.front().first <= now) {
+      a_out_ = a_pending_.front().second;
+      a_pending_.pop_front();
+    }
+  }
+
+  void Process(TimePoint now, double t) {
+    Simulator& sim = rig_.sim;
+    const RobotTruth& truth = sim.truth(0);
+    const cv::Mat mat(frame_.height, frame_.width, CV_8UC3, frame_.data.data());
+    const LandmarkFix fix = rig_.a.Process(mat, sim.robot(0).Odometry(), now);
+    if (cfg_.record_floor_feet) {
+      for (const Vec2& p : fix.floor.points_m) {
+        const Vec2 w = truth.pose.Transform(p);
+        const auto cell = std::make_pair(static_cast<long>(std::floor(w.x / 0.05)),
+                                         static_cast<long>(std::floor(w.y / 0.05)));
+        if (feet_cells_.insert(cell).second) out_.floor_feet_world_m.push_back(w);
       }
     }
-    while (!a_pending.empty() && a_pending.front().first <= now) {
-      a_out = a_pending.front().second;
-      a_pending.pop_front();
+    if (log_) {
+      log_->Image(t, frame_);
+      log_->Landmark(t, fix);
     }
-    // C.
-    if (now >= next_c) {
-      if (cfg.perturb_sigma_radps > 0 && now >= next_perturb) {
-        perturb = rig.perturb_rng.Normal(0.0, cfg.perturb_sigma_radps);
-        next_perturb = now + FromSeconds(cfg.perturb_period_s);
-      }
-      const FusionStep s = c.Step(b_out, a_out, now, labeler, perturb);
-      sim.robot(0).Drive(s.command);
-      if (log) {
-        log->Fusion(t, s);
-        log->Command(t, s.command);
-        log->Pose(t, truth.pose);
-        log->Odometry(t, sim.robot(0).Odometry());
-      }
-      if (cfg.record_ticks) {
-        NavTick k;
-        k.t_s = t;
-        k.pose = truth.pose;
-        if (s.landmark_fresh && a_out) {
-          k.landmark = a_out->source;
-          k.left_uv = a_out->left_uv;
-          k.right_uv = a_out->right_uv;
-        }
-        k.landmark_age_s = a_out ? ToSeconds(now - a_out->stamp) : -1.0;
-        k.ranges_age_s = b_out ? ToSeconds(now - b_out->stamp) : -1.0;
-        k.path_m = s.path_m;
-        k.policy_turn_radps = s.policy_turn_radps;
-        k.command = s.command;
-        k.safety_acted = s.safety_acted;
-        k.contacts = truth.collisions;
-        if (b_out) {
-          for (int i = 0; i < kRingTransducers; ++i) {
-            const auto u = static_cast<std::size_t>(i);
-            k.ranges_m[u] = b_out->valid[u] ? b_out->range_m[u] : -1.0;
-          }
-        }
-        out.ticks.push_back(k);
-      }
-      if (cfg.record_samples && (s.ranges_fresh || !cfg.fusion.use_sonar))
-        out.samples.push_back({s.inputs, labeler ? s.label_radps : s.policy_turn_radps});
-      next_c += c_period;
-      if (layout && !layout->landmark) {
-        const double x = truth.pose.x_m;
-        if (x > 2.0 && x < layout->length_m - 2.0) {
-          centre_sum += std::abs(truth.pose.y_m - layout->CentreLineY());
-          ++centre_n;
-        }
+    NavRunMetrics& m = out_.metrics;
+    if (fix.source == LandmarkSource::kDetected && m.first_detection_m < 0 &&
+        !sim.world().landmarks.empty()) {
+      m.first_detection_m =
+          (rig_.camera.CameraPose(truth.pose).position() - sim.world().landmarks[0].center).Norm();
+    }
+    a_pending_.emplace_back(now + a_delay_, fix);
+    a_free_ = now + a_latency_;
+  }
+
+  // C's tick: the step, the drive command, the log, the tick record and the centre offset.
+  void StepC(TimePoint now, double t) {
+    Simulator& sim = rig_.sim;
+    const RobotTruth& truth = sim.truth(0);
+    if (cfg_.perturb_sigma_radps > 0 && now >= next_perturb_) {
+      perturb_ = rig_.perturb_rng.Normal(0.0, cfg_.perturb_sigma_radps);
+      next_perturb_ = now + FromSeconds(cfg_.perturb_period_s);
+    }
+    const FusionStep s = rig_.c.Step(b_out_, a_out_, now, labeler_, perturb_);
+    sim.robot(0).Drive(s.command);
+    if (log_) {
+      log_->Fusion(t, s);
+      log_->Command(t, s.command);
+      log_->Pose(t, truth.pose);
+      log_->Odometry(t, sim.robot(0).Odometry());
+    }
+    if (cfg_.record_ticks) out_.ticks.push_back(Tick(now, t, s, truth));
+    if (cfg_.record_samples && (s.ranges_fresh || !cfg_.fusion.use_sonar))
+      out_.samples.push_back({s.inputs, labeler_ ? s.label_radps : s.policy_turn_radps});
+    next_c_ += c_period_;
+    if (layout_ && !layout_->landmark) {
+      const double x = truth.pose.x_m;
+      if (x > 2.0 && x < layout_->length_m - 2.0) {
+        centre_sum_ += std::abs(truth.pose.y_m - layout_->CentreLineY());
+        ++centre_n_;
       }
     }
-    if (layout && layout->obstacle && !obstacle_seen_appear && t >= layout->obstacle_appear_s) {
-      obstacle_seen_appear = true;
-      m.obstacle_appear_distance_m = (truth.pose.position() - layout->obstacle_center).Norm();
+  }
+
+  NavTick Tick(TimePoint now, double t, const FusionStep& s, const RobotTruth& truth) const {
+    NavTick k;
+    k.t_s = t;
+    k.pose = truth.pose;
+    if (s.landmark_fresh && a_out_) {
+      k.landmark = a_out_->source;
+      k.left_uv = a_out_->left_uv;
+      k.right_uv = a_out_->right_uv;
     }
-    if (now >= next_trace) {
-      TraceSample ts;
-      ts.t_s = t;
-      ts.pose = truth.pose;
-      for (const auto& r : latest.latest()) {
-        ts.ranges_m.push_back(r ? r->range_m : cfg.sim.sonar.max_range_m);
-        ts.echoes.push_back(r ? r->echo : false);
+    k.landmark_age_s = a_out_ ? ToSeconds(now - a_out_->stamp) : -1.0;
+    k.ranges_age_s = b_out_ ? ToSeconds(now - b_out_->stamp) : -1.0;
+    k.path_m = s.path_m;
+    k.policy_turn_radps = s.policy_turn_radps;
+    k.command = s.command;
+    k.safety_acted = s.safety_acted;
+    k.contacts = truth.collisions;
+    if (b_out_) {
+      for (int i = 0; i < kRingTransducers; ++i) {
+        const auto u = static_cast<std::size_t>(i);
+        k.ranges_m[u] = b_out_->valid[u] ? b_out_->range_m[u] : -1.0;
       }
-      out.trace.robots[0].trace.push_back(std::move(ts));
-      next_trace += trace_period;
     }
-    // Ends: through the door, at the end of a plain corridor, stuck, or out of time.
-    if (door.present()) {
-      const bool passed_now = door.Update(truth.pose, t);
-      m.door_reached = door.reached();
+    return k;
+  }
+
+  void WatchObstacle(double t) {
+    if (layout_ && layout_->obstacle && !obstacle_seen_appear_ && t >= layout_->obstacle_appear_s) {
+      obstacle_seen_appear_ = true;
+      out_.metrics.obstacle_appear_distance_m =
+          (rig_.sim.truth(0).pose.position() - layout_->obstacle_center).Norm();
+    }
+  }
+
+  void Trace(double t) {
+    TraceSample ts;
+    ts.t_s = t;
+    ts.pose = rig_.sim.truth(0).pose;
+    for (const auto& r : latest_.latest()) {
+      ts.ranges_m.push_back(r ? r->range_m : cfg_.sim.sonar.max_range_m);
+      ts.echoes.push_back(r ? r->echo : false);
+    }
+    out_.trace.robots[0].trace.push_back(std::move(ts));
+    next_trace_ += trace_period_;
+  }
+
+  // Ends: through the door, at the end of a plain corridor, stuck, or out of time.
+  bool Ended(double t) {
+    const RobotTruth& truth = rig_.sim.truth(0);
+    NavRunMetrics& m = out_.metrics;
+    if (door_.present()) {
+      const bool passed_now = door_.Update(truth.pose, t);
+      m.door_reached = door_.reached();
       if (passed_now) {
         m.door_passed = true;
         m.door_time_s = t;
         m.end = "door";
-        break;
+        return true;
       }
     }
-    if (layout && !layout->landmark && truth.pose.x_m > layout->length_m - 1.2) {
+    if (layout_ && !layout_->landmark && truth.pose.x_m > layout_->length_m - 1.2) {
       m.end = "end";
-      break;
+      return true;
     }
-    progress.emplace_back(t, truth.pose.position());
-    while (!progress.empty() && progress.front().first < t - 20.0) progress.pop_front();
-    if (t > 25.0 && (progress.front().second - truth.pose.position()).Norm() < 0.3) {
+    progress_.emplace_back(t, truth.pose.position());
+    while (!progress_.empty() && progress_.front().first < t - 20.0) progress_.pop_front();
+    if (t > 25.0 && (progress_.front().second - truth.pose.position()).Norm() < 0.3) {
       m.end = "stuck";
-      break;
+      return true;
     }
-    if (t >= max_time) {
+    if (t >= max_time_s_) {
       m.end = "time";
-      break;
+      return true;
     }
-    sim.Step();
+    return false;
   }
-  const RobotTruth& truth = sim.truth(0);
-  if (log) {
-    log->Pose(ToSeconds(sim.now() - start), truth.pose);
-    log->Event(ToSeconds(sim.now() - start), truth.collisions > 0 ? "warning" : "info", "run",
-               "end: " + m.end + ", " + std::to_string(truth.collisions) + " collisions" +
-                   (door.present() ? (door.passed() ? ", door passed" : ", door not passed") : ""));
+
+  NavRunOutput Finish() {
+    Simulator& sim = rig_.sim;
+    const RobotTruth& truth = sim.truth(0);
+    NavRunMetrics& m = out_.metrics;
+    if (log_) {
+      log_->Pose(ToSeconds(sim.now() - start_), truth.pose);
+      log_->Event(
+          ToSeconds(sim.now() - start_), truth.collisions > 0 ? "warning" : "info", "run",
+          "end: " + m.end + ", " + std::to_string(truth.collisions) + " collisions" +
+              (door_.present() ? (door_.passed() ? ", door passed" : ", door not passed") : ""));
+    }
+    m.collisions = truth.collisions;
+    m.min_clearance_m = truth.min_clearance_m;
+    m.path_length_m = truth.distance_m;
+    m.time_s = ToSeconds(sim.now() - start_);
+    m.safety_interventions = rig_.c.safety_interventions();
+    m.centre_offset_mean_m = centre_n_ > 0 ? centre_sum_ / centre_n_ : -1.0;
+    m.frames = rig_.a.frames();
+    m.detections = rig_.a.detections();
+    RunResult& trace = out_.trace;
+    trace.sim_time_s = m.time_s;
+    trace.steps = sim.robot_steps();
+    trace.rays = sim.rays_cast();
+    trace.robots[0].name = truth.name;
+    trace.robots[0].distance_m = truth.distance_m;
+    trace.robots[0].collisions = truth.collisions;
+    trace.robots[0].min_clearance_m = truth.min_clearance_m;
+    out_.world = sim.world();
+    return std::move(out_);
   }
-  m.collisions = truth.collisions;
-  m.min_clearance_m = truth.min_clearance_m;
-  m.path_length_m = truth.distance_m;
-  m.time_s = ToSeconds(sim.now() - start);
-  m.safety_interventions = c.safety_interventions();
-  m.centre_offset_mean_m = centre_n > 0 ? centre_sum / centre_n : -1.0;
-  m.frames = a.frames();
-  m.detections = a.detections();
-  out.trace.sim_time_s = m.time_s;
-  out.trace.steps = sim.robot_steps();
-  out.trace.rays = sim.rays_cast();
-  out.trace.robots[0].name = truth.name;
-  out.trace.robots[0].distance_m = truth.distance_m;
-  out.trace.robots[0].collisions = truth.collisions;
-  out.trace.robots[0].min_clearance_m = truth.min_clearance_m;
-  out.world = sim.world();
-  return out;
+
+  const NavRunConfig& cfg_;
+  RunLog* log_;
+  SteeringPolicy* labeler_;
+  NavRunOutput out_;
+  std::set<std::pair<long, long>> feet_cells_;  // the 5 cm cells floor_feet_world_m has
+  std::optional<NavLayout> layout_;
+  World world_;
+  DoorWatch door_;
+  NavRig rig_;
+  TimePoint start_;
+  double max_time_s_ = 0.0;
+  Duration b_period_{}, c_period_{}, frame_period_{}, a_latency_{}, a_delay_{}, b_latency_{},
+      trace_period_{};
+  TimePoint next_b_, next_c_, next_frame_, a_free_, next_trace_, next_perturb_;
+  std::deque<std::pair<TimePoint, RangeFix>> b_pending_;
+  std::deque<std::pair<TimePoint, LandmarkFix>> a_pending_;
+  std::optional<RangeFix> b_out_;
+  std::optional<LandmarkFix> a_out_;
+  LatestRanges latest_{kRingTransducers};
+  double perturb_ = 0.0;
+  bool obstacle_seen_appear_ = false;
+  double centre_sum_ = 0.0;
+  int centre_n_ = 0;
+  ImageBgr frame_;
+  std::deque<std::pair<double, Vec2>> progress_;  // (t, position) for the stuck test
+};
+
+}  // namespace
+
+NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver,
+                           SteeringPolicy* labeler, const NavRunConfig& cfg, RunLog* log) {
+  cfg.Validate();
+  return NavLoop(world_spec, driver, labeler, cfg, log).Run();
 }
 
 std::string NavTicksCsv(const std::vector<NavTick>& ticks) {

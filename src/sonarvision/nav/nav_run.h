@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "sonarvision/fusion/controller.h"
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/fusion/processors.h"
 #include "sonarvision/nav/run_log.h"
@@ -148,6 +149,8 @@ NavRunOutput RunNavigation(const std::string& world_spec, SteeringPolicy& driver
 /// transducer fault.
 SimConfig NavSimConfig(const NavRunConfig& config);
 VisionProcessorConfig NavVisionConfig(const NavRunConfig& config);
+/// Where the simulated camera sits, as processor A needs to know it.
+CameraGeometry NavCameraGeometry(const CameraConfig& camera);
 void ApplyTransducerFault(const NavFaults& faults, double max_range_m, RangeReading* reading);
 
 /// The parts both run modes build the same way from a world and a config: the random streams,
