@@ -71,3 +71,9 @@ foreach(line ${golden_lines})
            COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/golden.py $<TARGET_FILE:sonarvision> check ${case})
   set_tests_properties(golden_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
+
+# The docs check (scripts/check_docs.py): no development-process wording in tracked files, no
+# dangling reference to a doc, data file or script in the docs, README and comments.
+add_test(NAME docs_check COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_docs.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_check PROPERTIES LABELS "e2e" TIMEOUT 60)
