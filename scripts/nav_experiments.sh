@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fusion paper's claims as numbers (docs/experiments.md, "Navigation"): every controller on
+# The fusion paper's claims as numbers (docs/results.md, "Navigation"): every controller on
 # the same random worlds, the paper's controller (data/profiles/paper.yaml), each part of the
 # safety layer taken away, the fusion controller under each sensor fault, DAgger against pure
 # imitation, and processor A trained and run without landmark prediction. Deterministic.
