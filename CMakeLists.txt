@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-project(sonarvision VERSION 0.1.0 LANGUAGES CXX)
+include(cmake/version.cmake)
+sv_changelog_version(SV_VERSION ${CMAKE_CURRENT_SOURCE_DIR}/CHANGELOG.md)
+project(sonarvision VERSION ${SV_VERSION} LANGUAGES CXX)
 
 option(SONARVISION_BUILD_TESTS "Build the GoogleTest suites" ON)
 # scripts/test.sh runs the unit tests in its ASan+UBSan tree and turns them off in the Release
@@ -22,6 +24,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 include(cmake/sv_helpers.cmake)
+configure_file(src/sonarvision/core/version.h.in ${SV_GENERATED_INCLUDE_DIR}/sonarvision/core/version.h
+               @ONLY)
 if(SONARVISION_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SONARVISION_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")

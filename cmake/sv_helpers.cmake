@@ -23,13 +23,16 @@ function(sv_target_defaults target)
   target_link_options(${target} PRIVATE ${SV_SANITIZE_FLAGS})
 endfunction()
 
+# The headers generated at configure time (sonarvision/core/version.h).
+set(SV_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+
 # sv_add_library(<module> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 function(sv_add_library module)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target sonarvision_${module})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(sonarvision::${module} ALIAS ${target})
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/src ${SV_GENERATED_INCLUDE_DIR})
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   sv_target_defaults(${target})
 endfunction()
