@@ -82,3 +82,6 @@ if(SONARVISION_BUILD_TESTS)
     set_tests_properties(format_check PROPERTIES LABELS "lint")
   endif()
 endif()
+
+# Install rules of the CLI, the data and the CMake package, and the DEB (cpack -G DEB).
+include(cmake/install.cmake)

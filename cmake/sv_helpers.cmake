@@ -1,5 +1,7 @@
 # Shared helpers: one library per module, one test binary per unit.
 
+include(GNUInstallDirs)
+
 set(SV_WARNINGS -Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 reports std::string operator+ in its own headers (GCC bug 105329, a false positive).
@@ -27,14 +29,28 @@ endfunction()
 set(SV_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
 
 # sv_add_library(<module> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# The static library sonarvision_<module>, also named sonarvision::<module> here and in the
+# installed package (cmake/install.cmake): the library goes to lib/, the module's headers
+# (not its test/ folder) to include/sonarvision/<module>/, its target to the export set.
 function(sv_add_library module)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target sonarvision_${module})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(sonarvision::${module} ALIAS ${target})
-  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/src ${SV_GENERATED_INCLUDE_DIR})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+    $<BUILD_INTERFACE:${SV_GENERATED_INCLUDE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${module})
   sv_target_defaults(${target})
+
+  install(TARGETS ${target} EXPORT sonarvisionTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
+  file(RELATIVE_PATH header_dir ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/${header_dir} COMPONENT dev
+    FILES_MATCHING PATTERN "*.h" PATTERN "test" EXCLUDE)
 endfunction()
 
 # sv_add_test(<module> <unit> [DEPS ...]) builds test/<unit>_test.cc of the module.
