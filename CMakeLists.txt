@@ -67,6 +67,7 @@ if(SONARVISION_FUZZ)
 endif()
 if(SONARVISION_BUILD_TESTS AND SONARVISION_BUILD_APPS)
   add_subdirectory(tests/e2e)
+  add_subdirectory(tests/install)
 endif()
 # The Weka oracle (label "oracle") runs in the Release tree only: the sanitizer trees run the
 # unit tests, so they do not build it.
