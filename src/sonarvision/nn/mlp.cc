@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -90,29 +92,26 @@ void Mlp::Forward(const std::vector<double>& input, std::vector<std::vector<doub
   }
 }
 
-Mlp Mlp::Prepare(const Dataset& data, const MlpConfig& config, const std::vector<std::size_t>& idx,
-                 std::vector<std::vector<double>>* Xp, std::vector<double>* Yp,
-                 std::vector<double>* Wp) {
-  Mlp m;
-  m.class_index_ = data.class_index;
-  m.num_attributes_ = static_cast<int>(data.attributes.size());
-  m.numeric_class_ = !data.class_attribute().nominal;
-  // NominalToBinary, then the normalisation ranges.
-  for (int a = 0; a < m.num_attributes_; ++a) {
+void Mlp::AddColumns(const Dataset& data, const MlpConfig& config) {
+  for (int a = 0; a < num_attributes_; ++a) {
     if (a == data.class_index) continue;
     const Attribute& att = data.attributes[static_cast<std::size_t>(a)];
     if (att.nominal && config.nominal_to_binary && att.NumValues() > 2) {
-      for (int v = 0; v < att.NumValues(); ++v) m.columns_.push_back({a, v, 0.0, 1.0});
+      for (int v = 0; v < att.NumValues(); ++v) columns_.push_back({a, v, 0.0, 1.0});
     } else {
-      m.columns_.push_back({a, -1, 0.0, 1.0});
+      columns_.push_back({a, -1, 0.0, 1.0});
     }
   }
+}
+
+void Mlp::FitColumnRanges(const Dataset& data, const MlpConfig& config,
+                          const std::vector<std::size_t>& idx) {
   auto column_value = [&](const Column& c, std::size_t row) {
     const double raw = data.rows[row][static_cast<std::size_t>(c.attribute)];
     if (Dataset::IsMissing(raw) || c.value < 0) return raw;
     return raw == c.value ? 1.0 : 0.0;
   };
-  for (Column& c : m.columns_) {
+  for (Column& c : columns_) {
     if (!config.normalize_attributes) {
       c.base = 0.0;
       c.range = 1.0;
@@ -129,56 +128,247 @@ Mlp Mlp::Prepare(const Dataset& data, const MlpConfig& config, const std::vector
     c.base = (hi + lo) / 2;
     c.range = (hi - lo) / 2;
   }
-  const int K = data.NumClasses();
-  if (m.numeric_class_ && config.normalize_numeric_class) {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (std::size_t r : idx) {
-      lo = std::min(lo, data.ClassValue(r));
-      hi = std::max(hi, data.ClassValue(r));
-    }
-    m.class_base_ = (hi + lo) / 2;
-    m.class_range_ = (hi - lo) / 2;
-  }
-  // ZeroR fallback: Laplace-smoothed class frequencies.
-  m.zero_r_.assign(static_cast<std::size_t>(K), 1.0);
-  double total = K;
-  if (!m.numeric_class_) {
-    for (std::size_t r : idx) {
-      m.zero_r_[static_cast<std::size_t>(data.ClassValue(r))] += data.weights[r];
-      total += data.weights[r];
-    }
-    for (double& z : m.zero_r_) z /= total;
-  }
-  // Topology and initial weights, in Weka's order: output biases, hidden biases (layer by
-  // layer), then connections layer by layer (outer: source unit, inner: target unit).
-  const int inputs = static_cast<int>(m.columns_.size());
-  m.layers_.push_back(inputs);
-  for (int h : HiddenSizes(config.hidden, inputs, K)) m.layers_.push_back(h);
-  m.layers_.push_back(K);
-  const std::size_t L = m.layers_.size() - 1;  // weight layers
-  m.weights_.resize(L);
-  for (std::size_t l = 0; l < L; ++l) {
-    m.weights_[l].assign(static_cast<std::size_t>(m.layers_[l + 1]),
-                         std::vector<double>(static_cast<std::size_t>(m.layers_[l]) + 1, 0.0));
-  }
-  // Preprocessed training inputs and targets.
-  auto& X = *Xp;
-  auto& Y = *Yp;
-  auto& Wt = *Wp;
-  X.clear();
-  Y.clear();
-  Wt.clear();
+}
+
+void Mlp::FitClassRange(const Dataset& data, const MlpConfig& config,
+                        const std::vector<std::size_t>& idx) {
+  if (!numeric_class_ || !config.normalize_numeric_class) return;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t r : idx) {
-    X.push_back(m.Inputs(data.rows[r]));
-    double y = data.ClassValue(r);
-    if (m.numeric_class_ && config.normalize_numeric_class) {
-      y = m.class_range_ != 0.0 ? (y - m.class_base_) / m.class_range_ : y - m.class_base_;
-    }
-    Y.push_back(y);
-    Wt.push_back(data.weights[r]);
+    lo = std::min(lo, data.ClassValue(r));
+    hi = std::max(hi, data.ClassValue(r));
   }
+  class_base_ = (hi + lo) / 2;
+  class_range_ = (hi - lo) / 2;
+}
+
+void Mlp::FitZeroR(const Dataset& data, const std::vector<std::size_t>& idx) {
+  const int K = data.NumClasses();
+  zero_r_.assign(static_cast<std::size_t>(K), 1.0);
+  double total = K;
+  if (numeric_class_) return;
+  for (std::size_t r : idx) {
+    zero_r_[static_cast<std::size_t>(data.ClassValue(r))] += data.weights[r];
+    total += data.weights[r];
+  }
+  for (double& z : zero_r_) z /= total;
+}
+
+void Mlp::AddLayers(const MlpConfig& config, int classes) {
+  const int inputs = static_cast<int>(columns_.size());
+  layers_.push_back(inputs);
+  for (int h : HiddenSizes(config.hidden, inputs, classes)) layers_.push_back(h);
+  layers_.push_back(classes);
+  const std::size_t L = layers_.size() - 1;  // weight layers
+  weights_.resize(L);
+  for (std::size_t l = 0; l < L; ++l) {
+    weights_[l].assign(static_cast<std::size_t>(layers_[l + 1]),
+                       std::vector<double>(static_cast<std::size_t>(layers_[l]) + 1, 0.0));
+  }
+}
+
+void Mlp::EncodeRows(const Dataset& data, const MlpConfig& config,
+                     const std::vector<std::size_t>& idx, std::vector<std::vector<double>>* X,
+                     std::vector<double>* Y, std::vector<double>* W) const {
+  X->clear();
+  Y->clear();
+  W->clear();
+  for (std::size_t r : idx) {
+    X->push_back(Inputs(data.rows[r]));
+    double y = data.ClassValue(r);
+    if (numeric_class_ && config.normalize_numeric_class) {
+      y = class_range_ != 0.0 ? (y - class_base_) / class_range_ : y - class_base_;
+    }
+    Y->push_back(y);
+    W->push_back(data.weights[r]);
+  }
+}
+
+Mlp Mlp::Prepare(const Dataset& data, const MlpConfig& config, const std::vector<std::size_t>& idx,
+                 std::vector<std::vector<double>>* X, std::vector<double>* Y,
+                 std::vector<double>* W) {
+  Mlp m;
+  m.class_index_ = data.class_index;
+  m.num_attributes_ = static_cast<int>(data.attributes.size());
+  m.numeric_class_ = !data.class_attribute().nominal;
+  m.AddColumns(data, config);  // NominalToBinary
+  m.FitColumnRanges(data, config, idx);
+  m.FitClassRange(data, config, idx);
+  m.FitZeroR(data, idx);  // the fallback: Laplace-smoothed class frequencies
+  m.AddLayers(config, data.NumClasses());
+  m.EncodeRows(data, config, idx, X, Y, W);
   return m;
 }
+
+namespace {
+
+using Weights = std::vector<std::vector<std::vector<double>>>;
+
+/// The rows with a class value, in data order.
+std::vector<std::size_t> LabelledRows(const Dataset& data) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (!Dataset::IsMissing(data.ClassValue(i))) order.push_back(i);
+  }
+  return order;
+}
+
+/// Weka's one shuffle of the training instances, from the start of its Random(seed) stream.
+std::vector<std::size_t> WekaShuffle(std::vector<std::size_t> idx, JavaRandom* rnd) {
+  for (std::size_t j = idx.size() - 1; j > 0; --j) {
+    const auto k = static_cast<std::size_t>(rnd->NextInt(static_cast<std::int32_t>(j + 1)));
+    std::swap(idx[j], idx[k]);
+  }
+  return idx;
+}
+
+/// The initial weights in [-0.05, 0.05), drawn in Weka's order: output biases, hidden biases
+/// (layer by layer), then connections layer by layer (outer: source unit, inner: target unit).
+void DrawWekaWeights(const std::vector<int>& layers, Weights* weights, JavaRandom* rnd) {
+  const std::size_t L = weights->size();
+  auto draw = [&] { return rnd->NextDouble() * 0.1 - 0.05; };
+  for (auto& unit : (*weights)[L - 1]) unit[0] = draw();
+  for (std::size_t l = 0; l + 1 < L; ++l) {
+    for (auto& unit : (*weights)[l]) unit[0] = draw();
+  }
+  for (std::size_t l = 0; l < L; ++l) {
+    for (int i = 0; i < layers[l]; ++i) {
+      for (auto& unit : (*weights)[l]) unit[static_cast<std::size_t>(i) + 1] = draw();
+    }
+  }
+}
+
+/// Online backpropagation with momentum, on flat arrays: per weight layer l, unit j's weights
+/// are W[l][j * (fan_in + 1) + 0 .. fan_in] (bias first), as Weka orders them.
+class OnlineBackprop {
+ public:
+  OnlineBackprop(const std::vector<int>& layers, const Weights& weights, bool numeric_class)
+      : L_(weights.size()),
+        K_(layers.back()),
+        numeric_(numeric_class),
+        W_(L_),
+        dW_(L_),
+        act_(L_ + 1),
+        delta_(L_ + 1),
+        fan_(L_) {
+    for (std::size_t l = 0; l < L_; ++l) {
+      fan_[l] = static_cast<std::size_t>(layers[l]) + 1;
+      for (const auto& unit : weights[l]) W_[l].insert(W_[l].end(), unit.begin(), unit.end());
+      dW_[l].assign(W_[l].size(), 0.0);
+    }
+    for (std::size_t l = 0; l <= L_; ++l) {
+      act_[l].resize(static_cast<std::size_t>(layers[l]));
+      delta_[l].resize(static_cast<std::size_t>(layers[l]));
+    }
+  }
+
+  /// One pass over the rows in order, updating after each; returns the weighted mean squared
+  /// error of the pass (not finite when training diverged).
+  double Epoch(const std::vector<std::vector<double>>& X, const std::vector<double>& Y,
+               const std::vector<double>& Wt, double rate, const MlpConfig& config, int epoch) {
+    double err = 0.0, wsum = 0.0;
+    for (std::size_t n = 0; n < X.size(); ++n) {
+      Forward(X[n].data());
+      OutputDeltas(Y[n], Wt[n], &err);
+      wsum += Wt[n];
+      HiddenDeltas();
+      double lr = rate * Wt[n];
+      if (config.decay) lr /= epoch;
+      Update(X[n].data(), lr, config.momentum);
+    }
+    return err / wsum;
+  }
+
+  /// The flat weights back into the model's layout.
+  void CopyTo(Weights* weights) const {
+    for (std::size_t l = 0; l < L_; ++l) {
+      for (std::size_t j = 0; j < (*weights)[l].size(); ++j) {
+        std::copy(W_[l].begin() + static_cast<long>(j * fan_[l]),
+                  W_[l].begin() + static_cast<long>((j + 1) * fan_[l]), (*weights)[l][j].begin());
+      }
+    }
+  }
+
+ private:
+  // net = bias + sum of input * weight, in connection order. Every unit's sum keeps Weka's
+  // order (bias, then inputs in order); the units are interleaved so that their independent
+  // chains overlap (same bits, more speed).
+  void Forward(const double* x) {
+    for (std::size_t l = 0; l < L_; ++l) {
+      const double* w = W_[l].data();
+      const double* a = l == 0 ? x : act_[l].data();
+      const std::size_t fi = fan_[l] - 1;
+      const bool linear = numeric_ && l + 1 == L_;
+      double* net = act_[l + 1].data();
+      const std::size_t units = act_[l + 1].size();
+      const std::size_t f = fan_[l];
+      for (std::size_t j = 0; j < units; ++j) net[j] = w[j * f];
+      for (std::size_t i = 0; i < fi; ++i) {
+        const double ai = a[i];
+        for (std::size_t j = 0; j < units; ++j) net[j] += ai * w[j * f + i + 1];
+      }
+      if (!linear) {
+        for (std::size_t j = 0; j < units; ++j) net[j] = Sigmoid(net[j]);
+      }
+    }
+  }
+
+  // The output deltas against target y (a class index, or the normalised numeric class), each
+  // output's squared error / K * weight added to *err.
+  void OutputDeltas(double y, double weight, double* err) {
+    const auto& out = act_[L_];
+    for (int k = 0; k < K_; ++k) {
+      const double o = out[static_cast<std::size_t>(k)];
+      const double t = numeric_ ? y : (k == static_cast<int>(y) ? 1.0 : 0.0);
+      delta_[L_][static_cast<std::size_t>(k)] = numeric_ ? (t - o) : (t - o) * o * (1.0 - o);
+      *err += (t - o) * (t - o) / K_ * weight;
+    }
+  }
+
+  // Hidden deltas from the pre-update weights.
+  void HiddenDeltas() {
+    for (std::size_t l = L_ - 1; l >= 1; --l) {
+      const double* w = W_[l].data();
+      const std::size_t units = act_[l + 1].size();
+      for (std::size_t j = 0; j < delta_[l].size(); ++j) {
+        double s = 0.0;
+        for (std::size_t k = 0; k < units; ++k) s += delta_[l + 1][k] * w[k * fan_[l] + j + 1];
+        const double a = act_[l][j];
+        delta_[l][j] = a * (1.0 - a) * s;
+      }
+    }
+  }
+
+  // dw(t) = lr * delta * input + momentum * dw(t-1), bias first.
+  void Update(const double* x, double lr, double mom) {
+    for (std::size_t l = 0; l < L_; ++l) {
+      const double* a = l == 0 ? x : act_[l].data();
+      const std::size_t fi = fan_[l] - 1;
+      double* w = W_[l].data();
+      double* dw = dW_[l].data();
+      for (std::size_t j = 0; j < act_[l + 1].size(); ++j, w += fan_[l], dw += fan_[l]) {
+        const double lte = lr * delta_[l + 1][j];
+        double c = lte + mom * dw[0];
+        w[0] += c;
+        dw[0] = c;
+        for (std::size_t i = 0; i < fi; ++i) {
+          c = lte * a[i];
+          c += mom * dw[i + 1];
+          w[i + 1] += c;
+          dw[i + 1] = c;
+        }
+      }
+    }
+  }
+
+  std::size_t L_;  // weight layers
+  int K_;          // outputs
+  bool numeric_;
+  std::vector<std::vector<double>> W_, dW_, act_, delta_;
+  std::vector<std::size_t> fan_;
+};
+
+}  // namespace
 
 Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
                const std::function<void(int, const Mlp&)>& epoch_callback) {
@@ -186,137 +376,32 @@ Mlp Mlp::Train(const Dataset& data, const MlpConfig& config,
   if (data.class_index < 0 || data.class_index >= static_cast<int>(data.attributes.size())) {
     throw InputError("mlp: the data set has no class attribute");
   }
-  // Drop instances with a missing class.
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    if (!Dataset::IsMissing(data.ClassValue(i))) order.push_back(i);
-  }
+  const std::vector<std::size_t> order = LabelledRows(data);  // a missing class: not trained on
   if (order.empty()) throw InputError("mlp: no training instance has a class value");
   double rate = config.learning_rate;
   for (;;) {
     // Weka: Random(seed), shuffle once, then the weights from the same stream.
     JavaRandom rnd(config.seed);
-    std::vector<std::size_t> idx = order;
-    for (std::size_t j = idx.size() - 1; j > 0; --j) {
-      const auto k = static_cast<std::size_t>(rnd.NextInt(static_cast<std::int32_t>(j + 1)));
-      std::swap(idx[j], idx[k]);
-    }
     std::vector<std::vector<double>> X;
     std::vector<double> Y, Wt;
-    Mlp m = Prepare(data, config, idx, &X, &Y, &Wt);
+    Mlp m = Prepare(data, config, WekaShuffle(order, &rnd), &X, &Y, &Wt);
     m.learning_rate_used_ = rate;
-    const int K = data.NumClasses();
-    if (m.layers_.size() < 2 || K < 1) throw InternalError("mlp: no output layer");
-    const auto L = static_cast<std::size_t>(std::max(1, static_cast<int>(m.layers_.size()) - 1));
-    auto draw = [&] { return rnd.NextDouble() * 0.1 - 0.05; };
-    for (auto& unit : m.weights_[L - 1]) unit[0] = draw();
-    for (std::size_t l = 0; l + 1 < L; ++l) {
-      for (auto& unit : m.weights_[l]) unit[0] = draw();
-    }
-    for (std::size_t l = 0; l < L; ++l) {
-      for (int i = 0; i < m.layers_[l]; ++i) {
-        for (auto& unit : m.weights_[l]) unit[static_cast<std::size_t>(i) + 1] = draw();
-      }
-    }
-    // Online backpropagation with momentum, on flat arrays: per weight layer l, unit j's
-    // weights are W[l][j * (fan_in + 1) + 0 .. fan_in] (bias first), as Weka orders them.
-    std::vector<std::vector<double>> W(L), dW(L), act(L + 1), delta(L + 1);
-    std::vector<std::size_t> fan(L);
-    for (std::size_t l = 0; l < L; ++l) {
-      fan[l] = static_cast<std::size_t>(m.layers_[l]) + 1;
-      for (const auto& unit : m.weights_[l]) W[l].insert(W[l].end(), unit.begin(), unit.end());
-      dW[l].assign(W[l].size(), 0.0);
-    }
-    for (std::size_t l = 0; l <= L; ++l) {
-      act[l].resize(static_cast<std::size_t>(m.layers_[l]));
-      delta[l].resize(static_cast<std::size_t>(m.layers_[l]));
-    }
-    auto sync = [&] {  // flat weights back into the model's layout
-      for (std::size_t l = 0; l < L; ++l) {
-        for (std::size_t j = 0; j < m.weights_[l].size(); ++j) {
-          std::copy(W[l].begin() + static_cast<long>(j * fan[l]),
-                    W[l].begin() + static_cast<long>((j + 1) * fan[l]), m.weights_[l][j].begin());
-        }
-      }
-    };
-    const bool numeric = m.numeric_class_;
+    if (m.layers_.size() < 2 || data.NumClasses() < 1) throw InternalError("mlp: no output layer");
+    DrawWekaWeights(m.layers_, &m.weights_, &rnd);
+    OnlineBackprop net(m.layers_, m.weights_, m.numeric_class_);
     bool diverged = false;
     for (int epoch = 1; epoch <= config.epochs; ++epoch) {
-      double err = 0.0, wsum = 0.0;
-      for (std::size_t n = 0; n < X.size(); ++n) {
-        // Forward: net = bias + sum of input * weight, in connection order.
-        for (std::size_t l = 0; l < L; ++l) {
-          const double* w = W[l].data();
-          const double* a = l == 0 ? X[n].data() : act[l].data();
-          const std::size_t fi = fan[l] - 1;
-          const bool linear = numeric && l + 1 == L;
-          // Every unit's sum keeps Weka's order (bias, then inputs in order); the units are
-          // interleaved so that their independent chains overlap (same bits, more speed).
-          double* net = act[l + 1].data();
-          const std::size_t units = act[l + 1].size();
-          const std::size_t f = fan[l];
-          for (std::size_t j = 0; j < units; ++j) net[j] = w[j * f];
-          for (std::size_t i = 0; i < fi; ++i) {
-            const double ai = a[i];
-            for (std::size_t j = 0; j < units; ++j) net[j] += ai * w[j * f + i + 1];
-          }
-          if (!linear) {
-            for (std::size_t j = 0; j < units; ++j) net[j] = Sigmoid(net[j]);
-          }
-        }
-        const auto& out = act[L];
-        for (int k = 0; k < K; ++k) {
-          const double o = out[static_cast<std::size_t>(k)];
-          const double t = numeric ? Y[n] : (k == static_cast<int>(Y[n]) ? 1.0 : 0.0);
-          delta[L][static_cast<std::size_t>(k)] = numeric ? (t - o) : (t - o) * o * (1.0 - o);
-          err += (t - o) * (t - o) / K * Wt[n];
-        }
-        wsum += Wt[n];
-        // Hidden deltas from the pre-update weights.
-        for (std::size_t l = L - 1; l >= 1; --l) {
-          const double* w = W[l].data();
-          const std::size_t units = act[l + 1].size();
-          for (std::size_t j = 0; j < delta[l].size(); ++j) {
-            double s = 0.0;
-            for (std::size_t k = 0; k < units; ++k) s += delta[l + 1][k] * w[k * fan[l] + j + 1];
-            const double a = act[l][j];
-            delta[l][j] = a * (1.0 - a) * s;
-          }
-        }
-        double lr = rate * Wt[n];
-        if (config.decay) lr /= epoch;
-        const double mom = config.momentum;
-        for (std::size_t l = 0; l < L; ++l) {
-          const double* a = l == 0 ? X[n].data() : act[l].data();
-          const std::size_t fi = fan[l] - 1;
-          double* w = W[l].data();
-          double* dw = dW[l].data();
-          for (std::size_t j = 0; j < act[l + 1].size(); ++j, w += fan[l], dw += fan[l]) {
-            const double lte = lr * delta[l + 1][j];
-            double c = lte + mom * dw[0];
-            w[0] += c;
-            dw[0] = c;
-            for (std::size_t i = 0; i < fi; ++i) {
-              c = lte * a[i];
-              c += mom * dw[i + 1];
-              w[i + 1] += c;
-              dw[i + 1] = c;
-            }
-          }
-        }
-      }
-      err /= wsum;
-      if (!std::isfinite(err)) {
+      if (!std::isfinite(net.Epoch(X, Y, Wt, rate, config, epoch))) {
         diverged = true;
         break;
       }
       m.epochs_trained_ = epoch;
       if (epoch_callback) {
-        sync();
+        net.CopyTo(&m.weights_);
         epoch_callback(epoch, m);
       }
     }
-    sync();
+    net.CopyTo(&m.weights_);
     if (!diverged || !config.reset) return m;
     rate /= 2;  // as Weka: start again with half the learning rate
   }
@@ -364,6 +449,37 @@ std::string Mlp::ToJson() const {
   return j.dump(1) + "\n";
 }
 
+namespace {
+
+// What is wrong with a model file's weights for its layer sizes ("" when nothing).
+std::string WeightsProblem(const Weights& weights, const std::vector<int>& layers) {
+  if (weights.size() + 1 != layers.size()) return "field 'weights': wrong number of layers";
+  for (std::size_t l = 0; l < weights.size(); ++l) {
+    if (static_cast<int>(weights[l].size()) != layers[l + 1]) {
+      return "field 'weights': layer " + std::to_string(l) + " has the wrong number of units";
+    }
+    for (const auto& u : weights[l]) {
+      if (static_cast<int>(u.size()) != layers[l] + 1) {
+        return "field 'weights': layer " + std::to_string(l) + " has a unit with the wrong fan-in";
+      }
+      for (double w : u) {
+        if (!std::isfinite(w)) return "field 'weights': a weight is not finite";
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+Mlp Mlp::Load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open model file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return FromJson(ss.str(), path);
+}
+
 Mlp Mlp::FromJson(const std::string& text, const std::string& source) {
   auto bad = [&](const std::string& why) -> InputError { return InputError(source + ": " + why); };
   nlohmann::json j;
@@ -407,22 +523,7 @@ Mlp Mlp::FromJson(const std::string& text, const std::string& source) {
     m.epochs_trained_ = j.value("epochs_trained", 0);
     m.learning_rate_used_ = j.value("learning_rate_used", 0.0);
     m.weights_ = j.at("weights").get<std::vector<std::vector<std::vector<double>>>>();
-    if (m.weights_.size() + 1 != m.layers_.size())
-      throw bad("field 'weights': wrong number of layers");
-    for (std::size_t l = 0; l < m.weights_.size(); ++l) {
-      if (static_cast<int>(m.weights_[l].size()) != m.layers_[l + 1]) {
-        throw bad("field 'weights': layer " + std::to_string(l) + " has the wrong number of units");
-      }
-      for (const auto& u : m.weights_[l]) {
-        if (static_cast<int>(u.size()) != m.layers_[l] + 1) {
-          throw bad("field 'weights': layer " + std::to_string(l) +
-                    " has a unit with the wrong fan-in");
-        }
-        for (double w : u) {
-          if (!std::isfinite(w)) throw bad("field 'weights': a weight is not finite");
-        }
-      }
-    }
+    if (const std::string why = WeightsProblem(m.weights_, m.layers_); !why.empty()) throw bad(why);
     if (!m.numeric_class_ && static_cast<int>(m.zero_r_.size()) != m.layers_.back()) {
       throw bad("field 'zero_r': one value per class expected");
     }

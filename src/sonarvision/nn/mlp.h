@@ -1,6 +1,6 @@
 #pragma once
 // A multilayer perceptron trained by online backpropagation with momentum, computing exactly
-// what Weka 3.6's MultilayerPerceptron computes (see ../shared/reference/weka-mlp.md): the same
+// what Weka 3.6's MultilayerPerceptron computes (see docs/weka-mlp.md): the same
 // shuffle and weight initialisation from java.util.Random, NominalToBinary, attribute
 // normalisation to [-1, 1], sigmoid units clamped at +-45, one sigmoid output per class (a
 // linear one for a numeric class), updates dw(t) = lr * delta * x + momentum * dw(t-1), and
@@ -57,6 +57,8 @@ class Mlp {
   /// Model files: small versioned JSON (architecture, preprocessing, weights).
   std::string ToJson() const;
   static Mlp FromJson(const std::string& text, const std::string& source);
+  /// Reads a model file written from ToJson (InputError naming the file when it cannot).
+  static Mlp Load(const std::string& path);
 
   /// Resolves a -H specification for i inputs and o outputs ("a" = (i + o) / 2).
   static std::vector<int> HiddenSizes(const std::string& spec, int inputs, int outputs);
@@ -73,6 +75,17 @@ class Mlp {
     int value = -1;     // >= 0: 1 when the nominal attribute has this value
     double base = 0.0, range = 1.0;
   };
+  // The steps of Prepare, in order.
+  void AddColumns(const Dataset& data, const MlpConfig& config);
+  void FitColumnRanges(const Dataset& data, const MlpConfig& config,
+                       const std::vector<std::size_t>& idx);
+  void FitClassRange(const Dataset& data, const MlpConfig& config,
+                     const std::vector<std::size_t>& idx);
+  void FitZeroR(const Dataset& data, const std::vector<std::size_t>& idx);
+  void AddLayers(const MlpConfig& config, int classes);
+  void EncodeRows(const Dataset& data, const MlpConfig& config, const std::vector<std::size_t>& idx,
+                  std::vector<std::vector<double>>* X, std::vector<double>* Y,
+                  std::vector<double>* W) const;
   void Forward(const std::vector<double>& input, std::vector<std::vector<double>>* act) const;
   std::vector<double> Inputs(const std::vector<double>& row) const;
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
@@ -121,6 +123,23 @@ TEST(Mlp, ModelFilesRoundTripAndRejectCorruption) {
   text.replace(text.find("\"layers\""), 8, "\"layerz\"");
   EXPECT_THROW(Mlp::FromJson(text, "m.json"), InputError);
   EXPECT_THROW(m.Distribution({1.0}), InputError);
+}
+
+TEST(Mlp, LoadsAModelFileAndNamesOneItCannotOpen) {
+  MlpConfig c;
+  c.epochs = 5;
+  const Dataset d = Xor(1);
+  const Mlp m = Mlp::Train(d, c);
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "sv_mlp_load.json";
+  std::ofstream(file) << m.ToJson();
+  EXPECT_EQ(Mlp::Load(file.string()).Distribution(d.rows[1]), m.Distribution(d.rows[1]));
+  std::filesystem::remove(file);
+  try {
+    Mlp::Load(file.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ": cannot open model file");
+  }
 }
 
 TEST(Mlp, ValidatesItsConfig) {
