@@ -77,150 +77,194 @@ const char* ToString(FastMlpIsa isa) {
   return "best";
 }
 
+namespace {
+
+// One lane's training rows as Mlp::Prepare encodes them, in double precision.
+struct LaneRows {
+  std::vector<std::vector<double>> X;
+  std::vector<double> Y, W;
+};
+
+void CheckLaneArguments(std::size_t sets, const std::vector<std::uint64_t>& lane_seeds,
+                        const std::vector<double>& lane_rates) {
+  if (!lane_seeds.empty() && lane_seeds.size() != sets)
+    throw InputError("mlp (fast): one seed per training set, or none");
+  if (!lane_rates.empty() && lane_rates.size() != sets)
+    throw InputError("mlp (fast): one learning rate per training set, or none");
+  for (double r : lane_rates)
+    if (!(r > 0 && r <= 1e3)) throw InputError("mlp (fast): learning rates must be in (0, 1000]");
+  if (sets == 0 || sets > kLanes) {
+    throw InputError("mlp (fast): between 1 and " + std::to_string(kLanes) +
+                     " training sets at once");
+  }
+}
+
+// The rows lane-innermost (structure of arrays) in float: inputs X[n][i][s], 0/1 targets
+// T[n][k][s], the instance weight as mask[n][s] (0 past the lane's end) and active[n][s], 1
+// while the lane has an instance of weight > 0. Lanes without a set stay 0.
+void LoadRows(const std::vector<LaneRows>& rows, Lanes* st) {
+  constexpr std::size_t S = kLanes;
+  const auto inputs = static_cast<std::size_t>(st->layers[0]);
+  const auto K = static_cast<std::size_t>(st->K);
+  st->N = 0;
+  for (const LaneRows& r : rows) st->N = std::max(st->N, r.X.size());
+  const std::size_t N = st->N;
+  st->X.assign(N * inputs * S, 0.0f);
+  st->mask.assign(N * S, 0.0f);
+  st->T.assign(N * K * S, 0.0f);
+  st->active.assign(N * S, 0.0f);
+  for (std::size_t s = 0; s < rows.size(); ++s) {
+    for (std::size_t n = 0; n < rows[s].X.size(); ++n) {
+      for (std::size_t i = 0; i < inputs; ++i) {
+        st->X[(n * inputs + i) * S + s] = static_cast<float>(rows[s].X[n][i]);
+      }
+      const auto y = static_cast<std::size_t>(static_cast<int>(rows[s].Y[n]));
+      st->mask[n * S + s] = static_cast<float>(rows[s].W[n]);
+      st->T[(n * K + y) * S + s] = 1.0f;
+      st->active[n * S + s] = st->mask[n * S + s] > 0.0f ? 1.0f : 0.0f;
+    }
+  }
+}
+
+// The instruction set to run: the widest the CPU has for kBest, else the one asked for, which
+// the CPU must have.
+FastMlpIsa ResolveIsa(FastMlpIsa requested) {
+  const FastMlpIsa isa = requested == FastMlpIsa::kBest ? FastMlpBestIsa() : requested;
+  if ((isa == FastMlpIsa::kAvx512 && FastMlpBestIsa() != FastMlpIsa::kAvx512) ||
+      (isa == FastMlpIsa::kAvx2 && FastMlpBestIsa() == FastMlpIsa::kSse2))
+    throw InputError(std::string("mlp (fast): this CPU has no ") + ToString(isa));
+  return isa;
+}
+
+// This epoch's learning rate per lane (divided by the epoch with decay); padded lanes take
+// config's rate, which never matters (their mask is 0).
+void SetLaneRates(const MlpConfig& config, const std::vector<double>& lane_rates, std::size_t real,
+                  int epoch, Lanes* st) {
+  for (std::size_t k = 0; k < kLanes; ++k) {
+    const double rate = lane_rates.empty() || k >= real ? config.learning_rate : lane_rates[k];
+    st->lr[k] = static_cast<float>(rate);
+    if (config.decay) st->lr[k] /= static_cast<float>(epoch);
+  }
+}
+
+void RunEpoch(FastMlpIsa isa, Lanes& st) {
+  switch (isa) {
+#if SV_FAST_MLP_WIDE
+    case FastMlpIsa::kAvx512:
+      fast_mlp::EpochAvx512(st);
+      break;
+    case FastMlpIsa::kAvx2:
+      fast_mlp::EpochAvx2(st);
+      break;
+#endif
+    default:
+      fast_mlp::EpochSse2(st);
+  }
+}
+
+}  // namespace
+
+Mlp MlpBatchTrainer::PrepareLane(const Dataset& d, const MlpConfig& config, std::uint64_t seed,
+                                 std::vector<std::vector<double>>* X, std::vector<double>* Y,
+                                 std::vector<double>* W) {
+  if (d.class_index < 0 || !d.class_attribute().nominal) {
+    throw InputError("mlp (fast): needs a nominal class");
+  }
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (!Dataset::IsMissing(d.ClassValue(i))) idx.push_back(i);
+  }
+  if (idx.empty()) throw InputError("mlp (fast): a training set has no class values");
+  Rng rng = Rng(seed);
+  for (std::size_t j = idx.size() - 1; j > 0; --j) std::swap(idx[j], idx[rng.UniformInt(j + 1)]);
+  Mlp net = Mlp::Prepare(d, config, idx, X, Y, W);
+  for (auto& l : net.weights_) {
+    for (auto& u : l) {
+      for (double& w : u) w = rng.Uniform(-0.05, 0.05);
+    }
+  }
+  return net;
+}
+
+void MlpBatchTrainer::LoadWeights(const std::vector<Mlp>& nets, Lanes* st) {
+  constexpr std::size_t S = kLanes;
+  const std::vector<int>& layers = st->layers;
+  const std::size_t L = st->L;
+  st->W.assign(L, {});
+  st->dW.assign(L, {});
+  st->fan.assign(L, 0);
+  for (std::size_t l = 0; l < L; ++l) {
+    const std::size_t fan = static_cast<std::size_t>(layers[l]) + 1;
+    st->fan[l] = fan;
+    st->W[l].assign(static_cast<std::size_t>(layers[l + 1]) * fan * S, 0.0f);
+    st->dW[l].assign(st->W[l].size(), 0.0f);
+    for (std::size_t s = 0; s < nets.size(); ++s) {
+      for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l + 1]); ++j) {
+        for (std::size_t i = 0; i < fan; ++i) {
+          st->W[l][(j * fan + i) * S + s] = static_cast<float>(nets[s].weights_[l][j][i]);
+        }
+      }
+    }
+  }
+  st->act.assign(L + 1, {});
+  st->delta.assign(L + 1, {});
+  for (std::size_t l = 0; l <= L; ++l) {
+    st->act[l].assign(static_cast<std::size_t>(layers[l]) * S, 0.0f);
+    st->delta[l].assign(static_cast<std::size_t>(layers[l]) * S, 0.0f);
+  }
+}
+
+void MlpBatchTrainer::StoreWeights(const Lanes& st, std::vector<Mlp>* nets) {
+  constexpr std::size_t S = kLanes;
+  for (std::size_t s = 0; s < nets->size(); ++s) {
+    for (std::size_t l = 0; l < st.L; ++l) {
+      for (std::size_t j = 0; j < static_cast<std::size_t>(st.layers[l + 1]); ++j) {
+        for (std::size_t i = 0; i < st.fan[l]; ++i) {
+          (*nets)[s].weights_[l][j][i] = st.W[l][(j * st.fan[l] + i) * S + s];
+        }
+      }
+    }
+  }
+}
+
 std::vector<Mlp> MlpBatchTrainer::Train(
     const std::vector<const Dataset*>& sets, const MlpConfig& config,
     const std::set<int>& snapshots,
     const std::function<void(int, const std::vector<Mlp>&)>& on_epoch, FastMlpIsa config_isa,
     const std::vector<std::uint64_t>& lane_seeds, const std::vector<double>& lane_rates) {
   config.Validate();
-  if (!lane_seeds.empty() && lane_seeds.size() != sets.size())
-    throw InputError("mlp (fast): one seed per training set, or none");
-  if (!lane_rates.empty() && lane_rates.size() != sets.size())
-    throw InputError("mlp (fast): one learning rate per training set, or none");
-  for (double r : lane_rates)
-    if (!(r > 0 && r <= 1e3)) throw InputError("mlp (fast): learning rates must be in (0, 1000]");
+  CheckLaneArguments(sets.size(), lane_seeds, lane_rates);
   const std::size_t real = sets.size();
-  if (real == 0 || real > kLanes) {
-    throw InputError("mlp (fast): between 1 and " + std::to_string(kLanes) +
-                     " training sets at once");
-  }
-  // Fixed-width lanes (padded lanes have weight 0 and never move) so every inner loop is a
-  // whole number of SIMD registers.
-  constexpr std::size_t S = kLanes;
   std::vector<Mlp> nets;
-  std::vector<std::vector<std::vector<double>>> Xs(real);
-  std::vector<std::vector<double>> Ys(real), Ws(real);
+  std::vector<LaneRows> rows(real);
   for (std::size_t s = 0; s < real; ++s) {
-    const Dataset& d = *sets[s];
-    if (d.class_index < 0 || !d.class_attribute().nominal) {
-      throw InputError("mlp (fast): needs a nominal class");
-    }
-    std::vector<std::size_t> idx;
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      if (!Dataset::IsMissing(d.ClassValue(i))) idx.push_back(i);
-    }
-    if (idx.empty()) throw InputError("mlp (fast): a training set has no class values");
-    Rng rng = Rng(lane_seeds.empty() ? static_cast<std::uint64_t>(config.seed) + s : lane_seeds[s]);
-    for (std::size_t j = idx.size() - 1; j > 0; --j) std::swap(idx[j], idx[rng.UniformInt(j + 1)]);
-    nets.push_back(Mlp::Prepare(d, config, idx, &Xs[s], &Ys[s], &Ws[s]));
+    const std::uint64_t seed =
+        lane_seeds.empty() ? static_cast<std::uint64_t>(config.seed) + s : lane_seeds[s];
+    nets.push_back(PrepareLane(*sets[s], config, seed, &rows[s].X, &rows[s].Y, &rows[s].W));
     if (nets.back().layers_ != nets.front().layers_) {
       throw InputError("mlp (fast): the training sets give different network shapes");
     }
-    for (auto& l : nets.back().weights_) {
-      for (auto& u : l) {
-        for (double& w : u) w = rng.Uniform(-0.05, 0.05);
-      }
-    }
   }
-  const std::vector<int>& layers = nets.front().layers_;
-  const std::size_t L = layers.size() - 1;
-  const int K = layers.back();
-  std::size_t N = 0;
-  for (const auto& x : Xs) N = std::max(N, x.size());
-  // Lane-innermost (structure of arrays) float copies: X[n][i][s], weights W[l][j][i][s].
-  std::vector<float> X(N * static_cast<std::size_t>(layers[0]) * S, 0.0f), mask(N * S, 0.0f);
-  std::vector<int> Y(N * S, 0);
-  for (std::size_t s = 0; s < real; ++s) {
-    for (std::size_t n = 0; n < Xs[s].size(); ++n) {
-      for (int i = 0; i < layers[0]; ++i) {
-        X[(n * static_cast<std::size_t>(layers[0]) + static_cast<std::size_t>(i)) * S + s] =
-            static_cast<float>(Xs[s][n][static_cast<std::size_t>(i)]);
-      }
-      Y[n * S + s] = static_cast<int>(Ys[s][n]);
-      mask[n * S + s] = static_cast<float>(Ws[s][n]);  // instance weight; 0 past the lane's end
-    }
-  }
-  // Targets (0/1 per class) and the active flag per instance and lane.
-  std::vector<float> T(N * static_cast<std::size_t>(K) * S, 0.0f), active(N * S, 0.0f);
-  for (std::size_t s = 0; s < real; ++s) {
-    for (std::size_t n = 0; n < Xs[s].size(); ++n) {
-      T[(n * static_cast<std::size_t>(K) + static_cast<std::size_t>(Y[n * S + s])) * S + s] = 1.0f;
-      active[n * S + s] = mask[n * S + s] > 0.0f ? 1.0f : 0.0f;
-    }
-  }
-  std::vector<std::vector<float>> W(L), dW(L), act(L + 1), delta(L + 1);
-  std::vector<std::size_t> fan(L);
-  for (std::size_t l = 0; l < L; ++l) {
-    fan[l] = static_cast<std::size_t>(layers[l]) + 1;
-    W[l].assign(static_cast<std::size_t>(layers[l + 1]) * fan[l] * S, 0.0f);
-    dW[l].assign(W[l].size(), 0.0f);
-    for (std::size_t s = 0; s < real; ++s) {
-      for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l + 1]); ++j) {
-        for (std::size_t i = 0; i < fan[l]; ++i) {
-          W[l][(j * fan[l] + i) * S + s] = static_cast<float>(nets[s].weights_[l][j][i]);
-        }
-      }
-    }
-  }
-  for (std::size_t l = 0; l <= L; ++l) {
-    act[l].assign(static_cast<std::size_t>(layers[l]) * S, 0.0f);
-    delta[l].assign(static_cast<std::size_t>(layers[l]) * S, 0.0f);
-  }
+  // Fixed-width lanes (padded lanes have weight 0 and never move) so every inner loop is a
+  // whole number of SIMD registers.
   Lanes st;
-  st.layers = layers;
-  st.L = L;
-  st.N = N;
-  st.K = K;
+  st.layers = nets.front().layers_;
+  st.L = st.layers.size() - 1;
+  st.K = st.layers.back();
   st.mom = static_cast<float>(config.momentum);
-  st.X = std::move(X);
-  st.mask = std::move(mask);
-  st.T = std::move(T);
-  st.active = std::move(active);
-  st.W = std::move(W);
-  st.dW = std::move(dW);
-  st.act = std::move(act);
-  st.delta = std::move(delta);
-  st.fan = fan;
-  auto sync = [&] {
-    for (std::size_t s = 0; s < real; ++s) {
-      for (std::size_t l = 0; l < L; ++l) {
-        for (std::size_t j = 0; j < static_cast<std::size_t>(layers[l + 1]); ++j) {
-          for (std::size_t i = 0; i < fan[l]; ++i) {
-            nets[s].weights_[l][j][i] = st.W[l][(j * fan[l] + i) * S + s];
-          }
-        }
-      }
-    }
-  };
-  const FastMlpIsa isa = config_isa == FastMlpIsa::kBest ? FastMlpBestIsa() : config_isa;
-  if ((isa == FastMlpIsa::kAvx512 && FastMlpBestIsa() != FastMlpIsa::kAvx512) ||
-      (isa == FastMlpIsa::kAvx2 && FastMlpBestIsa() == FastMlpIsa::kSse2))
-    throw InputError(std::string("mlp (fast): this CPU has no ") + ToString(isa));
+  LoadRows(rows, &st);
+  LoadWeights(nets, &st);
+  const FastMlpIsa isa = ResolveIsa(config_isa);
   for (int epoch = 1; epoch <= config.epochs; ++epoch) {
-    for (std::size_t k = 0; k < S; ++k) {  // padded lanes: any rate (their mask is 0)
-      const double rate = lane_rates.empty() || k >= real ? config.learning_rate : lane_rates[k];
-      st.lr[k] = static_cast<float>(rate);
-      if (config.decay) st.lr[k] /= static_cast<float>(epoch);
-    }
-    switch (isa) {
-#if SV_FAST_MLP_WIDE
-      case FastMlpIsa::kAvx512:
-        fast_mlp::EpochAvx512(st);
-        break;
-      case FastMlpIsa::kAvx2:
-        fast_mlp::EpochAvx2(st);
-        break;
-#endif
-      default:
-        fast_mlp::EpochSse2(st);
-    }
+    SetLaneRates(config, lane_rates, real, epoch, &st);
+    RunEpoch(isa, st);
     if (on_epoch && (snapshots.empty() || snapshots.count(epoch))) {
-      sync();
+      StoreWeights(st, &nets);
       for (auto& net : nets) net.epochs_trained_ = epoch;
       on_epoch(epoch, nets);
     }
   }
-  sync();
+  StoreWeights(st, &nets);
   for (std::size_t k = 0; k < nets.size(); ++k) {
     nets[k].epochs_trained_ = config.epochs;
     nets[k].learning_rate_used_ = lane_rates.empty() ? config.learning_rate : lane_rates[k];

@@ -21,6 +21,10 @@
 
 namespace sv {
 
+namespace fast_mlp {
+struct Lanes;
+}
+
 /// The instruction set the lanes run on. Every one gives the same floats bit for bit (tested);
 /// wider registers only do more lanes per instruction.
 enum class FastMlpIsa { kBest, kSse2, kAvx2, kAvx512 };
@@ -43,6 +47,17 @@ class MlpBatchTrainer {
                                 FastMlpIsa isa = FastMlpIsa::kBest,
                                 const std::vector<std::uint64_t>& lane_seeds = {},
                                 const std::vector<double>& lane_rates = {});
+
+ private:
+  /// One lane's network before training: Mlp's preprocessing of `data` shuffled by `seed`'s
+  /// stream, which then draws the initial weights; its encoded training rows into X, Y, W.
+  static Mlp PrepareLane(const Dataset& data, const MlpConfig& config, std::uint64_t seed,
+                         std::vector<std::vector<double>>* X, std::vector<double>* Y,
+                         std::vector<double>* W);
+  /// The networks' weights into the lanes (zero momentum), and the activation buffers.
+  static void LoadWeights(const std::vector<Mlp>& nets, fast_mlp::Lanes* st);
+  /// The lanes' weights back into the networks, in double precision.
+  static void StoreWeights(const fast_mlp::Lanes& st, std::vector<Mlp>* nets);
 };
 
 }  // namespace sv
