@@ -129,103 +129,136 @@ std::string TakeToken(std::string& s, const Lines& L) {
   return tok;
 }
 
+// The header of an ARFF file as it is read: the attributes so far, with each nominal
+// attribute's value index (empty for a numeric one).
+struct ArffHeader {
+  Dataset* d = nullptr;
+  std::vector<std::map<std::string, int>> index;
+  bool relation = false, data = false;
+};
+
+// The type part of an @attribute line: {v1, v2, ...} or a type name.
+void ParseAttributeType(std::string rest, const Lines& L, Attribute* a, ArffHeader* h) {
+  rest = Trim(rest);
+  if (!rest.empty() && rest[0] == '{') {
+    const std::size_t close = rest.rfind('}');
+    if (close == std::string::npos) L.Fail("attribute '" + a->name + "': missing '}'");
+    a->nominal = true;
+    std::map<std::string, int> idx;
+    for (const std::string& v : SplitValues(rest.substr(1, close - 1), L)) {
+      if (v.empty()) L.Fail("attribute '" + a->name + "': empty nominal value");
+      if (idx.count(v)) L.Fail("attribute '" + a->name + "': duplicate value '" + v + "'");
+      idx[v] = a->NumValues();
+      a->values.push_back(v);
+    }
+    h->index.push_back(idx);
+    return;
+  }
+  const std::string type = Lower(TakeToken(rest, L));
+  if (type == "numeric" || type == "real" || type == "integer") {
+    h->index.emplace_back();
+  } else if (type == "string" || type == "date" || type == "relational") {
+    L.Fail("attribute '" + a->name + "': type " + type + " is not supported");
+  } else {
+    L.Fail("attribute '" + a->name + "': unknown type '" + type + "'");
+  }
+}
+
+void ParseAttribute(std::string rest, const Lines& L, ArffHeader* h) {
+  if (!h->relation) L.Fail("@attribute before @relation");
+  Attribute a;
+  a.name = TakeToken(rest, L);
+  if (a.name.empty()) L.Fail("@attribute needs a name");
+  for (const auto& other : h->d->attributes) {
+    if (other.name == a.name) L.Fail("duplicate attribute name '" + a.name + "'");
+  }
+  ParseAttributeType(rest, L, &a, h);
+  h->d->attributes.push_back(a);
+}
+
+// One (trimmed, non-empty) line before @data, @data included.
+void ParseHeaderLine(const std::string& t, const Lines& L, ArffHeader* h) {
+  if (t[0] != '@') L.Fail("expected @relation, @attribute or @data");
+  std::string rest = t;
+  const std::string kw = Lower(TakeToken(rest, L));
+  if (kw == "@relation") {
+    h->d->relation = TakeToken(rest, L);
+    h->relation = true;
+  } else if (kw == "@attribute") {
+    ParseAttribute(rest, L, h);
+  } else if (kw == "@data") {
+    if (h->d->attributes.empty()) L.Fail("@data before any @attribute");
+    h->data = true;
+  } else {
+    L.Fail("unknown keyword '" + kw + "'");
+  }
+}
+
+// An instance weight, a trailing {w}: removed from *row_text and returned (1 without one).
+double TakeInstanceWeight(std::string* row_text, const Lines& L) {
+  double weight = 1.0;
+  if (const std::size_t brace = row_text->rfind('{'); brace != std::string::npos) {
+    const std::size_t close = row_text->find('}', brace);
+    const std::string before = Trim(row_text->substr(0, brace));
+    if (close != std::string::npos && !before.empty() && before.back() == ',') {
+      if (!ParseNumber(Trim(row_text->substr(brace + 1, close - brace - 1)), &weight) ||
+          weight < 0) {
+        L.Fail("bad instance weight");
+      }
+      *row_text = before.substr(0, before.size() - 1);
+    }
+  }
+  return weight;
+}
+
+// One (trimmed, non-empty) line after @data: a row added to the data set.
+void ParseDataRow(const std::string& t, const Lines& L, const ArffHeader& h) {
+  Dataset& d = *h.d;
+  if (t[0] == '{') L.Fail("sparse rows are not supported");
+  std::string row_text = t;
+  const double weight = TakeInstanceWeight(&row_text, L);
+  std::vector<bool> quoted;
+  const std::vector<std::string> vals = SplitValues(row_text, L, &quoted);
+  if (vals.size() != d.attributes.size()) {
+    L.Fail("expected " + std::to_string(d.attributes.size()) + " values, got " +
+           std::to_string(vals.size()));
+  }
+  std::vector<double> row(vals.size());
+  for (std::size_t i = 0; i < vals.size(); ++i) {
+    const Attribute& a = d.attributes[i];
+    if (vals[i] == "?" && !quoted[i]) {
+      row[i] = Dataset::Missing();
+    } else if (a.nominal) {
+      const auto it = h.index[i].find(vals[i]);
+      if (it == h.index[i].end()) {
+        L.Fail("attribute '" + a.name + "': '" + vals[i] + "' is not one of its values");
+      }
+      row[i] = it->second;
+    } else if (!ParseNumber(vals[i], &row[i])) {
+      L.Fail("attribute '" + a.name + "': '" + vals[i] + "' is not a number");
+    }
+  }
+  d.Add(row, weight);
+}
+
 }  // namespace
 
 Dataset ParseArff(std::string_view text, const std::string& filename) {
   Lines L(text, filename);
   Dataset d;
+  ArffHeader h;
+  h.d = &d;
   std::string line;
-  bool data = false, relation = false;
-  std::vector<std::map<std::string, int>> index;
   while (L.Next(&line)) {
     const std::string t = Trim(line);
     if (t.empty() || t[0] == '%') continue;
-    if (!data) {
-      if (t[0] != '@') L.Fail("expected @relation, @attribute or @data");
-      std::string rest = t;
-      const std::string kw = Lower(TakeToken(rest, L));
-      if (kw == "@relation") {
-        d.relation = TakeToken(rest, L);
-        relation = true;
-      } else if (kw == "@attribute") {
-        if (!relation) L.Fail("@attribute before @relation");
-        Attribute a;
-        a.name = TakeToken(rest, L);
-        if (a.name.empty()) L.Fail("@attribute needs a name");
-        for (const auto& other : d.attributes) {
-          if (other.name == a.name) L.Fail("duplicate attribute name '" + a.name + "'");
-        }
-        rest = Trim(rest);
-        if (!rest.empty() && rest[0] == '{') {
-          const std::size_t close = rest.rfind('}');
-          if (close == std::string::npos) L.Fail("attribute '" + a.name + "': missing '}'");
-          a.nominal = true;
-          std::map<std::string, int> idx;
-          for (const std::string& v : SplitValues(rest.substr(1, close - 1), L)) {
-            if (v.empty()) L.Fail("attribute '" + a.name + "': empty nominal value");
-            if (idx.count(v)) L.Fail("attribute '" + a.name + "': duplicate value '" + v + "'");
-            idx[v] = a.NumValues();
-            a.values.push_back(v);
-          }
-          index.push_back(idx);
-        } else {
-          const std::string type = Lower(TakeToken(rest, L));
-          if (type == "numeric" || type == "real" || type == "integer") {
-            index.emplace_back();
-          } else if (type == "string" || type == "date" || type == "relational") {
-            L.Fail("attribute '" + a.name + "': type " + type + " is not supported");
-          } else {
-            L.Fail("attribute '" + a.name + "': unknown type '" + type + "'");
-          }
-        }
-        d.attributes.push_back(a);
-      } else if (kw == "@data") {
-        if (d.attributes.empty()) L.Fail("@data before any @attribute");
-        data = true;
-      } else {
-        L.Fail("unknown keyword '" + kw + "'");
-      }
-      continue;
+    if (h.data) {
+      ParseDataRow(t, L, h);
+    } else {
+      ParseHeaderLine(t, L, &h);
     }
-    if (t[0] == '{') L.Fail("sparse rows are not supported");
-    std::string row_text = t;
-    double weight = 1.0;
-    // An instance weight: a trailing {w}.
-    if (const std::size_t brace = row_text.rfind('{'); brace != std::string::npos) {
-      const std::size_t close = row_text.find('}', brace);
-      const std::string before = Trim(row_text.substr(0, brace));
-      if (close != std::string::npos && !before.empty() && before.back() == ',') {
-        if (!ParseNumber(Trim(row_text.substr(brace + 1, close - brace - 1)), &weight) ||
-            weight < 0) {
-          L.Fail("bad instance weight");
-        }
-        row_text = before.substr(0, before.size() - 1);
-      }
-    }
-    std::vector<bool> quoted;
-    const std::vector<std::string> vals = SplitValues(row_text, L, &quoted);
-    if (vals.size() != d.attributes.size()) {
-      L.Fail("expected " + std::to_string(d.attributes.size()) + " values, got " +
-             std::to_string(vals.size()));
-    }
-    std::vector<double> row(vals.size());
-    for (std::size_t i = 0; i < vals.size(); ++i) {
-      const Attribute& a = d.attributes[i];
-      if (vals[i] == "?" && !quoted[i]) {
-        row[i] = Dataset::Missing();
-      } else if (a.nominal) {
-        const auto it = index[i].find(vals[i]);
-        if (it == index[i].end()) {
-          L.Fail("attribute '" + a.name + "': '" + vals[i] + "' is not one of its values");
-        }
-        row[i] = it->second;
-      } else if (!ParseNumber(vals[i], &row[i])) {
-        L.Fail("attribute '" + a.name + "': '" + vals[i] + "' is not a number");
-      }
-    }
-    d.Add(row, weight);
   }
-  if (!data) throw InputError(filename + ": no @data section");
+  if (!h.data) throw InputError(filename + ": no @data section");
   d.class_index = static_cast<int>(d.attributes.size()) - 1;
   return d;
 }
