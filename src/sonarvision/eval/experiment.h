@@ -20,6 +20,8 @@
 
 namespace sv {
 
+/// The grid: data sets x learning rates x epoch counts, R runs of k-fold CV, the baseline cell
+/// of the t-tests, and how the work is run (mode, threads, shard).
 struct ExperimentConfig {
   std::vector<std::filesystem::path> datasets;
   std::vector<double> learning_rates{0.3, 0.9};
@@ -57,6 +59,7 @@ struct CellSummary {
   double test_train_ratio = 0.0;
 };
 
+/// The grid summarised: every cell, the units not found, and the ROC points for the pictures.
 struct ExperimentReport {
   std::vector<CellSummary> cells;
   std::vector<std::string> missing_units;
@@ -73,12 +76,10 @@ int RunExperiment(const ExperimentConfig& config, const std::filesystem::path& o
 ExperimentReport SummariseExperiment(const ExperimentConfig& config,
                                      const std::vector<std::filesystem::path>& cell_dirs);
 
-/// Writes tables.md, cells.csv and results.json into out_dir (atomically).
-void WriteExperimentTables(const ExperimentConfig& config, const ExperimentReport& report,
-                           const std::filesystem::path& out_dir);
-
 /// experiment.json: the grid's parameters, so that `merge` knows the grid.
 std::string ExperimentConfigJson(const ExperimentConfig& config);
 ExperimentConfig ExperimentConfigFromJson(const std::string& text, const std::string& source);
+/// The grid of an experiment directory, from its experiment.json.
+ExperimentConfig ReadExperimentConfig(const std::filesystem::path& dir);
 
 }  // namespace sv

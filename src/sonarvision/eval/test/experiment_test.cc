@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
 #include "sonarvision/eval/arff.h"
+#include "sonarvision/eval/experiment_report.h"
 
 namespace sv {
 namespace {
@@ -113,6 +116,50 @@ TEST(Experiment, FastModeResultsDoNotDependOnHowRunsAreBatched) {
   EXPECT_EQ(a.roc, b.roc);
   fs::remove_all(whole);
   fs::remove_all(split);
+}
+
+TEST(Experiment, ReportWritesTablesAndAPicturePerDataSet) {
+  const fs::path data = MakeData();
+  const fs::path out = fs::temp_directory_path() / "sv_exp_report";
+  fs::remove_all(out);
+  ExperimentConfig c = Grid(data, 2);
+  c.baseline_lr = 0.3;
+  RunExperiment(c, out);
+  std::vector<std::string> titles;
+  std::vector<fs::path> pictures;
+  const ExperimentReport rep =
+      WriteExperimentReport(c, {out}, out,
+                            [&](const std::string& title, const RocCurves& curves,
+                                const fs::path& png, const fs::path& svg) {
+                              titles.push_back(title);
+                              pictures.insert(pictures.end(), {png, svg});
+                              EXPECT_EQ(curves.size(), 2u);  // one per class
+                            });
+  EXPECT_EQ(rep.cells.size(), 4u);
+  EXPECT_EQ(titles, std::vector<std::string>{"ROC, sv_experiment_toy (run 1, lr 0.30, 5 epochs)"});
+  EXPECT_EQ(pictures, (std::vector<fs::path>{out / "roc_sv_experiment_toy.png",
+                                             out / "roc_sv_experiment_toy.svg"}));
+  for (const char* f : {"tables.md", "cells.csv", "results.json"}) EXPECT_TRUE(fs::exists(out / f));
+  std::ifstream md(out / "tables.md");
+  std::stringstream ss;
+  ss << md.rdbuf();
+  EXPECT_NE(ss.str().find("| Success rate (%) [LR = 0.9] |"), std::string::npos);
+  EXPECT_NE(ss.str().find("## sv_experiment_toy, learning rate 0.3: statistics"),
+            std::string::npos);
+  EXPECT_EQ(ExperimentReportNote(rep, out), "wrote " + (out / "tables.md").string() +
+                                                ", cells.csv, results.json and ROC pictures\n");
+  ExperimentReport partial = rep;
+  partial.missing_units = {"a", "b"};
+  EXPECT_EQ(ExperimentReportNote(partial, out),
+            "2 units still missing (other shards?); partial tables in " +
+                (out / "tables.md").string() + "\n");
+  // The directory knows its grid.
+  const ExperimentConfig back = ReadExperimentConfig(out);
+  EXPECT_EQ(back.learning_rates, c.learning_rates);
+  EXPECT_EQ(back.epochs, c.epochs);
+  EXPECT_EQ(back.baseline_lr, 0.3);
+  EXPECT_THROW(ReadExperimentConfig(out / "cells"), InputError);
+  fs::remove_all(out);
 }
 
 }  // namespace
