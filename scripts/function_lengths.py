@@ -6,7 +6,11 @@ closes with a "}" at the signature's indentation (the layout .clang-format gives
 lambdas and local classes count toward the function they are in. Exit status 1 when any
 function is longer than the limit, so the test suite can run it as a check.
 
-usage: function_lengths.py [--limit N] [--list] DIR...
+With --allow N it fails only when more than N functions are over the limit (a ratchet: lower N
+as functions are split, never raise it). --max-file-lines DIR=N also fails on any file
+directly in DIR longer than N lines.
+
+usage: function_lengths.py [--limit N] [--allow N] [--max-file-lines DIR=N] [--list] DIR...
 """
 import pathlib
 import re
@@ -47,11 +51,16 @@ def functions(path):
 
 
 def main(argv):
-    limit, show_all, dirs = 80, False, []
+    limit, allow, show_all, dirs, file_limits = 80, 0, False, [], []
     args = iter(argv)
     for a in args:
         if a == "--limit":
             limit = int(next(args))
+        elif a == "--allow":
+            allow = int(next(args))
+        elif a == "--max-file-lines":
+            d, n = next(args).rsplit("=", 1)
+            file_limits.append((pathlib.Path(d), int(n)))
         elif a == "--list":
             show_all = True
         else:
@@ -65,8 +74,15 @@ def main(argv):
     for n, where, name in sorted(long, reverse=True):
         print(f"{n:5d} {where} {name}")
     over = [x for x in long if x[0] > limit]
-    print(f"{len(over)} functions over {limit} lines", file=sys.stderr)
-    return 1 if over else 0
+    print(f"{len(over)} functions over {limit} lines (allowed: {allow})", file=sys.stderr)
+    bad = len(over) > allow
+    for d, n in file_limits:
+        for p in sorted(list(d.glob("*.cc")) + list(d.glob("*.h"))):
+            lines = len(p.read_text(encoding="utf-8", errors="replace").splitlines())
+            if lines > n:
+                print(f"{p}: {lines} lines, over {n}")
+                bad = True
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":

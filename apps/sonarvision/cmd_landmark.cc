@@ -37,10 +37,9 @@ nlohmann::json ToJson(const std::string& image, const LandmarkDetection& d) {
 
 }  // namespace
 
-void AddLandmarkCommands(CLI::App& app, Action* action) {
-  CLI::App* lm = app.add_subcommand("landmark", "The two-circle landmark detector (processor A)");
-  lm->require_subcommand(1);
+namespace {
 
+void AddDetectCommand(CLI::App* lm, Action* action) {
   struct DetectArgs {
     std::vector<std::string> images;
     bool json = false;
@@ -98,7 +97,9 @@ void AddLandmarkCommands(CLI::App& app, Action* action) {
       return 0;
     };
   });
+}
 
+void AddFloorCommand(CLI::App* lm, Action* action) {
   struct FloorArgs {
     std::vector<std::string> images;
     bool json = false;
@@ -176,7 +177,9 @@ void AddLandmarkCommands(CLI::App& app, Action* action) {
       return 0;
     };
   });
+}
 
+void AddLandmarkEvalCommand(CLI::App* lm, Action* action) {
   auto ec = std::make_shared<LandmarkEvalConfig>();
   auto ejson = std::make_shared<bool>(false);
   auto eout = std::make_shared<std::string>("landmark-eval");
@@ -243,6 +246,16 @@ void AddLandmarkCommands(CLI::App& app, Action* action) {
       return 0;
     };
   });
+}
+
+}  // namespace
+
+void AddLandmarkCommands(CLI::App& app, Action* action) {
+  CLI::App* lm = app.add_subcommand("landmark", "The two-circle landmark detector (processor A)");
+  lm->require_subcommand(1);
+  AddDetectCommand(lm, action);
+  AddFloorCommand(lm, action);
+  AddLandmarkEvalCommand(lm, action);
 }
 
 }  // namespace sv::cli

@@ -40,10 +40,9 @@ Pose2 ParsePose(const std::string& text, const std::string& flag) {
 }
 }  // namespace
 
-void AddSimCommands(CLI::App& app, Action* action) {
-  CLI::App* sim = app.add_subcommand("sim", "Run the simulator");
-  sim->require_subcommand(1);
+namespace {
 
+void AddSimRunCommand(CLI::App* sim, Action* action) {
   auto req = std::make_shared<SimRunRequest>();
   auto json = std::make_shared<bool>(false);
   CLI::App* run =
@@ -91,6 +90,9 @@ void AddSimCommands(CLI::App& app, Action* action) {
   });
 
   // sim render: one camera frame.
+}
+
+void AddRenderCommand(CLI::App* sim, Action* action) {
   struct RenderArgs {
     std::string world = "builtin:corridor";
     std::string pose = "1,1,0";
@@ -137,7 +139,9 @@ void AddSimCommands(CLI::App& app, Action* action) {
       return 0;
     };
   });
+}
 
+void AddWorldCommand(CLI::App* sim, Action* action) {
   auto world = std::make_shared<std::string>();
   auto yaml = std::make_shared<bool>(false);
   auto wjson = std::make_shared<bool>(false);
@@ -171,7 +175,9 @@ void AddSimCommands(CLI::App& app, Action* action) {
       return 0;
     };
   });
+}
 
+void AddServeCommand(CLI::App* sim, Action* action) {
   auto sv_args = std::make_shared<SimServeRequest>();
   CLI::App* serve = sim->add_subcommand(
       "serve",
@@ -208,6 +214,17 @@ void AddSimCommands(CLI::App& app, Action* action) {
   serve->add_flag("--edge-echoes", sv_args->edge_echoes,
                   "The sonar hears wall ends and corners (door jambs) as point reflectors");
   serve->callback([=] { *action = [=] { return RunSimServe(*sv_args); }; });
+}
+
+}  // namespace
+
+void AddSimCommands(CLI::App& app, Action* action) {
+  CLI::App* sim = app.add_subcommand("sim", "Run the simulator");
+  sim->require_subcommand(1);
+  AddSimRunCommand(sim, action);
+  AddRenderCommand(sim, action);
+  AddWorldCommand(sim, action);
+  AddServeCommand(sim, action);
 }
 
 }  // namespace sv::cli

@@ -5,11 +5,12 @@
 
 #include "commands.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"sonarvision: camera + sonar navigation and shape recognition for mobile robots"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "sonarvision 0.1.0");
+  app.set_version_flag("--version", std::string("sonarvision ") + SONARVISION_VERSION);
   sv::cli::Action action;
   sv::cli::AddSimCommands(app, &action);
   sv::cli::AddLandmarkCommands(app, &action);
