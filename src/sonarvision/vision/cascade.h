@@ -1,7 +1,7 @@
 #pragma once
 // A Viola-Jones cascade trainer that writes OpenCV's cascade XML (the traincascade format that
-// cv::CascadeClassifier::load reads), since OpenCV 4 ships no trainer. Facts of the format and
-// of the detector's arithmetic: ../shared/reference/vision.md, section 3.
+// cv::CascadeClassifier::load reads), since OpenCV 4 ships no trainer. The format:
+// docs/cascade-format.md; the detector's arithmetic: docs/opencv-arithmetic.md.
 //
 // Training, per stage:
 //   1. positives: the samples every finished stage still accepts;
@@ -10,53 +10,35 @@
 //      wrongly accepts ("bootstrapping"), as many as there are positives; when the windows
 //      accepted become rarer than max_false_alarm^stages the required false-alarm rate is
 //      reached and training stops early;
-//   3. Gentle (default), Real or Discrete AdaBoost over decision stumps on Haar-like features (the
-//   basic upright set; the
-//      45-degree set as an option), each feature's values normalised by the window's
-//      standard deviation as the detector does; weight trimming; after each stump the stage
-//      threshold keeps min_hit_rate of the positives; the stage ends when its false-alarm rate
-//      is at most max_false_alarm or it has max_weak_count stumps.
+//   3. Gentle (default), Real or Discrete AdaBoost over decision stumps on Haar-like features
+//      (the basic upright set; the 45-degree set as an option; vision/haar_features.h), each
+//      feature's values normalised by the window's standard deviation as the detector does;
+//      weight trimming; after each stump the stage threshold keeps min_hit_rate of the
+//      positives; the stage ends when its false-alarm rate is at most max_false_alarm or it
+//      has max_weak_count stumps.
 // Stumps are chosen on feature values binned to 256 levels per feature (a histogram split
 // search); the chosen threshold is then applied to the exact values. Feature evaluation and
-// the split search run on `threads` threads; results do not depend on the thread count.
+// the split search run on `threads` threads; results do not depend on the thread count
+// (vision/cascade_boost.h). The file is written by vision/cascade_xml.h.
 //
 // @code
 //   CascadeTrainConfig c;  // 32 x 24 window, 20 stages
 //   CascadeTrainer t(c, positives, negative_images);
-//   t.Train("cascade.xml", [](const StageReport& r) { print(r); });
+//   t.Train("cascade.xml", /*resume=*/false, [](const StageReport& r) { print(r); });
 //   cv::CascadeClassifier det("cascade.xml");
 // @endcode
 
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
-namespace sv {
+#include "sonarvision/vision/haar_features.h"
 
-struct HaarRect {
-  int x = 0, y = 0, w = 0, h = 0;
-  float weight = 0.f;
-};
-struct HaarFeature {
-  std::array<HaarRect, 3> rects{};
-  int count = 2;
-  /// Rectangles turned by 45 degrees (OpenCV's tilted features): a rect (x, y, w, h) runs w
-  /// pixels down-right and h pixels down-left from (x, y), summed through the tilted integral
-  /// image.
-  bool tilted = false;
-};
-/// The basic upright Haar-like features of a w x h window, as traincascade's BASIC mode
-/// enumerates them (two- and three-rectangle edges and lines, the four-rectangle diagonal).
-std::vector<HaarFeature> BasicHaarFeatures(int width, int height);
-/// The 45-degree two- and three-rectangle edges and lines whose corners lie in the window
-/// (the tilted half of traincascade's ALL mode).
-std::vector<HaarFeature> TiltedHaarFeatures(int width, int height);
-/// A feature's value on a width x height grey window, normalised as the detector does.
-float HaarFeatureValue(const HaarFeature& f, const cv::Mat& window);
+namespace sv {
 
 /// The boosting of each stage's stumps (traincascade's -bt): Gentle (leaves are the weighted
 /// mean label), Real (half the log-ratio of the weights), Discrete (+-alpha).
@@ -111,7 +93,7 @@ class CascadeTrainer {
   TrainSummary Train(const std::filesystem::path& out, bool resume,
                      const std::function<void(const StageReport&)>& on_stage = {});
 
-  /// How many features the window has (the basic set).
+  /// How many features the window has (the basic set, and the tilted one when extended).
   std::size_t feature_count() const;
 
  private:
