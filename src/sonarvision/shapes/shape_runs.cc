@@ -1,14 +1,13 @@
 #include "sonarvision/shapes/shape_runs.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <filesystem>
 #include <mutex>
-#include <thread>
+#include <utility>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/parallel.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -130,35 +129,50 @@ Dataset ShapeDatasetHeader(Scenario s) {
 
 namespace {
 
-// Runs f(seed) for seeds [from, from + n) on `jobs` threads; results in seed order.
+// Rc's classifiers, one per run in progress (cv::CascadeClassifier is not safe to share):
+// loaded when a run finds none free, handed back when it ends.
+class CascadePool {
+ public:
+  explicit CascadePool(std::string path) : path_(std::move(path)) {}
+  cv::CascadeClassifier Take() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!free_.empty()) {
+        cv::CascadeClassifier c = std::move(free_.back());
+        free_.pop_back();
+        return c;
+      }
+    }
+    return LoadCascade(path_);
+  }
+  void Give(cv::CascadeClassifier c) {
+    std::lock_guard<std::mutex> lock(mu_);
+    free_.push_back(std::move(c));
+  }
+
+ private:
+  const std::string path_;
+  std::mutex mu_;
+  std::vector<cv::CascadeClassifier> free_;  // guarded by mu_
+};
+
+// The runs of seeds [from, from + n) on `jobs` threads, in seed order.
 std::vector<ShapeRunResult> ParallelRuns(const ShapeRunConfig& base, std::uint64_t from, int n,
                                          int jobs) {
   std::vector<ShapeRunResult> out(static_cast<std::size_t>(n));
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mu;
-  auto work = [&] {
-    try {
-      // A classifier per thread: cv::CascadeClassifier is not safe to share.
-      cv::CascadeClassifier cascade;
-      const bool rc = base.scenario == Scenario::kRc && !base.cascade.empty();
-      if (rc) cascade = LoadCascade(base.cascade);
-      for (int i = next++; i < n; i = next++) {
-        ShapeRunConfig c = base;
-        c.seed = from + static_cast<std::uint64_t>(i);
-        out[static_cast<std::size_t>(i)] = RunShapeScenario(c, rc ? &cascade : nullptr);
-      }
-    } catch (...) {
-      next = n;
-      std::lock_guard<std::mutex> lock(error_mu);
-      if (!error) error = std::current_exception();
+  const bool rc = base.scenario == Scenario::kRc && !base.cascade.empty();
+  CascadePool cascades(base.cascade);
+  ParallelFor(n, std::max(1, jobs), [&](int i) {
+    ShapeRunConfig c = base;
+    c.seed = from + static_cast<std::uint64_t>(i);
+    if (!rc) {
+      out[static_cast<std::size_t>(i)] = RunShapeScenario(c, nullptr);
+      return;
     }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(work);
-  work();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+    cv::CascadeClassifier cascade = cascades.Take();
+    out[static_cast<std::size_t>(i)] = RunShapeScenario(c, &cascade);
+    cascades.Give(std::move(cascade));
+  });
   return out;
 }
 
