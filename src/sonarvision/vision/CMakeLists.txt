@@ -1,6 +1,6 @@
 sv_add_library(vision
-  SOURCES landmark_detector.cc shape_pipeline.cc haar_features.cc cascade_boost.cc cascade_xml.cc
-          cascade.cc floor_scan.cc
+  SOURCES landmark_detector.cc shape_pipeline.cc histogram_kmeans.cc haar_features.cc
+          cascade_boost.cc cascade_xml.cc cascade.cc floor_scan.cc
   PUBLIC_DEPS sonarvision::core opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(sonarvision_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cfloat>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #if defined(__SSE2__)
@@ -13,6 +11,7 @@
 #endif
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/vision/histogram_kmeans.h"
 
 namespace sv {
 
@@ -199,143 +198,6 @@ ShapeStages ReferenceShapePipeline::Run(const cv::Mat& bgr) const {
 
 namespace {
 
-constexpr double kTwo24 = 16777216.0;
-
-// cv::kmeans (k = 2, one dimension, KMEANS_RANDOM_CENTERS, one attempt) on the gray image,
-// computed from its histogram. `gray` is only read when cv::kmeans's float arithmetic
-// depends on the pixels' order: a cluster sum beyond 2^24, or an empty cluster's repair.
-struct KMeansResult {
-  std::array<float, 2> centres{};
-  std::array<unsigned char, 256> label{};  // label of each gray level
-  long override_index = -1;                // a pixel moved by the empty-cluster repair
-  int override_label = 0;
-  int iterations = 0;
-  std::array<std::uint64_t, 2> count{};
-  int repairs = 0, ordered_sums = 0;
-};
-
-KMeansResult KMeansHistogram(const cv::Mat& gray, const std::array<std::uint64_t, 256>& hist,
-                             const ShapePipelineConfig& cfg) {
-  KMeansResult r;
-  int vmin = 0, vmax = 255;
-  while (hist[static_cast<std::size_t>(vmin)] == 0) ++vmin;
-  while (hist[static_cast<std::size_t>(vmax)] == 0) --vmax;
-  const float box0 = float(vmin), box1 = float(vmax);
-  const double eps2 = cfg.kmeans_epsilon * cfg.kmeans_epsilon;
-  const int max_count = std::min(std::max(cfg.kmeans_max_iterations, 2), 100);
-  CvRng rng(cfg.kmeans_seed);
-  std::array<float, 2> centres{}, old{};
-  const unsigned char* g = gray.ptr<unsigned char>();
-  const std::size_t n_px = gray.total();
-  auto assign = [&] {
-    for (int v = 0; v < 256; ++v) {
-      float d0 = float(v) - centres[0], d1 = float(v) - centres[1];
-      d0 *= d0;
-      d1 *= d1;
-      r.label[static_cast<std::size_t>(v)] = double(d1) < double(d0) ? 1 : 0;
-    }
-  };
-  for (int iter = 0;;) {
-    double max_shift = iter == 0 ? DBL_MAX : 0.0;
-    std::swap(centres, old);
-    r.override_index = -1;
-    if (iter == 0) {
-      for (float& c : centres) c = (rng.Float() * (1.f + 1.f * 2.f) - 1.f) * (box1 - box0) + box0;
-    } else {
-      std::array<std::uint64_t, 2> cnt{}, isum{};
-      for (int v = 0; v < 256; ++v) {
-        const int k = r.label[static_cast<std::size_t>(v)];
-        cnt[static_cast<std::size_t>(k)] += hist[static_cast<std::size_t>(v)];
-        isum[static_cast<std::size_t>(k)] +=
-            hist[static_cast<std::size_t>(v)] * static_cast<std::uint64_t>(v);
-      }
-      std::array<float, 2> sum{};
-      for (int k = 0; k < 2; ++k) {
-        if (double(isum[static_cast<std::size_t>(k)]) <= kTwo24) {
-          sum[static_cast<std::size_t>(k)] = float(isum[static_cast<std::size_t>(k)]);  // exact
-        } else {
-          // Every partial sum is no longer an integer below 2^24: add in raster order.
-          // Partial sums are exact integers up to 2^24: find, from the bottom, the first
-          // row whose prefix is still exact and add in raster order only from there on.
-          ++r.ordered_sums;
-          std::array<std::uint32_t, 256> val{};
-          for (int v = 0; v < 256; ++v)
-            val[static_cast<std::size_t>(v)] = r.label[static_cast<std::size_t>(v)] == k ? v : 0;
-          std::uint64_t prefix = isum[static_cast<std::size_t>(k)];
-          int row = gray.rows;
-          while (row > 0 && double(prefix) > kTwo24) {
-            --row;
-            const unsigned char* q = gray.ptr<unsigned char>(row);
-            std::uint64_t rs = 0;
-            for (int x = 0; x < gray.cols; ++x) rs += val[q[x]];
-            prefix -= rs;
-          }
-          float s = float(prefix);  // exact
-          for (std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(gray.cols);
-               i < n_px; ++i) {
-            if (r.label[g[i]] == k) s += float(g[i]);
-          }
-          sum[static_cast<std::size_t>(k)] = s;
-        }
-      }
-      for (int k = 0; k < 2; ++k) {
-        if (cnt[static_cast<std::size_t>(k)] != 0) continue;
-        // cv::kmeans's repair: the farthest pixel (the last in raster order among equals) of
-        // the biggest cluster starts the empty one.
-        const int big = cnt[0] < cnt[1] ? 1 : 0;
-        const float base =
-            sum[static_cast<std::size_t>(big)] * (1.f / float(cnt[static_cast<std::size_t>(big)]));
-        double max_dist = 0;
-        std::array<bool, 256> far{};
-        for (int v = 0; v < 256; ++v) {
-          if (hist[static_cast<std::size_t>(v)] == 0 || r.label[static_cast<std::size_t>(v)] != big)
-            continue;
-          float d = float(v) - base;
-          d *= d;
-          if (double(d) > max_dist) {
-            max_dist = d;
-            far.fill(false);
-          }
-          if (double(d) == max_dist) far[static_cast<std::size_t>(v)] = true;
-        }
-        long idx = -1;
-        for (std::size_t i = n_px; i-- > 0;) {
-          if (far[g[i]]) {
-            idx = static_cast<long>(i);
-            break;
-          }
-        }
-        if (idx < 0) throw InternalError("kmeans: no pixel to move into an empty cluster");
-        ++r.repairs;
-        --cnt[static_cast<std::size_t>(big)];
-        ++cnt[static_cast<std::size_t>(k)];
-        r.override_index = idx;
-        r.override_label = k;
-        const float moved = float(g[idx]);
-        sum[static_cast<std::size_t>(big)] -= moved;
-        sum[static_cast<std::size_t>(k)] += moved;
-      }
-      for (int k = 0; k < 2; ++k) {
-        centres[static_cast<std::size_t>(k)] =
-            sum[static_cast<std::size_t>(k)] * (1.f / float(cnt[static_cast<std::size_t>(k)]));
-        if (iter > 0) {
-          const double t = double(centres[static_cast<std::size_t>(k)]) -
-                           double(old[static_cast<std::size_t>(k)]);
-          max_shift = std::max(max_shift, t * t);
-        }
-      }
-      r.count = cnt;
-    }
-    if (++iter == std::max(max_count, 2) || max_shift <= eps2) {
-      r.iterations = iter;
-      break;  // the last iteration keeps the labels
-    }
-    assign();
-  }
-  r.centres = centres;
-  return r;
-}
-
 // A binary image as rows of 64-bit words, bit x of a row in word x / 64, bit x % 64.
 struct BitImage {
   int width = 0, height = 0, words = 0;
@@ -420,21 +282,10 @@ void PackStepRow(const unsigned char* q, int w, int at, bool up, std::uint64_t* 
   }
 }
 
-}  // namespace
-
-ShapeStages FastShapePipeline::Run(const cv::Mat& bgr) const { return RunImpl(bgr, true); }
-ShapeStages FastShapePipeline::RunCells(const cv::Mat& bgr) const { return RunImpl(bgr, false); }
-
-ShapeStages FastShapePipeline::RunImpl(const cv::Mat& bgr, bool keep_images) const {
-  CheckFrame(bgr);
-  const ShapePipelineConfig& c = config_;
-  const int w = bgr.cols, h = bgr.rows;
-  ShapeStages s;
-  // 1. Gray (cv::cvtColor's SIMD code is exact and fast), then its histogram.
-  cv::Mat gray;
-  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
-  // Eight pixels per 64-bit load, into four sub-histograms (fewer loads, no store-to-load
-  // stalls on runs of equal pixels).
+// The 256-bin histogram of a grey image: eight pixels per 64-bit load, into four
+// sub-histograms (fewer loads, no store-to-load stalls on runs of equal pixels).
+std::array<std::uint64_t, 256> GrayHistogram(const cv::Mat& gray) {
+  const int w = gray.cols, h = gray.rows;
   std::array<std::array<std::uint32_t, 256>, 4> sub{};
   for (int y = 0; y < h; ++y) {
     const unsigned char* q = gray.ptr<unsigned char>(y);
@@ -457,83 +308,100 @@ ShapeStages FastShapePipeline::RunImpl(const cv::Mat& bgr, bool keep_images) con
   for (int v = 0; v < 256; ++v) {
     for (const auto& sh : sub) hist[static_cast<std::size_t>(v)] += sh[static_cast<std::size_t>(v)];
   }
-  // 2. k-means.
-  const KMeansResult km = KMeansHistogram(gray, hist, c);
-  s.centres = km.centres;
-  s.iterations = km.iterations;
-  s.kmeans_repairs = km.repairs;
-  s.kmeans_ordered_sums = km.ordered_sums;
-  const std::array<unsigned char, 2> level{cv::saturate_cast<unsigned char>(km.centres[0]),
-                                           cv::saturate_cast<unsigned char>(km.centres[1])};
-  // 3. Threshold of the two-level image.
-  std::array<std::uint64_t, 256> chist{};
-  chist[level[0]] += km.count[0];
-  chist[level[1]] += km.count[1];
-  s.threshold = MaxEntropyThreshold(chist);
-  std::array<unsigned char, 256> bright{};  // gray level -> binary (0/1)
-  for (int v = 0; v < 256; ++v) {
-    bright[static_cast<std::size_t>(v)] =
-        int(level[km.label[static_cast<std::size_t>(v)]]) > s.threshold ? 1 : 0;
+  return hist;
+}
+
+// A binary image of the grey image through a table of its levels, but for the one pixel the
+// empty-cluster repair moved (which has a value of its own).
+struct LevelBinary {
+  const cv::Mat& gray;
+  std::array<unsigned char, 256> of_level;  // grey level -> 0/1
+  long override_index;
+  unsigned char override_value;
+  unsigned char At(int x, int y) const {
+    const long i = static_cast<long>(y) * gray.cols + x;
+    return i == override_index ? override_value : of_level[gray.ptr<unsigned char>(y)[x]];
   }
-  const long ov = km.override_index;
-  const unsigned char ov_bright =
-      int(level[static_cast<std::size_t>(km.override_label)]) > s.threshold;
-  auto bin_at = [&](int x, int y) -> unsigned char {
-    const long i = static_cast<long>(y) * w + x;
-    return i == ov ? ov_bright : bright[gray.ptr<unsigned char>(y)[x]];
-  };
-  // 4. Polarity from the border.
+  // The other class.
+  LevelBinary Inverted(bool invert) const {
+    LevelBinary out = *this;
+    for (int v = 0; v < 256; ++v)
+      out.of_level[static_cast<std::size_t>(v)] =
+          of_level[static_cast<std::size_t>(v)] ^ (invert ? 1 : 0);
+    out.override_value = override_value ^ (invert ? 1 : 0);
+    return out;
+  }
+};
+
+// Step 3: the clustered image (each pixel at its centre's level) above the threshold.
+LevelBinary AboveThreshold(const cv::Mat& gray, const KMeansResult& km,
+                           const std::array<unsigned char, 2>& level, int threshold) {
+  LevelBinary b{gray, {}, km.override_index, 0};
+  for (int v = 0; v < 256; ++v) {
+    b.of_level[static_cast<std::size_t>(v)] =
+        int(level[km.label[static_cast<std::size_t>(v)]]) > threshold ? 1 : 0;
+  }
+  b.override_value = int(level[static_cast<std::size_t>(km.override_label)]) > threshold;
+  return b;
+}
+
+// Step 4: whether the set class covers more than half of the image border.
+bool BorderMostlySet(const LevelBinary& b, int w, int h) {
   std::uint64_t set = 0, total = 0;
   for (int x = 0; x < w; ++x) {
-    set += bin_at(x, 0);
+    set += b.At(x, 0);
     ++total;
     if (h > 1) {
-      set += bin_at(x, h - 1);
+      set += b.At(x, h - 1);
       ++total;
     }
   }
   for (int y = 1; y + 1 < h; ++y) {
-    set += bin_at(0, y);
+    set += b.At(0, y);
     ++total;
     if (w > 1) {
-      set += bin_at(w - 1, y);
+      set += b.At(w - 1, y);
       ++total;
     }
   }
-  s.inverted = Invert(c.polarity, 2 * set > total);
-  std::array<unsigned char, 256> obj{};
-  for (int v = 0; v < 256; ++v)
-    obj[static_cast<std::size_t>(v)] = bright[static_cast<std::size_t>(v)] ^ (s.inverted ? 1 : 0);
-  const unsigned char ov_obj = ov_bright ^ (s.inverted ? 1 : 0);
-  // Pack the object bits.
+  return 2 * set > total;
+}
+
+// The object's bits. The object is a step in the grey level (k-means on one dimension splits
+// it at one point): packed with byte compares, 16 pixels at a time, when it is one.
+BitImage PackObject(const LevelBinary& obj, int w, int h) {
   BitImage object(w, h);
-  // The object is a step in the gray level (k-means on one dimension splits it at one
-  // point): pack with byte compares, 16 pixels at a time, when it is one.
   int step_at = -1;
   bool step_up = true;
-  if (IsStep(obj, &step_at, &step_up)) {
+  if (IsStep(obj.of_level, &step_at, &step_up)) {
     for (int y = 0; y < h; ++y)
-      PackStepRow(gray.ptr<unsigned char>(y), w, step_at, step_up, object.row(y));
+      PackStepRow(obj.gray.ptr<unsigned char>(y), w, step_at, step_up, object.row(y));
   } else {
     for (int y = 0; y < h; ++y) {
-      const unsigned char* q = gray.ptr<unsigned char>(y);
+      const unsigned char* q = obj.gray.ptr<unsigned char>(y);
       std::uint64_t* row = object.row(y);
       for (int x0 = 0; x0 < w; x0 += 64) {
         std::uint64_t word = 0;
         const int n = std::min(64, w - x0);
-        for (int j = 0; j < n; ++j) word |= std::uint64_t{obj[q[x0 + j]]} << j;
+        for (int j = 0; j < n; ++j) word |= std::uint64_t{obj.of_level[q[x0 + j]]} << j;
         row[x0 >> 6] = word;
       }
     }
   }
+  const long ov = obj.override_index;
   if (ov >= 0) {
     const int oy = static_cast<int>(ov / w), ox = static_cast<int>(ov % w);
     std::uint64_t& word = object.row(oy)[ox >> 6];
     const std::uint64_t bit = std::uint64_t{1} << (ox & 63);
-    word = ov_obj ? (word | bit) : (word & ~bit);
+    word = obj.override_value ? (word | bit) : (word & ~bit);
   }
-  // 5. Dilation: horizontal on each row, then vertical over the window of rows.
-  const int radius = c.dilate_size / 2;
+  return object;
+}
+
+// Step 5: square dilation by `radius`: horizontal on each row, then vertical over the window
+// of rows.
+BitImage Dilate(const BitImage& object, int radius) {
+  const int w = object.width, h = object.height;
   BitImage horiz(w, h), dil(w, h);
   for (int y = 0; y < h; ++y) DilateRow(object.row(y), horiz.row(y), object.words, radius, w);
   for (int y = 0; y < h; ++y) {
@@ -544,11 +412,15 @@ ShapeStages FastShapePipeline::RunImpl(const cv::Mat& bgr, bool keep_images) con
       for (int k = 0; k < dil.words; ++k) out[k] |= in[k];
     }
   }
-  // 6. Cells: a block is 1 when round(255 * set / area) > 127, as INTER_AREA then > 127.
-  const int bw = w / c.cells_x, bh = h / c.cells_y, area = bw * bh;
-  s.cells = cv::Mat::zeros(c.cells_y, c.cells_x, CV_8UC1);
-  for (int cy = 0; cy < c.cells_y; ++cy) {
-    for (int cx = 0; cx < c.cells_x; ++cx) {
+  return dil;
+}
+
+// Step 6: a block is 1 when round(255 * set / area) > 127, as INTER_AREA then > 127.
+cv::Mat Cells(const BitImage& dil, int cells_x, int cells_y) {
+  const int bw = dil.width / cells_x, bh = dil.height / cells_y, area = bw * bh;
+  cv::Mat cells = cv::Mat::zeros(cells_y, cells_x, CV_8UC1);
+  for (int cy = 0; cy < cells_y; ++cy) {
+    for (int cx = 0; cx < cells_x; ++cx) {
       const int x0 = cx * bw, x1 = x0 + bw;  // [x0, x1)
       long count = 0;
       for (int y = cy * bh; y < (cy + 1) * bh; ++y) {
@@ -560,33 +432,80 @@ ShapeStages FastShapePipeline::RunImpl(const cv::Mat& bgr, bool keep_images) con
           count += PopCount(row[wd] & mask);
         }
       }
-      s.cells.at<unsigned char>(cy, cx) = (255L * count + area / 2) / area > 127 ? 1 : 0;
+      cells.at<unsigned char>(cy, cx) = (255L * count + area / 2) / area > 127 ? 1 : 0;
     }
   }
-  if (keep_images) {
-    s.gray = gray;
-    s.clustered.create(h, w, CV_8UC1);
-    s.binary.create(h, w, CV_8UC1);
-    s.object.create(h, w, CV_8UC1);
-    s.dilated.create(h, w, CV_8UC1);
-    for (int y = 0; y < h; ++y) {
-      const unsigned char* q = gray.ptr<unsigned char>(y);
-      unsigned char* cl = s.clustered.ptr<unsigned char>(y);
-      unsigned char* bi = s.binary.ptr<unsigned char>(y);
-      unsigned char* ob = s.object.ptr<unsigned char>(y);
-      unsigned char* di = s.dilated.ptr<unsigned char>(y);
-      const std::uint64_t* drow = dil.row(y);
-      const std::uint64_t* orow = object.row(y);
-      for (int x = 0; x < w; ++x) {
-        const long i = static_cast<long>(y) * w + x;
-        const int lab = i == ov ? km.override_label : km.label[q[x]];
-        cl[x] = level[static_cast<std::size_t>(lab)];
-        bi[x] = bin_at(x, y) ? 255 : 0;
-        ob[x] = (orow[x >> 6] >> (x & 63)) & 1 ? 255 : 0;
-        di[x] = (drow[x >> 6] >> (x & 63)) & 1 ? 255 : 0;
-      }
+  return cells;
+}
+
+// The full-size stage images (Fig. 4 b-e) from the grey image, the labels and the bits.
+void FillStageImages(const cv::Mat& gray, const KMeansResult& km,
+                     const std::array<unsigned char, 2>& level, const LevelBinary& bright,
+                     const BitImage& object, const BitImage& dil, ShapeStages* s) {
+  const int w = gray.cols, h = gray.rows;
+  const long ov = km.override_index;
+  // Local copies: the stores below are through unsigned char pointers, which may alias.
+  const std::array<unsigned char, 256> bright_of = bright.of_level, label = km.label;
+  const unsigned char ov_bright = bright.override_value;
+  const int ov_label = km.override_label;
+  s->gray = gray;
+  s->clustered.create(h, w, CV_8UC1);
+  s->binary.create(h, w, CV_8UC1);
+  s->object.create(h, w, CV_8UC1);
+  s->dilated.create(h, w, CV_8UC1);
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* q = gray.ptr<unsigned char>(y);
+    unsigned char* cl = s->clustered.ptr<unsigned char>(y);
+    unsigned char* bi = s->binary.ptr<unsigned char>(y);
+    unsigned char* ob = s->object.ptr<unsigned char>(y);
+    unsigned char* di = s->dilated.ptr<unsigned char>(y);
+    const std::uint64_t* drow = dil.row(y);
+    const std::uint64_t* orow = object.row(y);
+    for (int x = 0; x < w; ++x) {
+      const long i = static_cast<long>(y) * w + x;
+      const int lab = i == ov ? ov_label : label[q[x]];
+      cl[x] = level[static_cast<std::size_t>(lab)];
+      bi[x] = (i == ov ? ov_bright : bright_of[q[x]]) ? 255 : 0;
+      ob[x] = (orow[x >> 6] >> (x & 63)) & 1 ? 255 : 0;
+      di[x] = (drow[x >> 6] >> (x & 63)) & 1 ? 255 : 0;
     }
   }
+}
+
+}  // namespace
+
+ShapeStages FastShapePipeline::Run(const cv::Mat& bgr) const { return RunImpl(bgr, true); }
+ShapeStages FastShapePipeline::RunCells(const cv::Mat& bgr) const { return RunImpl(bgr, false); }
+
+ShapeStages FastShapePipeline::RunImpl(const cv::Mat& bgr, bool keep_images) const {
+  CheckFrame(bgr);
+  const ShapePipelineConfig& c = config_;
+  ShapeStages s;
+  // 1. Gray (cv::cvtColor's SIMD code is exact and fast), then its histogram.
+  cv::Mat gray;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  // 2. k-means.
+  const KMeansResult km = KMeansHistogram(gray, GrayHistogram(gray), c);
+  s.centres = km.centres;
+  s.iterations = km.iterations;
+  s.kmeans_repairs = km.repairs;
+  s.kmeans_ordered_sums = km.ordered_sums;
+  const std::array<unsigned char, 2> level{cv::saturate_cast<unsigned char>(km.centres[0]),
+                                           cv::saturate_cast<unsigned char>(km.centres[1])};
+  // 3. Threshold of the two-level image.
+  std::array<std::uint64_t, 256> chist{};
+  chist[level[0]] += km.count[0];
+  chist[level[1]] += km.count[1];
+  s.threshold = MaxEntropyThreshold(chist);
+  const LevelBinary bright = AboveThreshold(gray, km, level, s.threshold);
+  // 4. Polarity from the border.
+  s.inverted = Invert(c.polarity, BorderMostlySet(bright, bgr.cols, bgr.rows));
+  const BitImage object = PackObject(bright.Inverted(s.inverted), bgr.cols, bgr.rows);
+  // 5. Dilation.
+  const BitImage dil = Dilate(object, c.dilate_size / 2);
+  // 6. Cells.
+  s.cells = Cells(dil, c.cells_x, c.cells_y);
+  if (keep_images) FillStageImages(gray, km, level, bright, object, dil, &s);
   return s;
 }
 

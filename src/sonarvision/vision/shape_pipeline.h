@@ -17,10 +17,10 @@
 //   - ReferenceShapePipeline: the composition a user writes with OpenCV (cv::cvtColor,
 //     cv::kmeans with its own theRNG() seeded from the config, cv::threshold, cv::dilate,
 //     cv::resize INTER_AREA).
-//   - FastShapePipeline: gray conversion fused with a 256-bin histogram, k-means run on the
+//   - FastShapePipeline: gray conversion followed by a 256-bin histogram, k-means run on the
 //     histogram reproducing cv::kmeans exactly (its RNG, its float sequential sums, its tie
-//     and empty-cluster rules; see ../shared/reference/vision.md), and the threshold,
-//     dilation and downscale done on 64-bit words of packed bits.
+//     and empty-cluster rules; vision/histogram_kmeans.h, docs/opencv-arithmetic.md), and the
+//     threshold, dilation and downscale done on 64-bit words of packed bits.
 //
 // The paper's threshold of "4.5" (for its Fig. 4c) cannot be an 8-bit Kapur threshold, which
 // is an integer; after k-means the image has two levels c_lo < c_hi and every threshold in
