@@ -109,11 +109,12 @@ void CheckImage(const cv::Mat& bgr) {
 }
 }  // namespace
 
-LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>& comps, int rows,
-                                               int cols) const {
-  const LandmarkDetectorConfig& c = config_;
-  LandmarkDetection d;
-  Band(rows, &d.band_top, &d.band_bottom);
+namespace {
+
+// The components that pass every per-circle rule, as circles, left to right.
+std::vector<DetectedCircle> AcceptedCircles(const std::vector<ComponentStats>& comps,
+                                            const LandmarkDetectorConfig& c,
+                                            const LandmarkDetection& d, int rows, int cols) {
   const double area_scale = (rows / 240.0) * (rows / 240.0);
   const double min_px = c.min_pixels * area_scale, max_px = c.max_pixels * area_scale;
   std::vector<DetectedCircle> ok;
@@ -142,10 +143,15 @@ LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>
     return a.center_px.x != b.center_px.x ? a.center_px.x < b.center_px.x
                                           : a.center_px.y < b.center_px.y;
   });
-  d.candidates = static_cast<int>(ok.size());
-  // The best pair: similar radii, level, spaced as the landmark's circles are.
+  return ok;
+}
+
+// The best pair of circles: similar radii, level, spaced as the landmark's circles are. False
+// when no pair qualifies.
+bool BestPair(const std::vector<DetectedCircle>& ok, const LandmarkDetectorConfig& c, int* bi,
+              int* bj) {
   double best = 1e300;
-  int bi = -1, bj = -1;
+  *bi = *bj = -1;
   for (std::size_t i = 0; i < ok.size(); ++i) {
     for (std::size_t j = i + 1; j < ok.size(); ++j) {
       const DetectedCircle &a = ok[i], &b = ok[j];
@@ -160,12 +166,24 @@ LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>
       const double score = (rr - 1.0) + dy / r;
       if (score < best) {
         best = score;
-        bi = static_cast<int>(i);
-        bj = static_cast<int>(j);
+        *bi = static_cast<int>(i);
+        *bj = static_cast<int>(j);
       }
     }
   }
-  if (bi >= 0) {
+  return *bi >= 0;
+}
+
+}  // namespace
+
+LandmarkDetection LandmarkDetector::ApplyRules(const std::vector<ComponentStats>& comps, int rows,
+                                               int cols) const {
+  LandmarkDetection d;
+  Band(rows, &d.band_top, &d.band_bottom);
+  const std::vector<DetectedCircle> ok = AcceptedCircles(comps, config_, d, rows, cols);
+  d.candidates = static_cast<int>(ok.size());
+  int bi = -1, bj = -1;
+  if (BestPair(ok, config_, &bi, &bj)) {
     d.found = LandmarkFound::kPair;
     d.circles = {ok[static_cast<std::size_t>(bi)], ok[static_cast<std::size_t>(bj)]};
   } else if (!ok.empty()) {
@@ -198,73 +216,86 @@ LandmarkDetection LandmarkDetector::DetectReference(const cv::Mat& bgr) const {
   return ApplyRules(comps, bgr.rows, bgr.cols);
 }
 
-LandmarkDetection LandmarkDetector::Detect(const cv::Mat& bgr) const {
-  CheckImage(bgr);
-  int top, bottom;
-  Band(bgr.rows, &top, &bottom);
-  // Runs of in-range pixels, row by row over the band, joined 8-connected by union-find.
+namespace {
+
+// Runs of in-range pixels, row by row, joined 8-connected by union-find.
+class RunLabeller {
+ public:
   struct Run {
     int row, x0, x1, parent;
   };
-  std::vector<Run> runs;
-  runs.reserve(256);
-  auto find = [&](int i) {
-    while (runs[static_cast<std::size_t>(i)].parent != i) {
-      auto& p = runs[static_cast<std::size_t>(i)].parent;
-      p = runs[static_cast<std::size_t>(p)].parent;
+
+  explicit RunLabeller(const std::uint64_t* lut) : lut_(lut) { runs_.reserve(256); }
+
+  // The root run of run i's component (halving the path on the way).
+  int Find(int i) {
+    while (runs_[static_cast<std::size_t>(i)].parent != i) {
+      auto& p = runs_[static_cast<std::size_t>(i)].parent;
+      p = runs_[static_cast<std::size_t>(p)].parent;
       i = p;
     }
     return i;
-  };
-  int prev_begin = 0, prev_end = 0;
-  const std::uint64_t* lut = lut_->data();
-  for (int y = top; y <= bottom; ++y) {
-    const uchar* p = bgr.ptr<uchar>(y);
-    const int row_begin = static_cast<int>(runs.size());
+  }
+
+  // Adds the runs of row y (W BGR pixels at p), each joined with the previous row's runs it
+  // touches, diagonally included.
+  void AddRow(const uchar* p, int W, int y) {
+    const int row_begin = static_cast<int>(runs_.size());
     int x = 0;
-    const int W = bgr.cols;
     while (x < W) {
-      auto in = [&](int xx) {
-        const uchar* q = p + 3 * xx;
-        const std::size_t key =
-            std::size_t(q[0]) | (std::size_t(q[1]) << 8) | (std::size_t(q[2]) << 16);
-        return (lut[key >> 6] >> (key & 63)) & 1u;
-      };
-      if (!in(x)) {
+      if (!In(p, x)) {
         ++x;
         continue;
       }
       const int x0 = x;
-      while (x < W && in(x)) ++x;
-      const int id = static_cast<int>(runs.size());
-      runs.push_back({y, x0, x - 1, id});
-      // Join with overlapping runs of the previous row (8-connected: touching diagonally).
-      for (int k = prev_begin; k < prev_end; ++k) {
-        const Run& q = runs[static_cast<std::size_t>(k)];
+      while (x < W && In(p, x)) ++x;
+      const int id = static_cast<int>(runs_.size());
+      runs_.push_back({y, x0, x - 1, id});
+      for (int k = prev_begin_; k < prev_end_; ++k) {
+        const Run& q = runs_[static_cast<std::size_t>(k)];
         if (q.x1 < x0 - 1) continue;
         if (q.x0 > x) break;
-        const int a = find(k), b = find(id);
-        if (a != b) runs[static_cast<std::size_t>(std::max(a, b))].parent = std::min(a, b);
+        const int a = Find(k), b = Find(id);
+        if (a != b) runs_[static_cast<std::size_t>(std::max(a, b))].parent = std::min(a, b);
       }
     }
-    prev_begin = row_begin;
-    prev_end = static_cast<int>(runs.size());
+    prev_begin_ = row_begin;
+    prev_end_ = static_cast<int>(runs_.size());
   }
-  // Statistics per component, with integer sums as connectedComponentsWithStats keeps them.
+
+  const std::vector<Run>& runs() const { return runs_; }
+
+ private:
+  bool In(const uchar* p, int x) const {
+    const uchar* q = p + 3 * x;
+    const std::size_t key =
+        std::size_t(q[0]) | (std::size_t(q[1]) << 8) | (std::size_t(q[2]) << 16);
+    return (lut_[key >> 6] >> (key & 63)) & 1u;
+  }
+
+  const std::uint64_t* lut_;
+  std::vector<Run> runs_;
+  int prev_begin_ = 0, prev_end_ = 0;
+};
+
+// Statistics per component, with integer sums as connectedComponentsWithStats keeps them, in
+// the order of each component's first run.
+std::vector<ComponentStats> ComponentsOfRuns(RunLabeller* labeller) {
   struct Acc {
     long long sx = 0, sy = 0;
     int pixels = 0, x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
   };
+  const auto& runs = labeller->runs();
   std::vector<int> slot(runs.size(), -1);
   std::vector<Acc> acc;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const int root = find(static_cast<int>(i));
+    const int root = labeller->Find(static_cast<int>(i));
     if (slot[static_cast<std::size_t>(root)] < 0) {
       slot[static_cast<std::size_t>(root)] = static_cast<int>(acc.size());
       acc.emplace_back();
     }
     Acc& a = acc[static_cast<std::size_t>(slot[static_cast<std::size_t>(root)])];
-    const Run& r = runs[i];
+    const RunLabeller::Run& r = runs[i];
     const int len = r.x1 - r.x0 + 1;
     a.pixels += len;
     a.sx += static_cast<long long>(r.x0 + r.x1) * len / 2;
@@ -287,7 +318,18 @@ LandmarkDetection LandmarkDetector::Detect(const cv::Mat& bgr) const {
     s.cy = static_cast<double>(a.sy) / a.pixels;
     comps.push_back(s);
   }
-  return ApplyRules(comps, bgr.rows, bgr.cols);
+  return comps;
+}
+
+}  // namespace
+
+LandmarkDetection LandmarkDetector::Detect(const cv::Mat& bgr) const {
+  CheckImage(bgr);
+  int top, bottom;
+  Band(bgr.rows, &top, &bottom);
+  RunLabeller labeller(lut_->data());
+  for (int y = top; y <= bottom; ++y) labeller.AddRow(bgr.ptr<uchar>(y), bgr.cols, y);
+  return ApplyRules(ComponentsOfRuns(&labeller), bgr.rows, bgr.cols);
 }
 
 void EstimateLandmarkPose(const CameraIntrinsics& cam, const LandmarkGeometry& g,
