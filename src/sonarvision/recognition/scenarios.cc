@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/vision/cascade_detect.h"
 
 namespace sv {
 
@@ -123,6 +125,129 @@ void TakePicture(NxtInterface& r, const ScenarioConfig& c, Acquisition* a) {
   a->acquired = true;
 }
 
+// One scenario's state machine on the robot: each Step() senses, and either finishes, starts
+// the loop over (after backing off), or leaves the command to drive.
+class ScenarioRun {
+ public:
+  enum class Next { kDrive, kAgain, kAcquired };
+
+  ScenarioRun(Scenario s, NxtInterface& robot, const ScenarioConfig& c, Rng& rng,
+              cv::CascadeClassifier* cascade, double t0)
+      : s_(s),
+        robot_(robot),
+        c_(c),
+        rng_(rng),
+        cascade_(cascade),
+        wander_(c, rng, t0),
+        pipe_(c.pipeline) {
+    a_.scenario = s;
+  }
+
+  // One period: the scenario's sensing, then the bump rule, then the drive.
+  Next Step() {
+    const double now = ToSeconds(robot_.Now());
+    DriveCommand cmd = wander_.Step(now);
+    const Next n = s_ == Scenario::kRu    ? StepRu()
+                   : s_ == Scenario::kRuc ? StepRuc(now, &cmd)
+                                          : StepRc(now, &cmd);
+    if (n != Next::kDrive) return n;
+    // A bump (the wheels stall: a wall or object the beam missed, met at a glancing angle)
+    // ends the leg: back off and turn away.
+    if (robot_.Odometry().stalled) {
+      ++a_.bumps;
+      TurnAway(robot_, wander_, rng_);
+      ignore_camera_until_s_ = ToSeconds(robot_.Now()) + 4.0;  // leave it before tracking again
+      return Next::kAgain;
+    }
+    robot_.Drive(cmd);
+    robot_.Wait(c_.period);
+    return Next::kDrive;
+  }
+
+  Acquisition& acquisition() { return a_; }
+
+ private:
+  // Ru: stop at the sensor's reading, scan the outline; a wall's outline is rejected.
+  Next StepRu() {
+    const UltrasonicReading u = robot_.Ping();
+    if (!Stopping(u, c_)) return Next::kDrive;
+    robot_.Drive({});
+    a_.stop_reading_cm = u.range_cm;
+    a_.scan = ScanOutline(c_.scan, [&](int col, int row) {
+      PointSensor(robot_, c_.scan.Pan(col), c_.scan.Tilt(row));
+      return robot_.Ping().range_cm;
+    });
+    PointSensor(robot_, Angle::Degrees(0), c_.drive_tilt);
+    if (a_.scan.wide || a_.scan.empty) {
+      ++a_.walls_rejected;
+      TurnAway(robot_, wander_, rng_);
+      return Next::kAgain;
+    }
+    a_.features = a_.scan.features;
+    a_.acquired = true;
+    return Next::kAcquired;
+  }
+
+  // Ruc: track the pipeline's blob, stop at the sensor's reading, take the picture.
+  Next StepRuc(double now, DriveCommand* cmd) {
+    const cv::Mat frame = ToMat(robot_.Grab().image);
+    ++a_.frames;
+    const TrackedBlob blob = TrackBlob(pipe_, frame, c_.min_contrast);
+    const UltrasonicReading u = robot_.Ping();
+    if (Stopping(u, c_)) {
+      robot_.Drive({});
+      if (!blob.seen) {
+        TurnAway(robot_, wander_, rng_);
+        return Next::kAgain;
+      }
+      a_.stop_reading_cm = u.range_cm;
+      TakePicture(robot_, c_, &a_);
+      return Next::kAcquired;
+    }
+    if (blob.seen && now >= ignore_camera_until_s_)
+      *cmd = {c_.approach_mps, -c_.track_gain_radps * blob.x};
+    return Next::kDrive;
+  }
+
+  // Rc: track the cascade's largest detection, take the picture once it holds enough hits.
+  Next StepRc(double now, DriveCommand* cmd) {
+    const cv::Mat frame = ToMat(robot_.Grab().image);
+    ++a_.frames;
+    // Detections grouped as OpenCV groups them, with how many raw hits each group holds.
+    std::vector<cv::Rect> groups;
+    std::vector<int> hits;
+    cascade_->detectMultiScale(CascadeInput(frame), groups, hits, c_.rc_scale_factor, 3);
+    int best = -1;
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      if (best < 0 || groups[i].area() > groups[static_cast<std::size_t>(best)].area())
+        best = static_cast<int>(i);
+    }
+    if (best < 0 || now < ignore_camera_until_s_) return Next::kDrive;
+    const cv::Rect& r = groups[static_cast<std::size_t>(best)];
+    // "More than 5 positive patterns detected simultaneously": the raw hits on the tracked
+    // object, which multiply as it grows in the frame.
+    if (hits[static_cast<std::size_t>(best)] >= c_.rc_min_detections) {
+      robot_.Drive({});
+      a_.rc_detections = hits[static_cast<std::size_t>(best)];
+      TakePicture(robot_, c_, &a_);
+      return Next::kAcquired;
+    }
+    const double x = (r.x + r.width / 2.0) / frame.cols * 2.0 - 1.0;
+    *cmd = {c_.approach_mps, -c_.track_gain_radps * x};
+    return Next::kDrive;
+  }
+
+  const Scenario s_;
+  NxtInterface& robot_;
+  const ScenarioConfig& c_;
+  Rng& rng_;
+  cv::CascadeClassifier* cascade_;
+  Wander wander_;
+  const FastShapePipeline pipe_;
+  Acquisition a_;
+  double ignore_camera_until_s_ = -1.0;
+};
+
 }  // namespace
 
 Acquisition RunScenario(Scenario s, NxtInterface& robot, const ScenarioConfig& c, Rng& rng,
@@ -130,92 +255,13 @@ Acquisition RunScenario(Scenario s, NxtInterface& robot, const ScenarioConfig& c
   c.Validate();
   if (s == Scenario::kRc && (cascade == nullptr || cascade->empty()))
     throw InputError("scenario rc: needs a trained cascade (--cascade)");
-  Acquisition a;
-  a.scenario = s;
   const double t0 = ToSeconds(robot.Now());
-  Wander wander(c, rng, t0);
-  const FastShapePipeline pipe(c.pipeline);
+  ScenarioRun run(s, robot, c, rng, cascade, t0);
   PointSensor(robot, Angle::Degrees(0), c.drive_tilt);
-  double ignore_camera_until_s = -1.0;
   while (ToSeconds(robot.Now()) - t0 < c.max_time_s) {
-    const double now = ToSeconds(robot.Now());
-    DriveCommand cmd = wander.Step(now);
-    if (s == Scenario::kRu) {
-      const UltrasonicReading u = robot.Ping();
-      if (Stopping(u, c)) {
-        robot.Drive({});
-        a.stop_reading_cm = u.range_cm;
-        a.scan = ScanOutline(c.scan, [&](int col, int row) {
-          PointSensor(robot, c.scan.Pan(col), c.scan.Tilt(row));
-          return robot.Ping().range_cm;
-        });
-        PointSensor(robot, Angle::Degrees(0), c.drive_tilt);
-        if (a.scan.wide || a.scan.empty) {
-          ++a.walls_rejected;
-          TurnAway(robot, wander, rng);
-          continue;
-        }
-        a.features = a.scan.features;
-        a.acquired = true;
-        break;
-      }
-    } else if (s == Scenario::kRuc) {
-      const cv::Mat frame = ToMat(robot.Grab().image);
-      ++a.frames;
-      const TrackedBlob blob = TrackBlob(pipe, frame, c.min_contrast);
-      const UltrasonicReading u = robot.Ping();
-      if (Stopping(u, c)) {
-        robot.Drive({});
-        if (!blob.seen) {
-          TurnAway(robot, wander, rng);
-          continue;
-        }
-        a.stop_reading_cm = u.range_cm;
-        TakePicture(robot, c, &a);
-        break;
-      }
-      if (blob.seen && now >= ignore_camera_until_s)
-        cmd = {c.approach_mps, -c.track_gain_radps * blob.x};
-    } else {  // Rc
-      const cv::Mat frame = ToMat(robot.Grab().image);
-      ++a.frames;
-      cv::Mat gray;
-      cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
-      cv::equalizeHist(gray, gray);
-      // Detections grouped as OpenCV groups them, with how many raw hits each group holds.
-      std::vector<cv::Rect> groups;
-      std::vector<int> hits;
-      cascade->detectMultiScale(gray, groups, hits, c.rc_scale_factor, 3);
-      int best = -1;
-      for (std::size_t i = 0; i < groups.size(); ++i) {
-        if (best < 0 || groups[i].area() > groups[static_cast<std::size_t>(best)].area())
-          best = static_cast<int>(i);
-      }
-      if (best >= 0 && now >= ignore_camera_until_s) {
-        const cv::Rect& r = groups[static_cast<std::size_t>(best)];
-        // "More than 5 positive patterns detected simultaneously": the raw hits on the
-        // tracked object, which multiply as it grows in the frame.
-        if (hits[static_cast<std::size_t>(best)] >= c.rc_min_detections) {
-          robot.Drive({});
-          a.rc_detections = hits[static_cast<std::size_t>(best)];
-          TakePicture(robot, c, &a);
-          break;
-        }
-        const double x = (r.x + r.width / 2.0) / frame.cols * 2.0 - 1.0;
-        cmd = {c.approach_mps, -c.track_gain_radps * x};
-      }
-    }
-    // A bump (the wheels stall: a wall or object the beam missed, met at a glancing angle)
-    // ends the leg: back off and turn away.
-    if (robot.Odometry().stalled) {
-      ++a.bumps;
-      TurnAway(robot, wander, rng);
-      ignore_camera_until_s = ToSeconds(robot.Now()) + 4.0;  // leave it before tracking again
-      continue;
-    }
-    robot.Drive(cmd);
-    robot.Wait(c.period);
+    if (run.Step() == ScenarioRun::Next::kAcquired) break;
   }
+  Acquisition a = std::move(run.acquisition());
   robot.Drive({});
   a.time_s = ToSeconds(robot.Now()) - t0;
   if (!a.acquired) a.failure = "timeout";
