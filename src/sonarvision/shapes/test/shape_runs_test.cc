@@ -33,8 +33,8 @@ TEST(ShapeRuns, DatasetsAreBalancedAndIndependentOfJobs) {
   EXPECT_EQ(ShapeDatasetHeader(Scenario::kRu).attributes.size(), 9u);
 }
 
-// Rc on two threads: each loads its own classifier (one shared classifier corrupted
-// detectMultiScale's scale data under concurrency), so the runs equal the one-thread runs.
+// Rc on two threads: each run has a classifier of its own (detectMultiScale keeps per-call
+// state in the classifier, so one cannot be shared), so the runs equal the one-thread runs.
 TEST(ShapeRuns, RcRunsOnThreadsEqualTheRunsOnOne) {
   const char* data = std::getenv("SV_DATA_DIR");
   ASSERT_NE(data, nullptr);

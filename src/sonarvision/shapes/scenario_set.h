@@ -1,0 +1,60 @@
+#pragma once
+// A set of scenario runs as `sonarvision shapes scenario` makes it: the classifier and Rc's
+// cascade (by default the shipped ones in the data folder), the runs in arenas seed ..
+// seed + runs - 1, one trajectory picture per run and summary.json (the summary, the model
+// used and every run) in the output folder; and the datasets of `shapes dataset`.
+//
+// @code
+//   ScenarioSetConfig c;
+//   c.scenario = Scenario::kRuc;
+//   const ScenarioSetReport r = RunScenarioSet(c, {});  // writes shapes-out/
+//   std::cout << r.summary.correct << " correct\n";
+// @endcode
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "sonarvision/shapes/shape_runs.h"
+
+namespace sv {
+
+/// The shipped classifier of a scenario's features: models/shapes-ultrasonic.json for Ru,
+/// models/shapes-image.json otherwise, in DataDir().
+std::filesystem::path DefaultShapeModel(Scenario s);
+/// The shipped detector of Rc: cascades/shapes.xml in DataDir().
+std::filesystem::path DefaultShapeCascade();
+
+struct ScenarioSetConfig {
+  Scenario scenario = Scenario::kRuc;
+  int runs = 10;
+  std::uint64_t seed = 1;
+  std::filesystem::path out = "shapes-out";
+  std::string model;    ///< the classifier; empty: DefaultShapeModel, none if it is absent
+  std::string cascade;  ///< Rc's detector; empty: DefaultShapeCascade
+  int jobs = 2;
+  int pictures = -1;  ///< trajectory pictures of the first N runs; < 0: every run
+};
+
+struct ScenarioSetReport {
+  ShapeScenarioSummary summary;
+  bool classified = false;  ///< a model classified the representations
+  nlohmann::json json;      ///< what summary.json holds
+};
+
+/// Loads the model and the cascade (InputError naming a file that does not load, before any
+/// run), runs the scenarios and writes the output folder. `progress` hears the runs done.
+ScenarioSetReport RunScenarioSet(const ScenarioSetConfig& config,
+                                 const std::function<void(int done)>& progress);
+
+/// CollectShapeDataset with the default run config and, for Rc, the shipped cascade
+/// (InputError before any run when it does not load).
+Dataset CollectScenarioDataset(Scenario s, int samples, std::uint64_t seed, bool balanced, int jobs,
+                               const std::function<void(int kept, int runs)>& progress);
+
+/// A run's trajectory in its arena as PNG, titled with the seed and the outcome.
+void WriteRunPicture(const ShapeRunResult& run, const std::filesystem::path& png);
+
+}  // namespace sv
