@@ -33,8 +33,8 @@ struct ShapeRunConfig {
   ScenarioConfig scenario_config;
   NxtSimConfig sim;
   const Mlp* model = nullptr;  ///< classifier of the features, if any
-  /// Rc's detector: an OpenCV cascade XML file. Each thread loads a classifier of its own
-  /// (detectMultiScale keeps per-call state in the classifier, so one cannot be shared).
+  /// Rc's detector: an OpenCV cascade XML file. Each run in progress has a classifier of its
+  /// own (detectMultiScale keeps per-call state in the classifier, so one cannot be shared).
   std::string cascade;
   double stop_tolerance_m = 0.05;  ///< "stopped at the right distance": 20 cm +- this
 };
