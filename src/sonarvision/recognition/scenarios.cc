@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <cstring>
-#include <utility>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
+#include <utility>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/vision/cascade_detect.h"
