@@ -1,5 +1,5 @@
 #pragma once
-// The Pioneer's ARCOS protocol (../shared/reference/arcos.md): packet framing and checksum,
+// The Pioneer's ARCOS protocol (docs/arcos.md): packet framing and checksum,
 // client commands with their integer and string arguments, the standard SIP, and the SYNC2
 // reply. Pure functions over bytes, tested against the documented byte sequences and fuzzed.
 //
@@ -82,7 +82,7 @@ class PacketReader {
   std::uint64_t bad_checksums_ = 0, skipped_bytes_ = 0, bad_lengths_ = 0;
 };
 
-/// The standard server information packet (fields of arcos.md section 5; units as sent).
+/// The standard server information packet (fields of docs/arcos.md section 5; units as sent).
 struct Sip {
   bool moving = false;
   std::uint16_t x = 0, y = 0;  ///< 15-bit wrapping counters

@@ -1,5 +1,5 @@
 #pragma once
-// A Pioneer robot over ARCOS (../shared/reference/arcos.md), serial or TCP, behind the robot
+// A Pioneer robot over ARCOS (docs/arcos.md), serial or TCP, behind the robot
 // interface the controllers use: it syncs (SYNC0/1/2, naming the robot), opens, asks for the
 // CONFIG packet, enables the motors, then one I/O thread parses SIPs into odometry (15-bit
 // counter deltas in the announced subclass's units) and timestamped sonar readings, and sends

@@ -1,5 +1,5 @@
 #pragma once
-// The simulator as a Pioneer, the way MobileSim serves it (../shared/reference/arcos.md):
+// The simulator as a Pioneer, the way MobileSim serves it (docs/arcos.md):
 // each simulated robot is a TCP server speaking ARCOS — the SYNC0/1/2 handshake (name
 // "sonarvision", class "Pioneer", the announced subclass), OPEN, a standard SIP every 100 ms
 // with odometry in the subclass's units and the sonar readings that came in since the last

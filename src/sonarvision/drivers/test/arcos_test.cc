@@ -7,7 +7,7 @@ namespace {
 
 using Bytes = std::vector<std::uint8_t>;
 
-// The worked examples of arcos.md section 1, accepted by ARIA.
+// The worked examples of docs/arcos.md section 1, accepted by ARIA.
 TEST(Arcos, DocumentedPackets) {
   EXPECT_EQ(EncodeCommand(arcos::kSync0), (Bytes{0xFA, 0xFB, 0x03, 0x00, 0x00, 0x00}));
   EXPECT_EQ(EncodeCommand(arcos::kSync1), (Bytes{0xFA, 0xFB, 0x03, 0x01, 0x00, 0x01}));
