@@ -245,6 +245,17 @@ TEST(RosNode, BadSetupsAreOneLineErrors) {
   r = g.Ros(node + "_controller:=autopilot", 30);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("autopilot"), std::string::npos) << r.out;
+  // The controller's profile, as on the CLI: a bad key is named before anything starts.
+  node = node_named();
+  r = g.Ros(node + "_controller:=fusion --set safety.door_gard_m=0.4", 30);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--set safety.door_gard_m: unknown key (did you mean door_guard_m?)"),
+            std::string::npos)
+      << r.out;
+  node = node_named();
+  r = g.Ros(node + "_controller:=fusion --profile nowhere", 30);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--profile: 'nowhere'"), std::string::npos) << r.out;
   node = node_named();
   r = g.Ros(node + "_robot:=sim:builtin:nowhere", 30);
   EXPECT_EQ(r.code, 2);
