@@ -70,6 +70,55 @@ void PlaceExtraRobots(Simulator& sim, int n, Rng& rng) {
   }
 }
 
+// run.json (the summary, returned) and the trajectory pictures in req.out.
+nlohmann::json WriteSimRunOutputs(const SimRunRequest& req, const World& world,
+                                  const Simulator& sim, const RunResult& run, const SimConfig& cfg,
+                                  int frames_recorded) {
+  int collisions = 0;
+  double distance = 0, clearance = cfg.clearance_radius_m;
+  nlohmann::json robots = nlohmann::json::array();
+  for (int i = 0; i < sim.robot_count(); ++i) {
+    const auto& r = run.robots[static_cast<std::size_t>(i)];
+    collisions += r.collisions;
+    distance += r.distance_m;
+    clearance = std::min(clearance, r.min_clearance_m);
+    const Pose2 p = sim.truth(i).pose;
+    robots.push_back({{"name", r.name},
+                      {"distance_m", r.distance_m},
+                      {"collisions", r.collisions},
+                      {"min_clearance_m", r.min_clearance_m},
+                      {"final_pose", {p.x_m, p.y_m, Angle::Radians(p.heading_rad).degrees()}}});
+  }
+  nlohmann::json j;
+  j["world"] = req.world;
+  j["controller"] = req.controller;
+  j["seed"] = req.seed;
+  j["robots_count"] = sim.robot_count();
+  j["distance_m"] = distance;
+  j["collisions"] = collisions;
+  j["min_clearance_m"] = clearance;
+  j["sim_time_s"] = run.sim_time_s;
+  j["steps"] = run.steps;
+  j["rays_cast"] = run.rays;
+  j["robots"] = robots;
+  // File names relative to run.json's directory, so that outputs do not depend on --out.
+  j["outputs"] = {{"png", "trajectory.png"}, {"svg", "trajectory.svg"}, {"json", "run.json"}};
+  if (!req.record.empty()) j["frames_recorded"] = frames_recorded;
+  j["wall_time_s"] = run.wall_time_s;
+  j["wall_realtime_factor"] = run.wall_time_s > 0 ? run.sim_time_s / run.wall_time_s : 0.0;
+
+  TrajectoryPictureOptions pic;
+  char title[256];
+  std::snprintf(title, sizeof title, "%s  %s  seed %llu  %.0f s  distance %.1f m  collisions %d",
+                world.name.c_str(), req.controller.c_str(),
+                static_cast<unsigned long long>(req.seed), run.sim_time_s, distance, collisions);
+  pic.title = title;
+  WriteTrajectoryPictures(sim.world(), run, sim.transducers(), pic, req.out / "trajectory.png",
+                          req.out / "trajectory.svg");
+  WriteFileAtomic(req.out / "run.json", j.dump(2) + "\n");
+  return j;
+}
+
 nlohmann::json RunSimulation(const SimRunRequest& req) {
   if (!(req.duration_s >= 0.0) || !std::isfinite(req.duration_s)) {
     throw InputError("--duration: must be a number of seconds >= 0");
@@ -144,49 +193,7 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
     log->Close();
   }
 
-  int collisions = 0;
-  double distance = 0, clearance = cfg.clearance_radius_m;
-  nlohmann::json robots = nlohmann::json::array();
-  for (int i = 0; i < sim.robot_count(); ++i) {
-    const auto& r = run.robots[static_cast<std::size_t>(i)];
-    collisions += r.collisions;
-    distance += r.distance_m;
-    clearance = std::min(clearance, r.min_clearance_m);
-    const Pose2 p = sim.truth(i).pose;
-    robots.push_back({{"name", r.name},
-                      {"distance_m", r.distance_m},
-                      {"collisions", r.collisions},
-                      {"min_clearance_m", r.min_clearance_m},
-                      {"final_pose", {p.x_m, p.y_m, Angle::Radians(p.heading_rad).degrees()}}});
-  }
-  nlohmann::json j;
-  j["world"] = req.world;
-  j["controller"] = req.controller;
-  j["seed"] = req.seed;
-  j["robots_count"] = sim.robot_count();
-  j["distance_m"] = distance;
-  j["collisions"] = collisions;
-  j["min_clearance_m"] = clearance;
-  j["sim_time_s"] = run.sim_time_s;
-  j["steps"] = run.steps;
-  j["rays_cast"] = run.rays;
-  j["robots"] = robots;
-  // File names relative to run.json's directory, so that outputs do not depend on --out.
-  j["outputs"] = {{"png", "trajectory.png"}, {"svg", "trajectory.svg"}, {"json", "run.json"}};
-  if (!req.record.empty()) j["frames_recorded"] = frames_recorded;
-  j["wall_time_s"] = run.wall_time_s;
-  j["wall_realtime_factor"] = run.wall_time_s > 0 ? run.sim_time_s / run.wall_time_s : 0.0;
-
-  TrajectoryPictureOptions pic;
-  char title[256];
-  std::snprintf(title, sizeof title, "%s  %s  seed %llu  %.0f s  distance %.1f m  collisions %d",
-                world.name.c_str(), req.controller.c_str(),
-                static_cast<unsigned long long>(req.seed), run.sim_time_s, distance, collisions);
-  pic.title = title;
-  WriteTrajectoryPictures(sim.world(), run, sim.transducers(), pic, req.out / "trajectory.png",
-                          req.out / "trajectory.svg");
-  WriteFileAtomic(req.out / "run.json", j.dump(2) + "\n");
-  return j;
+  return WriteSimRunOutputs(req, world, sim, run, cfg, frames_recorded);
 }
 
 }  // namespace sv::cli

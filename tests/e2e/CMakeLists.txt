@@ -81,7 +81,7 @@ set_tests_properties(docs_check PROPERTIES LABELS "e2e" TIMEOUT 60)
 # The code's layout: no function over 80 lines beyond the ones still to split (the number only
 # goes down), and no file of the CLI's folder over 250 lines (scripts/function_lengths.py).
 add_test(NAME code_layout
-         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --allow 15
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --allow 14
                  --max-file-lines apps/sonarvision=250 src apps
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(code_layout PROPERTIES LABELS "e2e" TIMEOUT 60)
