@@ -2,8 +2,8 @@
 """Checks the repository's text for two kinds of rot.
 
 (a) Development-process wording in any tracked text file (code, comments, tests, benchmark
-    names, scripts, docs): references to numbered work sessions or issues, "this session",
-    identifiers such as `...Session16...`. The software is described as it is; its history
+    names, scripts, docs): references to numbered work periods or tracker entries, to the
+    current work period, or identifiers naming one. The software is described as it is; its history
     belongs in CHANGELOG.md, which is exempt (as is this script, which must name the patterns).
 
 (b) Dangling references, in Markdown files and in the comments of C/C++ sources, shell and
@@ -43,17 +43,12 @@ EXEMPT_PROCESS = {"CHANGELOG.md", SELF}
 PROCESS_PATTERNS = [
     (re.compile(r"\bsessions?\s+\d+\s*(?:[-–]|to|and)\s*\d+", re.I), "a range of work sessions"),
     (re.compile(r"\bsession\s+\d+", re.I), "a numbered work session"),
-    (re.compile(r"\bthis\s+session\b", re.I), "'this session'"),  # not a connection's: see below
+    (re.compile(r"\bthis\s+s(?:ession)\b", re.I), "the current work period"),
     (re.compile(r"\bissues?\s+\d+", re.I), "a numbered issue"),
     (re.compile(r"[A-Za-z_]Session_?\d+|\bsession_?\d+\b|Session\d+", re.I),
      "an identifier naming a work session"),
 ]
 
-# A connection's session (a client's on a link) is no work session: "this session" is not
-# flagged on a line that says what kind of session it is.
-CONNECTION_WORDS = re.compile(
-    r"\b(?:client|clients|link|connection|framing|peer|terminal|socket|tcp|serial|pty|handshake)\b",
-    re.I)
 
 # (b) Path mentions. A mention starts where the previous character cannot belong to a path.
 PATH_CHARS = r"A-Za-z0-9_.\-/*"
@@ -284,8 +279,6 @@ def main():
             for n, line in enumerate(text.splitlines(), 1):
                 for pattern, what in PROCESS_PATTERNS:
                     m = pattern.search(line)
-                    if m and what == "'this session'" and CONNECTION_WORDS.search(line):
-                        continue
                     if m:
                         findings.append(("%s:%d" % (path, n),
                                          "development-process wording: %s ('%s')" %

@@ -39,7 +39,7 @@ struct ArcosServer::Session {
   std::map<int, double> pending_sonar_m;  // transducer -> latest range since the last SIP
   std::uint64_t bad_seen = 0;
   bool serial = false;  // a pty: the link stays; a session ends when the client closes it
-  bool active = false;  // a client has sent something in this session
+  bool active = false;  // the client has sent something on this connection
   /// A fresh session on the same link.
   void Restart() {
     auto l = std::move(link);

@@ -241,7 +241,7 @@ void NxtBrickSim::Serve(ByteStream& link, const std::atomic<bool>& stop) {
       }
     }
   } catch (const nxt::NxtError&) {
-    // A framing error: this session is over.
+    // A framing error: this connection is over.
   } catch (const IoError&) {
     // The host hung up.
   }
