@@ -1,7 +1,7 @@
 #pragma once
-// The Pioneer's ARCOS protocol (../shared/reference/arcos.md): packet framing and checksum,
-// client commands with their integer and string arguments, the standard SIP, and the SYNC2
-// reply. Pure functions over bytes, tested against the documented byte sequences and fuzzed.
+// The Pioneer's ARCOS protocol (docs/arcos.md): packet framing and checksum, client commands with
+// their integer and string arguments, the standard SIP, and the SYNC2 reply. Pure functions over
+// bytes, tested against the documented byte sequences and fuzzed.
 //
 // @code
 //   const auto pkt = EncodeCommand(arcos::kVel, 200);   // FA FB 06 0B 3B C8 00 D3 3B

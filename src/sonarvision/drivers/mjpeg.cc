@@ -44,87 +44,94 @@ std::optional<std::string> MultipartReader::Line() {
   return line;
 }
 
+void MultipartReader::StatusLine(const std::string& line) {
+  if (line.rfind("HTTP/", 0) != 0) throw InputError("mjpeg: not an HTTP response");
+  const auto sp = line.find(' ');
+  if (sp == std::string::npos || line.substr(sp + 1, 3) != "200")
+    throw InputError("mjpeg: the server answered '" + line + "'");
+  state_ = State::kHeaders;
+}
+
+void MultipartReader::HeaderLine(const std::string& line) {
+  if (line.empty()) {
+    if (boundary_.empty()) throw InputError("mjpeg: no multipart boundary in the response headers");
+    state_ = State::kBoundary;
+    return;
+  }
+  const auto colon = line.find(':');
+  if (colon == std::string::npos) throw InputError("mjpeg: bad header '" + line + "'");
+  if (Lower(Trim(line.substr(0, colon))) != "content-type") return;
+  // The boundary parameter of the multipart content type, unquoted, without a leading "--".
+  const std::string v = Trim(line.substr(colon + 1));
+  if (Lower(v).rfind("multipart/", 0) != 0)
+    throw InputError("mjpeg: content type '" + v + "' is not multipart");
+  const auto b = Lower(v).find("boundary=");
+  if (b == std::string::npos) throw InputError("mjpeg: multipart without a boundary");
+  boundary_ = Trim(v.substr(b + 9));
+  if (!boundary_.empty() && boundary_.front() == '"')
+    boundary_ = boundary_.substr(1, boundary_.find('"', 1) - 1);
+  if (boundary_.rfind("--", 0) == 0) boundary_ = boundary_.substr(2);
+  if (boundary_.empty()) throw InputError("mjpeg: empty multipart boundary");
+}
+
+void MultipartReader::BoundaryLine(const std::string& line) {
+  if (line.empty()) return;  // the CRLF after a part's body
+  if (line == "--" + boundary_ + "--") throw InputError("mjpeg: the stream ended");
+  if (line != "--" + boundary_)
+    throw InputError("mjpeg: expected the boundary, got '" + line.substr(0, 40) + "'");
+  part_type_.clear();
+  part_length_ = -1;
+  state_ = State::kPartHeaders;
+}
+
+void MultipartReader::PartHeaderLine(const std::string& line) {
+  if (line.empty()) {
+    if (part_length_ < 0) throw InputError("mjpeg: a part without Content-Length");
+    state_ = State::kBody;
+    return;
+  }
+  const auto colon = line.find(':');
+  if (colon == std::string::npos) throw InputError("mjpeg: bad part header '" + line + "'");
+  const std::string key = Lower(Trim(line.substr(0, colon)));
+  const std::string value = Trim(line.substr(colon + 1));
+  if (key == "content-type") part_type_ = value;
+  if (key == "content-length") {
+    if (value.empty() || value.size() > 9 || !std::all_of(value.begin(), value.end(), ::isdigit))
+      throw InputError("mjpeg: bad Content-Length '" + value + "'");
+    part_length_ = std::stol(value);
+    if (part_length_ > kMaxPart) throw InputError("mjpeg: a part larger than 8 MiB");
+  }
+}
+
 std::optional<MultipartReader::Part> MultipartReader::Next() {
   while (true) {
+    if (state_ == State::kBody) {
+      if (static_cast<long>(buf_.size()) < part_length_) return std::nullopt;
+      Part p;
+      p.content_type = part_type_;
+      p.body.assign(buf_.begin(), buf_.begin() + part_length_);
+      buf_.erase(buf_.begin(), buf_.begin() + part_length_);
+      state_ = State::kBoundary;
+      return p;
+    }
+    // Every other state reads a line.
+    const auto line = Line();
+    if (!line) return std::nullopt;
     switch (state_) {
-      case State::kStatus: {
-        auto line = Line();
-        if (!line) return std::nullopt;
-        if (line->rfind("HTTP/", 0) != 0) throw InputError("mjpeg: not an HTTP response");
-        const auto sp = line->find(' ');
-        if (sp == std::string::npos || line->substr(sp + 1, 3) != "200")
-          throw InputError("mjpeg: the server answered '" + *line + "'");
-        state_ = State::kHeaders;
+      case State::kStatus:
+        StatusLine(*line);
         break;
-      }
-      case State::kHeaders: {
-        auto line = Line();
-        if (!line) return std::nullopt;
-        if (line->empty()) {
-          if (boundary_.empty())
-            throw InputError("mjpeg: no multipart boundary in the response headers");
-          state_ = State::kBoundary;
-          break;
-        }
-        const auto colon = line->find(':');
-        if (colon == std::string::npos) throw InputError("mjpeg: bad header '" + *line + "'");
-        if (Lower(Trim(line->substr(0, colon))) == "content-type") {
-          const std::string v = Trim(line->substr(colon + 1));
-          if (Lower(v).rfind("multipart/", 0) != 0)
-            throw InputError("mjpeg: content type '" + v + "' is not multipart");
-          const auto b = Lower(v).find("boundary=");
-          if (b == std::string::npos) throw InputError("mjpeg: multipart without a boundary");
-          boundary_ = Trim(v.substr(b + 9));
-          if (!boundary_.empty() && boundary_.front() == '"')
-            boundary_ = boundary_.substr(1, boundary_.find('"', 1) - 1);
-          if (boundary_.rfind("--", 0) == 0) boundary_ = boundary_.substr(2);
-          if (boundary_.empty()) throw InputError("mjpeg: empty multipart boundary");
-        }
+      case State::kHeaders:
+        HeaderLine(*line);
         break;
-      }
-      case State::kBoundary: {
-        auto line = Line();
-        if (!line) return std::nullopt;
-        if (line->empty()) break;  // the CRLF after a part's body
-        if (*line == "--" + boundary_ + "--") throw InputError("mjpeg: the stream ended");
-        if (*line != "--" + boundary_)
-          throw InputError("mjpeg: expected the boundary, got '" + line->substr(0, 40) + "'");
-        part_type_.clear();
-        part_length_ = -1;
-        state_ = State::kPartHeaders;
+      case State::kBoundary:
+        BoundaryLine(*line);
         break;
-      }
-      case State::kPartHeaders: {
-        auto line = Line();
-        if (!line) return std::nullopt;
-        if (line->empty()) {
-          if (part_length_ < 0) throw InputError("mjpeg: a part without Content-Length");
-          state_ = State::kBody;
-          break;
-        }
-        const auto colon = line->find(':');
-        if (colon == std::string::npos) throw InputError("mjpeg: bad part header '" + *line + "'");
-        const std::string key = Lower(Trim(line->substr(0, colon)));
-        const std::string value = Trim(line->substr(colon + 1));
-        if (key == "content-type") part_type_ = value;
-        if (key == "content-length") {
-          if (value.empty() || value.size() > 9 ||
-              !std::all_of(value.begin(), value.end(), ::isdigit))
-            throw InputError("mjpeg: bad Content-Length '" + value + "'");
-          part_length_ = std::stol(value);
-          if (part_length_ > kMaxPart) throw InputError("mjpeg: a part larger than 8 MiB");
-        }
+      case State::kPartHeaders:
+        PartHeaderLine(*line);
         break;
-      }
-      case State::kBody: {
-        if (static_cast<long>(buf_.size()) < part_length_) return std::nullopt;
-        Part p;
-        p.content_type = part_type_;
-        p.body.assign(buf_.begin(), buf_.begin() + part_length_);
-        buf_.erase(buf_.begin(), buf_.begin() + part_length_);
-        state_ = State::kBoundary;
-        return p;
-      }
+      case State::kBody:
+        break;  // handled above
     }
   }
 }

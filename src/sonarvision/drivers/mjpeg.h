@@ -41,6 +41,11 @@ class MultipartReader {
 
  private:
   std::optional<std::string> Line();  // one CRLF- (or LF-) terminated line, without it
+  // One line in each state that reads lines (all but kBody).
+  void StatusLine(const std::string& line);
+  void HeaderLine(const std::string& line);
+  void BoundaryLine(const std::string& line);
+  void PartHeaderLine(const std::string& line);
   std::vector<std::uint8_t> buf_;
   enum class State { kStatus, kHeaders, kBoundary, kPartHeaders, kBody } state_ = State::kStatus;
   std::string boundary_, part_type_;

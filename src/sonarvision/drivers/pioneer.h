@@ -1,13 +1,12 @@
 #pragma once
-// A Pioneer robot over ARCOS (../shared/reference/arcos.md), serial or TCP, behind the robot
-// interface the controllers use: it syncs (SYNC0/1/2, naming the robot), opens, asks for the
-// CONFIG packet, enables the motors, then one I/O thread parses SIPs into odometry (15-bit
-// counter deltas in the announced subclass's units) and timestamped sonar readings, and sends
-// the current velocity (VEL + RVEL) every command period (at least every 500 ms, inside the
-// robot's 2 s watchdog). It survives bad checksums, truncated and garbage packets (counted,
-// resynchronised on the next header); a silent robot or a closed port is a fault: the robot is
-// told to stop, Drive() is ignored from then on, and fault() says what happened. Every event
-// goes to the EventLog given.
+// A Pioneer robot over ARCOS (docs/arcos.md), serial or TCP, behind the robot interface the
+// controllers use: it syncs (SYNC0/1/2, naming the robot), opens, asks for the CONFIG packet,
+// enables the motors, then one I/O thread parses SIPs into odometry (15-bit counter deltas in the
+// announced subclass's units) and timestamped sonar readings, and sends the current velocity (VEL +
+// RVEL) every command period (at least every 500 ms, inside the robot's 2 s watchdog). It survives
+// bad checksums, truncated and garbage packets (counted, resynchronised on the next header); a
+// silent robot or a closed port is a fault: the robot is told to stop, Drive() is ignored from then
+// on, and fault() says what happened. Every event goes to the EventLog given.
 //
 // @code
 //   WallClock clock;

@@ -97,6 +97,14 @@ class McapWriter {
   };
   void Emit(const std::string& record);  // to the file, counted in the data CRC
   void FlushChunk();
+  /// The open chunk's records as stored: compressed into body_ (naming the compression), or
+  /// chunk_records_ itself when uncompressed.
+  const std::string& CompressChunk(std::string* compression);
+  void EmitMessageIndexes(ChunkIndexEntry* e);  // the open chunk's, after the chunk
+  std::string StatisticsRecord() const;
+  std::vector<std::string> ChunkIndexRecords() const;
+  std::vector<std::string> AttachmentIndexRecords() const;
+  void EmitSummaryAndFooter();
 
   std::filesystem::path path_, tmp_;
   McapWriterOptions options_;

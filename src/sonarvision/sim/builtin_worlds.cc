@@ -94,6 +94,41 @@ std::vector<std::string> BuiltinWorldNames() {
           "door-plain", "door-obstacle",  "door-fig8"};
 }
 
+namespace {
+
+/// Up to two boxes for a random corridor (length x width, the door at door_x, y shifted by oy),
+/// as the YAML list items of `boxes:` ("" if none): clear of the door and of each other, each
+/// leaving a passage of at least 0.9 m; some appear during the run.
+std::string RandomObstacles(Rng& rng, double length, double width, double door_x, double oy) {
+  auto P = [&](double x, double yy) { return "[" + Fmt(x) + ", " + Fmt(yy + oy) + "]"; };
+  const int obstacles = static_cast<int>(rng.UniformInt(3));
+  std::vector<double> xs;
+  std::ostringstream boxes;
+  for (int k = 0; k < obstacles; ++k) {
+    const double l = rng.Uniform(0.3, 0.6), wd = rng.Uniform(0.3, 0.6);
+    const double x = rng.Uniform(3.5, length - 2.5);
+    // Keep clear of the door and of other boxes; leave a passage of at least 0.9 m.
+    if (std::abs(x - door_x) < 2.0) continue;
+    if (std::any_of(xs.begin(), xs.end(), [&](double o) { return std::abs(o - x) < 2.0; }))
+      continue;
+    const double passage = width - wd;
+    if (passage < 0.9 + 0.05) continue;
+    const bool near_bottom = rng.Bernoulli(0.5);
+    const double free_side = passage - 0.9;
+    const double offset = rng.Uniform(0.0, std::min(free_side, width / 2));
+    const double cy = near_bottom ? wd / 2 + offset * 0.5 : width - wd / 2 - offset * 0.5;
+    const bool sudden = rng.Bernoulli(0.3);
+    boxes << "  - {center: " << P(x, cy) << ", size: [" << Fmt(l) << ", " << Fmt(wd)
+          << "], height: 0.6, color: brown";
+    if (sudden) boxes << ", appear_at_s: " << Fmt(rng.Uniform(2.0, 12.0));
+    boxes << "}\n";
+    xs.push_back(x);
+  }
+  return boxes.str();
+}
+
+}  // namespace
+
 std::string RandomWorldYaml(std::uint64_t seed) {
   // A corridor of random length and width ending in a wall; a door in one side wall near the
   // end leads into a room; when present, the landmark is on the end wall beside the door,
@@ -132,32 +167,8 @@ std::string RandomWorldYaml(std::uint64_t seed) {
     y << "landmarks:\n  - {at: " << P(length, ly)
       << ", facing_deg: 180, radius: 0.1, spacing: 0.3, height: 1.0}\n";
   }
-  const int obstacles = static_cast<int>(rng.UniformInt(3));
-  std::vector<double> xs;
-  std::ostringstream boxes;
-  int placed = 0;
-  for (int k = 0; k < obstacles; ++k) {
-    const double l = rng.Uniform(0.3, 0.6), wd = rng.Uniform(0.3, 0.6);
-    const double x = rng.Uniform(3.5, length - 2.5);
-    // Keep clear of the door and of other boxes; leave a passage of at least 0.9 m.
-    if (std::abs(x - door_x) < 2.0) continue;
-    if (std::any_of(xs.begin(), xs.end(), [&](double o) { return std::abs(o - x) < 2.0; }))
-      continue;
-    const double passage = width - wd;
-    if (passage < 0.9 + 0.05) continue;
-    const bool near_bottom = rng.Bernoulli(0.5);
-    const double free_side = passage - 0.9;
-    const double offset = rng.Uniform(0.0, std::min(free_side, width / 2));
-    const double cy = near_bottom ? wd / 2 + offset * 0.5 : width - wd / 2 - offset * 0.5;
-    const bool sudden = rng.Bernoulli(0.3);
-    boxes << "  - {center: " << P(x, cy) << ", size: [" << Fmt(l) << ", " << Fmt(wd)
-          << "], height: 0.6, color: brown";
-    if (sudden) boxes << ", appear_at_s: " << Fmt(rng.Uniform(2.0, 12.0));
-    boxes << "}\n";
-    xs.push_back(x);
-    ++placed;
-  }
-  if (placed > 0) y << "boxes:\n" << boxes.str();
+  const std::string boxes = RandomObstacles(rng, length, width, door_x, oy);
+  if (!boxes.empty()) y << "boxes:\n" << boxes;
   y << "robots:\n  - {name: r0, model: p3at, pose: [1.000, " << Fmt(width / 2 + oy) << ", 0]}\n";
   return y.str();
 }

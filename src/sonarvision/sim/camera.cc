@@ -206,6 +206,32 @@ std::optional<Vec2> CameraRenderer::Project(const Pose2& robot_pose, Vec3 p) con
   return Vec2{config_.cx() - f * L / F0, config_.cy() - f * U0 / F0};
 }
 
+namespace {
+
+/// A box (or robot) the column's ray meets within `reach`: its entry and exit distances.
+inline void AddBoxHit(const OrientedBox& box, double height, Rgb color, Vec2 origin, Vec2 dir,
+                      double reach, std::vector<CameraRenderer::Hit>* hits) {
+  const BoxTester bt(box);
+  double d_in;
+  Vec2 n;
+  if (!bt.Ray(origin, dir, reach, &d_in, &n)) return;
+  // Exit distance: enter the box from the far side, backwards.
+  const double far = d_in + 2.0 * bt.radius() + 0.01;
+  double back;
+  Vec2 n2;
+  const double d_out = bt.Ray(origin + dir * far, -dir, far, &back, &n2) ? far - back : d_in;
+  CameraRenderer::Hit h;
+  h.kind = CameraRenderer::Hit::Kind::kBox;
+  h.d_in = d_in;
+  h.d_out = d_out;
+  h.height_m = height;
+  h.shade = 0.55 + 0.45 * std::abs(Dot(dir, n));
+  h.color = color;
+  hits->push_back(h);
+}
+
+}  // namespace
+
 void CameraRenderer::CollectHits(Vec2 origin, Vec2 dir, double max_tan, double now_s,
                                  const std::vector<Pose2>& others, std::vector<Hit>* hits) const {
   hits->clear();
@@ -245,23 +271,7 @@ void CameraRenderer::CollectHits(Vec2 origin, Vec2 dir, double max_tan, double n
     }
   }
   auto add_box = [&](const OrientedBox& box, double height, Rgb color) {
-    const BoxTester bt(box);
-    double d_in;
-    Vec2 n;
-    if (!bt.Ray(origin, dir, reach, &d_in, &n)) return;
-    // Exit distance: enter the box from the far side, backwards.
-    const double far = d_in + 2.0 * bt.radius() + 0.01;
-    double back;
-    Vec2 n2;
-    const double d_out = bt.Ray(origin + dir * far, -dir, far, &back, &n2) ? far - back : d_in;
-    Hit h;
-    h.kind = Hit::Kind::kBox;
-    h.d_in = d_in;
-    h.d_out = d_out;
-    h.height_m = height;
-    h.shade = 0.55 + 0.45 * std::abs(Dot(dir, n));
-    h.color = color;
-    hits->push_back(h);
+    AddBoxHit(box, height, color, origin, dir, reach, hits);
   };
   for (const Box& b : world_.boxes) {
     if (b.appear_s > now_s) continue;
@@ -313,6 +323,84 @@ void WallPixel(const CameraRenderer::Hit& h, const Wall* wall, const std::vector
   Put(px, c, f);
 }
 
+/// One image column painted front to back: each row takes the colour of the nearest surface
+/// that covers it, and is painted once.
+struct Column {
+  ImageBgr* out;
+  int u, H;
+  double cy;
+  bool* filled;   // per row: painted already
+  int remaining;  // rows not painted yet
+
+  /// Rows whose centre offset (v + 0.5 - cy) lies in [y_lo, y_hi].
+  void Rows(double y_lo, double y_hi, int* v0, int* v1) const {
+    *v0 = std::max(0, static_cast<int>(std::ceil(cy + y_lo - 0.5)));
+    *v1 = std::min(H - 1, static_cast<int>(std::floor(cy + y_hi - 0.5)));
+  }
+  /// Calls paint(v, pixel) for each row of [v0, v1] not painted yet, marking it painted.
+  template <typename Paint>
+  void Fill(int v0, int v1, Paint&& paint) {
+    for (int v = v0; v <= v1; ++v) {
+      if (filled[v]) continue;
+      filled[v] = true;
+      --remaining;
+      paint(v, out->pixel(u, v));
+    }
+  }
+  void FillFlat(int v0, int v1, const std::uint8_t flat[3]) {
+    Fill(v0, v1, [&](int, std::uint8_t* px) {
+      px[0] = flat[0];
+      px[1] = flat[1];
+      px[2] = flat[2];
+    });
+  }
+};
+
+/// A shaped object (pyramid, prism): from its floor contact up to the highest knot as seen from
+/// the camera, in one colour.
+void ShadeShaped(const CameraRenderer::Hit& h, double d, double k, double h_cam, Column& col) {
+  double y_top = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < h.knots; ++i) {
+    const double t = std::max(h.knot_t[static_cast<std::size_t>(i)], 1e-3);
+    y_top = std::min(y_top, k * (h_cam - h.knot_h[static_cast<std::size_t>(i)]) / t);
+  }
+  int v0, v1;
+  col.Rows(y_top, k * h_cam / d, &v0, &v1);
+  std::uint8_t flat[3];
+  Put(flat, h.color, h.shade);
+  col.FillFlat(v0, v1, flat);
+}
+
+/// One surface of the column (k: the focal length in pixels): its face from the floor up to
+/// its height, with the wall's texture and decals, and a box's top face when seen from above.
+void ShadeHit(const CameraRenderer::Hit& h, const Wall* wall, const std::vector<WallDecal>* decals,
+              Vec2 dir, double k, double h_cam, Column& col) {
+  using Kind = CameraRenderer::Hit::Kind;
+  const double d = std::max(h.d_in, 1e-3);
+  if (h.knots > 0) {
+    ShadeShaped(h, d, k, h_cam, col);
+    return;
+  }
+  int v0, v1;
+  col.Rows(k * (h_cam - h.height_m) / d, k * h_cam / d, &v0, &v1);
+  const bool plain = h.kind != Kind::kWall || (decals == nullptr && wall->texture.empty());
+  std::uint8_t flat[3];
+  if (plain) {
+    Put(flat, h.color, h.shade);
+    col.FillFlat(v0, v1, flat);
+  } else {
+    col.Fill(v0, v1, [&](int v, std::uint8_t* px) {
+      const double z = h_cam - d * (v + 0.5 - col.cy) / k;
+      WallPixel(h, wall, decals, dir, z, px);
+    });
+  }
+  if (h.kind == Kind::kBox && h.height_m < h_cam && h.d_out > h.d_in) {
+    // The top face, seen from above between the entry and exit distances.
+    col.Rows(k * (h_cam - h.height_m) / h.d_out, k * (h_cam - h.height_m) / d, &v0, &v1);
+    col.Fill(v0, v1, [&](int, std::uint8_t* px) { Put(px, h.color, 1.05); });
+  }
+}
+
 }  // namespace
 
 void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, Vec2 dir, double k,
@@ -322,72 +410,17 @@ void CameraRenderer::ShadeColumn(int u, const std::vector<Hit>& hits, Vec2 cam, 
   bool filled_buf[8192];
   bool* filled = filled_buf;
   std::fill(filled, filled + H, false);
-  int remaining = H;
-  auto rows = [&](double y_lo, double y_hi, int* v0, int* v1) {
-    // Rows whose centre offset (v + 0.5 - cy) lies in [y_lo, y_hi].
-    *v0 = std::max(0, static_cast<int>(std::ceil(cy + y_lo - 0.5)));
-    *v1 = std::min(H - 1, static_cast<int>(std::floor(cy + y_hi - 0.5)));
-  };
+  Column col{out, u, H, cy, filled, H};
   for (const Hit& h : hits) {
-    if (remaining == 0) break;
-    const double d = std::max(h.d_in, 1e-3);
+    if (col.remaining == 0) break;
     const Wall* wall = h.wall >= 0 ? &world_.walls[static_cast<std::size_t>(h.wall)] : nullptr;
     const std::vector<WallDecal>* decals =
         h.wall >= 0 && !decals_of_wall_[static_cast<std::size_t>(h.wall)].empty()
             ? &decals_of_wall_[static_cast<std::size_t>(h.wall)]
             : nullptr;
-    int v0, v1;
-    if (h.knots > 0) {
-      // A shaped object: from its floor contact up to the highest knot as seen from here.
-      double y_top = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < h.knots; ++i) {
-        const double t = std::max(h.knot_t[static_cast<std::size_t>(i)], 1e-3);
-        y_top = std::min(y_top, k * (h_cam - h.knot_h[static_cast<std::size_t>(i)]) / t);
-      }
-      rows(y_top, k * h_cam / d, &v0, &v1);
-      std::uint8_t flat[3];
-      Put(flat, h.color, h.shade);
-      for (int v = v0; v <= v1; ++v) {
-        if (filled[v]) continue;
-        filled[v] = true;
-        --remaining;
-        std::uint8_t* px = out->pixel(u, v);
-        px[0] = flat[0];
-        px[1] = flat[1];
-        px[2] = flat[2];
-      }
-      continue;
-    }
-    rows(k * (h_cam - h.height_m) / d, k * h_cam / d, &v0, &v1);
-    const bool plain = h.kind != Hit::Kind::kWall || (decals == nullptr && wall->texture.empty());
-    std::uint8_t flat[3];
-    if (plain) Put(flat, h.color, h.shade);
-    for (int v = v0; v <= v1; ++v) {
-      if (filled[v]) continue;
-      filled[v] = true;
-      --remaining;
-      std::uint8_t* px = out->pixel(u, v);
-      if (plain) {
-        px[0] = flat[0];
-        px[1] = flat[1];
-        px[2] = flat[2];
-      } else {
-        const double z = h_cam - d * (v + 0.5 - cy) / k;
-        WallPixel(h, wall, decals, dir, z, px);
-      }
-    }
-    if (h.kind == Hit::Kind::kBox && h.height_m < h_cam && h.d_out > h.d_in) {
-      // The top face, seen from above between the entry and exit distances.
-      rows(k * (h_cam - h.height_m) / h.d_out, k * (h_cam - h.height_m) / d, &v0, &v1);
-      for (int v = v0; v <= v1; ++v) {
-        if (filled[v]) continue;
-        filled[v] = true;
-        --remaining;
-        Put(out->pixel(u, v), h.color, 1.05);
-      }
-    }
+    ShadeHit(h, wall, decals, dir, k, h_cam, col);
   }
-  if (remaining == 0) return;
+  if (col.remaining == 0) return;
   for (int v = 0; v < H; ++v) {
     if (filled[v]) continue;
     std::uint8_t* px = out->pixel(u, v);
@@ -535,70 +568,84 @@ bool CameraRenderer::Visible(const Pose2& robot_pose, double now_s,
   return true;
 }
 
+namespace {
+
+/// A horizontal box blur of L pixels (rounded means, clipped at the image's sides).
+void MotionBlur(int L, ImageBgr* img) {
+  const int W = img->width;
+  std::vector<int> row(static_cast<std::size_t>(W) * 3);
+  for (int y = 0; y < img->height; ++y) {
+    std::uint8_t* r = img->pixel(0, y);
+    for (int i = 0; i < W * 3; ++i) row[static_cast<std::size_t>(i)] = r[i];
+    for (int x = 0; x < W; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        int sum = 0, n = 0;
+        for (int k = x - L / 2; k < x - L / 2 + L; ++k) {
+          if (k < 0 || k >= W) continue;
+          sum += row[static_cast<std::size_t>(k * 3 + c)];
+          ++n;
+        }
+        r[x * 3 + c] = static_cast<std::uint8_t>((sum + n / 2) / n);
+      }
+    }
+  }
+}
+
+/// A table of 4096 standard-normal samples, made once by our portable generator.
+const std::vector<double>& Normals() {
+  static const std::vector<double> kNormals = [] {
+    Rng g(0x5eed);
+    std::vector<double> t(4096);
+    for (double& x : t) x = g.Normal();
+    return t;
+  }();
+  return kNormals;
+}
+
+/// The illumination gain and Gaussian noise: the noise from Normals(), indexed by 12 random
+/// bits, five values per 64-bit draw.
+void IlluminateAndNoise(const ImageEffects& e, Rng& rng, std::vector<std::uint8_t>& data) {
+  const std::vector<double>& kNormals = Normals();
+  std::uint64_t bits = 0;
+  int left = 0;
+  if (e.illumination == 1.0 && e.noise_sigma > 0.0) {
+    // The common case, in integers: for an integer v, floor(v + s + 0.5) = v + floor(s + 0.5),
+    // so the rounded offsets can be tabulated once per frame (same values as below).
+    std::array<int, 4096> offset;
+    for (std::size_t i = 0; i < offset.size(); ++i)
+      offset[i] = static_cast<int>(std::floor(e.noise_sigma * kNormals[i] + 0.5));
+    for (auto& v : data) {
+      if (left == 0) {
+        bits = rng.NextU64();
+        left = 5;
+      }
+      v = static_cast<std::uint8_t>(std::clamp(v + offset[bits & 4095], 0, 255));
+      bits >>= 12;
+      --left;
+    }
+    return;
+  }
+  for (auto& v : data) {
+    double x = v * e.illumination;
+    if (e.noise_sigma > 0.0) {
+      if (left == 0) {
+        bits = rng.NextU64();
+        left = 5;
+      }
+      x += e.noise_sigma * kNormals[bits & 4095];
+      bits >>= 12;
+      --left;
+    }
+    v = static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
+  }
+}
+
+}  // namespace
+
 void CameraRenderer::ApplyEffects(const ImageEffects& e, Rng& rng, ImageBgr* img) const {
   e.Validate();
-  auto& data = img->data;
-  if (e.motion_blur_px > 1) {
-    const int L = e.motion_blur_px, W = img->width;
-    std::vector<int> row(static_cast<std::size_t>(W) * 3);
-    for (int y = 0; y < img->height; ++y) {
-      std::uint8_t* r = img->pixel(0, y);
-      for (int i = 0; i < W * 3; ++i) row[static_cast<std::size_t>(i)] = r[i];
-      for (int x = 0; x < W; ++x) {
-        for (int c = 0; c < 3; ++c) {
-          int sum = 0, n = 0;
-          for (int k = x - L / 2; k < x - L / 2 + L; ++k) {
-            if (k < 0 || k >= W) continue;
-            sum += row[static_cast<std::size_t>(k * 3 + c)];
-            ++n;
-          }
-          r[x * 3 + c] = static_cast<std::uint8_t>((sum + n / 2) / n);
-        }
-      }
-    }
-  }
-  if (e.illumination != 1.0 || e.noise_sigma > 0.0) {
-    // Gaussian noise from a table of 4096 standard-normal samples (made once by our portable
-    // generator), indexed by 12 random bits: five values per 64-bit draw.
-    static const std::vector<double> kNormals = [] {
-      Rng g(0x5eed);
-      std::vector<double> t(4096);
-      for (double& x : t) x = g.Normal();
-      return t;
-    }();
-    std::uint64_t bits = 0;
-    int left = 0;
-    if (e.illumination == 1.0 && e.noise_sigma > 0.0) {
-      // The common case, in integers: for an integer v, floor(v + s + 0.5) = v + floor(s + 0.5),
-      // so the rounded offsets can be tabulated once per frame (same values as below).
-      std::array<int, 4096> offset;
-      for (std::size_t i = 0; i < offset.size(); ++i)
-        offset[i] = static_cast<int>(std::floor(e.noise_sigma * kNormals[i] + 0.5));
-      for (auto& v : data) {
-        if (left == 0) {
-          bits = rng.NextU64();
-          left = 5;
-        }
-        v = static_cast<std::uint8_t>(std::clamp(v + offset[bits & 4095], 0, 255));
-        bits >>= 12;
-        --left;
-      }
-      return;
-    }
-    for (auto& v : data) {
-      double x = v * e.illumination;
-      if (e.noise_sigma > 0.0) {
-        if (left == 0) {
-          bits = rng.NextU64();
-          left = 5;
-        }
-        x += e.noise_sigma * kNormals[bits & 4095];
-        bits >>= 12;
-        --left;
-      }
-      v = static_cast<std::uint8_t>(std::clamp(x + 0.5, 0.0, 255.0));
-    }
-  }
+  if (e.motion_blur_px > 1) MotionBlur(e.motion_blur_px, img);
+  if (e.illumination != 1.0 || e.noise_sigma > 0.0) IlluminateAndNoise(e, rng, img->data);
 }
 
 }  // namespace sv

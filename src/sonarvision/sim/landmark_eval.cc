@@ -61,6 +61,117 @@ void AddDistractors(World* w, Rng& rng) {
   w->floor_patches.push_back(f);
 }
 
+/// The world of one run: cfg.world, or (for "random") the next random world with a landmark;
+/// `spec` names it.
+World RunWorld(const LandmarkEvalConfig& cfg, std::uint64_t* next_world_seed, std::string* spec) {
+  *spec = cfg.world;
+  World w;
+  if (cfg.world == "random") {
+    for (;;) {
+      *spec = "random:" + std::to_string((*next_world_seed)++);
+      w = LoadWorld(*spec);
+      if (!w.landmarks.empty()) break;
+    }
+  } else {
+    w = LoadWorld(*spec);
+  }
+  if (w.landmarks.empty()) throw InputError(*spec + ": the world has no landmark to evaluate");
+  if (w.robots.empty()) throw InputError(*spec + ": the world has no robot start pose");
+  return w;
+}
+
+/// One frame's detection against the truth: the landmark's circles lc and rc both in view and
+/// unoccluded, the pair detected within match_px of their projections, and the camera's
+/// distance to the landmark.
+struct FrameScore {
+  bool visible = false, correct = false;
+  double dist = 0.0;
+};
+
+FrameScore ScoreFrame(const LandmarkEvalConfig& cfg, const CameraRenderer& cam, const Pose2& pose,
+                      double t, const Landmark& lm, Vec3 lc, Vec3 rc, const LandmarkDetection& d,
+                      std::vector<double>* errors) {
+  const CameraConfig& cc = cam.config();
+  const auto pl = cam.Project(pose, lc), pr = cam.Project(pose, rc);
+  auto in_view = [&](const std::optional<Vec2>& p) {
+    return p && p->x >= 0 && p->y >= 0 && p->x < cc.width && p->y < cc.height;
+  };
+  FrameScore s;
+  s.visible =
+      in_view(pl) && in_view(pr) && cam.Visible(pose, t, {}, lc) && cam.Visible(pose, t, {}, rc);
+  s.dist = (lm.center - cam.CameraPose(pose).position()).Norm();
+  if (d.found == LandmarkFound::kPair && s.visible) {
+    const double e0 = (d.circles[0].center_px - *pl).Norm();
+    const double e1 = (d.circles[1].center_px - *pr).Norm();
+    s.correct = e0 <= cfg.match_px && e1 <= cfg.match_px;
+    if (s.correct) {
+      errors->push_back(e0);
+      errors->push_back(e1);
+    }
+  }
+  return s;
+}
+
+/// One run: the robot drives from (near) its start toward the world's first landmark until
+/// stop_distance_m, its camera detecting at the camera rate. Returns the camera's distance at
+/// the first correct detection (-1 if none).
+double DriveRun(const LandmarkEvalConfig& cfg, const LandmarkDetector& detector, const World& w,
+                Rng& rng, LandmarkEvalResult* res, std::vector<double>* errors) {
+  const CameraConfig cc;
+  const CameraRenderer cam(w, cc);
+  const Landmark& lm = w.landmarks[0];
+  const Vec3 lc{lm.LeftCircle().x, lm.LeftCircle().y, lm.height_m};
+  const Vec3 rc{lm.RightCircle().x, lm.RightCircle().y, lm.height_m};
+  ImageEffects fx;
+  fx.noise_sigma = cfg.noise_sigma;
+  fx.illumination = rng.Uniform(0.7, 1.2);
+  Pose2 pose = w.robots[0].start;
+  pose.y_m += rng.Uniform(-0.25, 0.25);
+  const double wobble = Angle::Degrees(rng.Uniform(0.0, 4.0)).radians();
+  const double dt = 1.0 / cc.rate_hz;
+  double first = -1.0;
+  ImageBgr img;
+  for (int frame = 0; frame < 100000; ++frame) {
+    const Vec2 to = lm.center - pose.position();
+    const double dist_robot = to.Norm();
+    if (dist_robot < cfg.stop_distance_m) break;
+    pose.heading_rad = std::atan2(to.y, to.x) + wobble * std::sin(0.7 * frame * dt);
+    cam.Render(pose, frame * dt, {}, &img);
+    cam.ApplyEffects(fx, rng, &img);
+    const cv::Mat m(img.height, img.width, CV_8UC3, img.data.data());
+    const LandmarkDetection d = detector.Detect(m);
+    const FrameScore s = ScoreFrame(cfg, cam, pose, frame * dt, lm, lc, rc, d, errors);
+    ++res->frames;
+    if (d.found == LandmarkFound::kPair && !s.correct) ++res->false_positive_frames;
+    if (s.visible) {
+      DistanceBand& b = res->bands[std::min<std::size_t>(10, static_cast<std::size_t>(s.dist))];
+      ++b.visible_frames;
+      b.detected_frames += s.correct;
+    }
+    if (s.correct && first < 0) first = s.dist;
+    // Drive on.
+    pose = {pose.x_m + cfg.speed_mps * dt * std::cos(pose.heading_rad),
+            pose.y_m + cfg.speed_mps * dt * std::sin(pose.heading_rad), pose.heading_rad};
+  }
+  return first;
+}
+
+/// The medians and means over every run.
+void Summarise(const std::vector<double>& errors, LandmarkEvalResult* res) {
+  std::vector<double> firsts;
+  for (double f : res->first_detection_per_run_m) {
+    if (f >= 0) firsts.push_back(f);
+  }
+  res->first_detection_m = Median(firsts);
+  res->false_positive_rate = res->frames ? double(res->false_positive_frames) / res->frames : 0.0;
+  if (!errors.empty()) {
+    double s = 0;
+    for (double e : errors) s += e;
+    res->centre_error_mean_px = s / errors.size();
+    res->centre_error_median_px = Median(errors);
+  }
+}
+
 }  // namespace
 
 LandmarkEvalResult EvaluateLandmarkDetector(const LandmarkEvalConfig& cfg,
@@ -70,92 +181,17 @@ LandmarkEvalResult EvaluateLandmarkDetector(const LandmarkEvalConfig& cfg,
   LandmarkEvalResult res;
   for (int b = 0; b <= 10; ++b) res.bands.push_back({double(b), b < 10 ? b + 1.0 : 1e9, 0, 0});
   std::vector<double> errors;
-  const CameraConfig cc;
   std::uint64_t next_world_seed = cfg.seed * 1000;
   for (int run = 0; run < cfg.runs; ++run) {
     Rng rng = Rng(cfg.seed).Fork(static_cast<std::uint64_t>(run) + 1);
-    std::string spec = cfg.world;
-    World w;
-    if (cfg.world == "random") {
-      for (;;) {
-        spec = "random:" + std::to_string(next_world_seed++);
-        w = LoadWorld(spec);
-        if (!w.landmarks.empty()) break;
-      }
-    } else {
-      w = LoadWorld(spec);
-    }
-    if (w.landmarks.empty()) throw InputError(spec + ": the world has no landmark to evaluate");
-    if (w.robots.empty()) throw InputError(spec + ": the world has no robot start pose");
+    std::string spec;
+    World w = RunWorld(cfg, &next_world_seed, &spec);
     res.worlds.push_back(spec);
     if (cfg.distractors) AddDistractors(&w, rng);
-    const CameraRenderer cam(w, cc);
-    const Landmark& lm = w.landmarks[0];
-    const Vec3 lc{lm.LeftCircle().x, lm.LeftCircle().y, lm.height_m};
-    const Vec3 rc{lm.RightCircle().x, lm.RightCircle().y, lm.height_m};
-    ImageEffects fx;
-    fx.noise_sigma = cfg.noise_sigma;
-    fx.illumination = rng.Uniform(0.7, 1.2);
-    Pose2 pose = w.robots[0].start;
-    pose.y_m += rng.Uniform(-0.25, 0.25);
-    const double wobble = Angle::Degrees(rng.Uniform(0.0, 4.0)).radians();
-    const double dt = 1.0 / cc.rate_hz;
-    double first = -1.0;
-    ImageBgr img;
-    for (int frame = 0; frame < 100000; ++frame) {
-      const Vec2 to = lm.center - pose.position();
-      const double dist_robot = to.Norm();
-      if (dist_robot < cfg.stop_distance_m) break;
-      pose.heading_rad = std::atan2(to.y, to.x) + wobble * std::sin(0.7 * frame * dt);
-      cam.Render(pose, frame * dt, {}, &img);
-      cam.ApplyEffects(fx, rng, &img);
-      const cv::Mat m(img.height, img.width, CV_8UC3, img.data.data());
-      const LandmarkDetection d = detector.Detect(m);
-      // Ground truth.
-      const auto pl = cam.Project(pose, lc), pr = cam.Project(pose, rc);
-      auto in_view = [&](const std::optional<Vec2>& p) {
-        return p && p->x >= 0 && p->y >= 0 && p->x < cc.width && p->y < cc.height;
-      };
-      const bool visible = in_view(pl) && in_view(pr) && cam.Visible(pose, frame * dt, {}, lc) &&
-                           cam.Visible(pose, frame * dt, {}, rc);
-      const double dist = (lm.center - cam.CameraPose(pose).position()).Norm();
-      bool correct = false;
-      if (d.found == LandmarkFound::kPair && visible) {
-        const double e0 = (d.circles[0].center_px - *pl).Norm();
-        const double e1 = (d.circles[1].center_px - *pr).Norm();
-        correct = e0 <= cfg.match_px && e1 <= cfg.match_px;
-        if (correct) {
-          errors.push_back(e0);
-          errors.push_back(e1);
-        }
-      }
-      ++res.frames;
-      if (d.found == LandmarkFound::kPair && !correct) ++res.false_positive_frames;
-      if (visible) {
-        DistanceBand& b = res.bands[std::min<std::size_t>(10, static_cast<std::size_t>(dist))];
-        ++b.visible_frames;
-        b.detected_frames += correct;
-      }
-      if (correct && first < 0) first = dist;
-      // Drive on.
-      pose = {pose.x_m + cfg.speed_mps * dt * std::cos(pose.heading_rad),
-              pose.y_m + cfg.speed_mps * dt * std::sin(pose.heading_rad), pose.heading_rad};
-    }
-    res.first_detection_per_run_m.push_back(first);
+    res.first_detection_per_run_m.push_back(DriveRun(cfg, detector, w, rng, &res, &errors));
     if (progress) progress(run + 1, cfg.runs);
   }
-  std::vector<double> firsts;
-  for (double f : res.first_detection_per_run_m) {
-    if (f >= 0) firsts.push_back(f);
-  }
-  res.first_detection_m = Median(firsts);
-  res.false_positive_rate = res.frames ? double(res.false_positive_frames) / res.frames : 0.0;
-  if (!errors.empty()) {
-    double s = 0;
-    for (double e : errors) s += e;
-    res.centre_error_mean_px = s / errors.size();
-    res.centre_error_median_px = Median(errors);
-  }
+  Summarise(errors, &res);
   return res;
 }
 

@@ -66,6 +66,89 @@ void NxtSimConfig::Validate() const {
   if (!(trace_period_s > 0)) throw InputError("nxt: trace_period_s must be > 0");
 }
 
+namespace {
+
+/// The planes that bound a box, pyramid or prism as a convex solid, in the world: (unit normal,
+/// c) with the inside n . p <= c.
+std::vector<std::pair<Vec3, double>> SolidPlanes(const Box& b) {
+  const double a = b.length_m / 2, w = b.width_m / 2, H = b.height_m;
+  const double ch = std::cos(b.pose.heading_rad), sh = std::sin(b.pose.heading_rad);
+  std::vector<std::pair<Vec3, double>> local;  // in the box frame, centred
+  local.push_back({{0, 0, -1}, 0.0});          // the floor it stands on
+  if (b.shape == BoxShape::kBox) {
+    local.push_back({{1, 0, 0}, a});
+    local.push_back({{-1, 0, 0}, a});
+    local.push_back({{0, 1, 0}, w});
+    local.push_back({{0, -1, 0}, w});
+    local.push_back({{0, 0, 1}, H});
+  } else if (b.shape == BoxShape::kPyramid) {
+    for (double sgn : {1.0, -1.0}) {
+      local.push_back({{sgn * H, 0, a}, a * H});
+      local.push_back({{0, sgn * H, w}, w * H});
+    }
+  } else {
+    local.push_back({{1, 0, 0}, a});
+    local.push_back({{-1, 0, 0}, a});
+    for (double sgn : {1.0, -1.0}) local.push_back({{0, sgn * H, w}, w * H});
+  }
+  std::vector<std::pair<Vec3, double>> world;
+  for (auto [n, c] : local) {
+    const double len = std::sqrt(Dot3(n, n));
+    n = Scale(n, 1.0 / len);
+    c /= len;
+    const Vec3 nw{ch * n.x - sh * n.y, sh * n.x + ch * n.y, n.z};
+    // Shift from the box frame to the world: c' = c + n . centre.
+    world.push_back({nw, c + nw.x * b.pose.x_m + nw.y * b.pose.y_m});
+  }
+  return world;
+}
+
+/// Samples along a solid's edges, in the world: a box's four vertical edges and four top
+/// edges, a pyramid's four edges up to the apex, a prism's ridge and the four edges up to it.
+std::vector<Vec3> SolidEdgePoints(const Box& b) {
+  const double a = b.length_m / 2, w = b.width_m / 2, H = b.height_m;
+  const double ch = std::cos(b.pose.heading_rad), sh = std::sin(b.pose.heading_rad);
+  std::vector<std::pair<Vec3, Vec3>> edges;  // in the box frame
+  const Vec3 corner[4] = {{a, w, 0}, {-a, w, 0}, {-a, -w, 0}, {a, -w, 0}};
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 c0 = corner[i], c1 = corner[(i + 1) % 4];
+    if (b.shape == BoxShape::kBox) {
+      edges.push_back({c0, {c0.x, c0.y, H}});
+      edges.push_back({{c0.x, c0.y, H}, {c1.x, c1.y, H}});
+    } else if (b.shape == BoxShape::kPyramid) {
+      edges.push_back({c0, {0, 0, H}});
+    } else {
+      edges.push_back({c0, {c0.x, 0, H}});
+    }
+  }
+  if (b.shape == BoxShape::kPrism) edges.push_back({{a, 0, H}, {-a, 0, H}});
+  std::vector<Vec3> points;
+  for (const auto& [p0, p1] : edges) {
+    for (int k = 0; k <= 5; ++k) {
+      const double t = k / 5.0;
+      const double lx = p0.x + (p1.x - p0.x) * t, ly = p0.y + (p1.y - p0.y) * t;
+      points.push_back({b.pose.x_m + ch * lx - sh * ly, b.pose.y_m + sh * lx + ch * ly,
+                        p0.z + (p1.z - p0.z) * t});
+    }
+  }
+  return points;
+}
+
+/// The cone's rays: an n x n angular grid (azimuth, elevation) clipped to the cone's circle.
+std::vector<std::pair<double, double>> ConeOffsets(int n, double half) {
+  std::vector<std::pair<double, double>> offsets;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double az = n == 1 ? 0.0 : half * (2.0 * i / (n - 1) - 1.0);
+      const double el = n == 1 ? 0.0 : half * (2.0 * j / (n - 1) - 1.0);
+      if (az * az + el * el <= half * half * (1 + 1e-9)) offsets.push_back({az, el});
+    }
+  }
+  return offsets;
+}
+
+}  // namespace
+
 NxtSim::NxtSim(World world, Pose2 start, NxtSimConfig config, std::uint64_t seed)
     : world_(std::move(world)),
       config_(config),
@@ -74,75 +157,17 @@ NxtSim::NxtSim(World world, Pose2 start, NxtSimConfig config, std::uint64_t seed
       odom_{0, 0, 0},
       camera_(world_, config_.camera) {
   config_.Validate();
-  // Each object as a convex solid: the planes that bound it (inside: n . p <= c).
+  // Each object as a convex solid: the planes that bound it and samples along its edges.
   for (const Box& b : world_.boxes) {
     Solid s;
-    const double a = b.length_m / 2, w = b.width_m / 2, H = b.height_m;
-    const double ch = std::cos(b.pose.heading_rad), sh = std::sin(b.pose.heading_rad);
-    std::vector<std::pair<Vec3, double>> local;  // in the box frame, centred
-    local.push_back({{0, 0, -1}, 0.0});          // the floor it stands on
-    if (b.shape == BoxShape::kBox) {
-      local.push_back({{1, 0, 0}, a});
-      local.push_back({{-1, 0, 0}, a});
-      local.push_back({{0, 1, 0}, w});
-      local.push_back({{0, -1, 0}, w});
-      local.push_back({{0, 0, 1}, H});
-    } else if (b.shape == BoxShape::kPyramid) {
-      for (double sgn : {1.0, -1.0}) {
-        local.push_back({{sgn * H, 0, a}, a * H});
-        local.push_back({{0, sgn * H, w}, w * H});
-      }
-    } else {
-      local.push_back({{1, 0, 0}, a});
-      local.push_back({{-1, 0, 0}, a});
-      for (double sgn : {1.0, -1.0}) local.push_back({{0, sgn * H, w}, w * H});
-    }
-    for (auto [n, c] : local) {
-      const double len = std::sqrt(Dot3(n, n));
-      n = Scale(n, 1.0 / len);
-      c /= len;
-      const Vec3 nw{ch * n.x - sh * n.y, sh * n.x + ch * n.y, n.z};
-      // Shift from the box frame to the world: c' = c + n . centre.
-      s.planes.push_back({nw, c + nw.x * b.pose.x_m + nw.y * b.pose.y_m});
-    }
-    // Its edges, in the box frame: a box's four vertical edges and four top edges, a
-    // pyramid's four edges up to the apex, a prism's ridge and the four edges up to it.
-    std::vector<std::pair<Vec3, Vec3>> edges;
-    const Vec3 corner[4] = {{a, w, 0}, {-a, w, 0}, {-a, -w, 0}, {a, -w, 0}};
-    for (int i = 0; i < 4; ++i) {
-      const Vec3 c0 = corner[i], c1 = corner[(i + 1) % 4];
-      if (b.shape == BoxShape::kBox) {
-        edges.push_back({c0, {c0.x, c0.y, H}});
-        edges.push_back({{c0.x, c0.y, H}, {c1.x, c1.y, H}});
-      } else if (b.shape == BoxShape::kPyramid) {
-        edges.push_back({c0, {0, 0, H}});
-      } else {
-        edges.push_back({c0, {c0.x, 0, H}});
-      }
-    }
-    if (b.shape == BoxShape::kPrism) edges.push_back({{a, 0, H}, {-a, 0, H}});
-    for (const auto& [p0, p1] : edges) {
-      for (int k = 0; k <= 5; ++k) {
-        const double t = k / 5.0;
-        const double lx = p0.x + (p1.x - p0.x) * t, ly = p0.y + (p1.y - p0.y) * t;
-        s.edge_points.push_back({b.pose.x_m + ch * lx - sh * ly, b.pose.y_m + sh * lx + ch * ly,
-                                 p0.z + (p1.z - p0.z) * t});
-      }
-    }
+    for (const auto& [n, c] : SolidPlanes(b)) s.planes.push_back({n, c});
+    s.edge_points = SolidEdgePoints(b);
     s.center = b.pose.position();
-    s.radius = std::hypot(a, w);
+    s.radius = std::hypot(b.length_m / 2, b.width_m / 2);
     solids_.push_back(std::move(s));
   }
-  // The cone's rays: an angular grid clipped to the cone's circle.
-  const int n = config_.ultrasonic.rays_per_axis;
-  const double half = config_.ultrasonic.cone.radians() / 2;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const double az = n == 1 ? 0.0 : half * (2.0 * i / (n - 1) - 1.0);
-      const double el = n == 1 ? 0.0 : half * (2.0 * j / (n - 1) - 1.0);
-      if (az * az + el * el <= half * half * (1 + 1e-9)) cone_offsets_.push_back({az, el});
-    }
-  }
+  cone_offsets_ =
+      ConeOffsets(config_.ultrasonic.rays_per_axis, config_.ultrasonic.cone.radians() / 2);
   if (Collides(pose_)) throw InputError("nxt: the start pose overlaps a wall or an object");
   trajectory_.push_back(pose_);
   next_trace_s_ = config_.trace_period_s;
@@ -223,27 +248,30 @@ Vec3 NxtSim::SensorOrigin() const {
   return {p.x, p.y, config_.sensor_height_m};
 }
 
-std::optional<Hit3> NxtSim::Cast(Vec3 o, Vec3 d, double max_m) const {
-  std::optional<Hit3> best;
-  double reach = max_m;
-  // The floor.
-  if (d.z < 0) {
-    const double t = -o.z / d.z;
-    if (t >= 0 && t < reach) {
-      best = Hit3{t, {0, 0, 1}, -1};
-      reach = t;
-    }
+namespace {
+
+/// The floor (z = 0), if the ray meets it within `reach`: then the best hit so far.
+void CastFloor(Vec3 o, Vec3 d, std::optional<Hit3>* best, double* reach) {
+  if (d.z >= 0) return;
+  const double t = -o.z / d.z;
+  if (t >= 0 && t < *reach) {
+    *best = Hit3{t, {0, 0, 1}, -1};
+    *reach = t;
   }
-  // Walls (not object faces): vertical rectangles.
+}
+
+/// Walls (not object faces), as vertical rectangles: the nearest met within `reach`.
+void CastWalls(const std::vector<Wall>& walls, Vec3 o, Vec3 d, std::optional<Hit3>* best,
+               double* reach) {
   const Vec2 o2{o.x, o.y}, d2{d.x, d.y};
-  for (const Wall& w : world_.walls) {
+  for (const Wall& w : walls) {
     if (w.box >= 0) continue;
     const Vec2 e = w.segment.b - w.segment.a;
     const Vec2 n{-e.y, e.x};
     const double den = Dot(d2, n);
     if (std::abs(den) < 1e-12) continue;
     const double t = Dot(w.segment.a - o2, n) / den;
-    if (t < 0 || t >= reach) continue;
+    if (t < 0 || t >= *reach) continue;
     const Vec2 p = o2 + d2 * t;
     const double s = Dot(p - w.segment.a, e) / Dot(e, e);
     const double z = o.z + d.z * t;
@@ -251,44 +279,64 @@ std::optional<Hit3> NxtSim::Cast(Vec3 o, Vec3 d, double max_m) const {
     const double len = n.Norm();
     Vec3 nn{n.x / len, n.y / len, 0};
     if (Dot3(nn, d) > 0) nn = Scale(nn, -1);
-    best = Hit3{t, nn, -1};
-    reach = t;
+    *best = Hit3{t, nn, -1};
+    *reach = t;
   }
+}
+
+/// True when the ray's horizontal line (from o2 along d2) misses the circle around a footprint.
+bool MissesFootprint(Vec2 o2, Vec2 d2, Vec2 center, double radius) {
+  const Vec2 rel = center - o2;
+  const double dd = Dot(d2, d2);
+  if (!(dd > 1e-12)) return false;
+  const double along = Dot(rel, d2) / dd;
+  const Vec2 closest = o2 + d2 * std::max(0.0, along);
+  return (closest - center).Norm() > radius + 1e-6;
+}
+
+}  // namespace
+
+bool NxtSim::ClipSolid(const Solid& s, Vec3 o, Vec3 d, double reach, double* t_enter,
+                       Vec3* n_enter) {
+  double t_in = 0.0, t_out = reach;
+  Vec3 n_in{0, 0, 0};
+  for (const Plane& p : s.planes) {
+    const double den = Dot3(p.n, d), dist = p.c - Dot3(p.n, o);
+    if (std::abs(den) < 1e-12) {
+      if (dist < 0) return false;  // parallel and outside
+      continue;
+    }
+    const double t = dist / den;
+    if (den < 0) {
+      if (t > t_in) {
+        t_in = t;
+        n_in = p.n;
+      }
+    } else {
+      t_out = std::min(t_out, t);
+    }
+    if (t_in > t_out) return false;
+  }
+  if (t_in <= 0.0 || t_in >= reach) return false;  // inside or behind: no echo from it
+  *t_enter = t_in;
+  *n_enter = n_in;
+  return true;
+}
+
+std::optional<Hit3> NxtSim::Cast(Vec3 o, Vec3 d, double max_m) const {
+  std::optional<Hit3> best;
+  double reach = max_m;
+  CastFloor(o, d, &best, &reach);
+  CastWalls(world_.walls, o, d, &best, &reach);
   // Objects: clip the ray by each solid's planes.
+  const Vec2 o2{o.x, o.y}, d2{d.x, d.y};
   for (std::size_t k = 0; k < solids_.size(); ++k) {
     const Solid& s = solids_[k];
     // Quick reject: the ray's horizontal line misses the footprint's circle.
-    const Vec2 rel = s.center - o2;
-    const double dd = Dot(d2, d2);
-    if (dd > 1e-12) {
-      const double along = Dot(rel, d2) / dd;
-      const Vec2 closest = o2 + d2 * std::max(0.0, along);
-      if ((closest - s.center).Norm() > s.radius + 1e-6) continue;
-    }
-    double t_in = 0.0, t_out = reach;
-    Vec3 n_in{0, 0, 0};
-    bool miss = false;
-    for (const Plane& p : s.planes) {
-      const double den = Dot3(p.n, d), dist = p.c - Dot3(p.n, o);
-      if (std::abs(den) < 1e-12) {
-        if (dist < 0) miss = true;  // parallel and outside
-        continue;
-      }
-      const double t = dist / den;
-      if (den < 0) {
-        if (t > t_in) {
-          t_in = t;
-          n_in = p.n;
-        }
-      } else {
-        t_out = std::min(t_out, t);
-      }
-      if (t_in > t_out) {
-        miss = true;
-        break;
-      }
-    }
-    if (miss || t_in <= 0.0 || t_in >= reach) continue;  // inside or behind: no echo from it
+    if (MissesFootprint(o2, d2, s.center, s.radius)) continue;
+    double t_in;
+    Vec3 n_in;
+    if (!ClipSolid(s, o, d, reach, &t_in, &n_in)) continue;
     best = Hit3{t_in, n_in, static_cast<int>(k)};
     reach = t_in;
   }

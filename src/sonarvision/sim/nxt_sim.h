@@ -118,6 +118,10 @@ class NxtSim final : public NxtInterface {
     Vec2 center;
     double radius = 0.0;
   };
+  /// Clips the ray o + t d by the solid's planes: the distance and normal where it enters the
+  /// solid within (0, reach); false if it misses it (or starts inside it).
+  static bool ClipSolid(const Solid& s, Vec3 o, Vec3 d, double reach, double* t_enter,
+                        Vec3* n_enter);
 
   World world_;
   NxtSimConfig config_;

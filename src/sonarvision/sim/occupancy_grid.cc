@@ -146,17 +146,18 @@ Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) c
   return normal;
 }
 
-std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_range_m) const {
-  // Two-level DDA in cell units (g = (p - origin) / resolution): an incremental walk over 8x8
-  // blocks, descending to a cell walk only inside blocks that hold an occupied cell.
-  const double inv_res = 1.0 / resolution_m_;
-  const double gx = (origin.x - origin_m_.x) * inv_res, gy = (origin.y - origin_m_.y) * inv_res;
-  double t_enter = 0.0, t_exit = max_range_m * inv_res;
-  const double o[2] = {gx, gy}, d[2] = {dir.x, dir.y}, hi[2] = {double(width_), double(height_)};
-  int enter_axis = -1;
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Clips the ray o + t d (cell units) to the map [0, hi) on both axes: narrows [t_enter, t_exit]
+/// and sets enter_axis to the axis whose map edge the ray enters through. False if the ray
+/// misses the map.
+inline bool ClipToMap(const double o[2], const double d[2], const double hi[2], double& t_enter,
+                      double& t_exit, int& enter_axis) {
   for (int a = 0; a < 2; ++a) {
     if (d[a] == 0.0) {
-      if (o[a] < 0.0 || o[a] >= hi[a]) return std::nullopt;
+      if (o[a] < 0.0 || o[a] >= hi[a]) return false;
     } else {
       double t0 = (0.0 - o[a]) / d[a], t1 = (hi[a] - o[a]) / d[a];
       if (t0 > t1) std::swap(t0, t1);
@@ -167,24 +168,99 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
       t_exit = std::min(t_exit, t1);
     }
   }
-  if (t_enter > t_exit) return std::nullopt;
+  return !(t_enter > t_exit);
+}
 
-  const int sx = dir.x > 0 ? 1 : -1, sy = dir.y > 0 ? 1 : -1;
-  const double inf = std::numeric_limits<double>::infinity();
-  const double tdx = dir.x != 0.0 ? std::abs(1.0 / dir.x) : inf;
-  const double tdy = dir.y != 0.0 ? std::abs(1.0 / dir.y) : inf;
+struct Cell {  // a cell's column and row
+  int x, y;
+};
+
+/// The cell at length t along the ray g + t dir (cell units), clamped to a w x h map.
+inline Cell CellAt(double gx, double gy, Vec2 dir, double t, int w, int h) {
+  return {std::clamp(static_cast<int>(std::floor(gx + dir.x * t)), 0, w - 1),
+          std::clamp(static_cast<int>(std::floor(gy + dir.y * t)), 0, h - 1)};
+}
+
+}  // namespace
+
+/// One ray in cell units (g = (p - origin) / resolution), for Cast()'s two-level DDA.
+struct OccupancyGrid::RayWalk {
+  const OccupancyGrid& grid;
+  Vec2 dir;
+  double gx, gy;    // the ray's origin
+  int sx, sy;       // its step direction on each axis
+  double tdx, tdy;  // the ray length across one cell on each axis
+
+  RayWalk(const OccupancyGrid& g, Vec2 d, double gx0, double gy0)
+      : grid(g),
+        dir(d),
+        gx(gx0),
+        gy(gy0),
+        sx(d.x > 0 ? 1 : -1),
+        sy(d.y > 0 ? 1 : -1),
+        tdx(d.x != 0.0 ? std::abs(1.0 / d.x) : kInf),
+        tdy(d.y != 0.0 ? std::abs(1.0 / d.y) : kInf) {}
+
+  /// Where the ray leaves cell or block i, n cells wide, along x (infinity if it never does).
+  double ExitX(int i, int n) const {
+    return dir.x != 0.0 ? ((sx > 0 ? (i + 1) * n - gx : i * n - gx) / dir.x) : kInf;
+  }
+  double ExitY(int i, int n) const {
+    return dir.y != 0.0 ? ((sy > 0 ? (i + 1) * n - gy : i * n - gy) / dir.y) : kInf;
+  }
+  /// The cell at ray length t, clamped to the map.
+  Cell At(double t) const { return CellAt(gx, gy, dir, t, grid.width_, grid.height_); }
+  /// The cell walk inside block (bx, by) from t_in to t_out, entered through `face`: true, with
+  /// `hit` set, at the first occupied cell; false if the ray leaves the block without one.
+  bool WalkBlock(int bx, int by, double t_in, double t_out, Vec2 face, SurfaceHit* hit) const {
+    const Cell c = At(t_in);
+    int ix = std::clamp(c.x, bx << kBlockShift,
+                        std::min(grid.width_ - 1, ((bx + 1) << kBlockShift) - 1));
+    int iy = std::clamp(c.y, by << kBlockShift,
+                        std::min(grid.height_ - 1, ((by + 1) << kBlockShift) - 1));
+    double tmx = ExitX(ix, 1), tmy = ExitY(iy, 1);
+    double t = t_in;
+    Vec2 f = face;
+    for (;;) {
+      if (grid.Occupied(ix, iy)) {
+        if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
+        *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(ix, iy, dir, f)};
+        return true;
+      }
+      if (tmx < tmy) {
+        t = tmx;
+        tmx += tdx;
+        ix += sx;
+        f = {double(-sx), 0.0};
+      } else {
+        t = tmy;
+        tmy += tdy;
+        iy += sy;
+        f = {0.0, double(-sy)};
+      }
+      if (t >= t_out || (ix >> kBlockShift) != bx || (iy >> kBlockShift) != by) return false;
+    }
+  }
+};
+
+std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_range_m) const {
+  // Two-level DDA in cell units (g = (p - origin) / resolution): an incremental walk over 8x8
+  // blocks, descending to a cell walk only inside blocks that hold an occupied cell.
+  const double inv_res = 1.0 / resolution_m_;
+  const double gx = (origin.x - origin_m_.x) * inv_res, gy = (origin.y - origin_m_.y) * inv_res;
+  double t_enter = 0.0, t_exit = max_range_m * inv_res;
+  const double o[2] = {gx, gy}, d[2] = {dir.x, dir.y}, hi[2] = {double(width_), double(height_)};
+  int enter_axis = -1;
+  if (!ClipToMap(o, d, hi, t_enter, t_exit, enter_axis)) return std::nullopt;
+
+  const RayWalk r(*this, dir, gx, gy);
+  const int sx = r.sx, sy = r.sy;
   constexpr int kB = 1 << kBlockShift;
-  const double tdbx = tdx * kB, tdby = tdy * kB;
+  const double tdbx = r.tdx * kB, tdby = r.tdy * kB;
 
-  auto cell_at = [&](double t, int& ix, int& iy) {
-    ix = std::clamp(static_cast<int>(std::floor(gx + dir.x * t)), 0, width_ - 1);
-    iy = std::clamp(static_cast<int>(std::floor(gy + dir.y * t)), 0, height_ - 1);
-  };
-  int ix0, iy0;
-  cell_at(t_enter, ix0, iy0);
-  int bx = ix0 >> kBlockShift, by = iy0 >> kBlockShift;
-  double tbx = dir.x != 0.0 ? ((sx > 0 ? (bx + 1) * kB - gx : bx * kB - gx) / dir.x) : inf;
-  double tby = dir.y != 0.0 ? ((sy > 0 ? (by + 1) * kB - gy : by * kB - gy) / dir.y) : inf;
+  const Cell c0 = r.At(t_enter);
+  int bx = c0.x >> kBlockShift, by = c0.y >> kBlockShift;
+  double tbx = r.ExitX(bx, kB), tby = r.ExitY(by, kB);
   Vec2 face = enter_axis == 0   ? Vec2{double(-sx), 0.0}
               : enter_axis == 1 ? Vec2{0.0, double(-sy)}
                                 : Vec2{0.0, 0.0};
@@ -195,44 +271,18 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
     if (D >= 3) {
       t_in += (D - 1) * kB;
       if (t_in >= t_exit) return std::nullopt;
-      int jx, jy;
-      cell_at(t_in, jx, jy);
-      bx = jx >> kBlockShift;
-      by = jy >> kBlockShift;
-      tbx = dir.x != 0.0 ? ((sx > 0 ? (bx + 1) * kB - gx : bx * kB - gx) / dir.x) : inf;
-      tby = dir.y != 0.0 ? ((sy > 0 ? (by + 1) * kB - gy : by * kB - gy) / dir.y) : inf;
+      const Cell c = r.At(t_in);
+      bx = c.x >> kBlockShift;
+      by = c.y >> kBlockShift;
+      tbx = r.ExitX(bx, kB);
+      tby = r.ExitY(by, kB);
       face = {0.0, 0.0};
       continue;
     }
     const double t_out = std::min({tbx, tby, t_exit});
     if (BlockOccupied(bx, by)) {
-      // Cell walk from t_in to t_out inside this block.
-      int ix, iy;
-      cell_at(t_in, ix, iy);
-      ix = std::clamp(ix, bx << kBlockShift, std::min(width_ - 1, ((bx + 1) << kBlockShift) - 1));
-      iy = std::clamp(iy, by << kBlockShift, std::min(height_ - 1, ((by + 1) << kBlockShift) - 1));
-      double tmx = dir.x != 0.0 ? ((sx > 0 ? ix + 1 - gx : ix - gx) / dir.x) : inf;
-      double tmy = dir.y != 0.0 ? ((sy > 0 ? iy + 1 - gy : iy - gy) / dir.y) : inf;
-      double t = t_in;
-      Vec2 f = face;
-      for (;;) {
-        if (Occupied(ix, iy)) {
-          if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
-          return SurfaceHit{t * resolution_m_, EstimateNormal(ix, iy, dir, f)};
-        }
-        if (tmx < tmy) {
-          t = tmx;
-          tmx += tdx;
-          ix += sx;
-          f = {double(-sx), 0.0};
-        } else {
-          t = tmy;
-          tmy += tdy;
-          iy += sy;
-          f = {0.0, double(-sy)};
-        }
-        if (t >= t_out || (ix >> kBlockShift) != bx || (iy >> kBlockShift) != by) break;
-      }
+      SurfaceHit hit;
+      if (r.WalkBlock(bx, by, t_in, t_out, face, &hit)) return hit;
     }
     if (t_out >= t_exit) return std::nullopt;
     if (tbx < tby) {
@@ -351,9 +401,9 @@ double MapNumber(const std::filesystem::path& file, const YAML::Node& n, const c
     MapError(file, n.Mark(), std::string(key) + ": expected a number");
   }
 }
-}  // namespace
 
-OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path) {
+/// The map file's YAML: a mapping of known keys with image, resolution and origin present.
+YAML::Node LoadMapYaml(const std::filesystem::path& yaml_path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(yaml_path.string());
@@ -372,17 +422,11 @@ OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path) {
   for (const char* req : {"image", "resolution", "origin"}) {
     if (!root[req]) MapError(yaml_path, root.Mark(), std::string("missing key '") + req + "'");
   }
-  const double res = MapNumber(yaml_path, root["resolution"], "resolution");
-  if (res <= 0.0) MapError(yaml_path, root["resolution"].Mark(), "resolution: must be > 0");
-  const YAML::Node origin = root["origin"];
-  if (!origin.IsSequence() || origin.size() != 3) {
-    MapError(yaml_path, origin.Mark(), "origin: expected [x, y, yaw]");
-  }
-  const double ox = MapNumber(yaml_path, origin[0], "origin");
-  const double oy = MapNumber(yaml_path, origin[1], "origin");
-  const double yaw = MapNumber(yaml_path, origin[2], "origin");
-  if (yaw != 0.0) MapError(yaml_path, origin[2].Mark(), "origin: a non-zero yaw is not supported");
-  const bool negate = root["negate"] ? MapNumber(yaml_path, root["negate"], "negate") != 0 : false;
+  return root;
+}
+
+/// occupied_thresh (0.65 if absent), checked with free_thresh and mode.
+double MapOccupiedThreshold(const std::filesystem::path& yaml_path, YAML::Node& root) {
   const double occ_th = root["occupied_thresh"]
                             ? MapNumber(yaml_path, root["occupied_thresh"], "occupied_thresh")
                             : 0.65;
@@ -402,17 +446,28 @@ OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path) {
       MapError(yaml_path, root["mode"].Mark(), "mode: expected trinary, scale or raw");
     }
   }
+  return occ_th;
+}
+
+/// The map's image (relative to the map file), as an 8-bit image.
+cv::Mat ReadMapImage(const std::filesystem::path& yaml_path, YAML::Node& root) {
   std::filesystem::path image = root["image"].as<std::string>();
   if (image.is_relative()) image = yaml_path.parent_path() / image;
   if (!std::filesystem::exists(image)) {
     MapError(yaml_path, root["image"].Mark(), "image: file '" + image.string() + "' is missing");
   }
-  const cv::Mat img = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
+  cv::Mat img = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
   if (img.empty() || img.depth() != CV_8U) {
     MapError(yaml_path, root["image"].Mark(),
              "image: '" + image.string() + "' is not a readable 8-bit PGM/PNG image");
   }
-  OccupancyGrid grid(img.cols, img.rows, res, {ox, oy});
+  return img;
+}
+
+/// The grid of an image's occupied pixels (row 0 at the top, as map_server reads it).
+OccupancyGrid GridFromImage(const cv::Mat& img, double res, Vec2 origin, bool negate,
+                            double occ_th) {
+  OccupancyGrid grid(img.cols, img.rows, res, origin);
   const int ch = img.channels();
   const int colour = std::min(ch, 3);
   for (int row = 0; row < img.rows; ++row) {
@@ -427,6 +482,26 @@ OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path) {
     }
   }
   return grid;
+}
+
+}  // namespace
+
+OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path) {
+  YAML::Node root = LoadMapYaml(yaml_path);
+  const double res = MapNumber(yaml_path, root["resolution"], "resolution");
+  if (res <= 0.0) MapError(yaml_path, root["resolution"].Mark(), "resolution: must be > 0");
+  const YAML::Node origin = root["origin"];
+  if (!origin.IsSequence() || origin.size() != 3) {
+    MapError(yaml_path, origin.Mark(), "origin: expected [x, y, yaw]");
+  }
+  const double ox = MapNumber(yaml_path, origin[0], "origin");
+  const double oy = MapNumber(yaml_path, origin[1], "origin");
+  const double yaw = MapNumber(yaml_path, origin[2], "origin");
+  if (yaw != 0.0) MapError(yaml_path, origin[2].Mark(), "origin: a non-zero yaw is not supported");
+  const bool negate = root["negate"] ? MapNumber(yaml_path, root["negate"], "negate") != 0 : false;
+  const double occ_th = MapOccupiedThreshold(yaml_path, root);
+  const cv::Mat img = ReadMapImage(yaml_path, root);
+  return GridFromImage(img, res, {ox, oy}, negate, occ_th);
 }
 
 }  // namespace sv

@@ -54,6 +54,7 @@ class OccupancyGrid {
 
  private:
   static constexpr int kBlockShift = 3;  // 8x8-cell blocks
+  struct RayWalk;                        // one ray of Cast() (occupancy_grid.cc)
   bool BlockOccupied(int bx, int by) const {
     return block_count_[static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_x_) +
                         static_cast<std::size_t>(bx)] != 0;

@@ -15,6 +15,64 @@ void RunOptions::Validate() const {
   if (realtime && wall == nullptr) throw InputError("real time needs a wall clock");
 }
 
+namespace {
+
+/// Each of the n robots' new sonar readings into its latest ranges (and to options.on_range).
+void TakeRanges(Simulator& sim, int n, const RunOptions& options,
+                std::vector<LatestRanges>* latest) {
+  for (int i = 0; i < n; ++i) {
+    for (const RangeReading& r : sim.robot(i).TakeRanges()) {
+      (*latest)[static_cast<std::size_t>(i)].Add(r);
+      if (options.on_range) options.on_range(i, r);
+    }
+  }
+}
+
+/// A trace sample of every robot at t_s: its true pose and latest ranges (max_range where none).
+void TraceRobots(Simulator& sim, int n, const std::vector<LatestRanges>& latest, double t_s,
+                 double max_range, RunResult* result) {
+  for (int i = 0; i < n; ++i) {
+    TraceSample s;
+    s.t_s = t_s;
+    s.pose = sim.truth(i).pose;
+    for (const auto& r : latest[static_cast<std::size_t>(i)].latest()) {
+      s.ranges_m.push_back(r ? r->range_m : max_range);
+      s.echoes.push_back(r ? r->echo : false);
+    }
+    result->robots[static_cast<std::size_t>(i)].trace.push_back(std::move(s));
+  }
+}
+
+/// One control cycle: each robot that has a controller drives by its command.
+void StepControllers(Simulator& sim, int n, const std::vector<Controller*>& controllers,
+                     const std::vector<LatestRanges>& latest, TimePoint now,
+                     const RunOptions& options) {
+  for (int i = 0; i < n; ++i) {
+    Controller* c = i < static_cast<int>(controllers.size())
+                        ? controllers[static_cast<std::size_t>(i)]
+                        : nullptr;
+    if (c == nullptr) continue;
+    SensorSnapshot snap{latest[static_cast<std::size_t>(i)].latest(), sim.robot(i).Odometry(), now};
+    const DriveCommand cmd = c->Step(snap);
+    sim.robot(i).Drive(cmd);
+    if (options.on_command) options.on_command(i, cmd);
+  }
+}
+
+/// Each robot's totals from its truth.
+void SummariseRobots(Simulator& sim, int n, RunResult* result) {
+  for (int i = 0; i < n; ++i) {
+    auto& rr = result->robots[static_cast<std::size_t>(i)];
+    const RobotTruth& t = sim.truth(i);
+    rr.name = t.name;
+    rr.distance_m = t.distance_m;
+    rr.collisions = t.collisions;
+    rr.min_clearance_m = t.min_clearance_m;
+  }
+}
+
+}  // namespace
+
 RunResult RunClosedLoop(Simulator& sim, const std::vector<Controller*>& controllers,
                         const RunOptions& options) {
   options.Validate();
@@ -34,38 +92,14 @@ RunResult RunClosedLoop(Simulator& sim, const std::vector<Controller*>& controll
 
   for (;;) {
     const TimePoint now = sim.now();
-    for (int i = 0; i < n; ++i) {
-      for (const RangeReading& r : sim.robot(i).TakeRanges()) {
-        latest[static_cast<std::size_t>(i)].Add(r);
-        if (options.on_range) options.on_range(i, r);
-      }
-    }
+    TakeRanges(sim, n, options, &latest);
     if (now >= next_trace) {
-      for (int i = 0; i < n; ++i) {
-        TraceSample s;
-        s.t_s = ToSeconds(now - start);
-        s.pose = sim.truth(i).pose;
-        for (const auto& r : latest[static_cast<std::size_t>(i)].latest()) {
-          s.ranges_m.push_back(r ? r->range_m : max_range);
-          s.echoes.push_back(r ? r->echo : false);
-        }
-        result.robots[static_cast<std::size_t>(i)].trace.push_back(std::move(s));
-      }
+      TraceRobots(sim, n, latest, ToSeconds(now - start), max_range, &result);
       next_trace += options.trace_period;
     }
     if (now >= end) break;
     if (now >= next_control) {
-      for (int i = 0; i < n; ++i) {
-        Controller* c = i < static_cast<int>(controllers.size())
-                            ? controllers[static_cast<std::size_t>(i)]
-                            : nullptr;
-        if (c == nullptr) continue;
-        SensorSnapshot snap{latest[static_cast<std::size_t>(i)].latest(), sim.robot(i).Odometry(),
-                            now};
-        const DriveCommand cmd = c->Step(snap);
-        sim.robot(i).Drive(cmd);
-        if (options.on_command) options.on_command(i, cmd);
-      }
+      StepControllers(sim, n, controllers, latest, now, options);
       next_control += options.control_period;
       if (options.stop && options.stop(sim)) break;
     }
@@ -83,14 +117,7 @@ RunResult RunClosedLoop(Simulator& sim, const std::vector<Controller*>& controll
   }
   result.sim_time_s = ToSeconds(sim.now() - start);
   result.rays = sim.rays_cast();
-  for (int i = 0; i < n; ++i) {
-    auto& rr = result.robots[static_cast<std::size_t>(i)];
-    const RobotTruth& t = sim.truth(i);
-    rr.name = t.name;
-    rr.distance_m = t.distance_m;
-    rr.collisions = t.collisions;
-    rr.min_clearance_m = t.min_clearance_m;
-  }
+  SummariseRobots(sim, n, &result);
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -56,6 +56,32 @@ class Simulator::Robot final : public RobotInterface {
   }
   void Drive(const DriveCommand& cmd) override { command = cmd; }
 
+  /// After a step's motion: one contact, one collision (pushing on, or creeping back into the
+  /// bisection gap, is the same contact until the robot has moved 1 cm freely).
+  void UpdateContact(bool hit, double sweep) {
+    if (hit) {
+      truth.drive = {0.0, 0.0};
+      truth.stalled = true;
+      if (!truth.in_contact) ++truth.collisions;
+      truth.in_contact = true;
+      free_travel_m = 0.0;
+    } else {
+      truth.stalled = false;
+      free_travel_m += sweep;
+      if (free_travel_m > 0.01) truth.in_contact = false;
+    }
+  }
+  /// Odometry integrates what the wheels did (v, w for `moved` seconds), with optional noise.
+  void IntegrateOdometry(const OdometryNoise& on, double v, double w, double moved, bool hit) {
+    double ov = v, ow = w;
+    if (on.forward_frac_sigma > 0) ov *= 1.0 + odom_rng_.Normal(0.0, on.forward_frac_sigma);
+    if (on.turn_frac_sigma > 0) ow *= 1.0 + odom_rng_.Normal(0.0, on.turn_frac_sigma);
+    ow += on.turn_bias_radps;
+    odom_pose = IntegrateUnicycle(odom_pose, ov, ow, moved);
+    odom_v = hit ? 0.0 : ov;
+    odom_w = hit ? 0.0 : ow;
+  }
+
   Simulator& sim_;
   int index_;
   Rng sonar_rng_, odom_rng_;
@@ -306,22 +332,21 @@ double Simulator::Clearance(const OrientedBox& box, int ignore_robot, double rad
   return best;
 }
 
-void Simulator::MoveRobot(Robot& r, double dt) {
-  RobotTruth& t = r.truth;
-  t.drive = StepDrive(t.drive, r.command, config_.limits, dt);
-  const double v = t.drive.forward_mps, w = t.drive.turn_radps;
-  if (v == 0.0 && w == 0.0) {
-    r.odom_v = r.odom_w = 0.0;
-    return;
-  }
+/// How far a robot got in one step: the last free pose (with its footprint) and the fraction of
+/// the step it reached, and whether it stopped at a contact.
+struct Simulator::Sweep {
+  Pose2 free;
+  BoxTester free_box;
+  bool hit = false;
+  double free_frac = 0.0;
+};
+
+inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, double w, double dt,
+                                                  double sweep, bool check_static,
+                                                  double* bound) const {
+  const RobotTruth& t = r.truth;
   // Sub-steps small enough that no footprint point moves more than 1 cm between checks.
-  // `sweep` bounds how far any footprint point moves this step.
-  const double sweep = std::abs(v) * dt + std::abs(w) * dt * r.footprint.radius();
   const int n = std::max(1, static_cast<int>(std::ceil(sweep / 0.01)));
-  // Static geometry (walls, boxes, map) is skipped while the robot provably cannot reach it:
-  // static_free_m is a lower bound on its distance, spent as the robot moves.
-  const bool check_static = !(r.static_free_m > sweep);
-  double bound = 0.0;  // static distance bound at the last pose checked
   const double c0 = r.footprint.cos_heading(), s0 = r.footprint.sin_heading();
   const double hl = kP3atLength_m / 2, hw = kP3atWidth_m / 2;
   // Pose after `frac` of the step, with the footprint there (one sincos).
@@ -332,18 +357,16 @@ void Simulator::MoveRobot(Robot& r, double dt) {
     return p;
   };
   auto collides = [&](const BoxTester& box) {
-    return (check_static && CollidesStaticWithBound(box, &bound)) || CollidesRobots(box, r.index_);
+    return (check_static && CollidesStaticWithBound(box, bound)) || CollidesRobots(box, r.index_);
   };
-  Pose2 free = t.pose;
-  BoxTester free_box = r.footprint, box = r.footprint;
-  bool hit = false;
-  double free_frac = 0.0;
+  Sweep m{t.pose, r.footprint};
+  BoxTester box = r.footprint;
   for (int s = 1; s <= n; ++s) {
     const double frac = double(s) / n;
     const Pose2 p = advance(frac, &box);
     if (collides(box)) {
       // Bisect between the last free sub-step and this one, to 0.5 mm of footprint travel.
-      double lo = free_frac, hi = frac;
+      double lo = m.free_frac, hi = frac;
       const double span_m = sweep / n;
       const int iterations =
           span_m > 0.0005 ? static_cast<int>(std::ceil(std::log2(span_m / 0.0005))) : 0;
@@ -356,42 +379,39 @@ void Simulator::MoveRobot(Robot& r, double dt) {
           lo = mid;
         }
       }
-      free_frac = lo;
-      free = advance(lo, &free_box);
-      hit = true;
+      m.free_frac = lo;
+      m.free = advance(lo, &m.free_box);
+      m.hit = true;
       break;
     }
-    free = p;
-    free_box = box;
-    free_frac = frac;
+    m.free = p;
+    m.free_box = box;
+    m.free_frac = frac;
   }
-  t.distance_m += (free.position() - t.pose.position()).Norm();
-  t.pose = free;
-  r.footprint = free_box;
-  r.static_free_m = !check_static ? r.static_free_m - sweep : (hit ? 0.0 : bound);
-  if (hit) {
-    t.drive = {0.0, 0.0};
-    t.stalled = true;
-    // One contact, one collision: pushing on, or creeping back into the bisection gap, is the
-    // same contact until the robot has moved 1 cm freely.
-    if (!t.in_contact) ++t.collisions;
-    t.in_contact = true;
-    r.free_travel_m = 0.0;
-  } else {
-    t.stalled = false;
-    r.free_travel_m += sweep;
-    if (r.free_travel_m > 0.01) t.in_contact = false;
+  return m;
+}
+
+void Simulator::MoveRobot(Robot& r, double dt) {
+  RobotTruth& t = r.truth;
+  t.drive = StepDrive(t.drive, r.command, config_.limits, dt);
+  const double v = t.drive.forward_mps, w = t.drive.turn_radps;
+  if (v == 0.0 && w == 0.0) {
+    r.odom_v = r.odom_w = 0.0;
+    return;
   }
-  // Odometry integrates what the wheels did, with optional noise.
-  const OdometryNoise& on = config_.odometry;
-  const double moved = free_frac * dt;
-  double ov = v, ow = w;
-  if (on.forward_frac_sigma > 0) ov *= 1.0 + r.odom_rng_.Normal(0.0, on.forward_frac_sigma);
-  if (on.turn_frac_sigma > 0) ow *= 1.0 + r.odom_rng_.Normal(0.0, on.turn_frac_sigma);
-  ow += on.turn_bias_radps;
-  r.odom_pose = IntegrateUnicycle(r.odom_pose, ov, ow, moved);
-  r.odom_v = hit ? 0.0 : ov;
-  r.odom_w = hit ? 0.0 : ow;
+  // `sweep` bounds how far any footprint point moves this step.
+  const double sweep = std::abs(v) * dt + std::abs(w) * dt * r.footprint.radius();
+  // Static geometry (walls, boxes, map) is skipped while the robot provably cannot reach it:
+  // static_free_m is a lower bound on its distance, spent as the robot moves.
+  const bool check_static = !(r.static_free_m > sweep);
+  double bound = 0.0;  // static distance bound at the last pose checked
+  const Sweep m = SweepFootprint(r, v, w, dt, sweep, check_static, &bound);
+  t.distance_m += (m.free.position() - t.pose.position()).Norm();
+  t.pose = m.free;
+  r.footprint = m.free_box;
+  r.static_free_m = !check_static ? r.static_free_m - sweep : (m.hit ? 0.0 : bound);
+  r.UpdateContact(m.hit, sweep);
+  r.IntegrateOdometry(config_.odometry, v, w, m.free_frac * dt, m.hit);
 }
 
 void Simulator::UpdateActiveEdges(double now_s) {

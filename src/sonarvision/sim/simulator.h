@@ -101,6 +101,11 @@ class Simulator {
   template <typename F>
   void ForRobotsNear(Vec2 lo, Vec2 hi, int ignore, F&& f) const;
   void MoveRobot(Robot& r, double dt);
+  struct Sweep;
+  /// Moves r's footprint along one step of dt at (v, w), in sub-steps, stopping at the first
+  /// contact (bisected); `bound` gets the static distance bound at the last pose checked.
+  Sweep SweepFootprint(const Robot& r, double v, double w, double dt, double sweep,
+                       bool check_static, double* bound) const;
   bool CollidesStatic(const BoxTester& box) const;
   bool CollidesRobots(const BoxTester& box, int ignore_robot) const;
   /// CollidesStatic(), also giving a lower bound on the distance from the box to walls,

@@ -75,6 +75,22 @@ class SonarModel {
   double EchoProbability(double incidence_rad) const;
 
  private:
+  /// What one firing's rays and edges returned: the nearest echo (max range if none), and
+  /// whether anything was met and whether anything echoed.
+  struct Echoes {
+    double best;
+    bool any_surface = false, any_echo = false;
+  };
+  /// The cone's rays from `origin` around `axis`, each hit echoing by the incidence model.
+  template <typename Cast>
+  void FireRays(Vec2 origin, Vec2 axis, Cast& cast, Rng& rng, Echoes* echoes) const;
+  /// The edges inside the beam, nearer than the best echo and in line of sight.
+  template <typename Cast>
+  void EdgeEchoes(Vec2 origin, Vec2 axis, Cast& cast, std::span<const Vec2> edges, Rng& rng,
+                  Echoes* echoes) const;
+  /// The reading of a firing: its true range, then dropout, range noise and false echoes.
+  SonarMeasurement Measure(const Echoes& echoes, Rng& rng) const;
+
   SonarModelConfig config_;
   std::vector<Vec2> ray_offsets_;  // unit vectors of the rays relative to the beam axis
   double cos_always_ = 1.0;        // cos of the incidence below which an echo is certain
@@ -83,18 +99,13 @@ class SonarModel {
 };
 
 template <typename Cast>
-SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, std::span<const Vec2> edges,
-                                  Rng& rng) const {
+void SonarModel::FireRays(Vec2 origin, Vec2 axis, Cast& cast, Rng& rng, Echoes* echoes) const {
   const SonarModelConfig& c = config_;
-  const Vec2 origin = pose.position();
-  double best = c.max_range_m;
-  bool any_surface = false, any_echo = false;
-  const Vec2 axis = UnitFromAngle(pose.heading_rad);
   for (const Vec2& off : ray_offsets_) {
     const Vec2 dir{axis.x * off.x - axis.y * off.y, axis.y * off.x + axis.x * off.y};
     const std::optional<SurfaceHit> hit = cast(origin, dir, c.max_range_m);
     if (!hit) continue;
-    any_surface = true;
+    echoes->any_surface = true;
     if (c.incidence_model) {
       const double cosang = std::min(1.0, std::abs(Dot(dir, hit->normal)));
       // Outside the transition band the answer is certain: no acos, no random draw.
@@ -104,34 +115,42 @@ SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, std::span<cons
         if (p < 1.0 && !(p > 0.0 && rng.Uniform() < p)) continue;
       }
     }
-    any_echo = true;
-    best = std::min(best, hit->distance_m);
+    echoes->any_echo = true;
+    echoes->best = std::min(echoes->best, hit->distance_m);
   }
-  if (c.edge_echoes) {
-    const double reach2 = c.edge_range_m * c.edge_range_m;
-    for (const Vec2& e : edges) {
-      const Vec2 d = e - origin;
-      const double r2 = Dot(d, d);
-      if (r2 > reach2 || r2 < 1e-12) continue;
-      const double r = std::sqrt(r2);
-      if (r >= best || Dot(d, axis) < cos_half_cone_ * r) continue;  // farther, or off the beam
-      const Vec2 dir = d * (1.0 / r);
-      // In line of sight: nothing nearer than the edge itself along the way (the walls that
-      // meet at it end there, so they stop the ray at about r).
-      const std::optional<SurfaceHit> hit = cast(origin, dir, r);
-      if (hit && hit->distance_m < r - 0.02) continue;
-      any_surface = true;
-      if (!rng.Bernoulli(c.edge_echo_prob)) continue;
-      any_echo = true;
-      best = r;
-    }
+}
+
+template <typename Cast>
+void SonarModel::EdgeEchoes(Vec2 origin, Vec2 axis, Cast& cast, std::span<const Vec2> edges,
+                            Rng& rng, Echoes* echoes) const {
+  const SonarModelConfig& c = config_;
+  const double reach2 = c.edge_range_m * c.edge_range_m;
+  for (const Vec2& e : edges) {
+    const Vec2 d = e - origin;
+    const double r2 = Dot(d, d);
+    if (r2 > reach2 || r2 < 1e-12) continue;
+    const double r = std::sqrt(r2);
+    if (r >= echoes->best || Dot(d, axis) < cos_half_cone_ * r) continue;  // farther, off beam
+    const Vec2 dir = d * (1.0 / r);
+    // In line of sight: nothing nearer than the edge itself along the way (the walls that
+    // meet at it end there, so they stop the ray at about r).
+    const std::optional<SurfaceHit> hit = cast(origin, dir, r);
+    if (hit && hit->distance_m < r - 0.02) continue;
+    echoes->any_surface = true;
+    if (!rng.Bernoulli(c.edge_echo_prob)) continue;
+    echoes->any_echo = true;
+    echoes->best = r;
   }
+}
+
+inline SonarMeasurement SonarModel::Measure(const Echoes& echoes, Rng& rng) const {
+  const SonarModelConfig& c = config_;
   SonarMeasurement m;
-  m.true_range_m = any_echo ? std::max(best, c.min_range_m) : c.max_range_m;
-  m.echo = any_echo;
-  m.cause = any_echo ? SonarMeasurement::Cause::kEcho
-                     : (any_surface ? SonarMeasurement::Cause::kSpecular
-                                    : SonarMeasurement::Cause::kNoSurface);
+  m.true_range_m = echoes.any_echo ? std::max(echoes.best, c.min_range_m) : c.max_range_m;
+  m.echo = echoes.any_echo;
+  m.cause = echoes.any_echo ? SonarMeasurement::Cause::kEcho
+                            : (echoes.any_surface ? SonarMeasurement::Cause::kSpecular
+                                                  : SonarMeasurement::Cause::kNoSurface);
   m.range_m = m.true_range_m;
   if (m.echo && rng.Bernoulli(c.dropout_prob)) {
     m.echo = false;
@@ -150,6 +169,17 @@ SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, std::span<cons
     m.cause = SonarMeasurement::Cause::kFalseEcho;
   }
   return m;
+}
+
+template <typename Cast>
+SonarMeasurement SonarModel::Fire(const Pose2& pose, Cast&& cast, std::span<const Vec2> edges,
+                                  Rng& rng) const {
+  const Vec2 origin = pose.position();
+  const Vec2 axis = UnitFromAngle(pose.heading_rad);
+  Echoes echoes{config_.max_range_m};
+  FireRays(origin, axis, cast, rng, &echoes);
+  if (config_.edge_echoes) EdgeEchoes(origin, axis, cast, edges, rng, &echoes);
+  return Measure(echoes, rng);
 }
 
 }  // namespace sv

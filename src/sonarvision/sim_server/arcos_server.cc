@@ -48,7 +48,92 @@ struct ArcosServer::Session {
     link = std::move(l);
     serial = ser;
   }
+  void Send(const std::vector<std::uint8_t>& body) { link->Write(EncodePacket(body)); }
+  /// SYNC0, SYNC1, SYNC2 in turn (anything out of turn is ignored); SYNC2 is answered with the
+  /// robot's name, class and subclass.
+  void Handshake(std::uint8_t id, const std::string& subclass) {
+    if (id == arcos::kSync0) {
+      Send({arcos::kSync0});
+      stage = Stage::kSync1;
+    } else if (id == arcos::kSync1 && stage == Stage::kSync1) {
+      Send({arcos::kSync1});
+      stage = Stage::kSync2;
+    } else if (id == arcos::kSync2 && stage == Stage::kSync2) {
+      Send(EncodeSync2Body("sonarvision", "Pioneer", subclass));
+      stage = Stage::kReady;
+    }
+  }
+  /// The motion commands (ENABLE, SETV, SETRV, VEL, RVEL, ROTATE, VEL2, STOP, E_STOP), with
+  /// `value` the integer argument (0 without one) and `raw` VEL2's packed wheel speeds; false
+  /// for any other command.
+  bool Motion(std::uint8_t id, double value, int raw) {
+    switch (id) {
+      case arcos::kEnable:
+        enabled = value != 0;
+        if (!enabled) v_mps = w_radps = 0.0;
+        return true;
+      case arcos::kSetV:
+        if (value > 0) max_v_mps = value / 1000.0;
+        return true;
+      case arcos::kSetRV:
+        if (value > 0) max_w_radps = value * kPi2 / 360.0;
+        return true;
+      case arcos::kVel:
+        v_mps = std::clamp(value / 1000.0, -max_v_mps, max_v_mps);
+        return true;
+      case arcos::kRVel:
+      case arcos::kRotate:
+        w_radps = std::clamp(value * kPi2 / 360.0, -max_w_radps, max_w_radps);
+        return true;
+      case arcos::kVel2:
+        Vel2(raw);
+        return true;
+      case arcos::kStop:
+      case arcos::kEStop:
+        v_mps = w_radps = 0.0;
+        return true;
+      default:
+        return false;
+    }
+  }
+  /// VEL2: the left and right wheel speeds (signed bytes, 20 mm/s units) packed in 16 bits.
+  void Vel2(int raw) {
+    const auto packed = static_cast<std::int16_t>(static_cast<std::uint16_t>(raw & 0xffff));
+    const double left = static_cast<std::int8_t>(static_cast<std::uint16_t>(packed) >> 8) * 0.020;
+    const double right = static_cast<std::int8_t>(packed & 0xff) * 0.020;
+    v_mps = std::clamp((left + right) / 2, -max_v_mps, max_v_mps);
+    w_radps = std::clamp((right - left) / (2 * kHalfTrack_m), -max_w_radps, max_w_radps);
+  }
 };
+
+namespace {
+
+/// SIM_SET_POSE's body: a type byte, then x, y (mm) and th (deg) as int32 LE.
+Pose2 DecodeSimSetPose(const std::vector<std::uint8_t>& body) {
+  if (body.size() < 14) throw ArcosError("SIM_SET_POSE: truncated");
+  auto i32 = [&](std::size_t at) {
+    std::int32_t v;
+    std::memcpy(&v, body.data() + at, 4);
+    return v;
+  };
+  return {i32(2) / 1000.0, i32(6) / 1000.0, i32(10) * kPi2 / 360.0};
+}
+
+/// CONFIG's answer: the P3-AT's values with the served subclass, SIP cycle, watchdog and the
+/// session's speed limits.
+RobotConfigPacket ConfigPacket(const ArcosServerConfig& config, double max_v_mps,
+                               double max_w_radps) {
+  RobotConfigPacket p;
+  p.subtype = config.subclass;
+  p.serial = "SIM";
+  p.sip_cycle_ms = static_cast<std::uint8_t>(std::min<long>(255, config.sip_period.count()));
+  p.watchdog_ms = static_cast<std::uint16_t>(std::min<long>(65535, config.watchdog.count()));
+  p.trans_vel_max = static_cast<std::uint16_t>(std::lround(max_v_mps * 1000));
+  p.rot_vel_max = static_cast<std::uint16_t>(std::lround(max_w_radps * 360.0 / kPi2));
+  return p;
+}
+
+}  // namespace
 
 ArcosServer::ArcosServer(Simulator& sim, ArcosServerConfig config) : sim_(sim), config_(config) {
   config_.Validate();
@@ -177,35 +262,19 @@ void ArcosServer::Serve(int robot, Session& s) {
 void ArcosServer::Handle(int robot, Session& s, const std::vector<std::uint8_t>& body) {
   using Stage = Session::Stage;
   const std::uint8_t id = body[0];
-  auto send = [&](const std::vector<std::uint8_t>& b) { s.link->Write(EncodePacket(b)); };
   if (id == arcos::kSimSetPose) {
-    // A type byte, then x, y (mm) and th (deg) as int32 LE.
-    if (body.size() < 14) throw ArcosError("SIM_SET_POSE: truncated");
-    auto i32 = [&](std::size_t at) {
-      std::int32_t v;
-      std::memcpy(&v, body.data() + at, 4);
-      return v;
-    };
-    sim_.Teleport(robot, {i32(2) / 1000.0, i32(6) / 1000.0, i32(10) * kPi2 / 360.0});
+    sim_.Teleport(robot, DecodeSimSetPose(body));
     return;
   }
   const ArcosCommand c = DecodeCommand(body);
   const bool has_arg = c.arg != ArcosCommand::Arg::kNone;
   // The handshake: ID 0/1/2 without an argument are SYNC0/1/2 until the robot is open.
   if (s.stage != Stage::kOpen && !has_arg && id <= arcos::kSync2) {
-    if (id == arcos::kSync0) {
-      send({arcos::kSync0});
-      s.stage = Stage::kSync1;
-    } else if (id == arcos::kSync1 && s.stage == Stage::kSync1) {
-      send({arcos::kSync1});
-      s.stage = Stage::kSync2;
-    } else if (id == arcos::kSync2 && s.stage == Stage::kSync2) {
-      send(EncodeSync2Body("sonarvision", "Pioneer", config_.subclass));
-      s.stage = Stage::kReady;
-    }
+    s.Handshake(id, config_.subclass);
     return;
   }
   const double value = c.arg == ArcosCommand::Arg::kInt ? c.value : 0.0;
+  if (s.Motion(id, value, c.value)) return;
   switch (id) {
     case arcos::kOpen:
       if (s.stage == Stage::kReady || s.stage == Stage::kOpen) {
@@ -221,51 +290,14 @@ void ArcosServer::Handle(int robot, Session& s, const std::vector<std::uint8_t>&
       sim_.robot(robot).Drive({});
       s.stage = Stage::kClosed;  // stops SIPs; a TCP client is hung up on
       break;
-    case arcos::kConfig: {
-      RobotConfigPacket p;
-      p.subtype = config_.subclass;
-      p.serial = "SIM";
-      p.sip_cycle_ms = static_cast<std::uint8_t>(std::min<long>(255, config_.sip_period.count()));
-      p.watchdog_ms = static_cast<std::uint16_t>(std::min<long>(65535, config_.watchdog.count()));
-      p.trans_vel_max = static_cast<std::uint16_t>(std::lround(s.max_v_mps * 1000));
-      p.rot_vel_max = static_cast<std::uint16_t>(std::lround(s.max_w_radps * 360.0 / kPi2));
-      send(EncodeConfigBody(p));
+    case arcos::kConfig:
+      s.Send(EncodeConfigBody(ConfigPacket(config_, s.max_v_mps, s.max_w_radps)));
       break;
-    }
     case arcos::kHostBaud:
       // A serial line changes speed after this command; a terminal pair has none to change.
       if (s.serial && value >= 0 && value <= 4) {
         s.link->SetBaud(arcos::kHostBaudRates[static_cast<int>(value)]);
       }
-      break;
-    case arcos::kEnable:
-      s.enabled = value != 0;
-      if (!s.enabled) s.v_mps = s.w_radps = 0.0;
-      break;
-    case arcos::kSetV:
-      if (value > 0) s.max_v_mps = value / 1000.0;
-      break;
-    case arcos::kSetRV:
-      if (value > 0) s.max_w_radps = value * kPi2 / 360.0;
-      break;
-    case arcos::kVel:
-      s.v_mps = std::clamp(value / 1000.0, -s.max_v_mps, s.max_v_mps);
-      break;
-    case arcos::kRVel:
-    case arcos::kRotate:
-      s.w_radps = std::clamp(value * kPi2 / 360.0, -s.max_w_radps, s.max_w_radps);
-      break;
-    case arcos::kVel2: {
-      const auto packed = static_cast<std::int16_t>(static_cast<std::uint16_t>(c.value & 0xffff));
-      const double left = static_cast<std::int8_t>(static_cast<std::uint16_t>(packed) >> 8) * 0.020;
-      const double right = static_cast<std::int8_t>(packed & 0xff) * 0.020;
-      s.v_mps = std::clamp((left + right) / 2, -s.max_v_mps, s.max_v_mps);
-      s.w_radps = std::clamp((right - left) / (2 * kHalfTrack_m), -s.max_w_radps, s.max_w_radps);
-      break;
-    }
-    case arcos::kStop:
-    case arcos::kEStop:
-      s.v_mps = s.w_radps = 0.0;
       break;
     case arcos::kSetO:
       s.odom_origin = sim_.robot(robot).Odometry().pose;

@@ -1,12 +1,11 @@
 #pragma once
-// The simulator as a Pioneer, the way MobileSim serves it (../shared/reference/arcos.md):
-// each simulated robot is a TCP server speaking ARCOS — the SYNC0/1/2 handshake (name
-// "sonarvision", class "Pioneer", the announced subclass), OPEN, a standard SIP every 100 ms
-// with odometry in the subclass's units and the sonar readings that came in since the last
-// one, motion commands (VEL, RVEL, VEL2, ROTATE, STOP, E_STOP, ENABLE, SETV, SETRV, SETO),
-// SIM_SET_POSE and SIM_RESET, a 2 s watchdog, CONFIG answered with the P3-AT's values, and
-// CLOSE. Robots are served on TCP ports or, for serial clients, on pseudo-terminals. The one
-// place where `drivers` meets `sim`.
+// The simulator as a Pioneer, the way MobileSim serves it (docs/arcos.md): each simulated robot is
+// a TCP server speaking ARCOS — the SYNC0/1/2 handshake (name "sonarvision", class "Pioneer", the
+// announced subclass), OPEN, a standard SIP every 100 ms with odometry in the subclass's units and
+// the sonar readings that came in since the last one, motion commands (VEL, RVEL, VEL2, ROTATE,
+// STOP, E_STOP, ENABLE, SETV, SETRV, SETO), SIM_SET_POSE and SIM_RESET, a 2 s watchdog, CONFIG
+// answered with the P3-AT's values, and CLOSE. Robots are served on TCP ports or, for serial
+// clients, on pseudo-terminals. The one place where `drivers` meets `sim`.
 //
 // One thread serves every robot: it paces the simulator against the wall clock, accepts one
 // client per robot, and reads only well-formed packets (a garbage-sending or vanishing client

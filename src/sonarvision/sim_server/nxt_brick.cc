@@ -68,19 +68,139 @@ void NxtBrickSim::Advance(Duration dt) {
   }
 }
 
+namespace {
+
+/// The port a direct command names in its first argument, or -1 (with the status set) when the
+/// argument is missing or above `max`.
+int PortArg(const nxt::Command& c, int max, std::uint8_t* status) {
+  if (c.args.empty()) {
+    *status = nxt::kInsanePacket;
+    return -1;
+  }
+  if (c.args[0] > max) {
+    *status = nxt::kBadInputOutput;
+    return -1;
+  }
+  return c.args[0];
+}
+
+}  // namespace
+
+void NxtBrickSim::AnswerSetOutputState(const nxt::Command& c, std::uint8_t* status) {
+  nxt::OutputState s;
+  try {
+    s = nxt::DecodeSetOutputState(c);
+  } catch (const nxt::NxtError&) {
+    *status = nxt::kInsanePacket;
+    return;
+  }
+  if (s.port > 2 && s.port != 0xFF) {
+    *status = nxt::kBadInputOutput;
+    return;
+  }
+  if (s.power < -100 || s.power > 100) {
+    *status = nxt::kOutOfRange;
+    return;
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (s.port != 0xFF && s.port != i) continue;
+    Motor& m = motors_[i];
+    m.state = s;
+    m.state.port = static_cast<std::uint8_t>(i);
+    m.run_deg = 0;
+  }
+}
+
+std::vector<std::uint8_t> NxtBrickSim::AnswerGetOutputState(int p) const {
+  const Motor& m = motors_[static_cast<std::size_t>(p)];
+  nxt::OutputStateReply o;
+  o.state = m.state;
+  o.tacho_count = static_cast<std::int32_t>(std::lround(m.tacho_deg));
+  o.block_tacho_count = static_cast<std::int32_t>(std::lround(m.block_deg));
+  o.rotation_count = static_cast<std::int32_t>(std::lround(m.rotation_deg));
+  return nxt::EncodeOutputStateValues(o);
+}
+
+void NxtBrickSim::AnswerResetMotorPosition(const nxt::Command& c, int p) {
+  Motor& m = motors_[static_cast<std::size_t>(p)];
+  if (c.args.size() > 1 && c.args[1] != 0) {
+    m.block_deg = 0;
+  } else {
+    m.rotation_deg = 0;
+  }
+}
+
+void NxtBrickSim::AnswerSetInputMode(const nxt::Command& c, int p, std::uint8_t* status) {
+  if (c.args.size() < 3) {
+    *status = nxt::kInsanePacket;
+    return;
+  }
+  nxt::InputValues& in = inputs_[static_cast<std::size_t>(p)];
+  in.type = c.args[1];
+  in.mode = c.args[2];
+  in.valid = true;
+}
+
+void NxtBrickSim::AnswerLsWrite(const nxt::Command& c, int p, std::uint8_t* status) {
+  const nxt::InputValues& in = inputs_[static_cast<std::size_t>(p)];
+  if (in.type != nxt::kLowSpeed && in.type != nxt::kLowSpeed9V) {
+    *status = nxt::kBusError;
+    return;
+  }
+  if (c.args.size() < 3 || c.args.size() < 3u + c.args[1] || c.args[1] > 16 || c.args[2] > 16) {
+    *status = nxt::kInsanePacket;
+    return;
+  }
+  const std::vector<std::uint8_t> tx(c.args.begin() + 3, c.args.begin() + 3 + c.args[1]);
+  std::vector<std::uint8_t> rx(c.args[2], 0);
+  if (p == config_.ultrasonic_port && tx.size() == 2 && tx[0] == nxt::kUltrasonicAddress &&
+      tx[1] == nxt::kUltrasonicDistance0 && !rx.empty()) {
+    const UltrasonicReading r = robot_.Ping();
+    rx[0] = static_cast<std::uint8_t>(r.echo ? std::min(r.range_cm, 254) : 255);
+  }
+  ls_rx_[static_cast<std::size_t>(p)] = rx;
+}
+
+std::vector<std::uint8_t> NxtBrickSim::AnswerLsRead(int p) {
+  std::vector<std::uint8_t> v;
+  auto& rx = ls_rx_[static_cast<std::size_t>(p)];
+  v.push_back(static_cast<std::uint8_t>(rx.size()));
+  for (std::size_t i = 0; i < 16; ++i) v.push_back(i < rx.size() ? rx[i] : 0);
+  rx.clear();
+  return v;
+}
+
+std::vector<std::uint8_t> NxtBrickSim::AnswerPortCommand(const nxt::Command& c,
+                                                         std::uint8_t* status) {
+  using namespace nxt;
+  const int max = c.opcode == kGetOutputState || c.opcode == kResetMotorPosition ? 2 : 3;
+  const int p = PortArg(c, max, status);
+  std::vector<std::uint8_t> v;
+  if (p < 0) return v;
+  switch (c.opcode) {
+    case kGetOutputState:
+      return AnswerGetOutputState(p);
+    case kResetMotorPosition:
+      AnswerResetMotorPosition(c, p);
+      return v;
+    case kSetInputMode:
+      AnswerSetInputMode(c, p, status);
+      return v;
+    case kGetInputValues:
+      return EncodeInputValuesValues(inputs_[static_cast<std::size_t>(p)]);
+    case kLsWrite:
+      AnswerLsWrite(c, p, status);
+      return v;
+    case kLsGetStatus:
+      v.push_back(static_cast<std::uint8_t>(ls_rx_[static_cast<std::size_t>(p)].size()));
+      return v;
+    default:  // kLsRead
+      return AnswerLsRead(p);
+  }
+}
+
 std::vector<std::uint8_t> NxtBrickSim::Answer(const nxt::Command& c, std::uint8_t* status) {
   using namespace nxt;
-  auto port_arg = [&](int max) -> int {
-    if (c.args.empty()) {
-      *status = kInsanePacket;
-      return -1;
-    }
-    if (c.args[0] > max) {
-      *status = kBadInputOutput;
-      return -1;
-    }
-    return c.args[0];
-  };
   std::vector<std::uint8_t> v;
   if (c.system) {
     *status = kUnknownOpcode;  // system commands (files, firmware) are not simulated
@@ -97,108 +217,17 @@ std::vector<std::uint8_t> NxtBrickSim::Answer(const nxt::Command& c, std::uint8_
     case kPlayTone:
     case kStopSoundPlayback:
       return v;
-    case kSetOutputState: {
-      OutputState s;
-      try {
-        s = DecodeSetOutputState(c);
-      } catch (const NxtError&) {
-        *status = kInsanePacket;
-        return v;
-      }
-      if (s.port > 2 && s.port != 0xFF) {
-        *status = kBadInputOutput;
-        return v;
-      }
-      if (s.power < -100 || s.power > 100) {
-        *status = kOutOfRange;
-        return v;
-      }
-      for (std::size_t i = 0; i < 3; ++i) {
-        if (s.port != 0xFF && s.port != i) continue;
-        Motor& m = motors_[i];
-        m.state = s;
-        m.state.port = static_cast<std::uint8_t>(i);
-        m.run_deg = 0;
-      }
+    case kSetOutputState:
+      AnswerSetOutputState(c, status);
       return v;
-    }
-    case kGetOutputState: {
-      const int p = port_arg(2);
-      if (p < 0) return v;
-      const Motor& m = motors_[static_cast<std::size_t>(p)];
-      OutputStateReply o;
-      o.state = m.state;
-      o.tacho_count = static_cast<std::int32_t>(std::lround(m.tacho_deg));
-      o.block_tacho_count = static_cast<std::int32_t>(std::lround(m.block_deg));
-      o.rotation_count = static_cast<std::int32_t>(std::lround(m.rotation_deg));
-      return EncodeOutputStateValues(o);
-    }
-    case kResetMotorPosition: {
-      const int p = port_arg(2);
-      if (p < 0) return v;
-      Motor& m = motors_[static_cast<std::size_t>(p)];
-      if (c.args.size() > 1 && c.args[1] != 0) {
-        m.block_deg = 0;
-      } else {
-        m.rotation_deg = 0;
-      }
-      return v;
-    }
-    case kSetInputMode: {
-      const int p = port_arg(3);
-      if (p < 0) return v;
-      if (c.args.size() < 3) {
-        *status = kInsanePacket;
-        return v;
-      }
-      InputValues& in = inputs_[static_cast<std::size_t>(p)];
-      in.type = c.args[1];
-      in.mode = c.args[2];
-      in.valid = true;
-      return v;
-    }
-    case kGetInputValues: {
-      const int p = port_arg(3);
-      if (p < 0) return v;
-      return EncodeInputValuesValues(inputs_[static_cast<std::size_t>(p)]);
-    }
-    case kLsWrite: {
-      const int p = port_arg(3);
-      if (p < 0) return v;
-      const InputValues& in = inputs_[static_cast<std::size_t>(p)];
-      if (in.type != kLowSpeed && in.type != kLowSpeed9V) {
-        *status = kBusError;
-        return v;
-      }
-      if (c.args.size() < 3 || c.args.size() < 3u + c.args[1] || c.args[1] > 16 || c.args[2] > 16) {
-        *status = kInsanePacket;
-        return v;
-      }
-      const std::vector<std::uint8_t> tx(c.args.begin() + 3, c.args.begin() + 3 + c.args[1]);
-      std::vector<std::uint8_t> rx(c.args[2], 0);
-      if (p == config_.ultrasonic_port && tx.size() == 2 && tx[0] == kUltrasonicAddress &&
-          tx[1] == kUltrasonicDistance0 && !rx.empty()) {
-        const UltrasonicReading r = robot_.Ping();
-        rx[0] = static_cast<std::uint8_t>(r.echo ? std::min(r.range_cm, 254) : 255);
-      }
-      ls_rx_[static_cast<std::size_t>(p)] = rx;
-      return v;
-    }
-    case kLsGetStatus: {
-      const int p = port_arg(3);
-      if (p < 0) return v;
-      v.push_back(static_cast<std::uint8_t>(ls_rx_[static_cast<std::size_t>(p)].size()));
-      return v;
-    }
-    case kLsRead: {
-      const int p = port_arg(3);
-      if (p < 0) return v;
-      auto& rx = ls_rx_[static_cast<std::size_t>(p)];
-      v.push_back(static_cast<std::uint8_t>(rx.size()));
-      for (std::size_t i = 0; i < 16; ++i) v.push_back(i < rx.size() ? rx[i] : 0);
-      rx.clear();
-      return v;
-    }
+    case kGetOutputState:
+    case kResetMotorPosition:
+    case kSetInputMode:
+    case kGetInputValues:
+    case kLsWrite:
+    case kLsGetStatus:
+    case kLsRead:
+      return AnswerPortCommand(c, status);
     default:
       *status = kUnknownOpcode;
       return v;

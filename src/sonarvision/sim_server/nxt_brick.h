@@ -62,6 +62,14 @@ class NxtBrickSim {
     NxtBrickSim& b_;
   };
   std::vector<std::uint8_t> Answer(const nxt::Command& c, std::uint8_t* status);
+  /// The commands that name a port in their first argument.
+  std::vector<std::uint8_t> AnswerPortCommand(const nxt::Command& c, std::uint8_t* status);
+  void AnswerSetOutputState(const nxt::Command& c, std::uint8_t* status);
+  std::vector<std::uint8_t> AnswerGetOutputState(int p) const;
+  void AnswerResetMotorPosition(const nxt::Command& c, int p);
+  void AnswerSetInputMode(const nxt::Command& c, int p, std::uint8_t* status);
+  void AnswerLsWrite(const nxt::Command& c, int p, std::uint8_t* status);
+  std::vector<std::uint8_t> AnswerLsRead(int p);
 
   NxtSim& robot_;
   NxtBrickConfig config_;

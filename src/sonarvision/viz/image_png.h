@@ -1,4 +1,5 @@
 #pragma once
+// Camera images (ImageBgr) written as PNG files, e.g. the frames `sim run --record DIR` saves.
 #include <filesystem>
 
 #include "sonarvision/core/image.h"

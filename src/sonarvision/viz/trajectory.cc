@@ -129,13 +129,8 @@ void DrawRobotWithBeams(cairo_t* cr, const Frame& f, const TraceSample& s,
   cairo_stroke(cr);
 }
 
-void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
-          const std::vector<TransducerPose>& tps, const TrajectoryPictureOptions& o) {
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  if (w.grid) DrawGrid(cr, f, *w.grid);
-  // Boxes: filled; sudden ones dashed and lighter.
+/// Boxes: filled; sudden ones dashed and lighter.
+void DrawBoxes(cairo_t* cr, const Frame& f, const World& w) {
   for (const Box& b : w.boxes) {
     Vec2 c[4];
     b.Footprint().Corners(c);
@@ -154,7 +149,9 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
   }
-  // Walls.
+}
+
+void DrawWalls(cairo_t* cr, const Frame& f, const World& w) {
   cairo_set_line_width(cr, std::max(2.0, 0.05 * f.ppm));
   for (const Wall& wall : w.walls) {
     if (wall.box >= 0) continue;
@@ -163,7 +160,10 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
     cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
     cairo_stroke(cr);
   }
-  // Doors: a green line across the gap.
+}
+
+/// Doors: a green line across the gap.
+void DrawDoors(cairo_t* cr, const Frame& f, const World& w) {
   for (const Door& d : w.doors) {
     const Vec2 a = d.center - d.along * (d.width_m / 2), b = d.center + d.along * (d.width_m / 2);
     cairo_move_to(cr, f.X(a.x), f.Y(a.y));
@@ -175,7 +175,10 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
   }
-  // Landmarks: two blue discs drawn just in front of their wall.
+}
+
+/// Landmarks: two blue discs drawn just in front of their wall.
+void DrawLandmarks(cairo_t* cr, const Frame& f, const World& w) {
   for (const Landmark& lm : w.landmarks) {
     for (Vec2 c : {lm.LeftCircle(), lm.RightCircle()}) {
       const Vec2 p = c + lm.facing * lm.radius_m;
@@ -184,14 +187,21 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
       cairo_fill(cr);
     }
   }
-  // Marked points (e.g. the visual sonar's feet).
+}
+
+/// Marked points (e.g. the visual sonar's feet).
+void DrawMarks(cairo_t* cr, const Frame& f, const std::vector<Vec2>& marks_m) {
   cairo_set_source_rgba(cr, 0.0, 0.55, 0.55, 0.8);
-  for (const Vec2& p : o.marks_m) {
+  for (const Vec2& p : marks_m) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
     cairo_arc(cr, f.X(p.x), f.Y(p.y), 2.0, 0, 2 * kPi);
     cairo_fill(cr);
   }
-  // Paths and beams.
+}
+
+/// Each robot's path, and (for up to 16 robots) the robot with its beams at intervals.
+void DrawPaths(cairo_t* cr, const Frame& f, const RunResult& run,
+               const std::vector<TransducerPose>& tps, const TrajectoryPictureOptions& o) {
   static const Rgb kPathColors[] = {{30, 90, 200}, {200, 40, 140}, {20, 150, 120}, {150, 100, 20}};
   for (std::size_t ri = 0; ri < run.robots.size(); ++ri) {
     const auto& trace = run.robots[ri].trace;
@@ -212,14 +222,17 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
     cairo_set_line_width(cr, 2.0);
     cairo_stroke(cr);
   }
-  if (!o.title.empty()) {
+}
+
+/// The title (if any) at the top and a 1 m scale bar at the bottom.
+void DrawTitleAndScale(cairo_t* cr, const Frame& f, const std::string& title) {
+  if (!title.empty()) {
     cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, 14);
     cairo_set_source_rgb(cr, 0, 0, 0);
     cairo_move_to(cr, f.margin_px, 18);
-    cairo_show_text(cr, o.title.c_str());
+    cairo_show_text(cr, title.c_str());
   }
-  // Scale bar: 1 m.
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 2);
   const double y = f.height_px - 10;
@@ -229,6 +242,21 @@ void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
   cairo_set_font_size(cr, 11);
   cairo_move_to(cr, f.margin_px + f.ppm + 5, y + 4);
   cairo_show_text(cr, "1 m");
+}
+
+void Draw(cairo_t* cr, const Frame& f, const World& w, const RunResult& run,
+          const std::vector<TransducerPose>& tps, const TrajectoryPictureOptions& o) {
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  if (w.grid) DrawGrid(cr, f, *w.grid);
+  DrawBoxes(cr, f, w);
+  DrawWalls(cr, f, w);
+  DrawDoors(cr, f, w);
+  DrawLandmarks(cr, f, w);
+  DrawMarks(cr, f, o.marks_m);
+  DrawPaths(cr, f, run, tps, o);
+  DrawTitleAndScale(cr, f, o.title);
 }
 
 }  // namespace
