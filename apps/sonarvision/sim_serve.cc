@@ -28,18 +28,16 @@ std::vector<std::uint8_t> Jpeg(const ImageBgr& img) {
   return out;
 }
 
-}  // namespace
-
-int RunSimServe(const SimServeRequest& r) {
+void CheckRequest(const SimServeRequest& r) {
   if (!(r.duration_s >= 0 && std::isfinite(r.duration_s)))
     throw InputError("--duration: must be >= 0 seconds");
   if (r.camera_port < -1 || r.camera_port > 65535)
     throw InputError("--camera-port: must be in [0, 65535] (or -1 for none)");
-  const World world = LoadWorld(r.world);
-  SimConfig sc = DefaultNavSimConfig();
-  sc.sonar.edge_echoes = r.edge_echoes;
-  Simulator sim(world, sc, r.seed);
   if (r.robots < 0 || r.robots > 64) throw InputError("--robots: must be in [0, 64]");
+}
+
+// Adds robots until the world holds as many as asked for (the world's own are never removed).
+void PlaceRequestedRobots(const SimServeRequest& r, Simulator& sim) {
   if (r.robots > 0 && r.robots < sim.robot_count())
     throw InputError("--robots: the world has " + std::to_string(sim.robot_count()) +
                      " robots already (" + std::to_string(r.robots) + " asked for)");
@@ -47,75 +45,106 @@ int RunSimServe(const SimServeRequest& r) {
     Rng place(r.seed + 1000003);
     PlaceExtraRobots(sim, r.robots - sim.robot_count(), place);
   }
+}
+
+ArcosServerConfig ServerConfigFor(const SimServeRequest& r) {
   ArcosServerConfig c;
   c.address = r.address;
   c.port = r.port;
   c.subclass = r.subclass;
   c.time_scale = r.time_scale;
   c.pty = r.pty;
-  ArcosServer server(sim, c);
-  const int n = sim.robot_count();
+  return c;
+}
 
-  // Cameras: each robot's view at 15 Hz of simulated time, as the navigation runs render it.
-  const NavRunConfig nav;
-  std::vector<std::unique_ptr<MjpegServer>> cams;
-  std::unique_ptr<CameraRenderer> renderer;
-  if (r.camera_port >= 0) {
-    renderer = std::make_unique<CameraRenderer>(sim.world(), nav.camera);
-    for (int i = 0; i < n; ++i)
-      cams.push_back(
+// Everything the served run keeps beside the protocol: the door watches, a 5 Hz trace of the
+// true poses for the picture, and each robot's camera view at the navigation camera's rate.
+class ServeRecorder {
+ public:
+  ServeRecorder(const SimServeRequest& r, const Simulator& sim)
+      : sim_(sim), n_(sim.robot_count()), image_rng_(r.seed + 7) {
+    effects_.noise_sigma = nav_.image_noise_sigma;
+    frame_period_ = FromSeconds(1.0 / nav_.timing.camera_rate_hz);
+    next_frame_ = next_trace_ = sim.now();
+    for (int i = 0; i < n_; ++i) doors_.emplace_back(sim.world(), r.world);
+    trace_.robots.resize(static_cast<std::size_t>(n_));
+    if (r.camera_port < 0) return;
+    renderer_ = std::make_unique<CameraRenderer>(sim.world(), nav_.camera);
+    for (int i = 0; i < n_; ++i)
+      cams_.push_back(
           std::make_unique<MjpegServer>(r.address, r.camera_port == 0 ? 0 : r.camera_port + i));
   }
-  for (int i = 0; i < n; ++i) {
-    std::cout << "robot " << sim.truth(i).name << " on ";
-    if (r.pty) {
-      std::cout << "serial " << server.serial_path(i);
-    } else {
-      std::cout << c.address << ":" << server.port(i);
-    }
-    if (!cams.empty())
-      std::cout << ", camera mjpeg:" << r.address << ":"
-                << cams[static_cast<std::size_t>(i)]->port();
-    std::cout << "\n";
-  }
-  std::cout.flush();
 
-  std::vector<DoorWatch> doors;
-  for (int i = 0; i < n; ++i) doors.emplace_back(sim.world(), r.world);
-  RunResult trace;
-  trace.robots.resize(static_cast<std::size_t>(n));
-  Rng image_rng(r.seed + 7);
-  ImageEffects effects;
-  effects.noise_sigma = nav.image_noise_sigma;
-  const Duration frame_period = FromSeconds(1.0 / nav.timing.camera_rate_hz);
-  TimePoint next_frame = sim.now(), next_trace = sim.now();
-  ImageBgr frame;
-  server.SetStepHook([&] {
-    const TimePoint now = sim.now();
+  void PrintEndpoints(const SimServeRequest& r, const ArcosServer& server) const {
+    for (int i = 0; i < n_; ++i) {
+      std::cout << "robot " << sim_.truth(i).name << " on ";
+      if (r.pty) {
+        std::cout << "serial " << server.serial_path(i);
+      } else {
+        std::cout << r.address << ":" << server.port(i);
+      }
+      if (!cams_.empty())
+        std::cout << ", camera mjpeg:" << r.address << ":"
+                  << cams_[static_cast<std::size_t>(i)]->port();
+      std::cout << "\n";
+    }
+    std::cout.flush();
+  }
+
+  // Called after every simulator step.
+  void OnStep() {
+    const TimePoint now = sim_.now();
     const double t = ToSeconds(now);
-    for (int i = 0; i < n; ++i) doors[static_cast<std::size_t>(i)].Update(sim.truth(i).pose, t);
-    if (now >= next_trace) {
-      for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n_; ++i) door(i).Update(sim_.truth(i).pose, t);
+    if (now >= next_trace_) {
+      for (int i = 0; i < n_; ++i) {
         TraceSample s;
         s.t_s = t;
-        s.pose = sim.truth(i).pose;
-        trace.robots[static_cast<std::size_t>(i)].trace.push_back(std::move(s));
+        s.pose = sim_.truth(i).pose;
+        robot_trace(i).trace.push_back(std::move(s));
       }
-      next_trace = now + std::chrono::milliseconds(200);
+      next_trace_ = now + std::chrono::milliseconds(200);
     }
-    if (renderer && now >= next_frame) {
-      next_frame = now + frame_period;
-      for (int i = 0; i < n; ++i) {
-        std::vector<Pose2> others;
-        for (int k = 0; k < n; ++k)
-          if (k != i) others.push_back(sim.truth(k).pose);
-        renderer->Render(sim.truth(i).pose, t, others, &frame);
-        renderer->ApplyEffects(effects, image_rng, &frame);
-        cams[static_cast<std::size_t>(i)]->Publish(Jpeg(frame));
-      }
+    if (renderer_ && now >= next_frame_) {
+      next_frame_ = now + frame_period_;
+      PublishFrames(t);
     }
-  });
+  }
 
+  const DoorWatch& watch(int i) const { return doors_[static_cast<std::size_t>(i)]; }
+  RobotRunResult& robot_trace(int i) { return trace_.robots[static_cast<std::size_t>(i)]; }
+  RunResult& trace() { return trace_; }
+
+ private:
+  DoorWatch& door(int i) { return doors_[static_cast<std::size_t>(i)]; }
+
+  void PublishFrames(double t) {
+    for (int i = 0; i < n_; ++i) {
+      std::vector<Pose2> others;
+      for (int k = 0; k < n_; ++k)
+        if (k != i) others.push_back(sim_.truth(k).pose);
+      renderer_->Render(sim_.truth(i).pose, t, others, &frame_);
+      renderer_->ApplyEffects(effects_, image_rng_, &frame_);
+      cams_[static_cast<std::size_t>(i)]->Publish(Jpeg(frame_));
+    }
+  }
+
+  const Simulator& sim_;
+  const int n_;
+  const NavRunConfig nav_;
+  std::vector<DoorWatch> doors_;
+  RunResult trace_;
+  Rng image_rng_;
+  ImageEffects effects_;
+  Duration frame_period_{};
+  TimePoint next_frame_{}, next_trace_{};
+  ImageBgr frame_;
+  std::unique_ptr<CameraRenderer> renderer_;
+  std::vector<std::unique_ptr<MjpegServer>> cams_;
+};
+
+// Serves until --duration has passed on the wall clock (0: forever) or the user interrupts.
+void ServeUntilStopped(const SimServeRequest& r, ArcosServer& server) {
   std::atomic<bool>& interrupted = InterruptFlag();
   std::atomic<bool> stop{false};
   std::thread watcher([&] {
@@ -126,15 +155,15 @@ int RunSimServe(const SimServeRequest& r) {
   });
   server.Run(stop);
   watcher.join();
+}
 
-  const ArcosServerStats st = server.stats();
-  std::cout << "served " << st.sessions << " sessions, " << st.sips_sent << " SIPs, " << st.commands
-            << " commands, " << st.bad_packets << " bad packets\n";
+// Prints one line per robot, fills the trace's per-robot results and returns their JSON.
+nlohmann::json ReportRobots(const Simulator& sim, ServeRecorder& rec) {
   nlohmann::json robots = nlohmann::json::array();
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < sim.robot_count(); ++i) {
     const RobotTruth& t = sim.truth(i);
-    const DoorWatch& d = doors[static_cast<std::size_t>(i)];
-    RobotRunResult& rr = trace.robots[static_cast<std::size_t>(i)];
+    const DoorWatch& d = rec.watch(i);
+    RobotRunResult& rr = rec.robot_trace(i);
     rr.name = t.name;
     rr.distance_m = t.distance_m;
     rr.collisions = t.collisions;
@@ -156,26 +185,51 @@ int RunSimServe(const SimServeRequest& r) {
                       : "")
               << "\n";
   }
-  if (!r.out.empty()) {
-    std::filesystem::create_directories(r.out);
-    trace.sim_time_s = ToSeconds(sim.now());
-    const nlohmann::json summary = {{"world", r.world},
-                                    {"sim_time_s", trace.sim_time_s},
-                                    {"sessions", st.sessions},
-                                    {"sips_sent", st.sips_sent},
-                                    {"commands", st.commands},
-                                    {"bad_packets", st.bad_packets},
-                                    {"dropped_clients", st.dropped_clients},
-                                    {"robots", robots}};
-    TrajectoryPictureOptions po;
-    po.cones_every_s = 0;
-    po.title = "sim serve " + r.world + ": true paths of the served robots";
-    WriteTrajectoryPictures(sim.world(), trace, sim.transducers(), po, r.out / "trajectory.png",
-                            r.out / "trajectory.svg");
-    // The summary last: its presence says every file of the run is there.
-    WriteFileAtomic(r.out / "summary.json", summary.dump(2) + "\n");
-    std::cout << "summary " << (r.out / "summary.json").string() << "\n";
-  }
+  return robots;
+}
+
+void WriteServeOutputs(const SimServeRequest& r, const Simulator& sim, const ArcosServerStats& st,
+                       const nlohmann::json& robots, RunResult& trace) {
+  std::filesystem::create_directories(r.out);
+  trace.sim_time_s = ToSeconds(sim.now());
+  const nlohmann::json summary = {{"world", r.world},
+                                  {"sim_time_s", trace.sim_time_s},
+                                  {"sessions", st.sessions},
+                                  {"sips_sent", st.sips_sent},
+                                  {"commands", st.commands},
+                                  {"bad_packets", st.bad_packets},
+                                  {"dropped_clients", st.dropped_clients},
+                                  {"robots", robots}};
+  TrajectoryPictureOptions po;
+  po.cones_every_s = 0;
+  po.title = "sim serve " + r.world + ": true paths of the served robots";
+  WriteTrajectoryPictures(sim.world(), trace, sim.transducers(), po, r.out / "trajectory.png",
+                          r.out / "trajectory.svg");
+  // The summary last: its presence says every file of the run is there.
+  WriteFileAtomic(r.out / "summary.json", summary.dump(2) + "\n");
+  std::cout << "summary " << (r.out / "summary.json").string() << "\n";
+}
+
+}  // namespace
+
+int RunSimServe(const SimServeRequest& r) {
+  CheckRequest(r);
+  const World world = LoadWorld(r.world);
+  SimConfig sc = DefaultNavSimConfig();
+  sc.sonar.edge_echoes = r.edge_echoes;
+  Simulator sim(world, sc, r.seed);
+  PlaceRequestedRobots(r, sim);
+  ArcosServer server(sim, ServerConfigFor(r));
+  ServeRecorder rec(r, sim);
+  rec.PrintEndpoints(r, server);
+  server.SetStepHook([&] { rec.OnStep(); });
+  ServeUntilStopped(r, server);
+
+  const ArcosServerStats st = server.stats();
+  std::cout << "served " << st.sessions << " sessions, " << st.sips_sent << " SIPs, " << st.commands
+            << " commands, " << st.bad_packets << " bad packets\n";
+  const nlohmann::json robots = ReportRobots(sim, rec);
+  if (!r.out.empty()) WriteServeOutputs(r, sim, st, robots, rec.trace());
   return 0;
 }
 

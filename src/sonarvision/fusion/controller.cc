@@ -70,4 +70,20 @@ ControllerParts::ControllerParts(const ControllerProfile& profile, const std::st
       b(profile.sonar),
       c(FusionConfigFor(controller, profile.fusion), &policy) {}
 
+RealtimeController::RealtimeController(const NavController& controller,
+                                       const ControllerProfile& profile,
+                                       const CameraGeometry& camera, const RealtimeLinks& links,
+                                       const RealtimeConfig& config)
+    : owned_(controller.make()),
+      parts_(profile, controller.name, camera, *owned_),
+      runner_(links.clock, links.frames, links.ranges, links.drive, parts_.a, parts_.b, parts_.c,
+              config) {}
+
+RealtimeController::RealtimeController(SteeringPolicy& policy, const ControllerProfile& profile,
+                                       const CameraGeometry& camera, const RealtimeLinks& links,
+                                       const RealtimeConfig& config)
+    : parts_(profile, policy.name(), camera, policy),
+      runner_(links.clock, links.frames, links.ranges, links.drive, parts_.a, parts_.b, parts_.c,
+              config) {}
+
 }  // namespace sv

@@ -1,8 +1,8 @@
 #pragma once
 // The controller factory: the steering policy by name (the rule-based teacher, or a network
-// variant loaded from its model file) and processors A, B and C built from a controller profile
-// for a camera. The simulator's runs, `robot run`, `nav soak` and the ROS node all build their
-// controller here.
+// variant loaded from its model file), processors A, B and C built from a controller profile
+// for a camera, and the real-time runner that gives each its thread. The simulator's runs,
+// `robot run`, `nav soak` and the ROS node all build their controller here.
 //
 // @code
 //   const ControllerProfile profile = ResolveProfile("paper", {});
@@ -10,6 +10,9 @@
 //   auto policy = ctl.make();
 //   ControllerParts parts(profile, ctl.name, CameraGeometry{}, *policy);
 //   RangeFix fix = parts.b.Fix(now);  // then parts.c.Step(fix, landmark, now)
+//
+//   RealtimeController live(ctl, profile, CameraGeometry{}, {clock, frames, ranges, drive});
+//   live.runner().Start();  // A, B and C on their own threads until Stop()
 // @endcode
 
 #include <filesystem>
@@ -22,6 +25,7 @@
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/fusion/processors.h"
 #include "sonarvision/fusion/profile.h"
+#include "sonarvision/fusion/realtime.h"
 
 namespace sv {
 
@@ -74,6 +78,36 @@ struct ControllerParts {
   VisionProcessor a;
   SonarProcessor b;
   FusionProcessor c;
+};
+
+/// What a real-time controller reads and drives: the clock its periods are in, the camera, the
+/// sonar and the motors. Each must be safe to call from the thread that uses it.
+struct RealtimeLinks {
+  const Clock& clock;
+  FrameSource& frames;
+  RangeSource& ranges;
+  DriveSink& drive;
+};
+
+/// A whole controller ready to run in real time: its own policy, processors A, B and C from
+/// the profile, and the runner that gives each a thread (not started).
+class RealtimeController {
+ public:
+  RealtimeController(const NavController& controller, const ControllerProfile& profile,
+                     const CameraGeometry& camera, const RealtimeLinks& links,
+                     const RealtimeConfig& config = {});
+  /// With a policy the caller owns (it must outlive the controller).
+  RealtimeController(SteeringPolicy& policy, const ControllerProfile& profile,
+                     const CameraGeometry& camera, const RealtimeLinks& links,
+                     const RealtimeConfig& config = {});
+  RealtimeFusion& runner() { return runner_; }
+  const RealtimeFusion& runner() const { return runner_; }
+  const ControllerParts& parts() const { return parts_; }
+
+ private:
+  std::unique_ptr<SteeringPolicy> owned_;  ///< null when the caller owns the policy
+  ControllerParts parts_;
+  RealtimeFusion runner_;
 };
 
 }  // namespace sv

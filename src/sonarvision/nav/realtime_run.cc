@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/fusion/controller.h"
 #include "sonarvision/nav/sim_robot.h"
 #include "sonarvision/sim/world_io.h"
 
@@ -34,14 +35,18 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
   sc.time_scale = config.time_scale;
   sc.end_s = config.duration_s;
   SimulatedRobot robot(std::move(world), sc);
-  VisionProcessor a(NavVisionConfig(cfg));
-  SonarProcessor b(cfg.sonar);
-  FusionProcessor c(cfg.fusion, &policy);
+  ControllerProfile profile;  // the run's processors, as ApplyProfile set them
+  profile.vision = cfg.vision;
+  profile.sonar = cfg.sonar;
+  profile.fusion = cfg.fusion;
   RealtimeConfig rc;
   rc.b_period = FromSeconds(cfg.timing.b_period_s);
   rc.c_period = FromSeconds(cfg.timing.c_period_s);
   rc.time_scale = config.time_scale;
-  RealtimeFusion rt(robot.clock(), robot, robot, robot, a, b, c, rc);
+  RealtimeController live(policy, profile, NavCameraGeometry(cfg.camera),
+                          {robot.clock(), robot, robot, robot}, rc);
+  RealtimeFusion& rt = live.runner();
+  const VisionProcessor& a = live.parts().a;
 
   RealtimeNavResult res;
   const auto wall0 = std::chrono::steady_clock::now();

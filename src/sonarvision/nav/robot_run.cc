@@ -141,9 +141,8 @@ struct SeenOutputs {
 nlohmann::json Drive(const RobotRunConfig& r, const NavController& nav, LoggedRobot& logged,
                      FrameSource& frames, const Clock& clock, RunLog* log, OdometryRecord& odo,
                      const std::function<bool()>& running) {
-  std::unique_ptr<SteeringPolicy> policy = nav.make();
-  ControllerParts parts(r.profile, r.controller, CameraGeometry{}, *policy);
-  RealtimeFusion rt(clock, frames, logged, logged, parts.a, parts.b, parts.c, RealtimeConfig{});
+  RealtimeController live(nav, r.profile, CameraGeometry{}, {clock, frames, logged, logged});
+  RealtimeFusion& rt = live.runner();
   rt.Start();
   SeenOutputs seen;
   while (running()) {
@@ -154,7 +153,7 @@ nlohmann::json Drive(const RobotRunConfig& r, const NavController& nav, LoggedRo
   rt.Stop();
   const RealtimeStats st = rt.stats();
   return {{"a_frames", st.a_frames},
-          {"landmark_detections", parts.a.detections()},
+          {"landmark_detections", live.parts().a.detections()},
           {"b_cycles", st.b_cycles},
           {"c_cycles", st.c_cycles},
           {"c_deadline_misses", st.c_deadline_misses},
