@@ -15,6 +15,7 @@
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/nav/nav_run.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/world_io.h"
 
@@ -195,7 +196,7 @@ struct Approach {
 const Approach& DoorFrames() {
   static const Approach a = [] {
     Approach out;
-    static const World w = LoadWorld("builtin:door");
+    static const World w = LoadNavWorld("builtin:door");
     const CameraRenderer cam(w, CameraConfig{});
     Rng rng(3);
     for (int i = 0; i < 100; ++i) {

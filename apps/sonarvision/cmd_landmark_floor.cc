@@ -9,7 +9,7 @@
 #include "sim_session.h"
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
-#include "sonarvision/sim/landmark_eval.h"
+#include "sonarvision/nav/landmark_eval.h"
 #include "sonarvision/vision/floor_scan.h"
 #include "sonarvision/vision/landmark_detector.h"
 #include "sonarvision/viz/plot.h"

@@ -6,12 +6,16 @@
 #include "commands.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/version.h"
+#include "sonarvision/nav/nav_worlds.h"
+#include "sonarvision/shapes/shape_worlds.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"sonarvision: camera + sonar navigation and shape recognition for mobile robots"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("sonarvision ") + SONARVISION_VERSION);
   sv::cli::Action action;
+  sv::RegisterNavWorlds();  // the papers' worlds, wherever a --world is taken
+  sv::RegisterShapeWorlds();
   sv::cli::AddSimCommands(app, &action);
   sv::cli::AddLandmarkCommands(app, &action);
   sv::cli::AddMlpCommands(app, &action);

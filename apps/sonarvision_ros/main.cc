@@ -1,8 +1,8 @@
-// sonarvision_ros: a ROS 1 node that runs a simulated or real robot through sonarvision and
-// speaks standard messages (the topics are listed in src/sonarvision/ros/ros_port.h and
-// `sonarvision_ros --help`). In teleop mode a Twist on cmd_vel drives the robot; with
-// `_controller:=fusion` the paper's controller (processors A, B and C) drives and publishes
-// what it decided.
+// sonarvision_ros: a ROS 1 node that runs a Pioneer (over ARCOS: a robot, MobileSim or
+// `sonarvision sim serve`) through sonarvision and speaks standard messages (the topics are
+// listed in src/sonarvision/ros/ros_port.h and `sonarvision_ros --help`). In teleop mode a
+// Twist on cmd_vel drives the robot; with `_controller:=fusion` the paper's controller
+// (processors A, B and C) drives and publishes what it decided. It links no simulator code.
 
 #include <cmath>
 #include <cstdio>
@@ -19,99 +19,81 @@
 #include "sonarvision/drivers/camera_source.h"
 #include "sonarvision/drivers/event_log.h"
 #include "sonarvision/drivers/pioneer.h"
+#include "sonarvision/fusion/controller.h"
 #include "sonarvision/fusion/profile.h"
-#include "sonarvision/fusion/realtime.h"
-#include "sonarvision/nav/nav_eval.h"
-#include "sonarvision/nav/sim_robot.h"
 #include "sonarvision/ros/ros_port.h"
-#include "sonarvision/sim/world_io.h"
 
 namespace sv {
 namespace {
 
 constexpr const char* kHelp =
-    R"(sonarvision_ros: a ROS 1 node for a simulated or real Pioneer with a camera
+    R"(sonarvision_ros: a ROS 1 node for a Pioneer with a camera
 
 Usage: sonarvision_ros [_param:=value ...] [ROS remappings]
   (needs a master: ROS_MASTER_URI, e.g. `rosmaster --core -p 11311 &`)
 
 Parameters (private, ~name):
-  _robot:=sim:WORLD          an in-process simulated robot in WORLD (default sim:builtin:door;
-                             any `sonarvision sim world` spec or a world file)
-  _robot:=tcp:HOST:PORT      a Pioneer over ARCOS: MobileSim, `sonarvision sim serve`, a robot
+  _robot:=tcp:HOST:PORT      a Pioneer over ARCOS: a robot's TCP bridge, MobileSim, or
+                             `sonarvision sim serve` (default tcp:127.0.0.1:8101)
   _robot:=serial:/dev/ttyS0[@BAUD]   a Pioneer on a serial line
   _controller:=teleop        cmd_vel drives (default); or fusion, sonar-only, vision-only,
                              teacher: the controller drives and publishes its decisions
   _model:=FILE               the MLP of fusion/sonar-only/vision-only (default data/models)
-  _camera:=SRC               a real robot's camera: v4l2:/dev/video0, mjpeg:HOST:PORT, file:F
-  _time_scale:=1.0           simulated robot: robot seconds per wall second
-  _duration:=0               stop after this many robot seconds (0: until SIGINT)
-  _odom_rate:=20             odometry, tf, truth and clock rate (Hz)
+  _camera:=SRC               the robot's camera: v4l2:/dev/video0, mjpeg:HOST:PORT, file:F
+  _duration:=0               stop after this many seconds (0: until SIGINT)
+  _odom_rate:=20             odometry and tf rate (Hz)
   _cmd_vel_timeout:=0.5      teleop: stop when no Twist came for this long (s)
   _bag:=FILE.bag             record what is published (JPEG images, not raw ones)
-  _seed:=1  _host_baud:=-1  _jpeg_quality:=90
+  _host_baud:=-1  _jpeg_quality:=90
 Options: --master-wait S (how long to wait for the master, default 10 s),
   --profile NAME|FILE (the controller profile: default, paper or a YAML file),
   --set KEY=VALUE (one profile key, repeatable), --help
+A simulated robot: `sonarvision sim serve --world builtin:door --camera-port 8201`, then
+  _robot:=tcp:127.0.0.1:8101 _camera:=mjpeg:127.0.0.1:8201
 
 Publishes: sonar/range_0..7 (sensor_msgs/Range, frames sonar_0..7: +90, +50, +30, +10, -10,
   -30, -50, -90 deg), odom (nav_msgs/Odometry), tf (odom->base_link), tf_static (base_link->
   sonar_K, camera), camera/image_raw (sensor_msgs/Image bgr8), camera/image_raw/compressed
   (sensor_msgs/CompressedImage), landmark (geometry_msgs/PointStamped), landmark/image
   (std_msgs/Float32MultiArray), fusion/cmd_vel (geometry_msgs/Twist), fusion/inputs
-  (std_msgs/Float32MultiArray: the 36 MLP inputs, the turn, the command), and for simulated
-  robots truth/pose (geometry_msgs/PoseStamped, map) and clock (rosgraph_msgs/Clock).
+  (std_msgs/Float32MultiArray: the 36 MLP inputs, the turn, the command).
 Subscribes: cmd_vel (geometry_msgs/Twist; NaN or infinite fields are ignored).
 )";
 
-// The robot the node runs: a simulated one in process, or a Pioneer over a link.
+// The robot the node runs: a Pioneer over its link, and its camera when one is given.
 class RobotSession {
  public:
   explicit RobotSession(const rosport::Parameters& p) {
-    if (p.robot.rfind("sim:", 0) == 0) {
-      SimulatedRobotConfig c;
-      c.run.seed = static_cast<std::uint64_t>(p.seed);
-      c.time_scale = p.time_scale;
-      sim_ = std::make_unique<SimulatedRobot>(LoadWorld(p.robot.substr(4)), c);
-      sim_->Start();
-      return;
-    }
+    if (p.robot.rfind("tcp:", 0) != 0 && p.robot.rfind("serial:", 0) != 0)
+      throw InputError("~robot: expected tcp:HOST:PORT or serial:/dev/X[@BAUD], got '" + p.robot +
+                       "' (a simulated robot: `sonarvision sim serve`, then its tcp: port)");
     std::unique_ptr<ByteStream> link;
     try {
       link = OpenLink(p.robot);
     } catch (const IoError& e) {
-      throw InputError("~robot: " + p.robot + ": " + e.what());
+      throw InputError(std::string("~robot: ") + e.what());  // it names the link
     }
-    events_ = std::make_unique<MemoryEventLog>();
     PioneerConfig pc;
     pc.host_baud = p.host_baud;
-    pioneer_ = std::make_unique<PioneerDriver>(std::move(link), wall_, pc, events_.get());
+    pioneer_ = std::make_unique<PioneerDriver>(std::move(link), wall_, pc, &events_);
     std::cerr << "sonarvision_ros: connected to " << pioneer_->identity().name << " ("
               << pioneer_->identity().subclass << ") on " << p.robot << "\n";
     if (!p.camera.empty()) camera_ = OpenCameraSource(p.camera, wall_);
     frames_ = std::make_unique<CameraWithOdometry>(camera_.get(), *pioneer_);
   }
 
-  RobotInterface& robot() { return sim_ ? static_cast<RobotInterface&>(*sim_) : *pioneer_; }
-  FrameSource& frames() { return sim_ ? static_cast<FrameSource&>(*sim_) : *frames_; }
-  const Clock& clock() const { return sim_ ? sim_->clock() : wall_; }
-  /// The simulated camera's, or the default one for a real robot's webcam.
-  const CameraConfig& camera_config() const {
-    return sim_ ? sim_->camera_config() : default_camera_;
-  }
-  SimulatedRobot* sim() { return sim_.get(); }
-  std::string fault() const { return pioneer_ ? pioneer_->fault() : ""; }
+  RobotInterface& robot() { return *pioneer_; }
+  FrameSource& frames() { return *frames_; }
+  const Clock& clock() const { return wall_; }
+  std::string fault() const { return pioneer_->fault(); }
   void Close() {
-    robot().Drive({});
-    if (sim_) sim_->Stop();
-    if (pioneer_) pioneer_->Close();
+    pioneer_->Drive({});
+    pioneer_->Close();
   }
 
  private:
   WallClock wall_;
-  CameraConfig default_camera_;
-  std::unique_ptr<SimulatedRobot> sim_;
-  std::unique_ptr<MemoryEventLog> events_;
+  MemoryEventLog events_;
   std::unique_ptr<PioneerDriver> pioneer_;
   std::unique_ptr<CameraSource> camera_;
   std::unique_ptr<CameraWithOdometry> frames_;
@@ -211,109 +193,120 @@ std::vector<rosport::Mount> SonarMounts(const std::vector<TransducerPose>& ring)
   return m;
 }
 
-int RunBridge(rosport::Node& node, const ControllerProfile& profile) {
-  const rosport::Parameters& p = node.parameters();
-  const bool teleop = p.controller == "teleop";
-  std::optional<NavController> nav;
-  if (!teleop) nav = MakeNavController(p.controller, p.model, profile);  // names a bad one
-  RobotSession session(p);
-  PublishingRobot robot(session, node);
-  const CameraConfig& cam = session.camera_config();
-  node.SetMounts(SonarMounts(robot.Transducers()),
-                 {"camera", cam.forward_m, 0.0, cam.height_m, 0.0, -cam.pitch.radians()});
+// The node's loop: the controller (or the teleop Twist) drives the robot; what it decided, the
+// landmark and the odometry go out as they come.
+class Bridge {
+ public:
+  Bridge(rosport::Node& node, const ControllerProfile& profile)
+      : node_(node),
+        p_(node.parameters()),
+        teleop_(p_.controller == "teleop"),
+        nav_(teleop_ ? std::nullopt  // a bad name or model is said before connecting
+                     : std::optional(MakeNavController(p_.controller, p_.model, profile))),
+        session_(p_),
+        robot_(session_, node),
+        a_(VisionConfigForCamera(profile.vision, camera_)) {
+    node.SetMounts(SonarMounts(robot_.Transducers()),
+                   {"camera", camera_.forward_m, 0.0, camera_.height_m, 0.0, -camera_.pitch_rad});
+    if (teleop_) return;
+    live_ = std::make_unique<RealtimeController>(
+        *nav_, profile, camera_, RealtimeLinks{session_.clock(), robot_, robot_, robot_});
+    live_->runner().Start();
+  }
 
-  NavRunConfig defaults;
-  ApplyProfile(profile, teleop ? "fusion" : p.controller, &defaults);
-  VisionProcessor a(NavVisionConfig(defaults));
-  SonarProcessor b(defaults.sonar);
-  std::unique_ptr<SteeringPolicy> policy;
-  std::unique_ptr<FusionProcessor> c;
-  std::unique_ptr<RealtimeFusion> rt;
-  if (!teleop) {
-    policy = nav->make();
-    c = std::make_unique<FusionProcessor>(defaults.fusion, policy.get());
-    RealtimeConfig rc;
-    rc.b_period = FromSeconds(defaults.timing.b_period_s);
-    rc.c_period = FromSeconds(defaults.timing.c_period_s);
-    rc.time_scale = session.sim() ? p.time_scale : 1.0;
-    rt = std::make_unique<RealtimeFusion>(session.clock(), robot, robot, robot, a, b, *c, rc);
-    rt->Start();
+  int Run() {
+    std::cerr << "sonarvision_ros: " << p_.robot << ", controller " << p_.controller
+              << (p_.bag.empty() ? "" : ", recording " + p_.bag) << "\n";
+    const std::atomic<bool>& interrupted = cli::InterruptFlag();
+    std::string fault;
+    while (node_.ok() && !interrupted) {
+      const double now_s = ToSeconds(session_.clock().Now());
+      if (p_.duration_s > 0 && now_s >= p_.duration_s) break;
+      fault = session_.fault();
+      if (!fault.empty()) break;
+      if (teleop_) {
+        TeleopTick();
+      } else {
+        ControllerTick();
+      }
+      OdometryTick(now_s);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (live_) live_->runner().Stop();
+    session_.Close();
+    PrintCounters();
+    if (!fault.empty()) {
+      std::cerr << "sonarvision_ros: error: " << p_.robot << ": " << fault << "\n";
+      return 1;
+    }
+    return 0;
   }
-  std::cerr << "sonarvision_ros: " << p.robot << ", controller " << p.controller
-            << (p.bag.empty() ? "" : ", recording " + p.bag) << "\n";
 
-  const std::atomic<bool>& interrupted = cli::InterruptFlag();
-  const Clock& clock = session.clock();
-  const double odom_period_s = 1.0 / p.odom_rate_hz;
-  double next_odom_s = 0.0;
-  std::uint64_t seen_step = 0, seen_fix = 0, ignored_twists = 0;
-  bool stopped_by_timeout = true;
-  std::string fault;
-  while (node.ok() && !interrupted) {
-    const double now_s = ToSeconds(clock.Now());
-    if (p.duration_s > 0 && now_s >= p.duration_s) break;
-    fault = session.fault();
-    if (!fault.empty()) break;
-    if (teleop) {
-      robot.TakeRanges();  // published on the way
-      if (std::optional<CameraFrame> f = robot.TakeFrame()) {
-        const LandmarkFix fix = a.Process(*f);
-        if (Publishable(fix)) node.PublishLandmark(ToValue(fix, cam.forward_m));
-      }
-      const std::optional<rosport::TwistValue> tw = node.LatestTwist(p.cmd_vel_timeout_s);
-      if (tw) {
-        robot.Drive({tw->forward_mps, tw->turn_radps});
-        stopped_by_timeout = false;
-      } else if (!stopped_by_timeout) {
-        robot.Drive({});  // the teleop went quiet: stop, as a base driver's watchdog does
-        stopped_by_timeout = true;
-      }
-    } else {
-      if (auto s = rt->LastStep(); s && s->sequence != seen_step) {
-        node.PublishDecision(ToValue(s->value, s->stamp));
-        seen_step = s->sequence;
-      }
-      if (auto f = rt->LastLandmark(); f && f->sequence != seen_fix) {
-        if (Publishable(f->value)) node.PublishLandmark(ToValue(f->value, cam.forward_m));
-        seen_fix = f->sequence;
-      }
-      if (node.LatestTwist(p.cmd_vel_timeout_s) && ignored_twists++ == 0)
-        std::cerr << "sonarvision_ros: cmd_vel ignored: the " << p.controller
-                  << " controller drives\n";
+ private:
+  void TeleopTick() {
+    robot_.TakeRanges();  // published on the way
+    if (std::optional<CameraFrame> f = robot_.TakeFrame()) {
+      const LandmarkFix fix = a_.Process(*f);
+      if (Publishable(fix)) node_.PublishLandmark(ToValue(fix, camera_.forward_m));
     }
-    if (now_s >= next_odom_s) {
-      next_odom_s = std::max(next_odom_s + odom_period_s, now_s);
-      const OdometryReading o = session.robot().Odometry();
-      node.PublishOdometry(
-          {now_s, o.pose.x_m, o.pose.y_m, o.pose.heading_rad, o.forward_mps, o.turn_radps});
-      if (SimulatedRobot* sim = session.sim()) {
-        const RobotTruth t = sim->truth();
-        node.PublishTruth({now_s, t.pose.x_m, t.pose.y_m, t.pose.heading_rad});
-        node.PublishClock(now_s);
-      }
+    const std::optional<rosport::TwistValue> tw = node_.LatestTwist(p_.cmd_vel_timeout_s);
+    if (tw) {
+      robot_.Drive({tw->forward_mps, tw->turn_radps});
+      stopped_by_timeout_ = false;
+    } else if (!stopped_by_timeout_) {
+      robot_.Drive({});  // the teleop went quiet: stop, as a base driver's watchdog does
+      stopped_by_timeout_ = true;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  if (rt) rt->Stop();
-  session.Close();
-  const rosport::Counters n = node.counters();
-  node.Close();
-  std::fprintf(
-      stderr,
-      "sonarvision_ros: %.1f s: %llu ranges, %llu odometry, %llu raw and %llu JPEG "
-      "images, %llu landmarks, %llu decisions; %llu Twists (%llu bad)%s\n",
-      ToSeconds(clock.Now()), static_cast<unsigned long long>(n.ranges),
-      static_cast<unsigned long long>(n.odometry), static_cast<unsigned long long>(n.images),
-      static_cast<unsigned long long>(n.jpegs), static_cast<unsigned long long>(n.landmarks),
-      static_cast<unsigned long long>(n.decisions), static_cast<unsigned long long>(n.twists),
-      static_cast<unsigned long long>(n.bad_twists),
-      p.bag.empty() ? "" : (", bag " + p.bag).c_str());
-  if (!fault.empty()) {
-    std::cerr << "sonarvision_ros: error: " << p.robot << ": " << fault << "\n";
-    return 1;
+
+  void ControllerTick() {
+    const RealtimeFusion& rt = live_->runner();
+    if (auto s = rt.LastStep(); s && s->sequence != seen_step_) {
+      node_.PublishDecision(ToValue(s->value, s->stamp));
+      seen_step_ = s->sequence;
+    }
+    if (auto f = rt.LastLandmark(); f && f->sequence != seen_fix_) {
+      if (Publishable(f->value)) node_.PublishLandmark(ToValue(f->value, camera_.forward_m));
+      seen_fix_ = f->sequence;
+    }
+    if (node_.LatestTwist(p_.cmd_vel_timeout_s) && ignored_twists_++ == 0)
+      std::cerr << "sonarvision_ros: cmd_vel ignored: the " << p_.controller
+                << " controller drives\n";
   }
-  return 0;
-}
+
+  void OdometryTick(double now_s) {
+    if (now_s < next_odom_s_) return;
+    next_odom_s_ = std::max(next_odom_s_ + 1.0 / p_.odom_rate_hz, now_s);
+    const OdometryReading o = session_.robot().Odometry();
+    node_.PublishOdometry(
+        {now_s, o.pose.x_m, o.pose.y_m, o.pose.heading_rad, o.forward_mps, o.turn_radps});
+  }
+
+  void PrintCounters() {
+    const rosport::Counters n = node_.counters();
+    node_.Close();
+    auto u = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
+    std::fprintf(stderr,
+                 "sonarvision_ros: %.1f s: %llu ranges, %llu odometry, %llu raw and %llu JPEG "
+                 "images, %llu landmarks, %llu decisions; %llu Twists (%llu bad)%s\n",
+                 ToSeconds(session_.clock().Now()), u(n.ranges), u(n.odometry), u(n.images),
+                 u(n.jpegs), u(n.landmarks), u(n.decisions), u(n.twists), u(n.bad_twists),
+                 p_.bag.empty() ? "" : (", bag " + p_.bag).c_str());
+  }
+
+  rosport::Node& node_;
+  const rosport::Parameters& p_;
+  const bool teleop_;
+  const std::optional<NavController> nav_;
+  const CameraGeometry camera_{};  ///< a webcam where the simulator's camera sits
+  RobotSession session_;
+  PublishingRobot robot_;
+  VisionProcessor a_;  ///< teleop: the landmark, published as seen
+  std::unique_ptr<RealtimeController> live_;
+  double next_odom_s_ = 0.0;
+  std::uint64_t seen_step_ = 0, seen_fix_ = 0, ignored_twists_ = 0;
+  bool stopped_by_timeout_ = true;
+};
 
 }  // namespace
 }  // namespace sv
@@ -356,7 +349,7 @@ int main(int argc, char** argv) {
     const sv::ControllerProfile profile = sv::ResolveProfile(profile_name, settings);
     std::unique_ptr<sv::rosport::Node> node =
         sv::rosport::StartNode(ros_argc, ros_args.data(), "sonarvision", master_wait_s);
-    return sv::RunBridge(*node, profile);
+    return sv::Bridge(*node, profile).Run();
   } catch (const std::exception& e) {
     std::cerr << "sonarvision_ros: error: " << e.what() << "\n";
     return 2;

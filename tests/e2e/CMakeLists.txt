@@ -50,11 +50,11 @@ set_tests_properties(e2e_log_test PROPERTIES LABELS "e2e" TIMEOUT 300)
 # The ROS 1 node on loopback (SONARVISION_ROS=ON): a master, the node, rostopic and rosbag.
 if(SONARVISION_ROS)
   add_executable(e2e_ros_test ros_test.cc)
-  target_link_libraries(e2e_ros_test PRIVATE yaml-cpp GTest::gtest_main)
+  target_link_libraries(e2e_ros_test PRIVATE yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(e2e_ros_test PRIVATE SV_ROS_NODE="$<TARGET_FILE:sonarvision_ros_node>"
                              SV_CLI="$<TARGET_FILE:sonarvision>")
   sv_target_defaults(e2e_ros_test)
-  add_dependencies(e2e_ros_test sonarvision_ros_node)
+  add_dependencies(e2e_ros_test sonarvision_ros_node sonarvision)
   foreach(case PublishesAtItsRatesATwistMovesItAndTheBagReadsBack
                TheFusionControllerDrivesAndSaysWhatItDecided BadSetupsAreOneLineErrors)
     add_test(NAME e2e_ros_${case} COMMAND e2e_ros_test --gtest_filter=RosNode.${case})
@@ -78,10 +78,24 @@ add_test(NAME docs_check COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_doc
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs_check PROPERTIES LABELS "e2e" TIMEOUT 60)
 
-# The code's layout: no function over 80 lines beyond the ones still to split (the number only
-# goes down), and no file of the CLI's folder over 250 lines (scripts/function_lengths.py).
+# The code's layout: no function over 80 lines, and no file of the CLI's folder over 250 lines
+# (scripts/function_lengths.py).
 add_test(NAME code_layout
-         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --allow 14
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py
                  --max-file-lines apps/sonarvision=250 src apps
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(code_layout PROPERTIES LABELS "e2e" TIMEOUT 60)
+
+# The module graph, read from CMake (scripts/target_graph.py): the real-robot path and the
+# controller link no simulator code, and docs/architecture.svg shows the graph as it is. It
+# runs cmake in the build tree, so alone.
+set(SV_SIM_FREE sonarvision_fusion:sonarvision_sim sonarvision_drivers:sonarvision_sim
+    sonarvision_log:sonarvision_sim sonarvision_recognition:sonarvision_sim)
+if(SONARVISION_ROS)
+  list(APPEND SV_SIM_FREE sonarvision_ros_node:sonarvision_sim sonarvision_ros:sonarvision_sim)
+endif()
+add_test(NAME module_graph
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/target_graph.py ${PROJECT_BINARY_DIR}
+                 --check-svg docs/architecture.svg --free ${SV_SIM_FREE}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(module_graph PROPERTIES LABELS "e2e" TIMEOUT 120 RUN_SERIAL ON)

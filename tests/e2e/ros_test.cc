@@ -1,6 +1,7 @@
-// The ROS 1 node on loopback: a master on a free port, `sonarvision_ros` on a simulated robot,
-// and the ROS tools (rostopic, rosbag) checking what it publishes, that a Twist moves it, that
-// the fusion controller drives with a parameter, and that its bag reads back.
+// The ROS 1 node on loopback: a master on a free port, `sonarvision sim serve` as the Pioneer,
+// `sonarvision_ros` connected to it over ARCOS, and the ROS tools (rostopic, rosbag) checking
+// what it publishes, that a Twist moves it, that the fusion controller drives with a
+// parameter, and that its bag reads back; the server's summary gives the truth.
 
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -12,6 +13,7 @@
 #include <chrono>
 #include <csignal>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -60,7 +62,37 @@ class RosGraph {
   }
   ~RosGraph() {
     if (node_pid_ > 0) ::kill(node_pid_, SIGKILL);
+    if (sim_pid_ > 0) ::kill(sim_pid_, SIGKILL);
     if (master_pid_ > 0) ::kill(master_pid_, SIGKILL);
+  }
+
+  // `sim serve` on builtin:door with its camera; the node's parameters that reach them.
+  std::string StartSim() {
+    const std::string cmd = std::string(SV_CLI) + " sim serve --world builtin:door --port 0 " +
+                            "--camera-port 0 --out " + (dir_ / "srv").string();
+    sim_pid_ = Background(cmd, "sim.log");
+    const std::regex where(R"(on (127\.0\.0\.1:[0-9]+), camera (mjpeg:127\.0\.0\.1:[0-9]+))");
+    std::smatch m;
+    const auto end = std::chrono::steady_clock::now() + 20s;
+    std::string log;
+    while (std::chrono::steady_clock::now() < end) {
+      log = Slurp(dir_ / "sim.log");
+      if (std::regex_search(log, m, where))
+        return "_robot:=tcp:" + m.str(1) + " _camera:=" + m.str(2);
+      std::this_thread::sleep_for(50ms);
+    }
+    ADD_FAILURE() << "sim serve did not start: " << log;
+    return "";
+  }
+  // Interrupts the server; its summary (the robot's true path).
+  nlohmann::json StopSim() {
+    ::kill(sim_pid_, SIGINT);
+    const fs::path summary = dir_ / "srv" / "summary.json";
+    const auto end = std::chrono::steady_clock::now() + 30s;
+    while (!fs::exists(summary) && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(50ms);
+    sim_pid_ = -1;
+    return fs::exists(summary) ? nlohmann::json::parse(Slurp(summary)) : nlohmann::json{};
   }
   const fs::path& dir() const { return dir_; }
 
@@ -102,7 +134,7 @@ class RosGraph {
   }
   fs::path dir_;
   std::string env_;
-  int master_pid_ = -1, node_pid_ = -1;
+  int master_pid_ = -1, node_pid_ = -1, sim_pid_ = -1;
 };
 
 // The rates `rostopic hz` measured, by topic (its last table).
@@ -117,8 +149,8 @@ std::map<std::string, double> Rates(const std::string& out) {
   return r;
 }
 
-double TruthX(const RosGraph& g) {
-  const Result r = g.Ros("rostopic echo -n 1 /truth/pose/pose/position/x", 15);
+double OdomX(const RosGraph& g) {
+  const Result r = g.Ros("rostopic echo -n 1 /odom/pose/pose/position/x", 15);
   return r.code == 0 ? std::stod(r.out) : -1e9;
 }
 
@@ -141,13 +173,13 @@ int Summary(const std::string& log, const std::string& what) {
 TEST(RosNode, PublishesAtItsRatesATwistMovesItAndTheBagReadsBack) {
   RosGraph g("teleop");
   const fs::path bag = g.dir() / "run.bag";
-  g.StartNode("_robot:=sim:builtin:door _bag:=" + bag.string());
+  g.StartNode(g.StartSim() + " _bag:=" + bag.string());
   ASSERT_TRUE(g.WaitFor("/odom")) << Slurp(g.dir() / "node.log");
 
   const Result topics = g.Ros("rostopic list", 15);
   for (const char* t :
        {"/sonar/range_0", "/sonar/range_7", "/odom", "/tf", "/tf_static", "/camera/image_raw",
-        "/camera/image_raw/compressed", "/landmark", "/truth/pose", "/clock", "/cmd_vel"})
+        "/camera/image_raw/compressed", "/landmark", "/cmd_vel"})
     EXPECT_NE(topics.out.find(std::string(t) + "\n"), std::string::npos) << t << topics.out;
   const Result info = g.Ros("rostopic info /sonar/range_3", 15);
   EXPECT_NE(info.out.find("sensor_msgs/Range"), std::string::npos) << info.out;
@@ -168,21 +200,21 @@ TEST(RosNode, PublishesAtItsRatesATwistMovesItAndTheBagReadsBack) {
   EXPECT_NEAR(rates.at("/camera/image_raw"), 15.0, 2.0) << hz.out;
   EXPECT_NEAR(rates.at("/camera/image_raw/compressed"), 15.0, 2.0) << hz.out;
 
-  // A Twist at 10 Hz for 4 s drives the simulated robot forward (truth, not odometry).
-  const double x0 = TruthX(g);
+  // A Twist at 10 Hz for 4 s drives the robot forward (the server's truth agrees below).
+  const double x0 = OdomX(g);
   g.Ros(
       "timeout -s INT 4 rostopic pub -r 10 /cmd_vel geometry_msgs/Twist "
       "'{linear: {x: 0.3}}'",
       15);
   // A hostile Twist is counted and ignored.
   g.Ros("rostopic pub -1 /cmd_vel geometry_msgs/Twist '{linear: {x: .nan}}'", 15);
-  const double x1 = TruthX(g);
+  const double x1 = OdomX(g);
   EXPECT_GT(x1 - x0, 0.6) << x0 << " -> " << x1;
   // The teleop went quiet: the watchdog stopped the robot.
   std::this_thread::sleep_for(1s);
-  const double x2 = TruthX(g);
+  const double x2 = OdomX(g);
   std::this_thread::sleep_for(1s);
-  EXPECT_NEAR(TruthX(g), x2, 0.02);
+  EXPECT_NEAR(OdomX(g), x2, 0.02);
 
   const std::string log = g.StopNode();
   EXPECT_NE(log.find("(1 bad)"), std::string::npos) << log;
@@ -199,35 +231,41 @@ TEST(RosNode, PublishesAtItsRatesATwistMovesItAndTheBagReadsBack) {
   EXPECT_EQ(in_bag.at("/odom"), Summary(log, "odometry")) << log;
   EXPECT_EQ(in_bag.at("/camera/image_raw/compressed"), Summary(log, "JPEG")) << log;
   EXPECT_EQ(in_bag.at("/tf_static"), 1);
-  EXPECT_GT(in_bag.at("/truth/pose"), 100);
+  const nlohmann::json truth = g.StopSim();
+  ASSERT_TRUE(truth.contains("robots")) << Slurp(g.dir() / "sim.log");
+  EXPECT_GT(truth["robots"][0]["distance_m"].get<double>(), 0.6) << truth.dump();
+  EXPECT_EQ(truth["robots"][0]["collisions"].get<int>(), 0) << truth.dump();
 }
 
 TEST(RosNode, TheFusionControllerDrivesAndSaysWhatItDecided) {
   RosGraph g("fusion");
-  g.StartNode("_robot:=sim:builtin:door _controller:=fusion _duration:=40 _time_scale:=2");
+  g.StartNode(g.StartSim() + " _controller:=fusion _duration:=30");
   ASSERT_TRUE(g.WaitFor("/fusion/cmd_vel")) << Slurp(g.dir() / "node.log");
-  const double x0 = TruthX(g);
+  const double x0 = OdomX(g);
   const Result inputs = g.Ros("rostopic echo -n 1 /fusion/inputs", 15);
   EXPECT_NE(inputs.out.find("inputs[36]"), std::string::npos) << inputs.out;
   const Result hz =
       g.Ros("timeout -s INT -k 3 4 rostopic hz -w 20 /fusion/cmd_vel /fusion/inputs", 15);
   const std::map<std::string, double> rates = Rates(hz.out);
   ASSERT_EQ(rates.count("/fusion/cmd_vel"), 1u) << hz.out;
-  EXPECT_NEAR(rates.at("/fusion/inputs"), 20.0, 3.0) << hz.out;
-  // C runs every 100 ms of robot time: 20 Hz of wall time at twice real time.
-  EXPECT_NEAR(rates.at("/fusion/cmd_vel"), 20.0, 3.0) << hz.out;
+  // C runs every 100 ms.
+  EXPECT_NEAR(rates.at("/fusion/inputs"), 10.0, 2.0) << hz.out;
+  EXPECT_NEAR(rates.at("/fusion/cmd_vel"), 10.0, 2.0) << hz.out;
   // The landmark is seen on the way to the door.
   const Result lm = g.Ros("rostopic echo -n 1 /landmark", 20);
   EXPECT_NE(lm.out.find("frame_id: \"base_link\""), std::string::npos) << lm.out;
   // A Twist does not take over from the controller.
   g.Ros("timeout -s INT 2 rostopic pub -r 10 /cmd_vel geometry_msgs/Twist '{linear: {x: -0.3}}'",
         15);
-  const double x1 = TruthX(g);
+  const double x1 = OdomX(g);
   EXPECT_GT(x1 - x0, 1.0) << x0 << " -> " << x1;
   const std::string log = g.WaitNode(60s);
   EXPECT_NE(log.find("cmd_vel ignored"), std::string::npos) << log;
-  EXPECT_GT(Summary(log, "decisions"), 300) << log;  // 40 s of C at 10 Hz
+  EXPECT_GT(Summary(log, "decisions"), 200) << log;  // 30 s of C at 10 Hz
   EXPECT_GT(Summary(log, "landmarks"), 10) << log;
+  const nlohmann::json truth = g.StopSim();
+  ASSERT_TRUE(truth.contains("robots")) << Slurp(g.dir() / "sim.log");
+  EXPECT_EQ(truth["robots"][0]["collisions"].get<int>(), 0) << truth.dump();
 }
 
 TEST(RosNode, BadSetupsAreOneLineErrors) {
@@ -238,9 +276,9 @@ TEST(RosNode, BadSetupsAreOneLineErrors) {
     return std::string(SV_ROS_NODE) + " --master-wait 2 __name:=bad" + std::to_string(++run) + " ";
   };
   std::string node = node_named();
-  Result r = g.Ros(node + "_time_scale:=fast", 30);
+  Result r = g.Ros(node + "_odom_rate:=fast", 30);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("~time_scale: expected a number"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("~odom_rate: expected a rate in Hz"), std::string::npos) << r.out;
   node = node_named();
   r = g.Ros(node + "_controller:=autopilot", 30);
   EXPECT_EQ(r.code, 2);
@@ -257,9 +295,9 @@ TEST(RosNode, BadSetupsAreOneLineErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--profile: 'nowhere'"), std::string::npos) << r.out;
   node = node_named();
-  r = g.Ros(node + "_robot:=sim:builtin:nowhere", 30);
+  r = g.Ros(node + "_robot:=sim:builtin:door", 30);  // no simulator in the node
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("nowhere"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sim:builtin:door"), std::string::npos) << r.out;
   node = node_named();
   r = g.Ros(node + "_robot:=tcp:127.0.0.1:1", 30);
   EXPECT_EQ(r.code, 2);

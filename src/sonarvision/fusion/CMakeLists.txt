@@ -7,7 +7,7 @@ sv_add_library(fusion
 sv_add_test(fusion wander)
 sv_add_test(fusion mailbox DEPS Threads::Threads)
 sv_add_test(fusion observation)
-sv_add_test(fusion processors DEPS sonarvision::sim opencv_imgproc)
+sv_add_test(fusion processors DEPS sonarvision::nav opencv_imgproc)
 sv_add_test(fusion fusion_processor)
 sv_add_test(fusion safety_layer)
 sv_add_test(fusion teacher)

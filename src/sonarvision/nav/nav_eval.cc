@@ -16,6 +16,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/parallel.h"
 #include "sonarvision/fusion/teacher.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/nav/run_log.h"
 #include "sonarvision/sim/world_io.h"
 
@@ -170,7 +171,7 @@ NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
         const std::string& world = jobs[static_cast<std::size_t>(i)].world;
         std::unique_ptr<RunLog> log;
         if (!config.log.empty())
-          log = std::make_unique<RunLog>(RunLogPath(config.log, i, world), LoadWorld(world),
+          log = std::make_unique<RunLog>(RunLogPath(config.log, i, world), LoadNavWorld(world),
                                          WorldYamlFor(world), RunLogOptions{});
         NavRunOutput out = RunNavigation(world, *policy, nullptr, rc, log.get());
         if (log) log->Close();

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -211,7 +212,7 @@ class NavLoop {
         log_(log),
         labeler_(labeler),
         layout_(NavLayoutForSpec(world_spec)),
-        world_(LoadWorld(world_spec)),
+        world_(LoadNavWorld(world_spec)),
         door_(world_, world_spec),
         rig_((world_ = HideLandmark(std::move(world_), cfg.faults.hide), CheckRobot(world_spec)),
              cfg, driver),

@@ -24,9 +24,9 @@
 #include "sonarvision/fusion/controller.h"
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/fusion/processors.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/nav/run_log.h"
 #include "sonarvision/sim/camera.h"
-#include "sonarvision/sim/nav_worlds.h"
 #include "sonarvision/sim/runner.h"
 #include "sonarvision/sim/simulator.h"
 

@@ -6,6 +6,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/controller.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/nav/sim_robot.h"
 #include "sonarvision/sim/world_io.h"
 
@@ -29,7 +30,7 @@ RealtimeNavResult RunNavigationRealtime(const std::string& world_spec, SteeringP
                                         const RealtimeNavConfig& config) {
   config.Validate();
   const NavRunConfig& cfg = config.run;
-  World world = HideLandmark(LoadWorld(world_spec), cfg.faults.hide);
+  World world = HideLandmark(LoadNavWorld(world_spec), cfg.faults.hide);
   SimulatedRobotConfig sc;
   sc.run = cfg;
   sc.time_scale = config.time_scale;

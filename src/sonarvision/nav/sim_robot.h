@@ -8,7 +8,7 @@
 // Not reproducible run to run (thread timing), by design; for that use RunNavigation.
 //
 // @code
-//   SimulatedRobot robot(LoadWorld("builtin:door"), {});
+//   SimulatedRobot robot(LoadNavWorld("builtin:door"), {});
 //   robot.Start();
 //   robot.Drive({0.3, 0.0});
 //   ...                          // robot.TakeRanges(), robot.TakeFrame(), robot.Odometry()

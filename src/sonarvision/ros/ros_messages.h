@@ -4,7 +4,6 @@
 // base_link), REP 117 (a sonar without an echo reads +inf).
 
 #include <geometry_msgs/PointStamped.h>
-#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
@@ -29,7 +28,6 @@ sensor_msgs::Range ToRange(const RangeValue& v, const std::string& frame_id, ros
 nav_msgs::Odometry ToOdometry(const OdometryValue& v, ros::Time stamp);
 geometry_msgs::TransformStamped ToOdomTransform(const OdometryValue& v, ros::Time stamp);
 geometry_msgs::TransformStamped ToMountTransform(const Mount& m, ros::Time stamp);
-geometry_msgs::PoseStamped ToTruthPose(const PoseValue& v, ros::Time stamp);
 /// bgr8, rows copied densely (step = width * 3).
 sensor_msgs::Image ToImage(const ImageValue& v, const std::string& frame_id, ros::Time stamp);
 sensor_msgs::CompressedImage ToJpeg(const std::vector<std::uint8_t>& jpeg,

@@ -2,7 +2,6 @@
 
 #include <ros/ros.h>
 #include <rosbag/bag.h>
-#include <rosgraph_msgs/Clock.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <atomic>
@@ -83,16 +82,6 @@ geometry_msgs::TransformStamped ToMountTransform(const Mount& m, ros::Time stamp
   t.transform.translation.z = m.z_m;
   t.transform.rotation = YawPitchQuaternion(m.yaw_rad, m.pitch_rad);
   return t;
-}
-
-geometry_msgs::PoseStamped ToTruthPose(const PoseValue& v, ros::Time stamp) {
-  geometry_msgs::PoseStamped p;
-  p.header.stamp = stamp;
-  p.header.frame_id = "map";
-  p.pose.position.x = v.x_m;
-  p.pose.position.y = v.y_m;
-  p.pose.orientation = YawPitchQuaternion(v.heading_rad, 0);
-  return p;
 }
 
 sensor_msgs::Image ToImage(const ImageValue& v, const std::string& frame_id, ros::Time stamp) {
@@ -204,20 +193,17 @@ void ReadParam(const ros::NodeHandle& pnh, const std::string& name, const char* 
 
 Parameters ReadParameters(const ros::NodeHandle& pnh) {
   Parameters p;
-  ReadParam(pnh, "robot", "sim:WORLD, tcp:HOST:PORT or serial:/dev/X", &p.robot);
+  ReadParam(pnh, "robot", "tcp:HOST:PORT or serial:/dev/X", &p.robot);
   ReadParam(pnh, "controller", "a controller name", &p.controller);
   ReadParam(pnh, "camera", "a camera source", &p.camera);
   ReadParam(pnh, "model", "a model file", &p.model);
   ReadParam(pnh, "bag", "a file name", &p.bag);
-  ReadParam(pnh, "time_scale", "a number", &p.time_scale);
   ReadParam(pnh, "duration", "a number of seconds", &p.duration_s);
   ReadParam(pnh, "odom_rate", "a rate in Hz", &p.odom_rate_hz);
   ReadParam(pnh, "cmd_vel_timeout", "a number of seconds", &p.cmd_vel_timeout_s);
-  ReadParam(pnh, "seed", "an integer", &p.seed);
   ReadParam(pnh, "host_baud", "an integer 0..4 or -1", &p.host_baud);
   ReadParam(pnh, "jpeg_quality", "an integer 1..100", &p.jpeg_quality);
   auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-  if (!positive(p.time_scale) || p.time_scale > 1000) throw RosError("~time_scale: (0, 1000]");
   if (!std::isfinite(p.duration_s) || p.duration_s < 0) throw RosError("~duration: >= 0 s");
   if (!positive(p.odom_rate_hz) || p.odom_rate_hz > 1000) throw RosError("~odom_rate: (0, 1000]");
   if (!positive(p.cmd_vel_timeout_s)) throw RosError("~cmd_vel_timeout: > 0 s");
@@ -232,9 +218,7 @@ class RosNode final : public Node {
     if (start_wall_.isZero()) start_wall_ = ros::Time(WallSeconds());
     tf_ = nh_.advertise<tf2_msgs::TFMessage>("tf", 50);
     tf_static_ = nh_.advertise<tf2_msgs::TFMessage>("tf_static", 1, /*latch=*/true);
-    clock_ = nh_.advertise<rosgraph_msgs::Clock>("clock", 10);
     odom_ = nh_.advertise<nav_msgs::Odometry>("odom", 50);
-    truth_ = nh_.advertise<geometry_msgs::PoseStamped>("truth/pose", 50);
     image_ = nh_.advertise<sensor_msgs::Image>("camera/image_raw", 2);
     jpeg_ = nh_.advertise<sensor_msgs::CompressedImage>("camera/image_raw/compressed", 2);
     landmark_ = nh_.advertise<geometry_msgs::PointStamped>("landmark", 10);
@@ -277,12 +261,6 @@ class RosNode final : public Node {
     Record("/tf_static", start_wall_, msg);
   }
 
-  void PublishClock(double stamp_s) override {
-    rosgraph_msgs::Clock c;
-    c.clock = Stamp(stamp_s);
-    clock_.publish(c);
-  }
-
   void PublishRange(const RangeValue& v) override {
     std::string frame;
     ros::Publisher pub;
@@ -308,13 +286,6 @@ class RosNode final : public Node {
     Record("/odom", t, m);
     Record("/tf", t, tf);
     ++counters_.odometry;
-  }
-
-  void PublishTruth(const PoseValue& v) override {
-    const ros::Time t = Stamp(v.stamp_s);
-    const geometry_msgs::PoseStamped m = ToTruthPose(v, t);
-    truth_.publish(m);
-    Record("/truth/pose", t, m);
   }
 
   bool WantsRawImage() const override { return image_.getNumSubscribers() > 0; }
@@ -433,8 +404,8 @@ class RosNode final : public Node {
   Parameters params_;
   ros::NodeHandle nh_;
   ros::Time start_wall_;
-  ros::Publisher tf_, tf_static_, clock_, odom_, truth_, image_, jpeg_, landmark_, landmark_image_,
-      fusion_cmd_, fusion_inputs_;
+  ros::Publisher tf_, tf_static_, odom_, image_, jpeg_, landmark_, landmark_image_, fusion_cmd_,
+      fusion_inputs_;
   ros::Subscriber cmd_vel_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
 

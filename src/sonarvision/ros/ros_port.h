@@ -16,8 +16,6 @@
 //   landmark/image       std_msgs/Float32MultiArray: u/v of both circles, depth, range, ...
 //   fusion/cmd_vel       geometry_msgs/Twist: what the fusion controller sent (fusion mode)
 //   fusion/inputs        std_msgs/Float32MultiArray: the MLP's 36 inputs and its output
-//   truth/pose           geometry_msgs/PoseStamped in map (simulated robots only)
-//   clock                rosgraph_msgs/Clock (simulated robots: the robot's time)
 //   cmd_vel (subscribed) geometry_msgs/Twist: drives the robot in teleop mode
 //
 // @code
@@ -39,17 +37,15 @@ namespace sv::rosport {
 
 /// The node's parameters, read from its private namespace (`_robot:=...` on the command line).
 struct Parameters {
-  std::string robot = "sim:builtin:door";  ///< sim:WORLD, tcp:HOST:PORT or serial:/dev/X[@BAUD]
-  std::string controller = "teleop";       ///< teleop, fusion, sonar-only, vision-only, teacher
-  std::string camera;                      ///< camera source for a real robot (sim renders)
-  std::string model;                       ///< the fusion MLP's model file
-  std::string bag;                         ///< non-empty: record what is published here
-  double time_scale = 1.0;                 ///< simulated robots: robot seconds per wall second
-  double duration_s = 0.0;                 ///< 0: until shut down
+  std::string robot = "tcp:127.0.0.1:8101";  ///< tcp:HOST:PORT or serial:/dev/X[@BAUD]
+  std::string controller = "teleop";         ///< teleop, fusion, sonar-only, vision-only, teacher
+  std::string camera;                        ///< the robot's camera source ("": none)
+  std::string model;                         ///< the fusion MLP's model file
+  std::string bag;                           ///< non-empty: record what is published here
+  double duration_s = 0.0;                   ///< 0: until shut down
   double odom_rate_hz = 20.0;
   double cmd_vel_timeout_s = 0.5;  ///< teleop: stop when no Twist came for this long
-  int seed = 1;
-  int host_baud = -1;  ///< Pioneer: HOSTBAUD index after connecting (-1: no)
+  int host_baud = -1;              ///< Pioneer: HOSTBAUD index after connecting (-1: no)
   int jpeg_quality = 90;
 };
 
@@ -70,11 +66,6 @@ struct RangeValue {
 struct OdometryValue {
   double stamp_s = 0;
   double x_m = 0, y_m = 0, heading_rad = 0, forward_mps = 0, turn_radps = 0;
-};
-
-struct PoseValue {
-  double stamp_s = 0;
-  double x_m = 0, y_m = 0, heading_rad = 0;
 };
 
 struct ImageValue {
@@ -129,11 +120,8 @@ class Node {
   virtual bool ok() const = 0;
   /// The sensors' mounts, published once on tf_static (latched) and used as frame ids.
   virtual void SetMounts(const std::vector<Mount>& sonars, const Mount& camera) = 0;
-  /// Publishes the run's time on `clock` (simulated robots).
-  virtual void PublishClock(double stamp_s) = 0;
   virtual void PublishRange(const RangeValue& v) = 0;
   virtual void PublishOdometry(const OdometryValue& v) = 0;
-  virtual void PublishTruth(const PoseValue& v) = 0;
   /// True when a raw image would be read (a subscriber, or a bag records it).
   virtual bool WantsRawImage() const = 0;
   virtual bool WantsCompressedImage() const = 0;

@@ -1,5 +1,5 @@
 sv_add_library(shapes
-  SOURCES shape_runs.cc cascade_samples.cc cascade_files.cc cascade_eval.cc photo_features.cc
+  SOURCES shape_worlds.cc shape_runs.cc cascade_samples.cc cascade_files.cc cascade_eval.cc photo_features.cc
           scenario_set.cc paper_tables.cc
   PUBLIC_DEPS sonarvision::sim sonarvision::recognition sonarvision::nn sonarvision::eval
               sonarvision::core nlohmann_json::nlohmann_json

@@ -15,7 +15,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "sonarvision/sim/shape_worlds.h"
+#include "sonarvision/shapes/shape_worlds.h"
 
 namespace sv {
 

@@ -21,8 +21,8 @@
 #include "sonarvision/core/dataset.h"
 #include "sonarvision/nn/mlp.h"
 #include "sonarvision/recognition/scenarios.h"
+#include "sonarvision/shapes/shape_worlds.h"
 #include "sonarvision/sim/nxt_sim.h"
-#include "sonarvision/sim/shape_worlds.h"
 #include "sonarvision/sim/world.h"
 
 namespace sv {

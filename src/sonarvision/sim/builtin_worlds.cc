@@ -7,6 +7,7 @@
 
 #include "sonarvision/core/rng.h"
 #include "sonarvision/sim/world_io.h"
+#include "sonarvision/sim/world_specs.h"
 
 namespace sv {
 namespace {
@@ -77,22 +78,6 @@ std::string Fmt(double v) {
 }
 
 }  // namespace
-
-std::string BuiltinWorldYaml(const std::string& name) {
-  if (name == "corridor") return std::string(kCorridorBase) + kCorridorLandmark;
-  if (name == "corridor-plain") {
-    std::string y = kCorridorBase;
-    y.replace(0, std::string("name: corridor").size(), "name: corridor-plain");
-    return y;
-  }
-  if (name == "office") return OfficeYaml();
-  return "";
-}
-
-std::vector<std::string> BuiltinWorldNames() {
-  return {"corridor",   "corridor-plain", "office",   "door",
-          "door-plain", "door-obstacle",  "door-fig8"};
-}
 
 namespace {
 
@@ -171,6 +156,26 @@ std::string RandomWorldYaml(std::uint64_t seed) {
   if (!boxes.empty()) y << "boxes:\n" << boxes;
   y << "robots:\n  - {name: r0, model: p3at, pose: [1.000, " << Fmt(width / 2 + oy) << ", 0]}\n";
   return y.str();
+}
+
+namespace {
+
+std::string CorridorPlainYaml() {
+  std::string y = kCorridorBase;
+  y.replace(0, std::string("name: corridor").size(), "name: corridor-plain");
+  return y;
+}
+
+}  // namespace
+
+void RegisterSimulatorWorlds() {
+  RegisterBuiltinWorld({"corridor", "a 2 m x 20 m corridor, a door near its end, the landmark",
+                        [] { return std::string(kCorridorBase) + kCorridorLandmark; }});
+  RegisterBuiltinWorld({"corridor-plain", "the corridor without its landmark", CorridorPlainYaml});
+  RegisterBuiltinWorld(
+      {"office", "a corridor with four rooms on each side, doors and clutter", OfficeYaml});
+  RegisterWorldFamily(
+      {"random:", "a corridor of random size, door, landmark and obstacles", RandomWorldYaml});
 }
 
 }  // namespace sv

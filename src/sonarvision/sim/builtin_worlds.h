@@ -1,10 +1,10 @@
 #pragma once
-// The built-in worlds behind `--world builtin:NAME`, as world-file YAML text
-// (docs/world-format.md): the corridor, with and without its landmark, and the office floor.
-// The door worlds come from nav_worlds.h; WorldYamlFor() (world_io.h) picks between them.
-#include <string>
+// The simulator's own generated worlds (docs/world-format.md): the corridor, with and without
+// its landmark, the office floor, and the seeded random corridors "random:SEED". The registry
+// (world_specs.h) registers them before its first lookup; the papers' worlds register from
+// their harnesses.
 
 namespace sv {
-/// YAML text of built-in world `name`, or "" if there is none.
-std::string BuiltinWorldYaml(const std::string& name);
+/// Registers the simulator's worlds with world_specs.h. Called once, by the registry.
+void RegisterSimulatorWorlds();
 }  // namespace sv

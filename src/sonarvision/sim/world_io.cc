@@ -9,9 +9,7 @@
 #include <sstream>
 
 #include "sonarvision/core/error.h"
-#include "sonarvision/sim/builtin_worlds.h"
-#include "sonarvision/sim/nav_worlds.h"
-#include "sonarvision/sim/shape_worlds.h"
+#include "sonarvision/sim/world_specs.h"
 #include "sonarvision/sonar/ring.h"
 
 namespace sv {
@@ -591,35 +589,27 @@ World ParseWorldYaml(std::string_view yaml, const std::string& filename,
   return w;
 }
 
-std::string WorldYamlFor(const std::string& spec) {
-  if (const auto nav = NavLayoutForSpec(spec)) return NavWorldYaml(*nav);
-  if (const auto arena = ShapeArenaForSpec(spec)) return ShapeArenaYaml(*arena);
-  if (spec.rfind("builtin:", 0) == 0) {
-    const std::string name = spec.substr(8);
-    const std::string yaml = BuiltinWorldYaml(name);
-    if (yaml.empty()) {
-      std::string list;
-      for (const auto& n : BuiltinWorldNames()) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--world: unknown built-in world '" + name + "' (known: " + list + ")");
-    }
-    return yaml;
-  }
-  if (spec.rfind("random:", 0) == 0) {
-    const std::uint64_t seed = WorldSpecSeed(spec, "random:");
-    return RandomWorldYaml(seed);
-  }
-  std::ifstream in(spec, std::ios::binary);
-  if (!in) throw InputError(spec + ": cannot open world file");
+namespace {
+
+std::string ReadWorldFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open world file");
   std::stringstream ss;
   ss << in.rdbuf();
-  if (ss.str().size() > (16u << 20)) throw InputError(spec + ": world file larger than 16 MiB");
+  if (ss.str().size() > (16u << 20)) throw InputError(path + ": world file larger than 16 MiB");
   return ss.str();
 }
 
+}  // namespace
+
+std::string WorldYamlFor(const std::string& spec) {
+  if (std::optional<std::string> yaml = GeneratedWorldYaml(spec)) return *yaml;
+  return ReadWorldFile(spec);
+}
+
 World LoadWorld(const std::string& spec) {
-  const std::string yaml = WorldYamlFor(spec);
-  const bool generated = spec.rfind("builtin:", 0) == 0 || spec.rfind("random:", 0) == 0 ||
-                         spec.rfind("nav-", 0) == 0 || spec.rfind("shapes:", 0) == 0;
+  const std::optional<std::string> generated = GeneratedWorldYaml(spec);
+  const std::string yaml = generated ? *generated : ReadWorldFile(spec);
   const std::filesystem::path base =
       generated ? std::filesystem::current_path() : std::filesystem::path(spec).parent_path();
   World w = ParseWorldYaml(yaml, spec, base.empty() ? "." : base);

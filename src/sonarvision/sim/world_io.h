@@ -8,10 +8,12 @@
 #include <vector>
 
 #include "sonarvision/sim/world.h"
+#include "sonarvision/sim/world_specs.h"
 
 namespace sv {
 
-/// Loads `spec`: "builtin:NAME", "random:SEED" or a path to a YAML world file.
+/// Loads `spec`: a registered generated world (world_specs.h: "builtin:NAME", "random:SEED",
+/// the papers' families) or a path to a YAML world file.
 World LoadWorld(const std::string& spec);
 
 /// Parses world YAML. `filename` is used in messages; relative paths (e.g. the map) resolve
@@ -19,11 +21,8 @@ World LoadWorld(const std::string& spec);
 World ParseWorldYaml(std::string_view yaml, const std::string& filename,
                      const std::filesystem::path& base_dir);
 
-/// The YAML text of a built-in or random world spec (what LoadWorld parses for it).
+/// The YAML text of a world spec (what LoadWorld parses for it).
 std::string WorldYamlFor(const std::string& spec);
-
-/// Names of the built-in worlds.
-std::vector<std::string> BuiltinWorldNames();
 
 /// YAML of a random corridor world: width, door width and position, landmark presence and
 /// obstacles vary with the seed.

@@ -12,7 +12,7 @@
 // loses its own session, no one else's).
 //
 // @code
-//   Simulator sim(LoadWorld("builtin:door"), DefaultNavSimConfig(), 1);
+//   Simulator sim(LoadWorld("builtin:corridor"), DefaultNavSimConfig(), 1);
 //   ArcosServer server(sim, ArcosServerConfig{});  // robot i on port 8101 + i
 //   std::atomic<bool> stop{false};
 //   server.Run(stop);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/world_io.h"
 
@@ -30,7 +31,7 @@ TEST(SonarProcessor, KeepsTheMinimumOfFiveAndDropsStaleTransducers) {
 
 class VisionProcessorTest : public ::testing::Test {
  protected:
-  VisionProcessorTest() : world_(LoadWorld("builtin:door")), camera_(world_, CameraConfig{}) {}
+  VisionProcessorTest() : world_(LoadNavWorld("builtin:door")), camera_(world_, CameraConfig{}) {}
   LandmarkFix See(VisionProcessor& a, const Pose2& truth, const Pose2& odo, double t) {
     ImageBgr img;
     camera_.Render(truth, t, {}, &img);

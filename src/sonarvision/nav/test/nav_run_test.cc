@@ -7,6 +7,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_eval.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -101,7 +102,7 @@ TEST(NavRun, EdgeEchoesReachTheSonarModelAndTheReport) {
 }
 
 TEST(NavRun, HideLandmarkLeavesOneCircleAsAPlainDecal) {
-  const World w = LoadWorld("builtin:door");
+  const World w = LoadNavWorld("builtin:door");
   const World left_hidden = HideLandmark(w, "left");
   EXPECT_TRUE(left_hidden.landmarks.empty());
   ASSERT_EQ(left_hidden.decals.size(), w.decals.size() + 1);

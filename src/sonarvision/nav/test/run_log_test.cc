@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sonarvision/log/mcap.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -26,7 +27,7 @@ std::map<std::string, std::vector<nlohmann::json>> ReadAll(const fs::path& p) {
 
 TEST(RunLog, EveryCallIsAMessageWithItsNumbersToSixDecimals) {
   const fs::path p = fs::temp_directory_path() / "sv_run_log_test.mcap";
-  const World w = LoadWorld("builtin:door");
+  const World w = LoadNavWorld("builtin:door");
   {
     RunLog log(p, w, "", {});
     log.Pose(1.5, {1.25, -0.000004, 3.0});

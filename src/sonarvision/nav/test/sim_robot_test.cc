@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -15,7 +16,7 @@ TEST(SimulatedRobot, DrivesInRealTimeAndHandsOverReadingsAndFrames) {
   SimulatedRobotConfig c;
   c.time_scale = 20;
   c.end_s = 3.0;
-  SimulatedRobot robot(LoadWorld("builtin:door"), c);
+  SimulatedRobot robot(LoadNavWorld("builtin:door"), c);
   const Pose2 start = robot.truth().pose;
   robot.Drive({0.3, 0.0});
   robot.Start();
@@ -56,9 +57,9 @@ TEST(SimulatedRobot, DrivesInRealTimeAndHandsOverReadingsAndFrames) {
 TEST(SimulatedRobot, BadSettingsAreClearErrors) {
   SimulatedRobotConfig c;
   c.time_scale = 0;
-  EXPECT_THROW(SimulatedRobot(LoadWorld("builtin:door"), c), InputError);
+  EXPECT_THROW(SimulatedRobot(LoadNavWorld("builtin:door"), c), InputError);
   c.time_scale = 1;
-  World empty = LoadWorld("builtin:door");
+  World empty = LoadNavWorld("builtin:door");
   empty.robots.clear();
   EXPECT_THROW(SimulatedRobot(empty, c), InputError);
 }
@@ -67,7 +68,7 @@ TEST(SimulatedRobot, RunsUntilStoppedWithoutAnEnd) {
   SimulatedRobotConfig c;
   c.time_scale = 50;
   c.camera = false;
-  SimulatedRobot robot(LoadWorld("builtin:corridor"), c);
+  SimulatedRobot robot(LoadNavWorld("builtin:corridor"), c);
   robot.Start();
   EXPECT_FALSE(robot.WaitFinished(std::chrono::milliseconds(100)));
   robot.Stop();

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/shapes/shape_worlds.h"
 #include "sonarvision/sim/nxt_sim.h"
-#include "sonarvision/sim/shape_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {

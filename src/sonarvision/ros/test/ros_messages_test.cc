@@ -63,16 +63,12 @@ TEST(RosMessages, OdometryIsOdomToBaseLink) {
   EXPECT_DOUBLE_EQ(t.transform.translation.x, 1.5);
 }
 
-TEST(RosMessages, MountsAndTruth) {
+TEST(RosMessages, Mounts) {
   Mount m{"sonar_0", 0.12, 0.14, 0.2, kPi / 2, 0};
   const geometry_msgs::TransformStamped t = ToMountTransform(m, ros::Time(1));
   EXPECT_EQ(t.header.frame_id, "base_link");
   EXPECT_EQ(t.child_frame_id, "sonar_0");
   EXPECT_DOUBLE_EQ(t.transform.translation.z, 0.2);
-  const geometry_msgs::PoseStamped p = ToTruthPose({2.0, 4.0, 5.0, 0.0}, ros::Time(2));
-  EXPECT_EQ(p.header.frame_id, "map");
-  EXPECT_DOUBLE_EQ(p.pose.position.x, 4.0);
-  EXPECT_DOUBLE_EQ(p.pose.orientation.w, 1.0);
 }
 
 TEST(RosMessages, ImagesAreDenseBgr8AndJpegsKeepTheirBytes) {

@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "sonarvision/core/error.h"
-#include "sonarvision/sim/shape_worlds.h"
+#include "sonarvision/shapes/shape_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {

@@ -1,16 +1,14 @@
 #include "sonarvision/sim/world_io.h"
 
-#include "sonarvision/sim/nav_worlds.h"
-
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "sonarvision/core/error.h"
-#include "sonarvision/sim/nav_worlds.h"
 
 namespace sv {
 namespace {
@@ -111,8 +109,8 @@ TEST(WorldIo, BuiltinsLoad) {
   } catch (const InputError& e) {
     EXPECT_STREQ(
         e.what(),
-        "--world: unknown built-in world 'nope' (known: corridor, corridor-plain, office, door, "
-        "door-plain, door-obstacle, door-fig8)");
+        // the simulator's own: the papers' harnesses add theirs (nav/test/nav_worlds_test.cc)
+        "--world: unknown built-in world 'nope' (known: corridor, corridor-plain, office)");
   }
 }
 
@@ -176,34 +174,36 @@ TEST(WorldIo, RosMapIsLoadedWithItsImage) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(NavWorlds, KindsShareOneLayoutPerSeedAndTheLandmarkFlanksTheDoor) {
-  const NavLayout d = MakeNavLayout(NavWorldKind::kDoor, 9);
-  const NavLayout p = MakeNavLayout(NavWorldKind::kPlain, 9);
-  const NavLayout o = MakeNavLayout(NavWorldKind::kObstacle, 9);
-  EXPECT_EQ(d.length_m, p.length_m);
-  EXPECT_EQ(d.door_y_m, o.door_y_m);
-  EXPECT_EQ(d.start.y_m, p.start.y_m);
-  EXPECT_TRUE(d.landmark);
-  EXPECT_FALSE(p.landmark);
-  EXPECT_TRUE(o.obstacle);
-  EXPECT_GE(std::abs(d.door_y_m - d.CentreLineY()), 0.25 - 1e-9);  // off the centre line
-  EXPECT_GT(d.door_width_m, 0.505);
-  const World w = LoadWorld("nav-door:9");
-  ASSERT_EQ(w.doors.size(), 1u);
-  ASSERT_EQ(w.landmarks.size(), 1u);
-  EXPECT_NEAR(w.doors[0].center.x, d.length_m, 1e-3);
-  EXPECT_NEAR(w.landmarks[0].center.y, w.doors[0].center.y, 1e-3);
-  const World obstacle = LoadWorld("nav-obstacle:9");
-  ASSERT_EQ(obstacle.boxes.size(), 4u);  // one pillar of four turned boxes
-  EXPECT_GT(obstacle.boxes[0].appear_s, 0.0);
-  EXPECT_EQ(WorldYamlFor("nav-plain:9"), WorldYamlFor("nav-plain:9"));
-  EXPECT_NE(WorldYamlFor("nav-plain:9"), WorldYamlFor("nav-plain:10"));
+TEST(WorldSpecs, RegisteredFamiliesAndNamesAreLoadedOthersAreFiles) {
+  RegisterWorldFamily({"test-ring:", "a square room of side SEED m", [](std::uint64_t side) {
+                         const std::string a = std::to_string(side);
+                         return "size: [" + a + ", " + a + "]\nwalls:\n  - {from: [0, 0], to: [" +
+                                a + ", 0]}\n";
+                       }});
+  EXPECT_THROW(RegisterWorldFamily({"test-ring:", "", nullptr}), std::logic_error);
+  EXPECT_THROW(RegisterWorldFamily({"no-colon", "", nullptr}), std::logic_error);
+  const World w = LoadWorld("test-ring:4");
+  ASSERT_EQ(w.walls.size(), 1u);
+  EXPECT_DOUBLE_EQ(w.walls[0].segment.b.x, 4.0);
+  EXPECT_EQ(w.source, "test-ring:4");
+  const std::vector<std::string> prefixes = WorldFamilyPrefixes();
+  EXPECT_NE(std::find(prefixes.begin(), prefixes.end(), "random:"), prefixes.end());
+  EXPECT_NE(std::find(prefixes.begin(), prefixes.end(), "test-ring:"), prefixes.end());
+  EXPECT_FALSE(GeneratedWorldYaml("./not:registered.yaml").has_value());
   try {
-    LoadWorld("nav-door:x");
+    LoadWorld("test-ring:four");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "--world: 'nav-door:x' needs a whole-number seed, e.g. nav-door:7");
+              "--world: 'test-ring:four' needs a whole-number seed, e.g. test-ring:7");
+  }
+  try {
+    LoadWorld("builtin:nowhere");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown built-in world 'nowhere' (known: corridor"),
+              std::string::npos)
+        << e.what();
   }
 }
 

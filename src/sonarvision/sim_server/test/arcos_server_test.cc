@@ -6,6 +6,7 @@
 
 #include "sonarvision/drivers/arcos.h"
 #include "sonarvision/drivers/pioneer.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -56,7 +57,7 @@ class Client {
 };
 
 struct Served {
-  Simulator sim{LoadWorld("builtin:door"), SimConfig{}, 1};
+  Simulator sim{LoadNavWorld("builtin:door"), SimConfig{}, 1};
   ArcosServerConfig cfg;
   std::unique_ptr<ArcosServer> server;
   std::atomic<bool> stop{false};

@@ -5,7 +5,7 @@
 #include <thread>
 
 #include "sonarvision/drivers/nxt_driver.h"
-#include "sonarvision/sim/shape_worlds.h"
+#include "sonarvision/shapes/shape_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {

@@ -7,8 +7,8 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/camera.h"
-#include "sonarvision/sim/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -40,7 +40,7 @@ std::vector<Vec2> WorldPoints(const FloorScan& s, const Pose2& pose) {
 TEST(FloorScan, PlacesTheEndWallsFootAndLeavesTheDoorOpen) {
   // builtin:door: the end wall at x = 12, the 0.75 m door centred at y = 2.6 (2.225-2.975),
   // the room behind it 3 m deep (beyond the scan's 3 m). The camera is 1.9 m from the wall.
-  const World w = LoadWorld("builtin:door");
+  const World w = LoadNavWorld("builtin:door");
   const Pose2 pose{10.0, 2.2, 0.0};
   for (double noise : {0.0, 2.0}) {
     SCOPED_TRACE(noise);
@@ -68,7 +68,7 @@ TEST(FloorScan, PlacesTheEndWallsFootAndLeavesTheDoorOpen) {
 
 TEST(FloorScan, FindsAPillarsFootAndTheSideWalls) {
   const NavLayout l = MakeNavLayout(NavWorldKind::kObstacle, 0);
-  const World w = LoadWorld("builtin:door-obstacle");
+  const World w = LoadNavWorld("builtin:door-obstacle");
   const Pose2 pose{l.obstacle_center.x - 2.0, l.obstacle_center.y, 0.0};
   const FloorScan s =
       ScanFloor(Render(w, pose, l.obstacle_appear_s + 1.0), {}, Intrinsics(), kCam.height_m);
@@ -139,7 +139,7 @@ TEST(FloorScan, FastAndReferenceAgree) {
     EXPECT_EQ(a.near_depth_m, b.near_depth_m);
   };
   const NavLayout l = MakeNavLayout(NavWorldKind::kObstacle, 0);
-  const World w = LoadWorld("builtin:door-obstacle");
+  const World w = LoadNavWorld("builtin:door-obstacle");
   Rng rng(11);
   int points = 0;
   for (int k = 0; k < 40; ++k) {

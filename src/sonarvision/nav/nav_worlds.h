@@ -12,14 +12,16 @@
 //  - obstacle: the landmark, and a person-sized pillar (four boxes turned by 22.5 deg, 0.4 m
 //              across, 1.7 m tall) that appears in the robot's way when it is about 2 m
 //              from it (at cruise speed), so vision alone would walk into it.
-// Specs: "nav-door:SEED", "nav-plain:SEED", "nav-obstacle:SEED"; the built-in worlds "door",
-// "door-plain", "door-obstacle" and "door-fig8" are one fixed layout.
+// Specs, registered with sim/world_specs.h: "nav-door:SEED", "nav-plain:SEED",
+// "nav-obstacle:SEED"; the built-in worlds "door", "door-plain", "door-obstacle" and
+// "door-fig8" are one fixed layout.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
 #include "sonarvision/core/geometry.h"
+#include "sonarvision/sim/world.h"
 
 namespace sv {
 
@@ -58,11 +60,14 @@ struct NavLayout {
 NavLayout MakeNavLayout(NavWorldKind kind, std::uint64_t seed);
 /// World YAML for a layout.
 std::string NavWorldYaml(const NavLayout& layout);
-/// The seed of a "PREFIX:SEED" world spec (`prefix` includes the colon); InputError naming
-/// the spec unless SEED is a whole number.
-std::uint64_t WorldSpecSeed(const std::string& spec, const std::string& prefix);
 /// Parses "nav-door:SEED" / "nav-plain:SEED" / "nav-obstacle:SEED" / "builtin:door" /
 /// "builtin:door-plain"; nullopt for any other spec. Throws InputError on a bad seed.
 std::optional<NavLayout> NavLayoutForSpec(const std::string& spec);
+/// Registers the specs above with sim/world_specs.h (once; later calls do nothing). The
+/// harness's functions that load worlds by spec call it; a program that loads them through the
+/// simulator's LoadWorld() alone calls it first.
+void RegisterNavWorlds();
+/// LoadWorld() (sim/world_io.h) with these worlds registered.
+World LoadNavWorld(const std::string& spec);
 
 }  // namespace sv

@@ -1,4 +1,4 @@
-#include "sonarvision/sim/nav_worlds.h"
+#include "sonarvision/nav/nav_worlds.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,6 +6,8 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/sim/world_io.h"
+#include "sonarvision/sim/world_specs.h"
 
 namespace sv {
 namespace {
@@ -121,20 +123,6 @@ std::string NavWorldYaml(const NavLayout& l) {
   return y.str();
 }
 
-std::uint64_t WorldSpecSeed(const std::string& spec, const std::string& prefix) {
-  const std::string s = spec.substr(prefix.size());
-  std::size_t pos = 0;
-  std::uint64_t seed = 0;
-  try {
-    seed = std::stoull(s, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (s.empty() || pos != s.size() || s[0] == '-')
-    throw InputError("--world: '" + spec + "' needs a whole-number seed, e.g. " + prefix + "7");
-  return seed;
-}
-
 std::optional<NavLayout> NavLayoutForSpec(const std::string& spec) {
   if (spec == "builtin:door") return MakeNavLayout(NavWorldKind::kDoor, 0);
   if (spec == "builtin:door-plain") return MakeNavLayout(NavWorldKind::kPlain, 0);
@@ -156,6 +144,45 @@ std::optional<NavLayout> NavLayoutForSpec(const std::string& spec) {
     return MakeNavLayout(k.kind, WorldSpecSeed(spec, prefix));
   }
   return std::nullopt;
+}
+
+World LoadNavWorld(const std::string& spec) {
+  RegisterNavWorlds();
+  return LoadWorld(spec);
+}
+
+void RegisterNavWorlds() {
+  [[maybe_unused]] static const bool once = [] {
+    const struct {
+      const char* name;
+      const char* doc;
+    } kNamed[] = {
+        {"door", "the door corridor of the fusion paper's runs (seed 0), landmark at the door"},
+        {"door-plain", "the door corridor without the landmark"},
+        {"door-obstacle", "the door corridor with a pillar appearing in the way"},
+        {"door-fig8", "the paper's Fig. 8: a second, undetectable landmark and a box"}};
+    for (const auto& n : kNamed) {
+      const std::string spec = std::string("builtin:") + n.name;
+      RegisterBuiltinWorld(
+          {n.name, n.doc, [spec] { return NavWorldYaml(*NavLayoutForSpec(spec)); }});
+    }
+    const struct {
+      const char* prefix;
+      NavWorldKind kind;
+      const char* doc;
+    } kFamilies[] = {
+        {"nav-door:", NavWorldKind::kDoor, "a seeded door corridor, landmark at the door"},
+        {"nav-plain:", NavWorldKind::kPlain, "the same corridor without the landmark"},
+        {"nav-obstacle:", NavWorldKind::kObstacle,
+         "the same corridor with a pillar appearing in the way"}};
+    for (const auto& f : kFamilies) {
+      const NavWorldKind kind = f.kind;
+      RegisterWorldFamily({f.prefix, f.doc, [kind](std::uint64_t seed) {
+                             return NavWorldYaml(MakeNavLayout(kind, seed));
+                           }});
+    }
+    return true;
+  }();
 }
 
 }  // namespace sv

@@ -1,9 +1,10 @@
-#include "sonarvision/sim/landmark_eval.h"
+#include "sonarvision/nav/landmark_eval.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -69,11 +70,11 @@ World RunWorld(const LandmarkEvalConfig& cfg, std::uint64_t* next_world_seed, st
   if (cfg.world == "random") {
     for (;;) {
       *spec = "random:" + std::to_string((*next_world_seed)++);
-      w = LoadWorld(*spec);
+      w = LoadNavWorld(*spec);
       if (!w.landmarks.empty()) break;
     }
   } else {
-    w = LoadWorld(*spec);
+    w = LoadNavWorld(*spec);
   }
   if (w.landmarks.empty()) throw InputError(*spec + ": the world has no landmark to evaluate");
   if (w.robots.empty()) throw InputError(*spec + ": the world has no robot start pose");

@@ -43,5 +43,8 @@ std::string ShapeArenaYaml(const ShapeArena& arena);
 std::string OneObjectArenaYaml(const std::string& shape, double heading_deg);
 /// The arena for a "shapes:SEED" spec, or nullopt for any other spec.
 std::optional<ShapeArena> ShapeArenaForSpec(const std::string& spec);
+/// Registers "shapes:SEED" with sim/world_specs.h (once; later calls do nothing), for programs
+/// that load arenas by spec through the simulator's LoadWorld().
+void RegisterShapeWorlds();
 
 }  // namespace sv

@@ -1,11 +1,11 @@
-#include "sonarvision/sim/shape_worlds.h"
+#include "sonarvision/shapes/shape_worlds.h"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "sonarvision/core/rng.h"
-#include "sonarvision/sim/nav_worlds.h"
+#include "sonarvision/sim/world_specs.h"
 
 namespace sv {
 namespace {
@@ -141,6 +141,12 @@ std::string OneObjectArenaYaml(const std::string& shape, double heading_deg) {
 std::optional<ShapeArena> ShapeArenaForSpec(const std::string& spec) {
   if (spec.rfind("shapes:", 0) != 0) return std::nullopt;
   return MakeShapeArena(WorldSpecSeed(spec, "shapes:"));
+}
+
+void RegisterShapeWorlds() {
+  [[maybe_unused]] static const bool once = RegisterWorldFamily(
+      {"shapes:", "a seeded 3 m arena of the recognition paper with boxes and pyramids",
+       [](std::uint64_t seed) { return ShapeArenaYaml(MakeShapeArena(seed)); }});
 }
 
 }  // namespace sv
