@@ -4,12 +4,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# weka and a JDK are the oracle of the Weka tests (java runs tests/weka/JavaExpBits.java from
+# source, which needs the JDK's compiler).
 packages=(
   build-essential cmake ninja-build pkg-config git python3
   clang clang-format libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libyaml-cpp-dev libcairo2-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
-  weka libfann-dev zlib1g-dev libzstd-dev
+  weka openjdk-17-jdk-headless libfann-dev zlib1g-dev libzstd-dev
 )
 # The ROS 1 bridge (sonarvision_ros) is optional: SONARVISION_ROS=ON (as scripts/test.sh sets)
 # adds Debian's ROS 1 packages: roscpp, rosbag, the message headers, and the master and tools

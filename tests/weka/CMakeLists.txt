@@ -6,3 +6,11 @@ sv_target_defaults(weka_oracle_test)
 add_test(NAME weka_oracle_test COMMAND weka_oracle_test)
 set_tests_properties(weka_oracle_test PROPERTIES LABELS "oracle" TIMEOUT 600
   ENVIRONMENT "SV_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+# JavaExp against the JVM's Math.exp, bit for bit (tests/weka/JavaExpBits.java, run from source).
+add_executable(java_exp_test java_exp_test.cc)
+target_link_libraries(java_exp_test PRIVATE sonarvision::nn GTest::gtest_main)
+target_compile_definitions(java_exp_test PRIVATE
+  SV_JAVA_EXP_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/JavaExpBits.java")
+sv_target_defaults(java_exp_test)
+add_test(NAME java_exp_test COMMAND java_exp_test)
+set_tests_properties(java_exp_test PROPERTIES LABELS "oracle" TIMEOUT 600)
