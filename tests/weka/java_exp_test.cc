@@ -45,12 +45,19 @@ TEST(JavaExp, EveryBitOfTheJvmsMathExp) {
   FILE* p = ::popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::array<std::uint64_t, 2 * 4096> rec;
-  std::size_t got = 0, compared = 0, differ = 0;
+  std::size_t got = 0, compared = 0, differ = 0, glibc_differs = 0, sigmoid_range = 0,
+              glibc_differs_in_sigmoid_range = 0;
   while ((got = std::fread(rec.data(), 16, 4096, p)) > 0) {
     for (std::size_t i = 0; i < got; ++i) {
       const double x = std::bit_cast<double>(rec[2 * i]);
       const std::uint64_t ours = std::bit_cast<std::uint64_t>(JavaExp(x));
       ++compared;
+      const bool glibc = std::bit_cast<std::uint64_t>(std::exp(x)) != rec[2 * i + 1];
+      glibc_differs += glibc;
+      if (std::abs(x) <= 45.0) {
+        ++sigmoid_range;
+        glibc_differs_in_sigmoid_range += glibc;
+      }
       if (ours != rec[2 * i + 1]) {
         if (++differ <= 10) {
           ADD_FAILURE() << std::hexfloat << "x = " << x << ": JVM "
@@ -64,6 +71,8 @@ TEST(JavaExp, EveryBitOfTheJvmsMathExp) {
   EXPECT_GT(compared, std::stoull(count));
   EXPECT_EQ(differ, 0u);
   std::printf("JavaExp: %zu arguments, %zu differ from the JVM's Math.exp\n", compared, differ);
+  std::printf("glibc's exp differs from Math.exp on %zu of them; in [-45, 45] on %zu of %zu\n",
+              glibc_differs, glibc_differs_in_sigmoid_range, sigmoid_range);
 }
 
 }  // namespace

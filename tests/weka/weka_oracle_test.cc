@@ -203,12 +203,9 @@ TEST(WekaOracle, ExperimenterFoldByFoldMeansSdsAndTTestMarks) {
             const double d = std::abs(ours - weka);
             const std::string where = g->first + " run " + std::to_string(run) + " fold " +
                                       std::to_string(k + 1) + " " + metric;
-            if (metric == "percent_correct") {
-              EXPECT_NEAR(ours, weka, 1e-9) << where;  // the same predictions, every fold
-            } else {
-              EXPECT_LT(d, 1e-4 * std::max(1.0, std::abs(weka))) << where;
-              drifted += d > 1e-9 * std::max(1.0, std::abs(weka));
-            }
+            // Java's exp and Weka's order of operations: every figure as Weka wrote it.
+            EXPECT_LE(d, 1e-9 * std::max(1.0, std::abs(weka))) << where;
+            drifted += d > 1e-9 * std::max(1.0, std::abs(weka));
             ++compared_values;
           }
         }
@@ -227,9 +224,9 @@ TEST(WekaOracle, ExperimenterFoldByFoldMeansSdsAndTTestMarks) {
         for (const ExperimenterFold& f : folds)
           sq += (f.metric.at(name) - mean) * (f.metric.at(name) - mean);
         const double sd = std::sqrt(sq / static_cast<double>(folds.size() - 1));
-        EXPECT_NEAR(cell.mean.at(name), mean, 1e-5 * std::max(1.0, std::abs(mean)))
+        EXPECT_NEAR(cell.mean.at(name), mean, 1e-9 * std::max(1.0, std::abs(mean)))
             << Key(cell) << " " << name;
-        EXPECT_NEAR(cell.sd.at(name), sd, 1e-5 * std::max(1.0, sd)) << Key(cell) << " " << name;
+        EXPECT_NEAR(cell.sd.at(name), sd, 1e-9 * std::max(1.0, sd)) << Key(cell) << " " << name;
       }
     }
     // The testers' marks (and the means as Weka prints them, two decimals).
@@ -260,12 +257,9 @@ TEST(WekaOracle, ExperimenterFoldByFoldMeansSdsAndTTestMarks) {
   }
   EXPECT_EQ(compared_units, 120);    // 3 data sets x 4 schemes x 10 runs
   EXPECT_EQ(compared_values, 8400);  // x 10 folds x 7 metrics
-  // Training is Weka's, operation for operation, but its exp() is the JVM's, not glibc's: a
-  // last-bit difference can grow over 200 epochs at lr 0.9 into the 5th significant digit of a
-  // fold's MAE (4 of the 1200 folds' MAE and RAE here), never into a prediction.
-  EXPECT_LE(drifted, 12) << drifted << " values differ beyond 1e-9";
-  std::printf("%d of %d per-fold values differ from Weka's beyond 1e-9 (none a prediction)\n",
-              drifted, compared_values);
+  EXPECT_EQ(drifted, 0) << drifted << " values differ beyond 1e-9";
+  std::printf("%d of %d per-fold values differ from Weka's beyond 1e-9\n", drifted,
+              compared_values);
   EXPECT_EQ(compared_marks, 24);
   EXPECT_EQ(nonblank_marks, 4);  // both directions are exercised: two '*' and two 'v'
 }

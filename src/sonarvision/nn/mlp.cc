@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/nn/java_exp.h"
 #include "sonarvision/nn/java_random.h"
 
 namespace sv {
@@ -55,7 +56,7 @@ namespace {
 inline double Sigmoid(double net) {
   if (net < -45) return 0.0;
   if (net > 45) return 1.0;
-  return 1.0 / (1.0 + std::exp(-net));
+  return 1.0 / (1.0 + JavaExp(-net));  // Weka: 1 / (1 + Math.exp(-net))
 }
 }  // namespace
 
@@ -320,7 +321,8 @@ class OnlineBackprop {
     for (int k = 0; k < K_; ++k) {
       const double o = out[static_cast<std::size_t>(k)];
       const double t = numeric_ ? y : (k == static_cast<int>(y) ? 1.0 : 0.0);
-      delta_[L_][static_cast<std::size_t>(k)] = numeric_ ? (t - o) : (t - o) * o * (1.0 - o);
+      // Weka: the error t - o times the derivative o (1 - o), computed first.
+      delta_[L_][static_cast<std::size_t>(k)] = numeric_ ? (t - o) : (t - o) * (o * (1.0 - o));
       *err += (t - o) * (t - o) / K_ * weight;
     }
   }
