@@ -8,7 +8,10 @@
 #ifdef SV_HAVE_FANN
 #include <doublefann.h>
 #endif
+#include <cmath>
+
 #include "sonarvision/nn/fast_mlp.h"
+#include "sonarvision/nn/java_exp.h"
 #include "sonarvision/nn/mlp.h"
 
 namespace sv::bench {
@@ -108,6 +111,31 @@ void BM_Fann_Presentation(benchmark::State& state) {
 }
 BENCHMARK(BM_Fann_Presentation)->Arg(13)->Arg(8)->Unit(benchmark::kMillisecond);
 #endif
+
+// The exact mode's e^x: JavaExp (the JVM's Math.exp bits) against glibc's exp, 4096 sigmoid
+// arguments in [-45, 45] per iteration.
+std::vector<double> SigmoidArguments() {
+  Rng r(5);
+  std::vector<double> x(4096);
+  for (double& v : x) v = r.Uniform(-45, 45);
+  return x;
+}
+
+template <double (*Exp)(double)>
+void ExpLoop(benchmark::State& state) {
+  const std::vector<double> x = SigmoidArguments();
+  for (auto _ : state) {
+    double s = 0.0;
+    for (double v : x) s += Exp(v);
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(x.size()));
+}
+double GlibcExp(double x) { return std::exp(x); }
+void BM_Exp_Glibc(benchmark::State& state) { ExpLoop<GlibcExp>(state); }
+void BM_Exp_Java(benchmark::State& state) { ExpLoop<JavaExp>(state); }
+BENCHMARK(BM_Exp_Glibc);
+BENCHMARK(BM_Exp_Java);
 
 }  // namespace
 }  // namespace sv::bench
