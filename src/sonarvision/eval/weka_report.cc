@@ -1,5 +1,6 @@
 #include "sonarvision/eval/weka_report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -7,8 +8,16 @@
 namespace sv {
 namespace {
 
-// Weka's Utils.doubleToString(v, digits) for the figures it prints.
+// Weka's Utils.doubleToString(v, digits) for the figures it prints: v * 10^digits rounded half
+// away from zero as floor(|x| + 0.5) (75.78125 prints 75.7813, where printf's rounding of the
+// binary value would give 75.7812), then divided back.
 std::string Fixed(double v, int digits) {
+  const double scale = std::pow(10.0, digits);
+  const double x = v * scale;
+  if (std::isfinite(x) && std::abs(x) < 9.2e18) {
+    const double r = std::floor(std::abs(x) + 0.5);
+    v = r == 0.0 ? 0.0 : std::copysign(r, x) / scale;
+  }
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;

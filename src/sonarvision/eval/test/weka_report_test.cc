@@ -52,6 +52,24 @@ TEST(WekaReport, TheLayoutOfWekasText) {
             " 0 1 | b\n");
 }
 
+// 582 of 768 right is 75.78125 %: Weka rounds half away from zero and prints 75.7813 (printf's
+// rounding of the binary value gives 75.7812).
+TEST(WekaReport, RoundsHalfwayFiguresAsWekaDoes) {
+  Dataset train;
+  train.attributes = {{"c", true, {"a", "b"}}};
+  train.class_index = 0;
+  train.Add({0});
+  train.Add({1});
+  Evaluation e(2);
+  e.SetPriors(train);
+  for (int i = 0; i < 768; ++i) e.Add({1.0, 0.0}, i < 582 ? 0 : 1);
+  const std::string text = WekaCvReport(e, {"a", "b"});
+  EXPECT_NE(text.find("Correctly Classified Instances      582    75.7813 %"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("Incorrectly Classified Instances    186    24.2188 %"), std::string::npos)
+      << text;
+}
+
 TEST(WekaReport, JsonHoldsTheSameFigures) {
   const Evaluation e = Perfect();
   const auto j = nlohmann::json::parse(CvReportJson(e, {"a", "b"}));
