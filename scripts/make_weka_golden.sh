@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Regenerates data/weka/golden.tsv: Weka 3.6's own cross-validation figures for the fixture
 # data sets (needs the Debian package weka). Columns: file, L, N, percent correct, MAE, RAE,
-# weighted F, weighted AUC, exactly as Weka prints them.
+# weighted F, weighted AUC, exactly as Weka prints them. Then the Experimenter's golden files,
+# and golden_examples.tsv (scripts/make_weka_examples_golden.sh).
 set -euo pipefail
-cd "$(dirname "$0")/../data/weka"
+here=$(cd "$(dirname "$0")" && pwd)
+cd "$here/../data/weka"
 jar=/usr/share/java/weka.jar
 out=golden.tsv.tmp
 printf 'file\tlr\tepochs\tpercent_correct\tmae\trae\tweighted_f\tweighted_auc\n' > "$out"
@@ -93,3 +95,6 @@ done
 rm -rf "$tmp"
 mv "$out" golden_experimenter.tsv
 mv "$tt" golden_ttests.tsv
+
+# Weka's own example data sets: data/weka/golden_examples.tsv.
+bash "$here/make_weka_examples_golden.sh"

@@ -14,3 +14,10 @@ target_compile_definitions(java_exp_test PRIVATE
 sv_target_defaults(java_exp_test)
 add_test(NAME java_exp_test COMMAND java_exp_test)
 set_tests_properties(java_exp_test PROPERTIES LABELS "oracle" TIMEOUT 600)
+# mlp cv against Weka on every applicable example data set of Debian's weka package.
+add_executable(weka_examples_test weka_examples_test.cc)
+target_link_libraries(weka_examples_test PRIVATE sonarvision::eval GTest::gtest_main)
+sv_target_defaults(weka_examples_test)
+add_test(NAME weka_examples_test COMMAND weka_examples_test)
+set_tests_properties(weka_examples_test PROPERTIES LABELS "oracle" TIMEOUT 1800
+  ENVIRONMENT "SV_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

@@ -1,0 +1,89 @@
+// `mlp cv` against Weka 3.6 on the example data sets of Debian's weka package
+// (/usr/share/doc/weka/examples): data/weka/golden_examples.tsv holds Weka's printed -x 10 -s 1
+// figures at learning rates 0.3 and 0.9, at 25 and 500 epochs for the small sets and 25 for the
+// larger ones (made by Weka itself with
+// scripts/make_weka_examples_golden.sh); every figure must agree to the digits Weka prints.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "sonarvision/eval/arff.h"
+#include "sonarvision/eval/mlp_cv.h"
+
+namespace sv {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kExamples = "/usr/share/doc/weka/examples";
+// The rows of golden_examples.tsv (data sets x learning rates x epoch counts).
+constexpr std::size_t kConfigurations = 10 * 4 + 6 * 2;
+
+struct Golden {
+  std::string file;
+  double lr = 0;
+  int epochs = 0;
+  double pc = 0, mae = 0, rae = 0, wf = 0, wauc = 0;
+};
+
+std::vector<Golden> ReadGolden() {
+  const char* d = std::getenv("SV_DATA_DIR");
+  std::ifstream in(fs::path(d ? d : "data") / "weka" / "golden_examples.tsv");
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<Golden> g;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    Golden r;
+    ss >> r.file >> r.lr >> r.epochs >> r.pc >> r.mae >> r.rae >> r.wf >> r.wauc;
+    g.push_back(r);
+  }
+  return g;
+}
+
+// Weka prints with Utils.doubleToString(x, 4) (3 decimals in the per-class table): x * 10^d
+// rounded as floor(|x| + 0.5), half away from zero.
+double Printed(double v, int decimals) {
+  const double s = std::pow(10.0, decimals);
+  return std::copysign(std::floor(std::abs(v * s) + 0.5), v) / s;
+}
+
+TEST(WekaExamples, EveryExampleDataSetMatchesWekasPrintedDigits) {
+  if (!fs::exists(kExamples / "iris.arff"))
+    GTEST_SKIP() << "Debian's weka package is not installed";
+  const auto golden = ReadGolden();
+  ASSERT_EQ(golden.size(), kConfigurations)
+      << "data/weka/golden_examples.tsv missing or incomplete";
+  // One run per (file, rate) to the longest epoch count; the shorter ones are its snapshots.
+  std::map<std::pair<std::string, double>, std::vector<int>> runs;
+  for (const auto& g : golden) runs[{g.file, g.lr}].push_back(g.epochs);
+  std::map<std::pair<std::string, double>, std::map<int, CvResult>> store;
+  for (const auto& [key, epochs] : runs) {
+    MlpConfig c;
+    c.learning_rate = key.second;
+    c.momentum = 0.2;
+    c.hidden = "a";
+    store[key] = CrossValidateMlp(ReadDataset(kExamples / key.first), c, epochs, 10, 1);
+  }
+  int matched = 0;
+  for (const auto& g : golden) {
+    const Evaluation& e = store.at({g.file, g.lr}).at(g.epochs).pooled;
+    SCOPED_TRACE(g.file + " L=" + std::to_string(g.lr) + " N=" + std::to_string(g.epochs));
+    EXPECT_NEAR(Printed(e.PercentCorrect(), 4), g.pc, 1e-9);
+    EXPECT_NEAR(Printed(e.MeanAbsoluteError(), 4), g.mae, 1e-9);
+    EXPECT_NEAR(Printed(e.RelativeAbsoluteError(), 4), g.rae, 1e-9);
+    EXPECT_NEAR(Printed(e.WeightedFMeasure(), 3), g.wf, 1e-9);
+    EXPECT_NEAR(Printed(e.WeightedAreaUnderRoc(), 3), g.wauc, 1e-9);
+    matched += Printed(e.PercentCorrect(), 4) == g.pc && Printed(e.MeanAbsoluteError(), 4) == g.mae;
+  }
+  std::printf("%d of %zu configurations agree with Weka\n", matched, golden.size());
+}
+
+}  // namespace
+}  // namespace sv
