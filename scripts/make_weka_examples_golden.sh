@@ -38,3 +38,29 @@ for f in "${large[@]}"; do
   for p in "0.3 25" "0.9 25"; do run "$f" $p; done
 done
 mv "$out" golden_examples.tsv
+
+# Weka's Experimenter (runs 1..10 of 10-fold CV, as scripts/make_weka_golden.sh runs it) on two
+# example sets at both rates and 25 epochs, every fold: golden_examples_experimenter.tsv (the
+# columns of golden_experimenter.tsv).
+tmp=$(mktemp -d)
+out=golden_examples_experimenter.tsv.tmp
+printf 'file\tlr\tepochs\trun\tfold\ttrain\ttest\tpercent_correct\tmae\trae\tf_first\tf_weighted\tauc_first\tauc_weighted\n' > "$out"
+for f in iris.arff glass.arff; do
+  for lr in 0.3 0.9; do
+    java -cp "$jar" weka.experiment.Experiment -r -L 1 -U 10 -T "$examples/$f" \
+      -D "weka.experiment.CSVResultListener -O $tmp/r.csv" \
+      -P weka.experiment.CrossValidationResultProducer -- -X 10 \
+      -W weka.experiment.ClassifierSplitEvaluator -- \
+      -W weka.classifiers.functions.MultilayerPerceptron -- -L "$lr" -M 0.2 -N 25 -H a >/dev/null 2>&1
+    awk -F, -v f="$f" -v lr="$lr" '
+      NR == 1 { for (k = 1; k <= NF; k++) col[$k] = k; next }
+      { printf "%s\t%s\t25\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n", f, lr,
+          $col["Key_Run"], $col["Key_Fold"], $col["Number_of_training_instances"],
+          $col["Number_of_testing_instances"], $col["Percent_correct"], $col["Mean_absolute_error"],
+          $col["Relative_absolute_error"], $col["F_measure"], $col["Weighted_avg_F_measure"],
+          $col["Area_under_ROC"], $col["Weighted_avg_area_under_ROC"] }' "$tmp/r.csv" >> "$out"
+    rm -f "$tmp/r.csv"
+  done
+done
+rm -rf "$tmp"
+mv "$out" golden_examples_experimenter.tsv

@@ -11,9 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "sonarvision/eval/arff.h"
+#include "sonarvision/eval/experiment.h"
 #include "sonarvision/eval/mlp_cv.h"
 
 namespace sv {
@@ -83,6 +87,63 @@ TEST(WekaExamples, EveryExampleDataSetMatchesWekasPrintedDigits) {
     matched += Printed(e.PercentCorrect(), 4) == g.pc && Printed(e.MeanAbsoluteError(), 4) == g.mae;
   }
   std::printf("%d of %zu configurations agree with Weka\n", matched, golden.size());
+}
+
+// Weka's Experimenter on two example sets (golden_examples_experimenter.tsv: every fold of runs
+// 1..10 of 10-fold CV at lr 0.3 and 0.9, 25 epochs) against `experiment` in the Weka-exact mode,
+// fold by fold.
+TEST(WekaExamples, ExperimenterFoldByFold) {
+  if (!fs::exists(kExamples / "iris.arff"))
+    GTEST_SKIP() << "Debian's weka package is not installed";
+  const char* d = std::getenv("SV_DATA_DIR");
+  std::ifstream in(fs::path(d ? d : "data") / "weka" / "golden_examples_experimenter.tsv");
+  std::string line;
+  std::getline(in, line);  // header
+  const char* names[] = {"percent_correct", "mae",       "rae",         "f_first",
+                         "f_weighted",      "auc_first", "auc_weighted"};
+  std::map<std::tuple<std::string, double, int, int>, std::map<std::string, double>> weka;
+  std::set<std::pair<std::string, double>> schemes;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string file;
+    double lr, train, test;
+    int epochs, run, fold;
+    ss >> file >> lr >> epochs >> run >> fold >> train >> test;
+    auto& m = weka[{file, lr, run, fold}];
+    for (const char* n : names) ss >> m[n];
+    schemes.insert({file, lr});
+  }
+  ASSERT_EQ(weka.size(), 400u);  // 2 data sets x 2 rates x 10 runs x 10 folds
+  int compared = 0;
+  for (const auto& [file, lr] : schemes) {
+    ExperimentConfig c;
+    c.datasets = {kExamples / file};
+    c.learning_rates = {lr};
+    c.epochs = {25};
+    c.baseline_lr = lr;
+    c.baseline_epochs = 25;
+    c.runs = 10;
+    c.folds = 10;
+    const fs::path out = fs::temp_directory_path() / ("sv_weka_examples_exp_" + file);
+    fs::remove_all(out);
+    RunExperiment(c, out);
+    for (const auto& unit : fs::directory_iterator(out / "cells")) {
+      const nlohmann::json u = nlohmann::json::parse(std::ifstream(unit.path()));
+      const int run = u.at("run").get<int>();
+      const auto& records = u.at("records").at("25");
+      ASSERT_EQ(records.size(), 10u);
+      for (int k = 0; k < 10; ++k) {
+        for (const auto& [metric, value] : weka.at({file, lr, run, k + 1})) {
+          EXPECT_NEAR(records[k].at(metric).get<double>(), value,
+                      1e-9 * std::max(1.0, std::abs(value)))
+              << file << " lr " << lr << " run " << run << " fold " << k + 1 << " " << metric;
+          ++compared;
+        }
+      }
+    }
+    fs::remove_all(out);
+  }
+  EXPECT_EQ(compared, 2800);
 }
 
 }  // namespace
