@@ -1,4 +1,5 @@
-sv_add_library(core SOURCES rng.cc atomic_file.cc geometry.cc row_features.cc data_dir.cc)
+sv_add_library(core SOURCES rng.cc atomic_file.cc geometry.cc row_features.cc data_dir.cc shard.cc
+  PUBLIC_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(sonarvision_core PRIVATE SONARVISION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sv_add_test(core geometry)
 sv_add_test(core rng)
@@ -6,3 +7,4 @@ sv_add_test(core atomic_file)
 sv_add_test(core time)
 sv_add_test(core parallel DEPS Threads::Threads)
 sv_add_test(core data_dir)
+sv_add_test(core shard)
