@@ -124,8 +124,8 @@ int RunGrid(const ExperimentArgs& a) {
 }
 
 int Merge(const std::vector<std::string>& dirs, const std::string& out) {
-  const ExperimentConfig c = ReadExperimentConfig(dirs.front());
-  Report(c, std::vector<std::filesystem::path>(dirs.begin(), dirs.end()), out);
+  const std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
+  Report(ReadMergedExperimentConfig(paths), paths, out);
   return 0;
 }
 

@@ -19,20 +19,10 @@
 #include "sonarvision/sim/world_io.h"
 
 namespace sv::cli {
-namespace {
-
-constexpr const char* kControllerHelp = "fusion, sonar-only, vision-only or teacher";
-constexpr const char* kModelHelp = "Model file (default: data/models/nav-VARIANT.json)";
-constexpr int kPicturesPerScenario = 3;
-
-}  // namespace
-
 void AddEdgeEchoesFlag(CLI::App* c, NavFaults* f) {
   c->add_flag("--edge-echoes", f->edge_echoes,
               "Sonar hears wall ends and corners (door jambs, box corners) as point reflectors");
 }
-
-namespace {
 
 void AddFaultOptions(CLI::App* c, NavFaults* f) {
   c->add_option("--sonar-dropout", f->sonar_dropout_prob,
@@ -46,6 +36,8 @@ void AddFaultOptions(CLI::App* c, NavFaults* f) {
   c->add_option("--hide", f->hide, "Fault: hide the landmark's left, right or both circles");
   AddEdgeEchoesFlag(c, f);
 }
+
+namespace {
 
 // ---- nav run ----
 
@@ -110,66 +102,6 @@ void AddRunCommand(CLI::App* nav, Action* action) {
       "Record the run as an MCAP log (Foxglove): poses, sonar, camera, A/B/C, commands");
   run->add_flag("--json", rr->json, "Print the metrics as JSON");
   run->callback([=] { *action = [=] { return RunNavCommand(*rr); }; });
-}
-
-// ---- nav eval ----
-
-struct NavEvalRequest {
-  NavEvalConfig config;
-  std::filesystem::path out = "nav-eval";
-  std::string scenarios = "all";
-  ProfileOptions profile;
-  bool json = false;
-};
-
-int EvalNavCommand(const NavEvalRequest& req) {
-  NavEvalConfig c = req.config;
-  c.scenarios = ParseScenarios(req.scenarios);
-  c.profile = req.profile.Resolve();
-  NoteInputMismatches(MakeNavController(c.controller, c.model, c.profile), c.profile);
-  Progress progress("nav eval " + c.controller, !req.json);
-  const NavEvalResult r =
-      EvaluateNavigation(c, [&](int done, int total) { progress.Update(done, total); });
-  progress.Finish();
-  const nlohmann::json j = WriteNavEvalFiles(c, r, req.out, kPicturesPerScenario);
-  if (req.json) {
-    nlohmann::json brief = j;
-    brief.erase("runs_detail");
-    std::cout << brief.dump(2) << "\n";
-  } else {
-    std::cout << NavEvalMarkdown({r}) << "\n"
-              << r.runs.size() << " runs, " << r.sim_time_s << " s simulated in " << r.wall_time_s
-              << " s; wrote " << (req.out / "summary.md").string() << ", "
-              << (req.out / "summary.json").string() << "\n";
-  }
-  return 0;
-}
-
-void AddEvalCommand(CLI::App* nav, Action* action) {
-  auto req = std::make_shared<NavEvalRequest>();
-  NavEvalConfig* ev = &req->config;
-  CLI::App* eval = nav->add_subcommand(
-      "eval", "Evaluate a controller over random navigation worlds (or one world)");
-  eval->add_option("--world", ev->world, "random (nav-SCENARIO:SEED worlds) or one world spec")
-      ->capture_default_str();
-  eval->add_option("--scenario", req->scenarios, "door, plain, obstacle (comma list) or all")
-      ->capture_default_str();
-  eval->add_option("--controller", ev->controller, kControllerHelp)->capture_default_str();
-  eval->add_option("--model", ev->model, kModelHelp);
-  AddProfileOptions(eval, &req->profile);
-  eval->add_option("--runs", ev->runs, "Runs per scenario (random) or in all (one world)")
-      ->capture_default_str();
-  eval->add_option("--seed", ev->seed, "First world seed; run seeds derive from it")
-      ->capture_default_str();
-  eval->add_option("--jobs", ev->jobs, "Worker threads")->capture_default_str();
-  eval->add_option("--log", ev->log,
-                   "Log every run as MCAP: FILE.mcap -> FILE-NNNN-WORLD.mcap, one per run");
-  eval->add_option("--out", req->out,
-                   "Output directory (summary.md, summary.json, the first 3 runs' pictures)")
-      ->capture_default_str();
-  AddFaultOptions(eval, &ev->run.faults);
-  eval->add_flag("--json", req->json, "Print the summary as JSON");
-  eval->callback([=] { *action = [=] { return EvalNavCommand(*req); }; });
 }
 
 // ---- nav soak ----

@@ -3,15 +3,18 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
 #include "nav_commands.h"
 #include "profile_options.h"
+#include "shard_options.h"
 #include "sim_session.h"
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/eval/arff.h"
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/nav/nav_outputs.h"
+#include "sonarvision/nav/nav_shard.h"
 
 namespace sv::cli {
 namespace {
@@ -27,16 +30,40 @@ struct NavCollectRequest {
   NavCollectConfig config;
   std::string out = "nav-data.arff";
   std::string scenarios = "all";
+  std::string driver;  ///< a model that drives (DAgger), the teacher labelling; empty: the teacher
   ProfileOptions profile;
+  ShardOptions shard;
+  nlohmann::json settings;  ///< the flags, for a partial's header
 };
+
+// The driver of a collection: the model at `path` under its own variant, or none (the teacher).
+std::optional<NavController> Driver(const std::string& path, const ControllerProfile& profile) {
+  if (path.empty()) return std::nullopt;
+  return MakeNavController(MlpPolicy::Load(path).variant(), path, profile);
+}
 
 int CollectNavCommand(const NavCollectRequest& req) {
   NavCollectConfig c = req.config;
   c.scenarios = ParseScenarios(req.scenarios);
   c.profile = req.profile.Resolve();
+  const std::optional<NavController> driver = Driver(req.driver, c.profile);
+  const NavController* d_ptr = driver ? &*driver : nullptr;
+  nlohmann::json settings = req.settings;
+  if (driver) settings["driver_model"] = JsonDigest(MlpPolicy::Load(req.driver).ToJson());
   Progress progress("nav collect", true);
+  auto update = [&](int done, int total) { progress.Update(done, total); };
+  if (!req.shard.shard.empty()) {
+    const PartialHeader h = NavCollectPartialHeader(c, settings, req.shard.Spec());
+    const int computed = RunNavCollectShard(c, d_ptr, h, req.out, update);
+    progress.Finish();
+    std::cout << "shard " << h.shard.Text() << ": computed " << computed
+              << " runs (the rest were already on disk); partial in " << req.out << "\n";
+    return 0;
+  }
   const Dataset d =
-      CollectNavData(c, nullptr, [&](int done, int total) { progress.Update(done, total); });
+      req.shard.merge.empty()
+          ? CollectNavData(c, d_ptr, update)
+          : MergeNavCollectShards(c, NavCollectPartialHeader(c, settings, {}), req.shard.Dirs());
   progress.Finish();
   if (EndsWith(req.out, ".csv")) {
     WriteFileAtomic(req.out, NavDatasetCsv(d));
@@ -64,8 +91,15 @@ void AddCollectCommand(CLI::App* nav, Action* action) {
   collect->add_option("--jobs", co->jobs, "Worker threads")->capture_default_str();
   AddProfileOptions(collect, &req->profile);
   AddEdgeEchoesFlag(collect, &co->run.faults);
-  collect->add_option("--out", req->out, "Output file: .arff or .csv")->capture_default_str();
-  collect->callback([=] { *action = [=] { return CollectNavCommand(*req); }; });
+  collect->add_option("--driver", req->driver,
+                      "Model that drives (DAgger; the teacher labels what it meets)");
+  collect->add_option("--out", req->out, "Output file: .arff or .csv (with --shard: a directory)")
+      ->capture_default_str();
+  AddShardOptions(collect, &req->shard);
+  collect->callback([=] {
+    req->settings = ShardSettings(collect);
+    *action = [=] { return CollectNavCommand(*req); };
+  });
 }
 
 // ---- nav train ----

@@ -62,6 +62,19 @@ if(SONARVISION_ROS)
   endforeach()
 endif()
 
+# Batch commands split into shards, resumed and merged.
+add_executable(e2e_shard_test shard_test.cc)
+target_link_libraries(e2e_shard_test PRIVATE GTest::gtest_main)
+target_compile_definitions(e2e_shard_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>")
+sv_target_defaults(e2e_shard_test)
+add_dependencies(e2e_shard_test sonarvision)
+foreach(case NavEvalShardsMergeToTheUnshardedOutput NavCollectShardsMergeToTheUnshardedDataset
+             AShardStartedAgainDoesOnlyWhatItLacks
+             MergeRefusesPartialsThatDoNotBelongTogether)
+  add_test(NAME e2e_shard_${case} COMMAND e2e_shard_test --gtest_filter=Shards.${case})
+  set_tests_properties(e2e_shard_${case} PROPERTIES LABELS "e2e" TIMEOUT 600)
+endforeach()
+
 # The golden cases (tests/golden/cases.txt): every output file of small runs of each command
 # compared by SHA-256 with what the code gave before (scripts/golden.py).
 file(STRINGS ${PROJECT_SOURCE_DIR}/tests/golden/cases.txt golden_lines REGEX "^[a-z]")

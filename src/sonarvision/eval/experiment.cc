@@ -522,4 +522,17 @@ ExperimentConfig ReadExperimentConfig(const std::filesystem::path& dir) {
   return ExperimentConfigFromJson(ss.str(), file.string());
 }
 
+ExperimentConfig ReadMergedExperimentConfig(const std::vector<std::filesystem::path>& dirs) {
+  if (dirs.empty()) throw InputError("experiment merge: give at least one experiment directory");
+  const ExperimentConfig first = ReadExperimentConfig(dirs.front());
+  const std::string want = ExperimentConfigJson(first);
+  for (std::size_t i = 1; i < dirs.size(); ++i) {
+    if (ExperimentConfigJson(ReadExperimentConfig(dirs[i])) != want) {
+      throw InputError(dirs[i].string() + ": the grid of its experiment.json is not the one of " +
+                       dirs.front().string() + " (they do not belong to one merge)");
+    }
+  }
+  return first;
+}
+
 }  // namespace sv

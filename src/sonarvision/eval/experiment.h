@@ -81,5 +81,8 @@ std::string ExperimentConfigJson(const ExperimentConfig& config);
 ExperimentConfig ExperimentConfigFromJson(const std::string& text, const std::string& source);
 /// The grid of an experiment directory, from its experiment.json.
 ExperimentConfig ReadExperimentConfig(const std::filesystem::path& dir);
+/// The grid of the directories to merge; an InputError naming a directory whose grid differs
+/// from the first one's.
+ExperimentConfig ReadMergedExperimentConfig(const std::vector<std::filesystem::path>& dirs);
 
 }  // namespace sv

@@ -53,6 +53,7 @@ void SuccessRateTable(std::ostream& md, const ExperimentConfig& c, const Experim
     md << "| Success rate (%) [LR = " << lr << "] |";
     for (int e : c.epochs) {
       const auto* s = FindCell(rep, name, lr, e);
+      if (s && !s->mean.count("percent_correct")) s = nullptr;  // no unit of the cell found
       md << " "
          << (s ? Fixed(s->mean.at("percent_correct"), 2) +
                      (s->mark != ' ' ? std::string(" ") + s->mark : "")
@@ -62,6 +63,7 @@ void SuccessRateTable(std::ostream& md, const ExperimentConfig& c, const Experim
     md << "\n| Standard deviation (%) [LR = " << lr << "] |";
     for (int e : c.epochs) {
       const auto* s = FindCell(rep, name, lr, e);
+      if (s && !s->sd.count("percent_correct")) s = nullptr;
       md << " " << (s ? Fixed(s->sd.at("percent_correct"), 2) : "-") << " |";
     }
     md << "\n";

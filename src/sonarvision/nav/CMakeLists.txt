@@ -1,4 +1,4 @@
-sv_add_library(nav SOURCES nav_run.cc nav_eval.cc realtime_run.cc sim_robot.cc run_log.cc nav_outputs.cc robot_run.cc
+sv_add_library(nav SOURCES nav_run.cc nav_eval.cc realtime_run.cc sim_robot.cc run_log.cc nav_outputs.cc robot_run.cc nav_shard.cc
   PUBLIC_DEPS sonarvision::sim sonarvision::fusion sonarvision::nn sonarvision::log sonarvision::viz sonarvision::core
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS sonarvision::drivers opencv_core opencv_imgcodecs Threads::Threads)

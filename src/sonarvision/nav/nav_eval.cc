@@ -149,38 +149,59 @@ std::filesystem::path RunLogPath(const std::filesystem::path& base, int index,
   return base.parent_path() / (base.stem().string() + "-" + num + "-" + w + ".mcap");
 }
 
-NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
-                                 const std::function<void(int, int)>& progress) {
+std::vector<NavEvalUnit> NavEvalUnits(const NavEvalConfig& config) {
+  std::vector<NavEvalUnit> units;
+  for (const Job& j : Jobs(config.world, config.scenarios, config.runs, config.seed))
+    units.push_back({j.world, j.seed});
+  return units;
+}
+
+void RunNavEvalUnits(const NavEvalConfig& config, const std::vector<std::size_t>& which,
+                     const std::function<void(std::size_t, const NavRunMetrics&, double)>& done,
+                     const std::function<void(int, int)>& progress) {
   config.Validate();
-  const auto wall0 = std::chrono::steady_clock::now();
   const NavController ctl = MakeNavController(config.controller, config.model, config.profile);
   NavRunConfig run = config.run;
   ApplyProfile(config.profile, config.controller, &run);
-  const std::vector<Job> jobs = Jobs(config.world, config.scenarios, config.runs, config.seed);
+  const std::vector<NavEvalUnit> units = NavEvalUnits(config);
+  const std::string controller =
+      config.controller + (run.fusion.safety.enabled ? "" : " (no safety)");
+  std::mutex mu;
+  ParallelFor(
+      static_cast<int>(which.size()), config.jobs,
+      [&](int n) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::size_t i = which[static_cast<std::size_t>(n)];
+        auto policy = ctl.make();
+        NavRunConfig rc = run;
+        rc.seed = units[i].seed;
+        const std::string& world = units[i].world;
+        std::unique_ptr<RunLog> log;
+        if (!config.log.empty())
+          log = std::make_unique<RunLog>(RunLogPath(config.log, static_cast<int>(i), world),
+                                         LoadWorld(world), WorldYamlFor(world), RunLogOptions{});
+        NavRunOutput out = RunNavigation(world, *policy, nullptr, rc, log.get());
+        if (log) log->Close();
+        out.metrics.controller = controller;
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::lock_guard<std::mutex> lock(mu);
+        done(i, out.metrics, wall);
+      },
+      progress);
+}
+
+NavEvalResult AssembleNavEval(const NavEvalConfig& config, std::vector<NavRunMetrics> runs,
+                              double wall_time_s) {
+  NavRunConfig run = config.run;
+  ApplyProfile(config.profile, config.controller, &run);
   NavEvalResult r;
   r.controller = config.controller + (run.fusion.safety.enabled ? "" : " (no safety)");
   r.faults = run.faults.Describe();
-  r.runs.resize(jobs.size());
-  ParallelFor(
-      static_cast<int>(jobs.size()), config.jobs,
-      [&](int i) {
-        auto policy = ctl.make();
-        NavRunConfig rc = run;
-        rc.seed = jobs[static_cast<std::size_t>(i)].seed;
-        const std::string& world = jobs[static_cast<std::size_t>(i)].world;
-        std::unique_ptr<RunLog> log;
-        if (!config.log.empty())
-          log = std::make_unique<RunLog>(RunLogPath(config.log, i, world), LoadWorld(world),
-                                         WorldYamlFor(world), RunLogOptions{});
-        NavRunOutput out = RunNavigation(world, *policy, nullptr, rc, log.get());
-        if (log) log->Close();
-        out.metrics.controller = r.controller;
-        r.runs[static_cast<std::size_t>(i)] = std::move(out.metrics);
-      },
-      progress);
-  for (const Job& j : jobs) {
-    r.worlds.push_back(j.world);
-    r.run_seeds.push_back(j.seed);
+  r.runs = std::move(runs);
+  for (const NavEvalUnit& u : NavEvalUnits(config)) {
+    r.worlds.push_back(u.world);
+    r.run_seeds.push_back(u.seed);
   }
   if (config.world == "random") {
     std::size_t at = 0;
@@ -194,8 +215,23 @@ NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
   }
   r.overall = Summarise(config.world == "random" ? "all" : config.world, r.runs);
   for (const NavRunMetrics& m : r.runs) r.sim_time_s += m.time_s;
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.wall_time_s = wall_time_s;
   return r;
+}
+
+NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
+                                 const std::function<void(int, int)>& progress) {
+  config.Validate();
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::size_t n = NavEvalUnits(config).size();
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  std::vector<NavRunMetrics> runs(n);
+  RunNavEvalUnits(
+      config, all, [&](std::size_t i, const NavRunMetrics& m, double) { runs[i] = m; }, progress);
+  return AssembleNavEval(
+      config, std::move(runs),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
 }
 
 nlohmann::json NavMetricsJson(const NavRunMetrics& m) {
@@ -221,6 +257,34 @@ nlohmann::json NavMetricsJson(const NavRunMetrics& m) {
   j["frames"] = m.frames;
   j["detections"] = m.detections;
   return j;
+}
+
+NavRunMetrics NavMetricsFromJson(const nlohmann::json& j, const std::string& source) {
+  NavRunMetrics m;
+  try {
+    m.world = j.at("world").get<std::string>();
+    m.controller = j.at("controller").get<std::string>();
+    m.faults = j.at("faults").get<std::string>();
+    m.seed = j.at("seed").get<std::uint64_t>();
+    m.has_door = j.at("has_door").get<bool>();
+    m.door_reached = j.at("door_reached").get<bool>();
+    m.door_passed = j.at("door_passed").get<bool>();
+    m.door_time_s = j.at("door_time_s").get<double>();
+    m.collisions = j.at("collisions").get<int>();
+    m.safety_interventions = j.at("safety_interventions").get<int>();
+    m.min_clearance_m = j.at("min_clearance_m").get<double>();
+    m.centre_offset_mean_m = j.at("centre_offset_mean_m").get<double>();
+    m.first_detection_m = j.at("first_detection_m").get<double>();
+    m.obstacle_appear_distance_m = j.at("obstacle_appear_distance_m").get<double>();
+    m.path_length_m = j.at("path_length_m").get<double>();
+    m.time_s = j.at("time_s").get<double>();
+    m.end = j.at("end").get<std::string>();
+    m.frames = j.at("frames").get<int>();
+    m.detections = j.at("detections").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": malformed run metrics (" + e.what() + ")");
+  }
+  return m;
 }
 
 nlohmann::json NavSummaryJson(const NavSummary& s) {
@@ -324,37 +388,65 @@ void NavCollectConfig::Validate() const {
   run.Validate();
 }
 
-Dataset CollectNavData(const NavCollectConfig& config, const NavController* driver,
-                       const std::function<void(int, int)>& progress) {
+std::size_t NavCollectUnitCount(const NavCollectConfig& config) {
+  return Jobs("random", config.scenarios, config.runs, config.seed).size();
+}
+
+void RunNavCollectUnits(
+    const NavCollectConfig& config, const NavController* driver,
+    const std::vector<std::size_t>& which,
+    const std::function<void(std::size_t, std::vector<std::vector<double>>)>& done,
+    const std::function<void(int, int)>& progress) {
   config.Validate();
   const std::vector<Job> jobs = Jobs("random", config.scenarios, config.runs, config.seed);
-  std::vector<std::vector<NavSample>> samples(jobs.size());
   NavRunConfig run = config.run;
   run.record_samples = true;
   run.perturb_sigma_radps = config.perturb_sigma_radps;
   ApplyProfile(config.profile, driver ? driver->name : "teacher", &run);
+  const std::vector<int> all = InputSubset("fusion");
+  std::mutex mu;
   ParallelFor(
-      static_cast<int>(jobs.size()), config.jobs,
-      [&](int i) {
+      static_cast<int>(which.size()), config.jobs,
+      [&](int n) {
+        const std::size_t i = which[static_cast<std::size_t>(n)];
         TeacherPolicy teacher(config.profile.teacher, config.profile.fusion);
         std::unique_ptr<SteeringPolicy> d = driver ? driver->make() : nullptr;
         NavRunConfig rc = run;
-        rc.seed = jobs[static_cast<std::size_t>(i)].seed;
-        NavRunOutput out =
-            RunNavigation(jobs[static_cast<std::size_t>(i)].world,
-                          d ? *d : static_cast<SteeringPolicy&>(teacher), &teacher, rc);
-        samples[static_cast<std::size_t>(i)] = std::move(out.samples);
+        rc.seed = jobs[i].seed;
+        NavRunOutput out = RunNavigation(
+            jobs[i].world, d ? *d : static_cast<SteeringPolicy&>(teacher), &teacher, rc);
+        std::vector<std::vector<double>> rows;
+        for (const NavSample& s : out.samples)
+          rows.push_back(NavDatasetRow(all, s.inputs, s.label_radps));
+        std::lock_guard<std::mutex> lock(mu);
+        done(i, std::move(rows));
       },
       progress);
+}
+
+Dataset NavDataFromRuns(const std::vector<std::vector<std::vector<double>>>& runs) {
   Dataset data = NavDatasetHeader("fusion");
-  const std::vector<int> all = InputSubset("fusion");
-  for (const auto& part : samples) {
-    for (const NavSample& s : part) {
-      data.rows.push_back(NavDatasetRow(all, s.inputs, s.label_radps));
+  for (const auto& part : runs) {
+    for (const auto& row : part) {
+      data.rows.push_back(row);
       data.weights.push_back(1.0);
     }
   }
   return data;
+}
+
+Dataset CollectNavData(const NavCollectConfig& config, const NavController* driver,
+                       const std::function<void(int, int)>& progress) {
+  config.Validate();
+  const std::size_t n = NavCollectUnitCount(config);
+  std::vector<std::size_t> which(n);
+  for (std::size_t i = 0; i < n; ++i) which[i] = i;
+  std::vector<std::vector<std::vector<double>>> runs(n);
+  RunNavCollectUnits(
+      config, driver, which,
+      [&](std::size_t i, std::vector<std::vector<double>> rows) { runs[i] = std::move(rows); },
+      progress);
+  return NavDataFromRuns(runs);
 }
 
 std::string NavDatasetCsv(const Dataset& d) {

@@ -88,6 +88,22 @@ struct NavEvalResult {
   double sim_time_s = 0.0, wall_time_s = 0.0;
 };
 
+/// One run of an evaluation: its world and run seed.
+struct NavEvalUnit {
+  std::string world;
+  std::uint64_t seed = 0;
+};
+/// Every run of the evaluation, in the order of its results (scenario by scenario).
+std::vector<NavEvalUnit> NavEvalUnits(const NavEvalConfig& config);
+/// Runs the units `which` (indices into NavEvalUnits) on config.jobs threads; `done(index,
+/// metrics, wall_s)` after each (one at a time), then `progress(done, total)`.
+void RunNavEvalUnits(const NavEvalConfig& config, const std::vector<std::size_t>& which,
+                     const std::function<void(std::size_t, const NavRunMetrics&, double)>& done,
+                     const std::function<void(int, int)>& progress = {});
+/// The evaluation's result from every run's metrics (in NavEvalUnits order) and the wall time.
+NavEvalResult AssembleNavEval(const NavEvalConfig& config, std::vector<NavRunMetrics> runs,
+                              double wall_time_s);
+
 /// Runs the evaluation; `progress(done, total)` after each run. The k-th run of scenario s
 /// uses world nav-s:(seed + k) and a run seed derived from (seed, s, k): every controller
 /// meets the same worlds.
@@ -96,6 +112,8 @@ NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
 NavSummary Summarise(const std::string& scenario, const std::vector<NavRunMetrics>& runs);
 
 nlohmann::json NavMetricsJson(const NavRunMetrics& m);
+/// The inverse of NavMetricsJson; an InputError naming `source` and the field if malformed.
+NavRunMetrics NavMetricsFromJson(const nlohmann::json& j, const std::string& source);
 nlohmann::json NavSummaryJson(const NavSummary& s);
 nlohmann::json NavEvalJson(const NavEvalResult& r);
 std::string NavMetricsText(const NavRunMetrics& m);
@@ -122,6 +140,17 @@ struct NavCollectConfig {
 /// drives; else `driver` drives under `driver_fusion` and the teacher labels.
 Dataset CollectNavData(const NavCollectConfig& config, const NavController* driver,
                        const std::function<void(int, int)>& progress = {});
+/// The number of runs of a collection (its units, scenario by scenario).
+std::size_t NavCollectUnitCount(const NavCollectConfig& config);
+/// Runs the collection's runs `which` (as CollectNavData would); `done(index, rows)` after each
+/// (one at a time), each row the 36 inputs and the teacher's turn.
+void RunNavCollectUnits(
+    const NavCollectConfig& config, const NavController* driver,
+    const std::vector<std::size_t>& which,
+    const std::function<void(std::size_t, std::vector<std::vector<double>>)>& done,
+    const std::function<void(int, int)>& progress = {});
+/// The "fusion" dataset of the runs' rows, run after run.
+Dataset NavDataFromRuns(const std::vector<std::vector<std::vector<double>>>& runs);
 /// A numeric dataset as CSV with a header line (what `nav collect --out X.csv` writes).
 std::string NavDatasetCsv(const Dataset& d);
 /// The columns of a "fusion" dataset that a variant reads.

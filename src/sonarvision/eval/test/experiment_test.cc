@@ -118,6 +118,26 @@ TEST(Experiment, FastModeResultsDoNotDependOnHowRunsAreBatched) {
   fs::remove_all(split);
 }
 
+TEST(Experiment, AShardWithoutUnitsReportsEveryCellMissing) {
+  const fs::path data = MakeData();
+  const fs::path out = fs::temp_directory_path() / "sv_exp_empty_shard";
+  fs::remove_all(out);
+  ExperimentConfig c = Grid(data, 1);
+  c.learning_rates = {0.3};
+  c.runs = 2;
+  c.shard_index = 3;
+  c.shard_count = 4;  // units 0 and 1 go to shards 0 and 1
+  EXPECT_EQ(RunExperiment(c, out), 0);
+  const ExperimentReport rep = WriteExperimentReport(
+      c, {out}, out, [](const std::string&, const RocCurves&, const fs::path&, const fs::path&) {});
+  EXPECT_EQ(rep.missing_units.size(), 2u);
+  std::ifstream md(out / "tables.md");
+  std::stringstream ss;
+  ss << md.rdbuf();
+  EXPECT_NE(ss.str().find("| Success rate (%) [LR = 0.3] | - | - |"), std::string::npos)
+      << ss.str();
+}
+
 TEST(Experiment, ReportWritesTablesAndAPicturePerDataSet) {
   const fs::path data = MakeData();
   const fs::path out = fs::temp_directory_path() / "sv_exp_report";
