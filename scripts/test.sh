@@ -11,6 +11,16 @@ cd "$(dirname "$0")/.."
 SONARVISION_WERROR=ON SONARVISION_ROS=ON SONARVISION_UNIT_TESTS=OFF bash scripts/setup.sh
 jobs=$(nproc)
 
+# A single-node Slurm cluster (tests/slurm/slurm_test.sh starts munged, slurmctld, slurmd).
+slurm_missing=()
+for p in slurm-wlm munge; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || slurm_missing+=("$p")
+done
+if [ ${#slurm_missing[@]} -gt 0 ]; then
+  echo "setup: installing ${slurm_missing[*]}"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${slurm_missing[@]}"
+fi
+
 # Foxglove's own MCAP reader (@mcap/core, from npm) reads back every log the tests write.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   echo "setup: installing nodejs npm"

@@ -109,12 +109,14 @@ struct NavTrainRequest {
   std::string out = "nav-model.json";
   std::string data;
   std::string save_data;
+  std::vector<std::string> round_data;
   ProfileOptions profile;
 };
 
 int TrainNavCommand(const NavTrainRequest& req) {
   NavTrainConfig c = req.config;
   c.collect.profile = req.profile.Resolve();
+  for (const auto& f : req.round_data) c.round_data.push_back(ReadDataset(f));
   NavTrainResult r;
   if (!req.data.empty()) {
     const Dataset train_set = SelectVariant(ReadDataset(req.data), c.variant);
@@ -164,6 +166,11 @@ void AddTrainCommand(CLI::App* nav, Action* action) {
       ->capture_default_str();
   train->add_option("--jobs", tr->collect.jobs, "Worker threads")->capture_default_str();
   train->add_option("--save-data", req->save_data, "Also write the training data (ARFF)");
+  train
+      ->add_option("--round-data", req->round_data,
+                   "The rounds' data instead of collecting it (from `nav collect`, e.g. merged "
+                   "shards): the teacher's, then one per DAgger round")
+      ->excludes("--data");
   AddProfileOptions(train, &req->profile);
   AddEdgeEchoesFlag(train, &tr->collect.run.faults);
   train->add_option("--out", req->out, "Model file to write")->capture_default_str();

@@ -69,11 +69,18 @@ target_compile_definitions(e2e_shard_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvis
 sv_target_defaults(e2e_shard_test)
 add_dependencies(e2e_shard_test sonarvision)
 foreach(case NavEvalShardsMergeToTheUnshardedOutput NavCollectShardsMergeToTheUnshardedDataset
+             DaggerRoundsAsAChainGiveTheOneMachineModel
              AShardStartedAgainDoesOnlyWhatItLacks
              MergeRefusesPartialsThatDoNotBelongTogether)
   add_test(NAME e2e_shard_${case} COMMAND e2e_shard_test --gtest_filter=Shards.${case})
   set_tests_properties(e2e_shard_${case} PROPERTIES LABELS "e2e" TIMEOUT 600)
 endforeach()
+
+# The Slurm recipes (scripts/slurm/) on a single-node cluster started by the test on localhost.
+add_test(NAME slurm_cluster
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh $<TARGET_FILE:sonarvision>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_cluster PROPERTIES LABELS "e2e;slurm" TIMEOUT 900)
 
 # The golden cases (tests/golden/cases.txt): every output file of small runs of each command
 # compared by SHA-256 with what the code gave before (scripts/golden.py).

@@ -80,6 +80,41 @@ TEST(Shards, NavCollectShardsMergeToTheUnshardedDataset) {
   EXPECT_NE(other.out.find("setting '--perturb'"), std::string::npos) << other.out;
 }
 
+// `nav train --dagger 2` as a job chain runs it: each round's collection in two shards, merged,
+// the round's model trained on the data so far and driving the next round's collection.
+TEST(Shards, DaggerRoundsAsAChainGiveTheOneMachineModel) {
+  const auto d = TempDir("shard_dagger");
+  const std::string train = "nav train --runs 2 --dagger-runs 1 --epochs 20";
+  auto p = [&](const std::string& name) { return (d / name).string(); };
+  ASSERT_EQ(RunCli(train + " --dagger 2 --out " + p("one.json")).code, 0);
+  std::string data;
+  for (int round = 0; round <= 2; ++round) {
+    const std::string r = std::to_string(round);
+    const std::string flags =
+        round == 0 ? "--runs 2"
+                   : "--runs 1 --perturb 0 --seed " + std::to_string(1000 + 100000 * round) +
+                         " --driver " + p("m" + std::to_string(round - 1) + ".json");
+    for (int i = 0; i < 2; ++i) {
+      const Result c = RunCli("nav collect " + flags + " --shard " + std::to_string(i) +
+                              "/2 --out " + p("c" + r + "-" + std::to_string(i)));
+      ASSERT_EQ(c.code, 0) << c.out;
+    }
+    const Result m = RunCli("nav collect " + flags + " --merge " + p("c" + r + "-0") + " " +
+                            p("c" + r + "-1") + " --out " + p("d" + r + ".arff"));
+    ASSERT_EQ(m.code, 0) << m.out;
+    data += " " + p("d" + r + ".arff");
+    const Result t = RunCli(train + " --dagger " + r + " --round-data" + data + " --out " +
+                            p("m" + r + ".json"));
+    ASSERT_EQ(t.code, 0) << t.out;
+  }
+  EXPECT_GT(Slurp(d / "one.json").size(), 1000u);
+  EXPECT_TRUE(Slurp(d / "one.json") == Slurp(d / "m2.json"));
+  const Result bad = RunCli(train + " --dagger 2 --round-data" + data.substr(0, data.rfind(' ')) +
+                            " --out " + p("x.json"));
+  EXPECT_NE(bad.out.find("--round-data: 2 data sets for --dagger 2 (give 3"), std::string::npos)
+      << bad.out;
+}
+
 TEST(Shards, AShardStartedAgainDoesOnlyWhatItLacks) {
   const auto d = TempDir("shard_resume");
   const std::string cmd = kEval + " --shard 1/2 --out " + (d / "p1").string();

@@ -505,7 +505,20 @@ void NavTrainConfig::Validate() const {
   collect.Validate();
   if (dagger_rounds < 0 || dagger_rounds > 50) throw InputError("--dagger: must be in [0, 50]");
   if (dagger_runs < 1) throw InputError("--dagger-runs: must be >= 1");
+  if (!round_data.empty() && round_data.size() != static_cast<std::size_t>(dagger_rounds) + 1) {
+    throw InputError("--round-data: " + std::to_string(round_data.size()) +
+                     " data sets for --dagger " + std::to_string(dagger_rounds) + " (give " +
+                     std::to_string(dagger_rounds + 1) + ": the teacher's, then one per round)");
+  }
   mlp.Validate();
+}
+
+NavCollectConfig DaggerCollectConfig(const NavTrainConfig& config, int round) {
+  NavCollectConfig dc = config.collect;
+  dc.runs = config.dagger_runs;
+  dc.seed = config.collect.seed + 100000ull * static_cast<std::uint64_t>(round);
+  dc.perturb_sigma_radps = 0.0;
+  return dc;
 }
 
 namespace {
@@ -528,8 +541,10 @@ NavTrainResult TrainNavModel(const NavTrainConfig& config,
   auto say = [&](const std::string& s) {
     if (log) log(s);
   };
-  say("collecting teacher data: " + std::to_string(config.collect.runs) + " runs per scenario");
-  result.data = CollectNavData(config.collect, nullptr);
+  const bool given = !config.round_data.empty();
+  if (!given)
+    say("collecting teacher data: " + std::to_string(config.collect.runs) + " runs per scenario");
+  result.data = given ? config.round_data.front() : CollectNavData(config.collect, nullptr);
   for (int round = 0;; ++round) {
     const Dataset train = SelectVariant(result.data, config.variant);
     say("round " + std::to_string(round) + ": training on " + std::to_string(train.rows.size()) +
@@ -539,15 +554,12 @@ NavTrainResult TrainNavModel(const NavTrainConfig& config,
     result.rounds.push_back({round, train.rows.size(), TrainRmse(*result.policy, train)});
     if (round >= config.dagger_rounds) break;
     // DAgger: the learner drives new worlds, the teacher labels what it meets.
-    NavCollectConfig dc = config.collect;
-    dc.runs = config.dagger_runs;
-    dc.seed = config.collect.seed + 100000ull * static_cast<std::uint64_t>(round + 1);
-    dc.perturb_sigma_radps = 0.0;
     auto proto = std::make_shared<MlpPolicy>(*result.policy);
     NavController learner;
     learner.name = config.variant;
     learner.make = [proto] { return std::make_unique<MlpPolicy>(*proto); };
-    const Dataset more = CollectNavData(dc, &learner);
+    const Dataset more = given ? config.round_data[static_cast<std::size_t>(round) + 1]
+                               : CollectNavData(DaggerCollectConfig(config, round + 1), &learner);
     say("round " + std::to_string(round + 1) + ": the learner drove, " +
         std::to_string(more.rows.size()) + " rows labelled by the teacher");
     result.data.rows.insert(result.data.rows.end(), more.rows.begin(), more.rows.end());

@@ -166,8 +166,16 @@ struct NavTrainConfig {
   int dagger_rounds = 0;
   int dagger_runs = 15;  ///< per scenario and round
   MlpConfig mlp = DefaultNavMlpConfig();
+  /// The rounds' data given instead of collected (a job chain collects them as shards):
+  /// [0] the teacher's (`collect`), [r] DAgger round r's (DaggerCollectConfig(*this, r), the
+  /// model of round r - 1 driving). Empty: collected here. Else dagger_rounds + 1 sets.
+  std::vector<Dataset> round_data;
   void Validate() const;
 };
+
+/// The collection of DAgger round `round` (>= 1): config.dagger_runs runs per scenario from seed
+/// collect.seed + 100000 * round, no exploration noise; the model of round - 1 drives.
+NavCollectConfig DaggerCollectConfig(const NavTrainConfig& config, int round);
 
 struct NavTrainRound {
   int round = 0;  ///< 0: the teacher's data; 1..: DAgger rounds
