@@ -18,6 +18,7 @@ for p in slurm-wlm munge; do
 done
 if [ ${#slurm_missing[@]} -gt 0 ]; then
   echo "setup: installing ${slurm_missing[*]}"
+  apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${slurm_missing[@]}"
 fi
 
