@@ -1,5 +1,5 @@
-// `sonarvision log info|replay`: what is in an MCAP run log, and its trajectory redrawn from
-// the log alone.
+// `sonarvision log info|replay|recover`: what is in an MCAP run log (or the readable part of a
+// torn one), its trajectory redrawn from the log alone, and a torn log made whole.
 
 #include <cmath>
 #include <iomanip>
@@ -9,7 +9,7 @@
 #include "commands.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/log/mcap.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/log/run_log.h"
 #include "sonarvision/sim/world_io.h"
 #include "sonarvision/sonar/ring.h"
 #include "sonarvision/viz/trajectory.h"
@@ -17,8 +17,18 @@
 namespace sv::cli {
 namespace {
 
+// A torn or damaged file: one line on stderr saying where, and how much was read.
+int Readable(const McapFileInfo& i) {
+  if (i.complete) return 0;
+  std::cerr << "error: " << i.problem << " (readable: " << i.readable_bytes << " of "
+            << i.file_bytes << " bytes, " << i.chunks << " chunks, " << i.messages
+            << " messages, to " << std::fixed << std::setprecision(3) << i.end_ns / 1e9
+            << " s; `log recover` writes them as a whole file)\n";
+  return 2;
+}
+
 int LogInfo(const std::string& file, bool json) {
-  const McapReader r(file);
+  const McapReader r(file, McapReadMode::kPrefix);
   const McapFileInfo& i = r.info();
   const double span_s = i.messages ? static_cast<double>(i.end_ns - i.start_ns) / 1e9 : 0.0;
   if (json) {
@@ -38,10 +48,13 @@ int LogInfo(const std::string& file, bool json) {
                                 {"end_s", i.end_ns / 1e9},
                                 {"duration_s", span_s},
                                 {"attachments", i.attachments},
+                                {"complete", i.complete},
+                                {"readable_bytes", i.readable_bytes},
+                                {"file_bytes", i.file_bytes},
                                 {"channels", ch}}
                      .dump(2)
               << "\n";
-    return 0;
+    return Readable(i);
   }
   std::cout << file << ": " << i.messages << " messages in " << i.channels.size() << " channels, "
             << std::fixed << std::setprecision(3) << i.start_ns / 1e9 << " s to " << i.end_ns / 1e9
@@ -52,18 +65,28 @@ int LogInfo(const std::string& file, bool json) {
       std::cout << (k ? ", " : "") << (i.compressions[k].empty() ? "none" : i.compressions[k]);
     std::cout << ")";
   }
-  std::cout << ", written by " << (i.library.empty() ? "?" : i.library) << "\n";
+  std::cout << ", profile " << (i.profile.empty() ? "json (none)" : i.profile) << ", written by "
+            << (i.library.empty() ? "?" : i.library) << "\n";
   for (const McapChannelInfo& c : i.channels)
     std::cout << "  " << std::left << std::setw(18) << c.topic << std::setw(26)
               << (c.schema_name.empty() ? "(no schema)" : c.schema_name) << std::right
               << std::setw(8) << c.messages << "  " << c.message_encoding << "\n";
   for (const std::string& a : i.attachments) std::cout << "  attachment " << a << "\n";
+  return Readable(i);
+}
+
+int LogRecover(const std::string& in, const std::string& out) {
+  const McapRecovery r = RecoverMcap(in, out);
+  std::cout << "wrote " << out << ": " << r.messages << " messages, " << r.bytes << " bytes ("
+            << (r.in.complete ? "the input was whole" : r.in.problem) << ")\n";
   return 0;
 }
 
 int LogReplay(const std::string& file, const std::filesystem::path& out) {
   const RunLogReplay log = ReadRunLog(file);
-  if (log.poses.empty()) throw InputError(file + ": no " + run_topics::kPose + " messages to draw");
+  if (log.poses.empty())
+    throw InputError(log.problem.empty() ? file + ": no " + run_topics::kPose + " messages to draw"
+                                         : log.problem + " (no pose before it)");
   World world;
   if (!log.world_yaml.empty()) {
     world = ParseWorldYaml(log.world_yaml, file + ":world.yaml", ".");
@@ -106,7 +129,9 @@ int LogReplay(const std::string& file, const std::filesystem::path& out) {
             << log.ranges.size() << " sonar readings, " << log.safety_events
             << " safety events over " << run.sim_time_s << " s (" << rr.distance_m << " m); wrote "
             << (out / "trajectory.png").string() << " and .svg\n";
-  return 0;
+  if (log.problem.empty()) return 0;
+  std::cerr << "error: " << log.problem << " (replayed the readable part)\n";
+  return 2;
 }
 
 }  // namespace
@@ -116,7 +141,8 @@ void AddLogCommands(CLI::App& app, Action* action) {
   log->require_subcommand(1);
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  CLI::App* info = log->add_subcommand("info", "Channels, message counts and time span of a log");
+  CLI::App* info = log->add_subcommand(
+      "info", "Profile, channels, message counts and time span of a log (or its readable part)");
   info->add_option("file", *file, "MCAP file")->required();
   info->add_flag("--json", *json, "Print as JSON");
   info->callback([=] { *action = [=] { return LogInfo(*file, *json); }; });
@@ -128,6 +154,12 @@ void AddLogCommands(CLI::App& app, Action* action) {
   replay->add_option("--out", *out, "Output directory (trajectory.png/.svg)")
       ->capture_default_str();
   replay->callback([=] { *action = [=] { return LogReplay(*rfile, *out); }; });
+  auto in = std::make_shared<std::string>(), to = std::make_shared<std::string>();
+  CLI::App* recover = log->add_subcommand(
+      "recover", "Write the readable part of a torn log (a killed run's) as a whole, indexed file");
+  recover->add_option("in", *in, "MCAP file, torn or whole")->required();
+  recover->add_option("out", *to, "MCAP file to write")->required();
+  recover->callback([=] { *action = [=] { return LogRecover(*in, *to); }; });
 }
 
 }  // namespace sv::cli

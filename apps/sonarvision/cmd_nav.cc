@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "log_options.h"
 #include "nav_commands.h"
 #include "profile_options.h"
 #include "sim_session.h"
@@ -15,7 +16,7 @@
 #include "sonarvision/nav/nav_outputs.h"
 #include "sonarvision/nav/nav_run.h"
 #include "sonarvision/nav/realtime_run.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/nav/run_log_world.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv::cli {
@@ -59,6 +60,7 @@ struct NavRunRequest {
   NavFaults faults;
   ProfileOptions profile;
   std::filesystem::path log;
+  LogProfile log_profile = LogProfile::kJson;
   bool json = false;
 };
 
@@ -75,9 +77,11 @@ int RunNavCommand(const NavRunRequest& rr) {
   NoteInputMismatches(ctl, profile);
   auto policy = ctl.make();
   std::unique_ptr<RunLog> log;
+  RunLogOptions lo;
+  lo.profile = rr.log_profile;
   if (!rr.log.empty())
-    log = std::make_unique<RunLog>(rr.log, LoadWorld(rr.world), WorldYamlFor(rr.world),
-                                   RunLogOptions{});
+    log = std::make_unique<RunLog>(rr.log, RunLogSceneFor(LoadWorld(rr.world)),
+                                   WorldYamlFor(rr.world), lo);
   const NavRunOutput out = RunNavigation(rr.world, *policy, nullptr, cfg, log.get());
   if (log) log->Close();
   const nlohmann::json j = WriteNavRunFiles(out, rr.world + " - " + rr.controller, rr.out);
@@ -108,6 +112,7 @@ void AddRunCommand(CLI::App* nav, Action* action) {
   run->add_option(
       "--log", rr->log,
       "Record the run as an MCAP log (Foxglove): poses, sonar, camera, A/B/C, commands");
+  AddLogProfileOption(run, &rr->log_profile);
   run->add_flag("--json", rr->json, "Print the metrics as JSON");
   run->callback([=] { *action = [=] { return RunNavCommand(*rr); }; });
 }
@@ -164,6 +169,7 @@ void AddEvalCommand(CLI::App* nav, Action* action) {
   eval->add_option("--jobs", ev->jobs, "Worker threads")->capture_default_str();
   eval->add_option("--log", ev->log,
                    "Log every run as MCAP: FILE.mcap -> FILE-NNNN-WORLD.mcap, one per run");
+  AddLogProfileOption(eval, &ev->log_profile);
   eval->add_option("--out", req->out,
                    "Output directory (summary.md, summary.json, the first 3 runs' pictures)")
       ->capture_default_str();

@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "log_options.h"
 #include "profile_options.h"
 #include "sonarvision/nav/robot_run.h"
 
@@ -77,6 +78,7 @@ void AddRobotCommands(CLI::App& app, Action* action) {
   run->add_option(
       "--log", c->log,
       "Record the run as an MCAP log: odometry, sonar, camera, A/B/C, commands, events");
+  AddLogProfileOption(run, &c->log_profile);
   AddProfileOptions(run, &req->profile);
   run->add_flag("--json", req->json, "Print the run summary as JSON");
   run->callback([=] { *action = [=] { return RobotRunCommand(*req); }; });

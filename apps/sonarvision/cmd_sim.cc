@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "log_options.h"
 #include "sim_serve.h"
 #include "sim_session.h"
 #include "sonarvision/core/error.h"
@@ -66,6 +67,7 @@ void AddSimRunCommand(CLI::App* sim, Action* action) {
   run->add_option("--log", req->log,
                   "Record robot 0's run as an MCAP log (poses, sonar, commands; frames with "
                   "--record); Ctrl-C finishes it");
+  AddLogProfileOption(run, &req->log_profile);
   run->add_flag("--json", *json, "Print the run summary as JSON on stdout");
   run->callback([=] {
     *action = [=] {

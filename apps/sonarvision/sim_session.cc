@@ -9,7 +9,7 @@
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/error.h"
 #include "sonarvision/fusion/wander.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/nav/run_log_world.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/runner.h"
 #include "sonarvision/sim/world_io.h"
@@ -158,7 +158,9 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
   std::unique_ptr<RunLog> log;
   if (!req.log.empty()) {
     RunLogOptions lo;
-    log = std::make_unique<RunLog>(req.log, sim.world(), WorldYamlFor(req.world), lo);
+    lo.profile = req.log_profile;
+    log =
+        std::make_unique<RunLog>(req.log, RunLogSceneFor(sim.world()), WorldYamlFor(req.world), lo);
     LogRobotZero(&opt, log.get(), sim);
   }
   if (req.interrupted) opt.stop = [&](const Simulator&) { return req.interrupted->load(); };

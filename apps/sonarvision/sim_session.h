@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sonarvision/core/rng.h"
+#include "sonarvision/log/run_channels.h"
 #include "sonarvision/sim/simulator.h"
 
 namespace sv::cli {
@@ -25,6 +26,7 @@ struct SimRunRequest {
   bool progress = true;
   std::filesystem::path record;  ///< non-empty: save robot 0's camera frames (PNG) here
   std::filesystem::path log;     ///< non-empty: robot 0's run as an MCAP log
+  LogProfile log_profile = LogProfile::kJson;      ///< --log-profile
   const std::atomic<bool>* interrupted = nullptr;  ///< stop early (SIGINT), files finished
 };
 

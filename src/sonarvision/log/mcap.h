@@ -8,7 +8,10 @@
 // specification) for `log info` and `log replay`, validating every CRC and bound.
 //
 // McapWriter writes to a temporary file beside the target and renames it on Close(): an
-// interrupted run leaves the previous file or a complete new one, never a torn one.
+// interrupted run leaves the previous file or a complete new one, never a torn one. In place
+// (McapWriterOptions::in_place, as run logs are written), it writes the target itself and
+// hands every chunk to the system as it completes: a killed process leaves a file readable up
+// to its last completed chunk, which McapReader's prefix mode reads and `log recover` indexes.
 //
 // @code
 //   McapWriter w("run.mcap", {});
@@ -51,6 +54,9 @@ struct McapWriterOptions {
   /// The writer asks the system to put the file on disk (fdatasync) each time this many bytes
   /// were written, so the fsync at Close() has only the tail left (0: only at Close()).
   std::size_t sync_bytes = 1 << 20;
+  /// Write the target itself, each completed chunk flushed to the system at once (it survives
+  /// a SIGKILL); without Close() the completed chunks stay. Otherwise a temporary file.
+  bool in_place = false;
 };
 
 struct McapWriterStats {
@@ -76,6 +82,8 @@ class McapWriter {
              std::string_view data);
   void Attach(const std::string& name, const std::string& media_type, std::string_view data,
               std::uint64_t log_time_ns);
+  /// Closes the open chunk now (it is written and, in place, flushed to the system).
+  void FinishChunk();
   /// Finishes the file (summary, footer), syncs it and renames it into place.
   void Close();
   const McapWriterStats& stats() const { return stats_; }
@@ -129,8 +137,9 @@ class McapWriter {
 };
 
 struct McapChannelInfo {
-  std::uint16_t id = 0;
-  std::string topic, message_encoding, schema_name, schema_encoding;
+  std::uint16_t id = 0, schema_id = 0;
+  std::string topic, message_encoding, schema_name, schema_encoding, schema_data;
+  std::map<std::string, std::string> metadata;
   std::uint64_t messages = 0;
 };
 
@@ -141,7 +150,21 @@ struct McapFileInfo {
   std::uint64_t start_ns = 0, end_ns = 0;
   std::vector<std::string> compressions, attachments;
   bool summary = false;  ///< the file has a summary section (its CRC checked)
+  /// Prefix mode: false when the file is torn or damaged; `problem` then says where and why
+  /// (file: offset N: ...), and everything above describes the first `readable_bytes`.
+  bool complete = true;
+  std::string problem;
+  std::uint64_t readable_bytes = 0, file_bytes = 0;
 };
+
+struct McapAttachment {
+  std::string name, media_type, data;
+  std::uint64_t log_time_ns = 0;
+};
+
+/// kWhole: a file that is not whole and sound throws. kPrefix: the file is read up to its
+/// first torn or damaged record (a chunk counts whole or not at all) and info() says so.
+enum class McapReadMode { kWhole, kPrefix };
 
 struct McapMessageView {
   const McapChannelInfo* channel = nullptr;
@@ -156,18 +179,22 @@ struct McapMessageView {
 /// the messages found. Throws McapError.
 class McapReader {
  public:
-  explicit McapReader(const std::filesystem::path& path);
+  explicit McapReader(const std::filesystem::path& path, McapReadMode mode = McapReadMode::kWhole);
   /// The same checks on bytes in memory; `name` stands for the file in messages.
-  McapReader(std::string bytes, std::string name);
+  McapReader(std::string bytes, std::string name, McapReadMode mode = McapReadMode::kWhole);
   const McapFileInfo& info() const { return info_; }
   /// Every message in file order.
   void ForEachMessage(const std::function<void(const McapMessageView&)>& f) const;
   std::optional<std::string> Attachment(const std::string& name) const;
+  /// Every attachment of the readable part, in file order.
+  std::vector<McapAttachment> Attachments() const;
 
  private:
   void Scan(const std::function<void(const McapMessageView&)>* f, McapFileInfo* info,
             std::map<std::uint16_t, McapChannelInfo>* channels) const;
   void Check();
+  void CheckWhole();
+  McapReadMode mode_;
   std::string name_;
   std::string bytes_;
   McapFileInfo info_;

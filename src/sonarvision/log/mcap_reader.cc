@@ -23,9 +23,33 @@ class Scanner {
           Channels* channels, const Channels& known)
       : name_(name), b_(bytes), f_(f), info_(info), channels_(channels), known_(known) {}
 
-  void Run() {
+  /// Prefix mode: a record that fails ends the scan instead of throwing; `readable_end` is then
+  /// its offset and `problem` the reason (the info and channels as they were before it).
+  void Run(std::uint64_t* readable_end = nullptr, std::string* problem = nullptr) {
     std::uint64_t pos = 8;
     while (pos < b_.size() && !data_end_) {
+      if (!readable_end) {
+        pos = Record(pos);
+        continue;
+      }
+      const McapFileInfo info = info_ ? *info_ : McapFileInfo{};
+      const Channels channels = channels_ ? *channels_ : Channels{};
+      try {
+        pos = Record(pos);
+      } catch (const McapError& e) {
+        if (info_) *info_ = info;
+        if (channels_) *channels_ = channels;
+        *problem = e.what();
+        break;
+      }
+      *readable_end = pos;
+    }
+  }
+
+ private:
+  /// The record at `pos`; returns the offset after it.
+  std::uint64_t Record(std::uint64_t pos) {
+    {
       Cursor r(b_.substr(pos), &name_, pos);
       const std::uint8_t op = r.U8("opcode");
       const auto len = r.Le<std::uint64_t>("record length");
@@ -40,15 +64,14 @@ class Scanner {
       } else if (op == mcap::kAttachment) {
         Attachment(content, pos);
       } else if (op == mcap::kFooter) {
-        break;  // a file without Data End (allowed by the specification)
+        data_end_ = true;  // a file without Data End (allowed by the specification)
       } else {
         Handle(op, content, pos, false);
       }
-      pos += 9 + len;
+      return pos + 9 + len;
     }
   }
 
- private:
   bool collect() const { return info_ != nullptr; }
   std::string At(std::uint64_t at) const { return name_ + ": offset " + std::to_string(at); }
 
@@ -86,9 +109,9 @@ class Scanner {
     const auto id = c.Le<std::uint16_t>("schema id");
     const std::string name(c.Str("schema name"));
     const std::string enc(c.Str("schema encoding"));
-    c.Str("schema data");
+    const std::string data(c.Str("schema data"));
     if (id == 0) throw McapError(At(at) + ": schema id 0");
-    schemas_[id] = {name, enc};
+    schemas_[id] = {name, enc, data};
   }
 
   void Channel(Cursor& c, std::uint64_t at) {
@@ -97,14 +120,20 @@ class Scanner {
     const auto schema = c.Le<std::uint16_t>("schema id");
     ch.topic = std::string(c.Str("topic"));
     ch.message_encoding = std::string(c.Str("message encoding"));
-    c.Str("metadata");
+    Cursor meta(c.Str("metadata"), &name_, at);
+    while (!meta.done()) {
+      const std::string key(meta.Str("metadata key"));
+      ch.metadata[key] = std::string(meta.Str("metadata value"));
+    }
+    ch.schema_id = schema;
     if (schema != 0) {
       const auto it = schemas_.find(schema);
       if (it == schemas_.end())
         throw McapError(At(at) + ": channel " + ch.topic + " names schema " +
                         std::to_string(schema) + ", not defined before it");
-      ch.schema_name = it->second.first;
-      ch.schema_encoding = it->second.second;
+      ch.schema_name = it->second.name;
+      ch.schema_encoding = it->second.encoding;
+      ch.schema_data = it->second.data;
     }
     if (collect() && !(*channels_).count(ch.id)) (*channels_)[ch.id] = ch;
   }
@@ -213,13 +242,17 @@ class Scanner {
   McapFileInfo* info_;
   Channels* channels_;
   const Channels& known_;
-  std::map<std::uint16_t, std::pair<std::string, std::string>> schemas_;  // id -> name, encoding
+  struct SchemaInfo {
+    std::string name, encoding, data;
+  };
+  std::map<std::uint16_t, SchemaInfo> schemas_;
   bool header_ = false, data_end_ = false;
 };
 
 }  // namespace
 
-McapReader::McapReader(const std::filesystem::path& path) : name_(path.string()) {
+McapReader::McapReader(const std::filesystem::path& path, McapReadMode mode)
+    : mode_(mode), name_(path.string()) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw McapError(name_ + ": cannot read (" + ec.message() + ")");
@@ -231,12 +264,42 @@ McapReader::McapReader(const std::filesystem::path& path) : name_(path.string())
   Check();
 }
 
-McapReader::McapReader(std::string bytes, std::string name)
-    : name_(std::move(name)), bytes_(std::move(bytes)) {
+McapReader::McapReader(std::string bytes, std::string name, McapReadMode mode)
+    : mode_(mode), name_(std::move(name)), bytes_(std::move(bytes)) {
   Check();
 }
 
 void McapReader::Check() {
+  const std::uint64_t size = bytes_.size();
+  if (mode_ == McapReadMode::kWhole) {
+    CheckWhole();
+  } else {
+    try {
+      CheckWhole();
+    } catch (const McapError& whole) {
+      if (bytes_.size() < 8 || std::string_view(bytes_).substr(0, 8) != mcap::kMagic) throw;
+      // The readable prefix: records up to the first that is torn or fails a check.
+      info_ = {};
+      channels_.clear();
+      std::uint64_t end = 8;
+      std::string problem;
+      Scanner(name_, bytes_, nullptr, &info_, &channels_, channels_).Run(&end, &problem);
+      for (const auto& [id, ch] : channels_) info_.channels.push_back(ch);
+      if (problem.empty()) {  // every record whole: only the end is missing
+        std::string why = whole.what();
+        if (why.rfind(name_ + ": ", 0) == 0) why = why.substr(name_.size() + 2);
+        problem = name_ + ": offset " + std::to_string(end) + ": " + why;
+      }
+      info_.complete = false;
+      info_.problem = problem;
+      bytes_.resize(end);  // the reading passes stop where the readable part ends
+    }
+  }
+  info_.file_bytes = size;
+  info_.readable_bytes = bytes_.size();
+}
+
+void McapReader::CheckWhole() {
   const std::string_view b(bytes_);
   if (b.size() < 8 || b.substr(0, 8) != mcap::kMagic)
     throw McapError(name_ + ": not an MCAP file (no leading magic)");
@@ -296,6 +359,13 @@ void McapReader::ForEachMessage(const std::function<void(const McapMessageView&)
 }
 
 std::optional<std::string> McapReader::Attachment(const std::string& wanted) const {
+  for (McapAttachment& a : Attachments())
+    if (a.name == wanted) return std::move(a.data);
+  return std::nullopt;
+}
+
+std::vector<McapAttachment> McapReader::Attachments() const {
+  std::vector<McapAttachment> out;
   const std::string_view b(bytes_);
   std::uint64_t pos = 8;
   while (pos + 9 <= b.size()) {
@@ -306,16 +376,17 @@ std::optional<std::string> McapReader::Attachment(const std::string& wanted) con
     if (op == mcap::kDataEnd || op == mcap::kFooter) break;
     if (op == mcap::kAttachment) {
       Cursor c(content, &name_, pos + 9);
-      c.Le<std::uint64_t>("log_time");
+      McapAttachment a;
+      a.log_time_ns = c.Le<std::uint64_t>("log_time");
       c.Le<std::uint64_t>("create_time");
-      const std::string name(c.Str("attachment name"));
-      c.Str("media type");
-      const std::string_view data = c.Take(c.Le<std::uint64_t>("data length"), "attachment data");
-      if (name == wanted) return std::string(data);
+      a.name = std::string(c.Str("attachment name"));
+      a.media_type = std::string(c.Str("media type"));
+      a.data = std::string(c.Take(c.Le<std::uint64_t>("data length"), "attachment data"));
+      out.push_back(std::move(a));
     }
     pos += 9 + len;
   }
-  return std::nullopt;
+  return out;
 }
 
 }  // namespace sv

@@ -27,7 +27,7 @@ McapWriter::McapWriter(std::filesystem::path path, McapWriterOptions options)
     : path_(std::move(path)), options_(std::move(options)) {
   if (options_.chunk_size < 1024) throw McapError("mcap: chunk size below 1 KiB");
   tmp_ = path_;
-  tmp_ += ".tmp." + std::to_string(::getpid());
+  if (!options_.in_place) tmp_ += ".tmp." + std::to_string(::getpid());
   chunk_records_.reserve(options_.chunk_size + (64 << 10));
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw McapError(path_.string() + ": cannot write the log");
@@ -43,7 +43,14 @@ void McapWriter::ZstdFree::operator()(ZSTD_CCtx_s* c) const { ZSTD_freeCCtx(c); 
 
 McapWriter::~McapWriter() {
   if (sync_fd_ >= 0) ::close(sync_fd_);
-  if (!closed_) {
+  sync_fd_ = -1;
+  if (!closed_ && options_.in_place) {
+    try {
+      FlushChunk();  // an unfinished log keeps what it was given (no summary: `log recover`)
+    } catch (const std::exception&) {
+    }
+    out_.close();
+  } else if (!closed_) {
     out_.close();
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
@@ -177,6 +184,11 @@ void McapWriter::FlushChunk() {
   EmitMessageIndexes(&e);
   chunk_indexes_.push_back(e);
   ++stats_.chunks;
+  if (options_.in_place) {
+    // To the system at once: a SIGKILL from here on keeps this chunk readable.
+    out_.flush();
+    if (!out_) throw McapError(path_.string() + ": write failed");
+  }
   if (options_.sync_bytes > 0 && sync_fd_ >= 0 && offset_ - synced_offset_ >= options_.sync_bytes) {
     // On the writer's thread while the run goes on: Close() then waits for the tail only.
     out_.flush();
@@ -188,6 +200,11 @@ void McapWriter::FlushChunk() {
   chunk_index_.clear();
   chunk_start_ns_ = UINT64_MAX;
   chunk_end_ns_ = 0;
+}
+
+void McapWriter::FinishChunk() {
+  if (closed_) return;
+  FlushChunk();
 }
 
 void McapWriter::Attach(const std::string& name, const std::string& media_type,
@@ -322,9 +339,11 @@ void McapWriter::Close() {
     ::close(sync_fd_);
     sync_fd_ = -1;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) throw McapError(path_.string() + ": cannot rename the finished log: " + ec.message());
+  if (!options_.in_place) {
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) throw McapError(path_.string() + ": cannot rename the finished log: " + ec.message());
+  }
   closed_ = true;
 }
 

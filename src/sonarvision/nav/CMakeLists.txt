@@ -1,8 +1,8 @@
-sv_add_library(nav SOURCES nav_run.cc nav_eval.cc realtime_run.cc sim_robot.cc run_log.cc nav_outputs.cc robot_run.cc
+sv_add_library(nav SOURCES nav_run.cc nav_eval.cc realtime_run.cc sim_robot.cc run_log_world.cc nav_outputs.cc robot_run.cc
   PUBLIC_DEPS sonarvision::sim sonarvision::fusion sonarvision::nn sonarvision::log sonarvision::viz sonarvision::core
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS sonarvision::drivers opencv_core opencv_imgcodecs Threads::Threads)
 sv_add_test(nav nav_run)
 sv_add_test(nav realtime_run)
 sv_add_test(nav sim_robot)
-sv_add_test(nav run_log)
+sv_add_test(nav run_log_world)

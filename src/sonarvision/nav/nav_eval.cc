@@ -16,7 +16,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/parallel.h"
 #include "sonarvision/fusion/teacher.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/nav/run_log_world.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -169,9 +169,12 @@ NavEvalResult EvaluateNavigation(const NavEvalConfig& config,
         rc.seed = jobs[static_cast<std::size_t>(i)].seed;
         const std::string& world = jobs[static_cast<std::size_t>(i)].world;
         std::unique_ptr<RunLog> log;
-        if (!config.log.empty())
-          log = std::make_unique<RunLog>(RunLogPath(config.log, i, world), LoadWorld(world),
-                                         WorldYamlFor(world), RunLogOptions{});
+        if (!config.log.empty()) {
+          RunLogOptions lo;
+          lo.profile = config.log_profile;
+          log = std::make_unique<RunLog>(RunLogPath(config.log, i, world),
+                                         RunLogSceneFor(LoadWorld(world)), WorldYamlFor(world), lo);
+        }
         NavRunOutput out = RunNavigation(world, *policy, nullptr, rc, log.get());
         if (log) log->Close();
         out.metrics.controller = r.controller;

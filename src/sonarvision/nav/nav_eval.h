@@ -51,6 +51,7 @@ struct NavEvalConfig {
   /// Non-empty: each run is logged to its own MCAP file beside this path,
   /// STEM-NNNN-WORLD.mcap (see RunLogPath).
   std::filesystem::path log;
+  LogProfile log_profile = LogProfile::kJson;  ///< --log-profile
   void Validate() const;
 };
 
@@ -115,6 +116,7 @@ struct NavCollectConfig {
   /// Non-empty: each run is logged to its own MCAP file beside this path,
   /// STEM-NNNN-WORLD.mcap (see RunLogPath).
   std::filesystem::path log;
+  LogProfile log_profile = LogProfile::kJson;  ///< --log-profile
   void Validate() const;
 };
 

@@ -24,7 +24,7 @@
 #include "sonarvision/fusion/controller.h"
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/fusion/processors.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/log/run_log.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/nav_worlds.h"
 #include "sonarvision/sim/runner.h"

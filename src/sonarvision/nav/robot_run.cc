@@ -19,7 +19,7 @@
 #include "sonarvision/fusion/controller.h"
 #include "sonarvision/fusion/realtime.h"
 #include "sonarvision/fusion/wander.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/log/run_log.h"
 
 namespace sv {
 namespace {
@@ -231,7 +231,8 @@ RobotRunOutcome RunRobot(const RobotRunConfig& r, const std::atomic<bool>& stop,
   if (!r.log.empty()) {
     RunLogOptions lo;
     lo.pose_frame = "odom";  // a real robot knows its odometry, not the truth
-    run_log = std::make_unique<RunLog>(r.log, World{}, "", lo);
+    lo.profile = r.log_profile;
+    run_log = std::make_unique<RunLog>(r.log, RunLogScene{}, "", lo);
   }
   TeeEvents log(file_log, run_log.get());
   std::unique_ptr<CameraSource> camera;

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "sonarvision/fusion/profile.h"
+#include "sonarvision/log/run_channels.h"
 
 namespace sv {
 
@@ -34,6 +35,7 @@ struct RobotRunConfig {
   int host_baud = -1;
   std::uint64_t seed = 1;  ///< the wander controller's
   std::filesystem::path log;
+  LogProfile log_profile = LogProfile::kJson;  ///< --log-profile
   ControllerProfile profile;
   /// @throws InputError naming the option.
   void Validate() const;

@@ -136,6 +136,43 @@ TEST(Mcap, CorruptTruncatedAndForeignFilesAreNamedErrors) {
   }
 }
 
+// Prefix mode: every truncation reads the whole chunks before it, and no more; a damaged
+// chunk ends the readable part at its offset.
+TEST(Mcap, PrefixModeReadsUpToTheLastWholeChunk) {
+  const fs::path good = Temp("prefix.mcap");
+  WriteSample(good, McapCompression::kZstd, 2048);
+  const std::string bytes = Slurp(good);
+  const McapReader whole(good, McapReadMode::kPrefix);
+  EXPECT_TRUE(whole.info().complete);
+  EXPECT_EQ(whole.info().messages, 1100u);
+  const fs::path bad = Temp("prefix-bad.mcap");
+  std::uint64_t last = 0;
+  for (std::size_t n = 8; n < bytes.size(); n += 53) {
+    const McapReader r(bytes.substr(0, n), "cut.mcap", McapReadMode::kPrefix);
+    EXPECT_FALSE(r.info().complete) << n;
+    EXPECT_NE(r.info().problem.find("cut.mcap: offset "), std::string::npos) << r.info().problem;
+    EXPECT_LE(r.info().readable_bytes, n);
+    EXPECT_GE(r.info().messages, last) << n;  // never fewer for a longer prefix
+    last = r.info().messages;
+    std::uint64_t seen = 0;
+    r.ForEachMessage([&](const McapMessageView&) { ++seen; });
+    EXPECT_EQ(seen, r.info().messages) << n;
+  }
+  EXPECT_EQ(last, 1100u);  // a file cut in its summary still has every message
+  // A flipped byte in a chunk: the chunks before it are read, the error names its offset.
+  WriteSample(good, McapCompression::kNone, 2048);
+  std::string flipped = Slurp(good);
+  const auto at = flipped.find("{\"x\":500");
+  ASSERT_NE(at, std::string::npos);
+  flipped[at + 5] = '9';
+  const McapReader r(flipped, "flipped.mcap", McapReadMode::kPrefix);
+  EXPECT_FALSE(r.info().complete);
+  EXPECT_GT(r.info().messages, 0u);
+  EXPECT_LT(r.info().messages, 1100u);
+  EXPECT_NE(r.info().problem.find("flipped.mcap: offset "), std::string::npos) << r.info().problem;
+  EXPECT_THROW(McapReader(std::string("not mcap"), "x", McapReadMode::kPrefix), McapError);
+}
+
 TEST(Mcap, Crc32IsZlibs) {
   EXPECT_EQ(Crc32("123456789"), 0xCBF43926u);  // the standard check value
   EXPECT_EQ(Crc32("56789", Crc32("1234")), 0xCBF43926u);

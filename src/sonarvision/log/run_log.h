@@ -3,16 +3,17 @@
 // panel, and its YAML as an attachment so `log replay` can redraw it), then as the run goes the
 // robot's pose, odometry, every sonar reading (raw) and B's filtered ranges, camera frames
 // (JPEG, foxglove.CompressedImage), A's landmark fixes, C's inputs and output, the drive
-// commands, the safety layer's interventions and events (foxglove.Log). Channels are JSON with
-// JSON schemas: Foxglove's where one fits, ours (sv.*) elsewhere. Thread-safe, and cheap for
+// commands, the safety layer's interventions and events (foxglove.Log). The channels are those
+// of the options' profile (run_channels.h): JSON with JSON schemas by default. Thread-safe, and
+// cheap for
 // the caller: each call queues its data and a writer thread formats, compresses and writes it
 // (in call order; a writer far behind makes the callers wait, nothing is dropped).
 //
 // @code
-//   RunLog log("run.mcap", world, world_yaml, {});
+//   RunLog log("run.mcap", scene, world_yaml, {});
 //   log.Pose(t, truth.pose);
 //   log.Range(t, reading);
-//   log.Close();   // the file appears (atomically) only now
+//   log.Close();   // the summary and index; a killed run leaves the completed chunks
 // @endcode
 
 #include <condition_variable>
@@ -28,9 +29,9 @@
 
 #include "sonarvision/fusion/fusion_processor.h"
 #include "sonarvision/log/mcap.h"
+#include "sonarvision/log/run_channels.h"
+#include "sonarvision/log/run_log_scene.h"
 #include "sonarvision/robot/robot.h"
-#include "sonarvision/sim/runner.h"
-#include "sonarvision/sim/world.h"
 
 namespace sv {
 
@@ -42,6 +43,9 @@ struct RunLogOptions {
   std::size_t chunk_bytes = 256 << 10;  ///< uncompressed bytes per chunk (the last one is
                                         ///< compressed at Close(): small keeps that short)
   std::string pose_frame = "world";     ///< "world" (the simulator's truth) or "odom"
+  LogProfile profile = LogProfile::kJson;
+  /// Wall seconds a chunk stays open at most: a killed run loses at most about this much.
+  double chunk_max_s = 1.0;
 };
 
 /// The topics, for tests and `log info`.
@@ -59,10 +63,11 @@ inline constexpr const char* kSafety = "/safety";
 inline constexpr const char* kEvents = "/events";
 }  // namespace run_topics
 
+/// A run's MCAP log, written on a thread of its own.
 class RunLog {
  public:
   /// `world_yaml` may be empty (no attachment: `log replay` then draws the path alone).
-  RunLog(const std::filesystem::path& path, const World& world, const std::string& world_yaml,
+  RunLog(const std::filesystem::path& path, const RunLogScene& scene, const std::string& world_yaml,
          RunLogOptions options);
   ~RunLog();
   RunLog(const RunLog&) = delete;
@@ -81,14 +86,16 @@ class RunLog {
   /// level: "debug", "info", "warning", "error".
   void Event(double t_s, const std::string& level, const std::string& name,
              const std::string& message);
-  /// Writes what is queued, finishes the file and renames it into place. Throws McapError if
-  /// a write failed (the target is then left as it was).
+  /// Writes what is queued and finishes the file (summary, index, footer). The file is written
+  /// in place, chunk by chunk as they complete: without Close() (a crash, a kill) it holds the
+  /// completed chunks, which `log info` reads and `log recover` indexes. Throws McapError if
+  /// a write failed.
   void Close();
   /// After Close().
   const McapWriterStats& stats() const;
 
  private:
-  struct Channels;
+  class Sink;
   static constexpr std::size_t kMaxPending = 1 << 16, kWakeAt = 512;
   // What a call queues: the frequent messages by value (no allocation), the rest as a job.
   struct PoseItem {
@@ -133,7 +140,8 @@ class RunLog {
                const std::string& message);
 
   std::unique_ptr<McapWriter> w_;  // the worker's (the constructor's before it starts)
-  std::unique_ptr<Channels> ch_;
+  std::unique_ptr<RunEncoder> enc_;
+  std::unique_ptr<Sink> sink_;
   RunLogOptions options_;
   std::mutex mu_;
   std::condition_variable ready_, space_;
@@ -142,10 +150,6 @@ class RunLog {
   std::string error_;          // the worker's, read after join
   std::thread worker_;
 };
-
-/// Hooks a closed-loop run's options so that robot 0's sonar readings, commands, true pose
-/// and odometry (at each control period) go to `log`. `log` and `sim` must outlive the run.
-void LogRobotZero(RunOptions* options, RunLog* log, Simulator& sim);
 
 /// What `log replay` needs from a run log: the world (from the attachment, if any), the poses
 /// and the sonar readings of the pose channel's robot.
@@ -158,9 +162,24 @@ struct RunLogReplay {
   std::vector<Sample> poses;
   std::vector<std::pair<double, RangeReading>> ranges;
   std::uint64_t safety_events = 0;
+  std::string profile;  ///< the header's: "" (json) or "ros2"
+  /// Empty, or why the file is read only up to a point (file: offset N: ...): a torn or
+  /// damaged file's readable part is read.
+  std::string problem;
 };
-/// Throws McapError (a bad file) or InputError (a message that is not what its channel says).
+/// Reads a json or ros2 run log, or the readable part of a torn one. Throws McapError (not an
+/// MCAP file, a foreign profile) or InputError (a message that is not what its channel says).
 RunLogReplay ReadRunLog(const std::filesystem::path& path);
+
+/// What `log recover` did.
+struct McapRecovery {
+  McapFileInfo in;  ///< the input as read (complete = false: torn or damaged)
+  std::uint64_t messages = 0, bytes = 0;
+};
+/// Writes the readable part of `in` (every schema, channel, attachment and message of its
+/// completed chunks) to `out` as a whole, indexed MCAP file (atomically: a temporary file
+/// renamed). Throws McapError when `in` is not an MCAP file.
+McapRecovery RecoverMcap(const std::filesystem::path& in, const std::filesystem::path& out);
 
 /// Base64 (RFC 4648, with padding), as JSON channels carry bytes.
 std::string Base64(std::string_view bytes);
