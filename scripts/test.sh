@@ -11,12 +11,17 @@ cd "$(dirname "$0")/.."
 SONARVISION_WERROR=ON SONARVISION_ROS=ON SONARVISION_UNIT_TESTS=OFF bash scripts/setup.sh
 jobs=$(nproc)
 
-# Foxglove's own MCAP reader (@mcap/core, from npm) reads back every log the tests write.
+# Foxglove's own MCAP reader (@mcap/core, from npm) reads back every log the tests write, and
+# @foxglove/rosmsg2-serialization and @foxglove/schemas (with ajv) decode and validate them.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   echo "setup: installing nodejs npm"
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends nodejs npm
 fi
-if [ ! -d tests/mcap/node_modules/@mcap/core ] || [ ! -d tests/mcap/node_modules/@mcap/support ]; then
+missing=0
+for pkg in @mcap/core @mcap/support @foxglove/rosmsg @foxglove/rosmsg2-serialization @foxglove/schemas ajv; do
+  [ -d "tests/mcap/node_modules/$pkg" ] || missing=1
+done
+if [ "$missing" = 1 ]; then
   (cd tests/mcap && npm install --no-audit --no-fund --loglevel=error)
 fi
 

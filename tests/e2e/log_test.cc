@@ -126,7 +126,7 @@ TEST(Log, AnInterruptedRunStillLeavesAValidLog) {
                           (d / "out.txt").string() + " 2>&1 & echo $!";
   const int pid = std::stoi(Shell(cmd).out);
   std::this_thread::sleep_for(1500ms);
-  EXPECT_FALSE(fs::exists(log));  // written to a temporary file until it is finished
+  EXPECT_TRUE(fs::exists(log));  // written in place, chunk by chunk
   ::kill(pid, SIGINT);
   const auto end = std::chrono::steady_clock::now() + 20s;
   while (!fs::exists(d / "run.json") && std::chrono::steady_clock::now() < end)
@@ -140,10 +140,102 @@ TEST(Log, AnInterruptedRunStillLeavesAValidLog) {
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
 
+// Killed with SIGKILL: no summary, no footer, but every completed chunk is in the file;
+// `log info` says how much is readable and `log recover` writes a whole, indexed file.
+TEST(Log, ASigkilledRunIsReadableUpToItsLastChunkAndRecovers) {
+  const fs::path d = TempDir("log_sigkill");
+  const fs::path log = d / "k.mcap";
+  const std::string cmd = std::string(SV_CLI) + " sim run --world builtin:office --realtime " +
+                          "--duration 600 --out " + d.string() + " --log " + log.string() +
+                          " > /dev/null 2>&1 & echo $!";
+  const int pid = std::stoi(Shell(cmd).out);
+  std::this_thread::sleep_for(4s);
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  std::this_thread::sleep_for(300ms);
+  Result r = RunCli("log info --json " + log.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("k.mcap: offset "), std::string::npos) << r.out;
+  const std::size_t from = r.out.find('{');
+  ASSERT_NE(from, std::string::npos) << r.out;
+  const json info = json::parse(r.out.substr(from, r.out.rfind('}') + 1 - from));
+  EXPECT_FALSE(info["complete"].get<bool>());
+  EXPECT_GE(Count(info, "/robot/pose"), 20);  // chunks close each second: 10 Hz for 3 s or more
+  EXPECT_GT(info["readable_bytes"].get<int>(), 1000);
+  r = RunCli("log recover " + log.string() + " " + (d / "whole.mcap").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const json whole = CheckBothReaders(d / "whole.mcap");  // Foxglove's reader, indexed too
+  EXPECT_EQ(whole["messages"], info["messages"]);
+  EXPECT_TRUE(whole["complete"].get<bool>());
+  r = RunCli("log replay " + log.string() + " --out " + (d / "replay").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("replayed " + std::to_string(Count(info, "/robot/pose")) + " poses"),
+            std::string::npos)
+      << r.out;
+}
+
+// The ros2 profile decodes with @foxglove/rosmsg2-serialization against the schemas in the file;
+// every JSON-profile message validates against its schema and @foxglove/schemas' own.
+json EcosystemDecode(const fs::path& file) {
+  const fs::path script = fs::path(SV_MCAP_CHECK).parent_path() / "check_messages.mjs";
+  const Result r = Shell("node " + script.string() + " " + file.string(), 120);
+  EXPECT_EQ(r.code, 0) << r.out;
+  try {
+    return json::parse(r.out);
+  } catch (const json::exception&) {
+    ADD_FAILURE() << r.out;
+    return json::object();
+  }
+}
+
+TEST(Log, Ros2AndJsonProfilesDecodeWithTheEcosystemsCode) {
+  const fs::path d = TempDir("log_profiles");
+  for (const char* profile : {"ros2", "json"}) {
+    const fs::path file = d / (std::string(profile) + ".mcap");
+    Result r = RunCli("nav run --world builtin:door --out " + (d / profile).string() + " --log " +
+                      file.string() + " --log-profile " + profile);
+    ASSERT_EQ(r.code, 0) << r.out;
+    CheckBothReaders(file);  // @mcap/core, streamed and indexed
+    const json dec = EcosystemDecode(file);
+    r = RunCli("log info " + file.string());
+    EXPECT_NE(r.out.find(std::string(", profile ") + (profile[0] == 'r' ? "ros2" : "json")),
+              std::string::npos)
+        << r.out;
+    r = RunCli("log replay " + file.string() + " --out " + (d / profile / "replay").string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    if (std::string(profile) == "json") continue;
+    const json& t = dec["topics"];
+    EXPECT_EQ(dec["profile"], "ros2");
+    for (int k = 0; k < 8; ++k) {
+      const json& range = t["/sonar/range_" + std::to_string(k)];
+      EXPECT_EQ(range["schema"], "sensor_msgs/msg/Range");
+      EXPECT_GT(range["messages"].get<int>(), 50) << k;
+      EXPECT_EQ(range["first"]["header"]["frame_id"], "sonar_" + std::to_string(k));
+      EXPECT_EQ(range["first"]["radiation_type"], 0);
+      EXPECT_NEAR(range["first"]["field_of_view"].get<double>(), 0.5236, 1e-3);
+    }
+    EXPECT_EQ(t["/tf_static"]["first"]["transforms"].size(), 9u);
+    EXPECT_NE(t["/tf_static"]["metadata"]["offered_qos_profiles"].get<std::string>().find(
+                  "durability: 1"),
+              std::string::npos);
+    EXPECT_EQ(t["/tf"]["first"]["transforms"][0]["child_frame_id"], "base_link");
+    EXPECT_EQ(t["/odom"]["schema"], "nav_msgs/msg/Odometry");
+    EXPECT_EQ(t["/odom"]["first"]["child_frame_id"], "base_link");
+    EXPECT_GT(t["/camera/image/compressed"]["messages"].get<int>(), 400);
+    EXPECT_EQ(t["/camera/image/compressed"]["first"]["format"], "jpeg");
+    EXPECT_EQ(t["/camera/camera_info"]["first"]["width"], 320);
+    EXPECT_EQ(t["/camera/camera_info"]["first"]["k"].size(), 9u);
+    EXPECT_EQ(t["/cmd_vel"]["schema"], "geometry_msgs/msg/Twist");
+    EXPECT_EQ(t["/fusion/inputs"]["first"]["data"].size(), 41u);  // 36 inputs and the decision
+    EXPECT_EQ(t["/rosout"]["schema"], "rcl_interfaces/msg/Log");
+    EXPECT_GT(t["/landmark/image"]["messages"].get<int>(), 400);
+  }
+}
+
 TEST(Log, CorruptTruncatedAndForeignFilesAreClearErrors) {
   const fs::path d = TempDir("log_bad");
-  ASSERT_EQ(RunCli("sim run --world builtin:corridor --duration 2 --out " + d.string() + " --log " +
-                   (d / "good.mcap").string())
+  // In real time: a chunk closes each second, so the file has several.
+  ASSERT_EQ(RunCli("sim run --world builtin:corridor --realtime --duration 4 --out " + d.string() +
+                   " --log " + (d / "good.mcap").string())
                 .code,
             0);
   std::ifstream in(d / "good.mcap", std::ios::binary);
@@ -159,7 +251,20 @@ TEST(Log, CorruptTruncatedAndForeignFilesAreClearErrors) {
   EXPECT_NE(r.out.find("text.mcap: not an MCAP file"), std::string::npos) << r.out;
   r = RunCli("log info " + write("cut.mcap", bytes.substr(0, bytes.size() - 100)));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("cut.mcap: truncated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cut.mcap: offset "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("truncated"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("readable: "), std::string::npos) << r.out;
+  // A garbled chunk: the readable part ends at its offset; replay draws what comes before.
+  std::string garbled = bytes;
+  const std::size_t at = bytes.size() * 3 / 4;  // in the last chunks, before the summary
+  for (std::size_t k = at; k < at + 64; ++k) garbled[k] ^= 0x5a;
+  r = RunCli("log replay " + write("garbled.mcap", garbled) + " --out " + (d / "g").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("garbled.mcap: offset "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("replayed the readable part"), std::string::npos) << r.out;
+  r = RunCli("log recover " + (d / "garbled.mcap").string() + " " + (d / "fixed.mcap").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  CheckBothReaders(d / "fixed.mcap");
   r = RunCli("log replay " + (d / "missing.mcap").string() + " --out " + d.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("missing.mcap: cannot read"), std::string::npos) << r.out;
