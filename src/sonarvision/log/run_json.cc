@@ -161,6 +161,7 @@ class JsonEncoder final : public RunEncoder {
   RunEncoderOptions options_;
   Ids ch_{};
   std::vector<RangeReading> latest_;  // each transducer's last reading, for the 3-D scene
+  double next_cones_s_ = 0.0;
 };
 
 void JsonEncoder::AddChannels() {
@@ -237,13 +238,28 @@ void JsonEncoder::Pose(double t, const Pose2& p, MessageSink& out) {
                       .Pose(p.x_m, p.y_m, p.heading_rad)
                       .Done();
   out.Put(ch_.pose, LogTimeNs(t), m);
-  // The frame tree and, in base_link, the sonar ring's latest cones and echo
-  // points.
-  const json tf = {
-      {"transforms", json::array({logjson::Transform(t, options_.pose_frame, "base_link", p.x_m,
-                                                     p.y_m, 0, p.heading_rad, 0)})}};
-  out.Put(ch_.tf, LogTimeNs(t), tf.dump());
-  if (latest_.empty()) return;
+  // The frame tree (by the fast writer: a message per pose) and, in base_link, the sonar
+  // ring's latest cones and echo points.
+  const std::string tf = Json()
+                             .Key("transforms")
+                             .Raw("[{\"timestamp\":")
+                             .Time(t)
+                             .Raw(",\"parent_frame_id\":")
+                             .Str(options_.pose_frame)
+                             .Raw(",\"child_frame_id\":\"base_link\",\"translation\":{\"x\":")
+                             .Num(p.x_m)
+                             .Raw(",\"y\":")
+                             .Num(p.y_m)
+                             .Raw(",\"z\":0},\"rotation\":{\"x\":0,\"y\":0,\"z\":")
+                             .Num(std::sin(p.heading_rad / 2))
+                             .Raw(",\"w\":")
+                             .Num(std::cos(p.heading_rad / 2))
+                             .Raw("}}]")
+                             .Done();
+  out.Put(ch_.tf, LogTimeNs(t), tf);
+  // The ring's scene at 2 Hz: enough to watch, a few MB an hour.
+  if (latest_.empty() || t < next_cones_s_) return;
+  next_cones_s_ = t + 0.5;
   out.Put(ch_.cones, LogTimeNs(t), logjson::SonarCones(t, scene_.rig, latest_).dump());
   out.Put(ch_.points, LogTimeNs(t), logjson::EchoPoints(t, scene_.rig, latest_).dump());
 }

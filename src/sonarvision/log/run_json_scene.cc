@@ -67,36 +67,32 @@ json SonarCones(double t, const RunLogRig& rig, const std::vector<RangeReading>&
     const RangeReading& r = latest[k];
     const double range = r.echo && std::isfinite(r.range_m) ? r.range_m : rig.sonar_max_m;
     const Vec2 p = rig.sonars[k].position_m;
-    const double h = rig.sonars[k].heading_rad, z = rig.sonar_height_m;
-    json points = json::array();
-    constexpr int kSteps = 6;  // the cone's arc in six triangles
-    for (int i = 0; i < kSteps; ++i) {
-      const double a0 = h - rig.sonar_fov_rad / 2 + rig.sonar_fov_rad * i / kSteps;
-      const double a1 = h - rig.sonar_fov_rad / 2 + rig.sonar_fov_rad * (i + 1) / kSteps;
-      points.push_back(Vec(p.x, p.y, z));
-      points.push_back(Vec(p.x + range * std::cos(a0), p.y + range * std::sin(a0), z));
-      points.push_back(Vec(p.x + range * std::cos(a1), p.y + range * std::sin(a1), z));
-    }
-    const json color = RangeColor(range, rig.sonar_max_m, r.echo);
-    entities.push_back(
-        {{"timestamp", TimeJson(t)},
-         {"frame_id", "base_link"},
-         {"id", "sonar_" + std::to_string(k)},
-         {"lifetime", TimeJson(0)},
-         {"frame_locked", true},
-         {"metadata", json::array({{{"key", "range_m"}, {"value", std::to_string(range)}}})},
-         {"arrows", Empty()},
-         {"cubes", Empty()},
-         {"spheres", Empty()},
-         {"cylinders", Empty()},
-         {"lines", Empty()},
-         {"triangles", json::array({{{"pose", IdentityPose()},
-                                     {"points", points},
-                                     {"color", color},
-                                     {"colors", Empty()},
-                                     {"indices", Empty()}}})},
-         {"texts", Empty()},
-         {"models", Empty()}});
+    const double h = rig.sonars[k].heading_rad;
+    // A cone: a cylinder whose axis (z) is turned onto the transducer's heading, its bottom
+    // (scale 0, the apex) at the transducer and its top the cone's base at the range read.
+    const double base_m = 2 * range * std::tan(rig.sonar_fov_rad / 2);
+    const json cone = {{"pose",
+                        {{"position", Vec(p.x + range / 2 * std::cos(h),
+                                          p.y + range / 2 * std::sin(h), rig.sonar_height_m)},
+                         {"orientation", YawPitchQuat(h, M_PI / 2)}}},
+                       {"size", Vec(base_m, base_m, range)},
+                       {"bottom_scale", 0.0},
+                       {"top_scale", 1.0},
+                       {"color", RangeColor(range, rig.sonar_max_m, r.echo)}};
+    entities.push_back({{"timestamp", TimeJson(t)},
+                        {"frame_id", "base_link"},
+                        {"id", "sonar_" + std::to_string(k)},
+                        {"lifetime", TimeJson(0)},
+                        {"frame_locked", true},
+                        {"metadata", Empty()},
+                        {"arrows", Empty()},
+                        {"cubes", Empty()},
+                        {"spheres", Empty()},
+                        {"cylinders", json::array({cone})},
+                        {"lines", Empty()},
+                        {"triangles", Empty()},
+                        {"texts", Empty()},
+                        {"models", Empty()}});
   }
   return {{"deletions", Empty()}, {"entities", entities}};
 }

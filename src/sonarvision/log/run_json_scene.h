@@ -18,7 +18,8 @@ nlohmann::json Transform(double t_s, const std::string& parent, const std::strin
                          double y, double z, double yaw_rad, double pitch_rad);
 /// foxglove.FrameTransforms: base_link -> camera, sonar_K.
 nlohmann::json StaticTransforms(const RunLogRig& rig);
-/// foxglove.SceneUpdate: each transducer's latest cone in base_link, coloured by range.
+/// foxglove.SceneUpdate: each transducer's latest cone in base_link (a cylinder primitive
+/// narrowing to its apex), coloured by range.
 nlohmann::json SonarCones(double t_s, const RunLogRig& rig,
                           const std::vector<RangeReading>& latest);
 /// foxglove.PointCloud: the latest echo points in base_link (x, y, z float32).

@@ -222,10 +222,12 @@ TEST(RunLog, JsonProfileHasTheFrameTreeConesPointsAndCalibration) {
   const auto& cones = m["/sonar/cones"][0]["entities"];
   ASSERT_EQ(cones.size(), 8u);
   EXPECT_EQ(cones[3]["frame_id"], "base_link");
-  EXPECT_EQ(cones[3]["triangles"][0]["points"].size(), 18u);  // six triangles
+  const auto& cone = cones[3]["cylinders"][0];
+  EXPECT_DOUBLE_EQ(cone["size"]["z"].get<double>(), 1.0);  // as long as the range read
+  EXPECT_EQ(cone["bottom_scale"], 0.0);                    // the apex at the transducer
   // 1 m of 5: mostly red; the others have no echo yet (grey, faint).
-  EXPECT_NEAR(cones[3]["triangles"][0]["color"]["r"].get<double>(), 0.8, 1e-9);
-  EXPECT_LT(cones[0]["triangles"][0]["color"]["a"].get<double>(), 0.2);
+  EXPECT_NEAR(cone["color"]["r"].get<double>(), 0.8, 1e-9);
+  EXPECT_LT(cones[0]["cylinders"][0]["color"]["a"].get<double>(), 0.2);
   ASSERT_EQ(m["/sonar/points"].size(), 1u);
   EXPECT_EQ(m["/sonar/points"][0]["data"].get<std::string>().size(), 16u);  // 12 bytes, base64
   ASSERT_EQ(m["/camera/calibration"].size(), 1u);
