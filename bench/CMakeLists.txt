@@ -37,3 +37,14 @@ add_executable(log_bench log_bench.cc)
 target_link_libraries(log_bench PRIVATE sonarvision::nav sonarvision::sim sonarvision::fusion
                       benchmark::benchmark)
 sv_target_defaults(log_bench)
+
+# Our CDR writer against Debian's Fast CDR (libfastcdr-dev, installed by scripts/setup.sh):
+# the measurement behind the ros2 profile's choice (docs/logging.md).
+find_library(SV_FASTCDR_LIB fastcdr)
+find_path(SV_FASTCDR_INCLUDE fastcdr/Cdr.h)
+if(SV_FASTCDR_LIB AND SV_FASTCDR_INCLUDE)
+  add_executable(cdr_bench cdr_bench.cc)
+  target_include_directories(cdr_bench SYSTEM PRIVATE ${SV_FASTCDR_INCLUDE})
+  target_link_libraries(cdr_bench PRIVATE sonarvision::log ${SV_FASTCDR_LIB} benchmark::benchmark)
+  sv_target_defaults(cdr_bench)
+endif()

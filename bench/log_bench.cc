@@ -14,7 +14,7 @@
 #include "sonarvision/fusion/wander.h"
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/nav/nav_run.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/nav/run_log_world.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/runner.h"
 #include "sonarvision/sim/world_io.h"
@@ -22,7 +22,8 @@
 namespace sv::bench {
 namespace {
 
-void SimRun(benchmark::State& state, bool log, bool camera) {
+void SimRun(benchmark::State& state, bool log, bool camera,
+            LogProfile profile = LogProfile::kJson) {
   const std::string spec = "builtin:office";
   const World world = LoadWorld(spec);
   const std::string yaml = WorldYamlFor(spec);
@@ -47,7 +48,9 @@ void SimRun(benchmark::State& state, bool log, bool camera) {
     std::unique_ptr<RunLog> run_log;
     if (log) {
       const auto t0 = Steady::now();
-      run_log = std::make_unique<RunLog>(path, sim.world(), yaml, RunLogOptions{});
+      RunLogOptions lo;
+      lo.profile = profile;
+      run_log = std::make_unique<RunLog>(path, RunLogSceneFor(sim.world()), yaml, lo);
       LogRobotZero(&opt, run_log.get(), sim);
       open_s += since(t0);
     }
@@ -83,18 +86,21 @@ void SimRun(benchmark::State& state, bool log, bool camera) {
 
 void BM_SimRun_NoLog(benchmark::State& s) { SimRun(s, false, false); }
 void BM_SimRun_Log(benchmark::State& s) { SimRun(s, true, false); }
+void BM_SimRun_LogRos2(benchmark::State& s) { SimRun(s, true, false, LogProfile::kRos2); }
 void BM_SimRun_Camera15Hz_NoLog(benchmark::State& s) { SimRun(s, false, true); }
 void BM_SimRun_Camera15Hz_Log(benchmark::State& s) { SimRun(s, true, true); }
 // Argument: simulated seconds (a longer run spreads the file's fixed costs: open, the world's
 // scene and YAML, the summary, fsync).
 BENCHMARK(BM_SimRun_NoLog)->Arg(60)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimRun_Log)->Arg(60)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimRun_LogRos2)->Arg(60)->Arg(600)->Arg(3600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimRun_Camera15Hz_NoLog)->Arg(60)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SimRun_Camera15Hz_Log)->Arg(60)->Unit(benchmark::kMillisecond);
 
 // A navigation run (builtin:door, the fusion controller, its camera at 15 Hz, ~37 s simulated):
 // without a log, logged without images, logged with its JPEG frames.
-void NavRun(benchmark::State& state, bool log, bool images) {
+void NavRun(benchmark::State& state, bool log, bool images,
+            LogProfile profile = LogProfile::kJson) {
   const std::string spec = "builtin:door";
   const World world = LoadWorld(spec);
   const std::string yaml = WorldYamlFor(spec);
@@ -108,7 +114,8 @@ void NavRun(benchmark::State& state, bool log, bool images) {
     if (log) {
       RunLogOptions o;
       o.images = images;
-      run_log = std::make_unique<RunLog>(path, world, yaml, o);
+      o.profile = profile;
+      run_log = std::make_unique<RunLog>(path, RunLogSceneFor(world), yaml, o);
     }
     const NavRunOutput out = RunNavigation(spec, *policy, nullptr, NavRunConfig{}, run_log.get());
     if (run_log) run_log->Close();
@@ -119,9 +126,13 @@ void NavRun(benchmark::State& state, bool log, bool images) {
 void BM_NavRun_NoLog(benchmark::State& s) { NavRun(s, false, false); }
 void BM_NavRun_Log(benchmark::State& s) { NavRun(s, true, false); }
 void BM_NavRun_LogImages(benchmark::State& s) { NavRun(s, true, true); }
+void BM_NavRun_LogRos2(benchmark::State& s) { NavRun(s, true, false, LogProfile::kRos2); }
+void BM_NavRun_LogRos2Images(benchmark::State& s) { NavRun(s, true, true, LogProfile::kRos2); }
 BENCHMARK(BM_NavRun_NoLog)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NavRun_Log)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NavRun_LogImages)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NavRun_LogRos2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NavRun_LogRos2Images)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sv::bench

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libyaml-cpp-dev libcairo2-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
   weka libfann-dev zlib1g-dev libzstd-dev
+  libfastcdr-dev  # bench/cdr_bench only: the ros2 profile writes CDR with its own writer
 )
 # The ROS 1 bridge (sonarvision_ros) is optional: SONARVISION_ROS=ON (as scripts/test.sh sets)
 # adds Debian's ROS 1 packages: roscpp, rosbag, the message headers, and the master and tools
