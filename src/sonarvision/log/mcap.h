@@ -82,7 +82,7 @@ class McapWriter {
              std::string_view data);
   void Attach(const std::string& name, const std::string& media_type, std::string_view data,
               std::uint64_t log_time_ns);
-  /// Closes the open chunk now (it is written and, in place, flushed to the system).
+  /// Closes the open chunk at once (it is written and, in place, flushed to the system).
   void FinishChunk();
   /// Finishes the file (summary, footer), syncs it and renames it into place.
   void Close();

@@ -218,7 +218,7 @@ class Scanner {
     Cursor c(content, &name_, pos + 9);
     const auto crc = c.Le<std::uint32_t>("data_section_crc");
     if (crc != 0 && Crc32(b_.substr(0, pos)) != crc)
-      throw McapError(name_ + ": data section CRC mismatch");
+      throw McapError(At(pos) + ": data section CRC mismatch");
     data_end_ = true;
   }
 

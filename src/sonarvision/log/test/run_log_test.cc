@@ -116,7 +116,7 @@ TEST(RunLog, ALogNeverClosedKeepsItsCompletedChunksAndRecovers) {
   EXPECT_EQ(torn.info().readable_bytes, torn.info().file_bytes);  // every chunk was flushed
   const McapRecovery rec = RecoverMcap(p, whole);
   EXPECT_EQ(rec.messages, torn.info().messages);
-  const McapReader r(whole);  // whole and indexed now
+  const McapReader r(whole);  // whole and indexed
   EXPECT_TRUE(r.info().summary);
   EXPECT_EQ(r.info().messages, torn.info().messages);
   EXPECT_EQ(r.Attachment("world.yaml").value_or(""), "walls: []\n");
