@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "log_options.h"
 #include "nav_commands.h"
 #include "profile_options.h"
 #include "sim_session.h"
@@ -15,7 +16,7 @@
 #include "sonarvision/nav/nav_outputs.h"
 #include "sonarvision/nav/nav_run.h"
 #include "sonarvision/nav/realtime_run.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/nav/run_log_world.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv::cli {
@@ -51,6 +52,7 @@ struct NavRunRequest {
   NavFaults faults;
   ProfileOptions profile;
   std::filesystem::path log;
+  LogProfile log_profile = LogProfile::kJson;
   bool json = false;
 };
 
@@ -67,9 +69,11 @@ int RunNavCommand(const NavRunRequest& rr) {
   NoteInputMismatches(ctl, profile);
   auto policy = ctl.make();
   std::unique_ptr<RunLog> log;
+  RunLogOptions lo;
+  lo.profile = rr.log_profile;
   if (!rr.log.empty())
-    log = std::make_unique<RunLog>(rr.log, LoadWorld(rr.world), WorldYamlFor(rr.world),
-                                   RunLogOptions{});
+    log = std::make_unique<RunLog>(rr.log, RunLogSceneFor(LoadWorld(rr.world)),
+                                   WorldYamlFor(rr.world), lo);
   const NavRunOutput out = RunNavigation(rr.world, *policy, nullptr, cfg, log.get());
   if (log) log->Close();
   const nlohmann::json j = WriteNavRunFiles(out, rr.world + " - " + rr.controller, rr.out);
@@ -100,6 +104,7 @@ void AddRunCommand(CLI::App* nav, Action* action) {
   run->add_option(
       "--log", rr->log,
       "Record the run as an MCAP log (Foxglove): poses, sonar, camera, A/B/C, commands");
+  AddLogProfileOption(run, &rr->log_profile);
   run->add_flag("--json", rr->json, "Print the metrics as JSON");
   run->callback([=] { *action = [=] { return RunNavCommand(*rr); }; });
 }

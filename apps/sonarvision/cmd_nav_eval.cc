@@ -5,6 +5,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "log_options.h"
 #include "nav_commands.h"
 #include "profile_options.h"
 #include "shard_options.h"
@@ -86,6 +87,7 @@ void AddEvalCommand(CLI::App* nav, Action* action) {
   eval->add_option("--jobs", ev->jobs, "Worker threads")->capture_default_str();
   eval->add_option("--log", ev->log,
                    "Log every run as MCAP: FILE.mcap -> FILE-NNNN-WORLD.mcap, one per run");
+  AddLogProfileOption(eval, &ev->log_profile);
   eval->add_option("--out", req->out,
                    "Output directory (summary.md, summary.json, the first 3 runs' pictures; "
                    "with --shard, the partial result)")

@@ -1,4 +1,4 @@
-// `sonarvision robot run`: a controller on a robot over a real link (nav/robot_run.h).
+// `sonarvision robot run`: a controller on a robot over a real link (onboard/robot_run.h).
 
 #include <unistd.h>
 
@@ -7,8 +7,9 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "log_options.h"
 #include "profile_options.h"
-#include "sonarvision/nav/robot_run.h"
+#include "sonarvision/onboard/robot_run.h"
 
 namespace sv::cli {
 namespace {
@@ -77,6 +78,7 @@ void AddRobotCommands(CLI::App& app, Action* action) {
   run->add_option(
       "--log", c->log,
       "Record the run as an MCAP log: odometry, sonar, camera, A/B/C, commands, events");
+  AddLogProfileOption(run, &c->log_profile);
   AddProfileOptions(run, &req->profile);
   run->add_flag("--json", req->json, "Print the run summary as JSON");
   run->callback([=] { *action = [=] { return RobotRunCommand(*req); }; });

@@ -17,7 +17,7 @@
 #include "sonarvision/core/parallel.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_worlds.h"
-#include "sonarvision/nav/run_log.h"
+#include "sonarvision/nav/run_log_world.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -178,9 +178,13 @@ void RunNavEvalUnits(const NavEvalConfig& config, const std::vector<std::size_t>
         rc.seed = units[i].seed;
         const std::string& world = units[i].world;
         std::unique_ptr<RunLog> log;
-        if (!config.log.empty())
+        if (!config.log.empty()) {
+          RunLogOptions lo;
+          lo.profile = config.log_profile;
           log = std::make_unique<RunLog>(RunLogPath(config.log, static_cast<int>(i), world),
-                                         LoadNavWorld(world), WorldYamlFor(world), RunLogOptions{});
+                                         RunLogSceneFor(LoadNavWorld(world)), WorldYamlFor(world),
+                                         lo);
+        }
         NavRunOutput out = RunNavigation(world, *policy, nullptr, rc, log.get());
         if (log) log->Close();
         out.metrics.controller = controller;
