@@ -358,6 +358,15 @@ double OccupancyGrid::ClearanceLowerBound(const BoxTester& box) const {
 }
 
 double OccupancyGrid::Clearance(const OrientedBox& box, double radius_m) const {
+  return Clearance(box, BoxTester(box), radius_m);
+}
+
+double OccupancyGrid::Clearance(const OrientedBox& box, const BoxTester& tester,
+                                double radius_m) const {
+  // The minimum over the occupied cells of the search square of max(0, |cell centre - box| -
+  // res / 2), starting from radius_m. A block or cell whose lower bound exceeds the best so far
+  // (by far more than rounding) is passed over: the minimum is over the same values as a visit
+  // of every cell, so it is the same number.
   const double r = box.BoundingRadius() + radius_m;
   const double inv = 1.0 / resolution_m_;
   const Vec2 c = box.pose.position() - origin_m_;
@@ -366,19 +375,41 @@ double OccupancyGrid::Clearance(const OrientedBox& box, double radius_m) const {
   const int y0 = std::max(0, static_cast<int>(std::floor((c.y - r) * inv)));
   const int y1 = std::min(height_ - 1, static_cast<int>(std::floor((c.y + r) * inv)));
   double best = radius_m;
-  const BoxTester tester(box);
+  // A block's cell centres lie within `spread` of its middle, and a point's distance to the box
+  // changes no faster than the point moves.
+  constexpr int kB = 1 << kBlockShift;
+  const double h = resolution_m_ / 2, spread = (kB - 1) * resolution_m_ * std::sqrt(0.5);
+  for (int by = y0 >> kBlockShift; by <= (y1 >> kBlockShift); ++by) {
+    const double my = origin_m_.y + (by * kB + kB / 2) * resolution_m_;
+    for (int bx = x0 >> kBlockShift; bx <= (x1 >> kBlockShift); ++bx) {
+      if (!BlockOccupied(bx, by)) continue;
+      const Vec2 l = tester.ToLocal({origin_m_.x + (bx * kB + kB / 2) * resolution_m_, my});
+      const double ex = std::max(0.0, std::abs(l.x) - box.half_length_m);
+      const double ey = std::max(0.0, std::abs(l.y) - box.half_width_m);
+      if (std::sqrt(ex * ex + ey * ey) - spread - h > best + 1e-9) continue;
+      best = BlockClearance(box, tester, std::max(x0, bx * kB), std::min(x1, bx * kB + kB - 1),
+                            std::max(y0, by * kB), std::min(y1, by * kB + kB - 1), best);
+    }
+  }
+  return best;
+}
+
+double OccupancyGrid::BlockClearance(const OrientedBox& box, const BoxTester& tester, int x0,
+                                     int x1, int y0, int y1, double best) const {
+  const double h = resolution_m_ / 2;
   for (int iy = y0; iy <= y1; ++iy) {
-    for (int ix = x0; ix <= x1; ++ix) {
-      if (!BlockOccupied(ix >> kBlockShift, iy >> kBlockShift)) {
-        ix |= 7;
-        continue;
-      }
-      if (!Occupied(ix, iy)) continue;
+    std::uint64_t m = RowBits(x0, iy, x1 - x0 + 1);
+    while (m != 0) {
+      const int ix = x0 + __builtin_ctzll(m);
+      m &= m - 1;
       const Vec2 p{origin_m_.x + (ix + 0.5) * resolution_m_,
                    origin_m_.y + (iy + 0.5) * resolution_m_};
       const Vec2 l = tester.ToLocal(p);
       const double dx = std::max(0.0, std::abs(l.x) - box.half_length_m);
       const double dy = std::max(0.0, std::abs(l.y) - box.half_width_m);
+      // hypot(dx, dy) - h > best for certain: the cell cannot lower the minimum.
+      const double q = best + h;
+      if (dx * dx + dy * dy > q * q * (1.0 + 1e-9)) continue;
       best = std::min(best, std::max(0.0, std::hypot(dx, dy) - resolution_m_ / 2));
     }
   }

@@ -48,6 +48,8 @@ class OccupancyGrid {
   /// Distance from the box to the nearest occupied cell, searched up to `radius_m` (returns
   /// radius_m if none is nearer).
   double Clearance(const OrientedBox& box, double radius_m) const;
+  /// The same, given BoxTester(box) (the same numbers, without building it again).
+  double Clearance(const OrientedBox& box, const BoxTester& tester, double radius_m) const;
   /// A cheap lower bound on Clearance() from the block distance map (0 near anything).
   double ClearanceLowerBound(const BoxTester& box) const;
   std::size_t MemoryBytes() const;
@@ -67,6 +69,9 @@ class OccupancyGrid {
                        static_cast<std::size_t>(bx)];
   }
   void ComputeBlockDistance() const;
+  /// Clearance()'s minimum lowered by the occupied cells [x0, x1] x [y0, y1] of one block.
+  double BlockClearance(const OrientedBox& box, const BoxTester& tester, int x0, int x1, int y0,
+                        int y1, double best) const;
   Vec2 EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
   /// Bit k = Occupied(ix0 + k, iy) for k < n (n <= 57); cells outside the map are free.
   std::uint64_t RowBits(int ix0, int iy, int n) const;

@@ -72,6 +72,7 @@ std::size_t SegmentGrid::MemoryBytes() const {
 
 std::optional<SurfaceHit> SegmentGrid::Cast(Vec2 origin, Vec2 dir, double max_range_m,
                                             double now_s) const {
+  if (segments_.empty()) return std::nullopt;  // a map-only world: no cell walk
   double best = max_range_m;
   int best_i = -1;
   WalkCells(origin, dir, max_range_m, [&](std::size_t c, double, double t_out) {
@@ -121,6 +122,7 @@ void SegmentGrid::ForEachInRect(Vec2 lo, Vec2 hi, F&& f) const {
 }
 
 bool SegmentGrid::Collides(const BoxTester& tester, double now_s) const {
+  if (segments_.empty()) return false;
   const double r = tester.radius();
   const Vec2 c = tester.center();
   bool hit = false;
@@ -133,6 +135,10 @@ bool SegmentGrid::Collides(const BoxTester& tester, double now_s) const {
 
 bool SegmentGrid::CollidesWithBound(const BoxTester& tester, double margin_m, double now_s,
                                     double* bound_m) const {
+  if (segments_.empty()) {
+    *bound_m = margin_m;
+    return false;
+  }
   const double r = tester.radius(), reach = r + margin_m;
   const Vec2 c = tester.center();
   bool hit = false;
@@ -150,6 +156,7 @@ bool SegmentGrid::CollidesWithBound(const BoxTester& tester, double margin_m, do
 }
 
 double SegmentGrid::Clearance(const BoxTester& tester, double radius_m, double now_s) const {
+  if (segments_.empty()) return radius_m;
   const double r = tester.radius() + radius_m;
   const Vec2 c = tester.center();
   double best = radius_m;

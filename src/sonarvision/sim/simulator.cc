@@ -136,6 +136,7 @@ Simulator::Simulator(World world, SimConfig config, std::uint64_t seed)
   }
   robot_hi_ = hi;
   next_appear_s_ = NextAppearance(-std::numeric_limits<double>::infinity());
+  static_bound_holds_ = std::isinf(next_appear_s_);
   for (const RobotSpec& r : world_.robots) AddRobot(r);
 }
 
@@ -316,18 +317,22 @@ bool Simulator::CollidesRobots(const BoxTester& tester, int ignore_robot) const 
 }
 
 double Simulator::Clearance(const OrientedBox& box, int ignore_robot, double radius) const {
-  double best = walls_->Clearance(box, radius, ToSeconds(now()));
-  if (world_.grid && best > 0.0) best = std::min(best, world_.grid->Clearance(box, best));
+  const BoxTester tester(box);
+  double best = walls_->Clearance(tester, radius, ToSeconds(now()));
+  if (world_.grid && best > 0.0) best = std::min(best, world_.grid->Clearance(box, tester, best));
   const double r = box.BoundingRadius() + best;
   const Vec2 c = box.pose.position();
-  const BoxTester tester(box);
   ForRobotsNear(c - Vec2{r, r}, c + Vec2{r, r}, ignore_robot, [&](const Robot& o) {
     // Bounding circles first: most robots are farther than the current best.
     const double gap = (o.footprint.center() - c).Norm() - o.footprint.radius() - tester.radius();
     if (gap >= best) return;
     const Vec2* k = o.footprint.corners();
-    for (int i = 0; i < 4; ++i)
-      best = std::min(best, tester.DistanceToSegment({k[i], k[(i + 1) % 4]}));
+    for (int i = 0; i < 4; ++i) {
+      const Segment edge{k[i], k[(i + 1) % 4]};
+      // The box lies within its radius of c: an edge that far beyond the best cannot lower it.
+      if (DistancePointSegment(c, edge) - tester.radius() > best + 1e-9) continue;
+      best = std::min(best, tester.DistanceToSegment(edge));
+    }
   });
   return best;
 }
@@ -414,6 +419,31 @@ void Simulator::MoveRobot(Robot& r, double dt) {
   r.IntegrateOdometry(config_.odometry, v, w, m.free_frac * dt, m.hit);
 }
 
+bool Simulator::ClearanceCannotDrop(const Robot& r) const {
+  // Clearance(footprint, m) returns m itself unless something is nearer than m. The static
+  // bound covers walls, boxes and the map (with a margin far above rounding); other robots are
+  // passed over by Clearance()'s own bounding-circle test, repeated here as it computes it.
+  const double m = r.truth.min_clearance_m;
+  if (!static_bound_holds_ || !(r.static_free_m >= m + 1e-9)) return false;
+  const OrientedBox box = Footprint(r.truth.pose);
+  const double reach = box.BoundingRadius() + m;
+  const Vec2 c = box.pose.position();
+  const double own = r.footprint.radius();
+  bool near = false;
+  ForRobotsNear(c - Vec2{reach, reach}, c + Vec2{reach, reach}, r.index_, [&](const Robot& o) {
+    const double gap = (o.footprint.center() - c).Norm() - o.footprint.radius() - own;
+    if (!(gap >= m)) near = true;
+  });
+  return !near;
+}
+
+void Simulator::UpdateClearance(Robot& r) {
+  // Only a nearer obstacle can lower the minimum: search no further than it.
+  RobotTruth& t = r.truth;
+  if (!(t.min_clearance_m > 0.0) || ClearanceCannotDrop(r)) return;
+  t.min_clearance_m = Clearance(Footprint(t.pose), r.index_, t.min_clearance_m);
+}
+
 void Simulator::UpdateActiveEdges(double now_s) {
   if (now_s < next_edge_appear_s_) return;
   active_edges_.clear();
@@ -433,9 +463,8 @@ void Simulator::FireSonars(Robot& r) {
   while (r.next_fire <= t_now) {
     const int k = r.next_transducer;
     const TransducerPose& tp = transducers_[static_cast<std::size_t>(k)];
-    const Pose2 world_pose{r.truth.pose.Transform(tp.position_m).x,
-                           r.truth.pose.Transform(tp.position_m).y,
-                           r.truth.pose.heading_rad + tp.heading_rad};
+    const Vec2 at = r.truth.pose.Transform(tp.position_m);
+    const Pose2 world_pose{at.x, at.y, r.truth.pose.heading_rad + tp.heading_rad};
     const int self = r.index_;
     const SonarMeasurement m = sonar_.Fire(
         world_pose, [&](Vec2 o, Vec2 d, double max_m) { return CastRay(o, d, max_m, self); },
@@ -483,13 +512,7 @@ void Simulator::Step() {
   RebuildRobotIndex();
   for (auto& r : robots_) {
     FireSonars(*r);
-    if (config_.track_clearance) {
-      // Only a nearer obstacle can lower the minimum: search no further than it.
-      RobotTruth& t = r->truth;
-      if (t.min_clearance_m > 0.0) {
-        t.min_clearance_m = Clearance(Footprint(t.pose), r->index_, t.min_clearance_m);
-      }
-    }
+    if (config_.track_clearance) UpdateClearance(*r);
   }
   robot_steps_ += robots_.size();
 }

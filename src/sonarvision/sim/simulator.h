@@ -114,6 +114,10 @@ class Simulator {
   /// The first time after `after_s` at which a box appears (+inf if none).
   double NextAppearance(double after_s) const;
   void FireSonars(Robot& r);
+  /// True when r's minimum clearance provably stands at its pose (no Clearance() needed).
+  bool ClearanceCannotDrop(const Robot& r) const;
+  /// Lowers r's minimum clearance to its clearance now, when that is less.
+  void UpdateClearance(Robot& r);
   /// Brings active_edges_ up to date with the boxes that have appeared by `now_s`.
   void UpdateActiveEdges(double now_s);
 
@@ -131,6 +135,9 @@ class Simulator {
   int robot_nx_ = 1, robot_ny_ = 1;
   std::vector<std::uint32_t> robot_cell_start_, robot_cell_items_;
   double next_appear_s_ = 0.0;
+  // No box ever appears, so each robot's static_free_m bounds its distance to static geometry
+  // at all times (a box appearing mid-step is not in the bound of that step's motion).
+  bool static_bound_holds_ = false;
   // Wall ends and corners (the sonar's point reflectors), with the time each appears.
   struct EdgePoint {
     Vec2 p;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sonarvision/core/rng.h"
@@ -56,6 +57,59 @@ TEST(OccupancyGrid, BlockSkippingMatchesBruteForce) {
       EXPECT_NEAR(hit->distance_m, brute, 0.001) << k;
     }
   }
+}
+
+// Clearance() as a visit of every cell of the search square: the minimum of max(0, distance
+// from the box to the cell's centre - half a cell), starting from radius_m.
+double ClearanceOfEveryCell(const OccupancyGrid& g, const OrientedBox& box, double radius_m) {
+  const double res = g.resolution_m(), r = box.BoundingRadius() + radius_m;
+  const Vec2 c = box.pose.position() - g.origin_m();
+  const int x0 = std::max(0, int(std::floor((c.x - r) / res)));
+  const int x1 = std::min(g.width() - 1, int(std::floor((c.x + r) / res)));
+  const int y0 = std::max(0, int(std::floor((c.y - r) / res)));
+  const int y1 = std::min(g.height() - 1, int(std::floor((c.y + r) / res)));
+  const BoxTester tester(box);
+  double best = radius_m;
+  for (int iy = y0; iy <= y1; ++iy) {
+    for (int ix = x0; ix <= x1; ++ix) {
+      if (!g.Occupied(ix, iy)) continue;
+      const Vec2 l =
+          tester.ToLocal({g.origin_m().x + (ix + 0.5) * res, g.origin_m().y + (iy + 0.5) * res});
+      const double dx = std::max(0.0, std::abs(l.x) - box.half_length_m);
+      const double dy = std::max(0.0, std::abs(l.y) - box.half_width_m);
+      best = std::min(best, std::max(0.0, std::hypot(dx, dy) - res / 2));
+    }
+  }
+  return best;
+}
+
+TEST(OccupancyGrid, ClearanceEqualsAVisitOfEveryCell) {
+  // Walls, filled boxes and single cells; footprints anywhere (partly off the map too), turned
+  // at random, searched out to 0-2.5 m: the nearest-block-first search gives the same double.
+  OccupancyGrid g(400, 300, 0.02, {-1, 0.5});
+  Rng rng(11);
+  for (int k = 0; k < 40; ++k) {
+    const int x = int(rng.UniformInt(400)), y = int(rng.UniformInt(300));
+    const int w = 1 + int(rng.UniformInt(k < 20 ? 4 : 60)), h = 1 + int(rng.UniformInt(60));
+    for (int iy = y; iy < std::min(300, y + h); ++iy) {
+      for (int ix = x; ix < std::min(400, x + w); ++ix) g.Set(ix, iy, true);
+    }
+  }
+  for (int k = 0; k < 200; ++k) g.Set(int(rng.UniformInt(400)), int(rng.UniformInt(300)), true);
+  int nonzero = 0, below_radius = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const OrientedBox box{
+        {rng.Uniform(-1.5, 7.5), rng.Uniform(0, 7), rng.Uniform(-kPi, kPi)}, 0.313, 0.2525};
+    const double radius = k % 10 == 0 ? 2.5 : rng.Uniform(0.0, 1.0);
+    const double expected = ClearanceOfEveryCell(g, box, radius);
+    ASSERT_EQ(g.Clearance(box, radius), expected) << k;
+    nonzero += expected > 0.0;
+    below_radius += expected < radius;
+  }
+  // The cases cover boxes touching cells, boxes near them and boxes with nothing in reach.
+  EXPECT_GT(nonzero, 500);
+  EXPECT_GT(below_radius, 1000);
+  EXPECT_LT(below_radius, 2900);
 }
 
 TEST(OccupancyGrid, FootprintCollisionAndClearance) {

@@ -171,5 +171,51 @@ TEST(Simulator, OccupancyMapIsAnObstacle) {
   EXPECT_LT(sim.truth(0).pose.x_m, 3.0 - 0.313);
 }
 
+TEST(Simulator, MinimumClearanceIsTheLeastClearanceOfEveryStep) {
+  // Robots driving and turning among map walls, boxes and each other: after every step each
+  // robot's minimum clearance is exactly Clearance() at its pose searched out to the previous
+  // minimum (the steps where the minimum provably stands skip that search).
+  World w = Parse("size: [8, 6]\n");
+  auto grid = std::make_shared<OccupancyGrid>(400, 300, 0.02, Vec2{0, 0});
+  auto fill = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) grid->Set(x, y, true);
+  };
+  fill(0, 0, 400, 5);
+  fill(0, 295, 400, 300);
+  fill(0, 0, 5, 300);
+  fill(395, 0, 400, 300);
+  fill(190, 60, 200, 240);  // a partition
+  fill(90, 120, 130, 150);  // furniture
+  fill(280, 200, 320, 230);
+  w.grid = grid;
+  SimConfig cfg = Quiet();
+  Simulator sim(w, cfg, 3);
+  const Pose2 starts[] = {{1.0, 1.0, 0.3}, {1.2, 4.5, -0.5}, {5.0, 1.2, 2.0},
+                          {6.5, 5.0, 3.0}, {3.0, 3.0, 1.0},  {5.5, 3.0, -2.0}};
+  for (const Pose2& p : starts) sim.AddRobot({"r", "p3at", p});
+  int lowered = 0, stood = 0;
+  for (int step = 0; step < 1500; ++step) {
+    if (step % 50 == 0) {
+      for (int i = 0; i < sim.robot_count(); ++i) {
+        const double turn = ((step / 50 + i) % 3 - 1) * 0.5;
+        sim.robot(i).Drive({0.4, turn});
+      }
+    }
+    std::vector<double> before;
+    for (int i = 0; i < sim.robot_count(); ++i) before.push_back(sim.truth(i).min_clearance_m);
+    sim.Step();
+    for (int i = 0; i < sim.robot_count(); ++i) {
+      const double m = before[std::size_t(i)];
+      const double expected = m > 0.0 ? sim.Clearance(sim.Footprint(sim.truth(i).pose), i, m) : m;
+      ASSERT_EQ(sim.truth(i).min_clearance_m, expected) << "step " << step << " robot " << i;
+      if (expected < m) ++lowered;
+      if (m > 0.0 && expected == m) ++stood;
+    }
+  }
+  EXPECT_GT(lowered, 20);
+  EXPECT_GT(stood, 1000);
+}
+
 }  // namespace
 }  // namespace sv
