@@ -88,6 +88,8 @@ class Simulator::Robot final : public RobotInterface {
   RobotTruth truth;
   BoxTester footprint{OrientedBox{}};  // at truth.pose, kept in step with it
   double static_free_m = 0.0;          // lower bound on the distance to static geometry
+  // The pose of the last Clearance() search (its static part cannot drop while it stays there).
+  Pose2 clearance_pose{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
   double free_travel_m = 0.0;          // footprint travel since the last contact
   DriveCommand command;
   Pose2 odom_pose;
@@ -421,10 +423,13 @@ void Simulator::MoveRobot(Robot& r, double dt) {
 
 bool Simulator::ClearanceCannotDrop(const Robot& r) const {
   // Clearance(footprint, m) returns m itself unless something is nearer than m. The static
-  // bound covers walls, boxes and the map (with a margin far above rounding); other robots are
-  // passed over by Clearance()'s own bounding-circle test, repeated here as it computes it.
+  // bound covers walls, boxes and the map (with a margin far above rounding); at the pose of
+  // the last search the static values are the same numbers, none below that search's result,
+  // which m does not exceed. Other robots are passed over by Clearance()'s own bounding-circle
+  // test, repeated here as it computes it.
   const double m = r.truth.min_clearance_m;
-  if (!static_bound_holds_ || !(r.static_free_m >= m + 1e-9)) return false;
+  if (!static_bound_holds_) return false;
+  if (!(r.static_free_m >= m + 1e-9) && !(r.truth.pose == r.clearance_pose)) return false;
   const OrientedBox box = Footprint(r.truth.pose);
   const double reach = box.BoundingRadius() + m;
   const Vec2 c = box.pose.position();
@@ -442,6 +447,7 @@ void Simulator::UpdateClearance(Robot& r) {
   RobotTruth& t = r.truth;
   if (!(t.min_clearance_m > 0.0) || ClearanceCannotDrop(r)) return;
   t.min_clearance_m = Clearance(Footprint(t.pose), r.index_, t.min_clearance_m);
+  r.clearance_pose = t.pose;
 }
 
 void Simulator::UpdateActiveEdges(double now_s) {
