@@ -1,10 +1,10 @@
 # Benchmarks (Google Benchmark). See bench/README.md for what each measures.
-add_executable(sim_bench sim_bench.cc bench_worlds.cc)
+add_executable(sim_bench sim_bench.cc bench_worlds.cc floor_plan.cc)
 target_link_libraries(sim_bench PRIVATE sonarvision::sim sonarvision::fusion benchmark::benchmark
                       opencv_core opencv_imgcodecs)
 sv_target_defaults(sim_bench)
 
-add_executable(sim_floorplan_memory floorplan_memory.cc bench_worlds.cc)
+add_executable(sim_floorplan_memory floorplan_memory.cc bench_worlds.cc floor_plan.cc)
 target_link_libraries(sim_floorplan_memory PRIVATE sonarvision::sim opencv_core opencv_imgcodecs)
 sv_target_defaults(sim_floorplan_memory)
 

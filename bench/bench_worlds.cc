@@ -1,10 +1,9 @@
 #include "bench_worlds.h"
 
 #include <fstream>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "floor_plan.h"
 #include "sonarvision/core/rng.h"
 
 namespace sv::bench {
@@ -72,30 +71,21 @@ std::shared_ptr<OccupancyGrid> HospitalGrid() {
 }
 
 std::filesystem::path WriteHospitalMap(const std::filesystem::path& dir) {
-  const auto g = HospitalGrid();
-  cv::Mat img(g->height(), g->width(), CV_8UC1, cv::Scalar(254));
-  for (int iy = 0; iy < g->height(); ++iy) {
-    unsigned char* row = img.ptr<unsigned char>(g->height() - 1 - iy);
-    for (int ix = 0; ix < g->width(); ++ix) {
-      if (g->Occupied(ix, iy)) row[ix] = 0;
-    }
-  }
-  std::filesystem::create_directories(dir);
-  cv::imwrite((dir / "hospital.png").string(), img);
-  std::ofstream(dir / "hospital.yaml")
-      << "image: hospital.png\nresolution: 0.02\norigin: [0, 0, 0]\nnegate: 0\n"
-         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
-  std::ofstream(dir / "world.yaml") << "name: hospital\nsize: [140, 60]\nmap: hospital.yaml\n";
-  return dir / "world.yaml";
+  return WriteRosMapWorld(*HospitalGrid(), "hospital", dir);
 }
 
-void PlaceRobots(Simulator& sim, int n, std::uint64_t seed) {
+void PlaceRobots(Simulator& sim, int n, std::uint64_t seed, bool enclosed) {
   Rng rng(seed);
   const Vec2 size = sim.world().size_m;
   for (int placed = 0, tries = 0; placed < n && tries < 200000; ++tries) {
     const Pose2 p{rng.Uniform(0.5, size.x - 0.5), rng.Uniform(0.5, size.y - 0.5),
                   rng.Uniform(-kPi, kPi)};
     if (sim.Collides(sim.Footprint(p), -1)) continue;
+    bool inside = true;
+    for (int k = 0; enclosed && inside && k < 8; ++k) {
+      inside = sim.CastRay(p.position(), UnitFromAngle(k * kPi / 4), 200.0, -1).has_value();
+    }
+    if (!inside) continue;
     sim.AddRobot({"b" + std::to_string(placed), "p3at", p});
     ++placed;
   }

@@ -19,8 +19,9 @@ std::shared_ptr<OccupancyGrid> HospitalGrid();
 /// Writes HospitalGrid() as a ROS map (PNG + YAML) into dir; returns the YAML path.
 std::filesystem::path WriteHospitalMap(const std::filesystem::path& dir);
 
-/// Adds n robots at random free, enclosed poses.
-void PlaceRobots(Simulator& sim, int n, std::uint64_t seed);
+/// Adds n robots at random free poses; `enclosed`: only where rays in eight directions all meet
+/// something (inside a building's outer wall, as `sim run --robots` places them).
+void PlaceRobots(Simulator& sim, int n, std::uint64_t seed, bool enclosed = false);
 
 /// Peak resident memory of this process so far (VmHWM), bytes.
 std::size_t PeakRssBytes();

@@ -3,15 +3,19 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <vector>
 
 #include "bench_worlds.h"
+#include "floor_plan.h"
 #include "sonarvision/core/rng.h"
 #include "sonarvision/fusion/wander.h"
 #include "sonarvision/sim/segment_grid.h"
 #include "sonarvision/sim/sonar_model.h"
 #include "sonarvision/sim/world_io.h"
+#include "sonarvision/sonar/ring.h"
 
 namespace sv::bench {
 namespace {
@@ -95,9 +99,64 @@ void BM_OccupancyGrid_Cast(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyGrid_Cast);
 
-enum WorldKind { kOffice = 0, kClutter10k = 1, kHospital = 2 };
+// Clearance() as a visit of every cell of its search square (the baseline): the minimum of
+// max(0, distance from the box to the cell's centre - half a cell), starting from radius_m.
+double ClearanceOfEveryCell(const OccupancyGrid& g, const OrientedBox& box, double radius_m) {
+  const double res = g.resolution_m(), r = box.BoundingRadius() + radius_m;
+  const Vec2 c = box.pose.position() - g.origin_m();
+  const int x0 = std::max(0, int(std::floor((c.x - r) / res)));
+  const int x1 = std::min(g.width() - 1, int(std::floor((c.x + r) / res)));
+  const int y0 = std::max(0, int(std::floor((c.y - r) / res)));
+  const int y1 = std::min(g.height() - 1, int(std::floor((c.y + r) / res)));
+  const BoxTester tester(box);
+  double best = radius_m;
+  for (int iy = y0; iy <= y1; ++iy) {
+    for (int ix = x0; ix <= x1; ++ix) {
+      if (!g.Occupied(ix, iy)) continue;
+      const Vec2 l =
+          tester.ToLocal({g.origin_m().x + (ix + 0.5) * res, g.origin_m().y + (iy + 0.5) * res});
+      const double dx = std::max(0.0, std::abs(l.x) - box.half_length_m);
+      const double dy = std::max(0.0, std::abs(l.y) - box.half_width_m);
+      best = std::min(best, std::max(0.0, std::hypot(dx, dy) - res / 2));
+    }
+  }
+  return best;
+}
+
+// Footprint clearance in the building plan from 1024 random free poses, searched out to R cm:
+// OccupancyGrid::Clearance (A = 0) and the visit of every cell (A = 1), checked equal first.
+void BM_OccupancyGrid_Clearance(benchmark::State& state) {
+  static const auto grid = BuildingGrid(1);
+  const double radius = double(state.range(0)) / 100.0;
+  Rng rng(8);
+  std::vector<OrientedBox> boxes;
+  while (boxes.size() < 1024) {
+    const OrientedBox b{{rng.Uniform(2, 138), rng.Uniform(2, 58), rng.Uniform(-kPi, kPi)},
+                        kP3atLength_m / 2,
+                        kP3atWidth_m / 2};
+    if (!grid->Collides(b)) boxes.push_back(b);
+  }
+  for (const auto& b : boxes) {
+    if (grid->Clearance(b, radius) != ClearanceOfEveryCell(*grid, b, radius)) {
+      state.SkipWithError("Clearance differs from the visit of every cell");
+      return;
+    }
+  }
+  const bool every_cell = state.range(1) != 0;
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const OrientedBox& b = boxes[i++ & 1023];
+    sum += every_cell ? ClearanceOfEveryCell(*grid, b, radius) : grid->Clearance(b, radius);
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(every_cell ? "every cell (baseline)" : "block bounds");
+}
+BENCHMARK(BM_OccupancyGrid_Clearance)->ArgsProduct({{30, 200}, {0, 1}});
+
+enum WorldKind { kOffice = 0, kClutter10k = 1, kHospital = 2, kBuilding = 3 };
 World MakeWorld(int kind);
-const char* kWorldNames[] = {"office", "clutter10k", "hospital"};
+const char* kWorldNames[] = {"office", "clutter10k", "hospital", "building"};
 
 World MakeWorld(int k) {
   switch (k) {
@@ -110,6 +169,14 @@ World MakeWorld(int k) {
       w.name = "hospital";
       w.size_m = {140, 60};
       static const auto grid = HospitalGrid();
+      w.grid = grid;
+      return w;
+    }
+    case kBuilding: {
+      World w;
+      w.name = "building";
+      w.size_m = {140, 60};
+      static const auto grid = BuildingGrid(1);
       w.grid = grid;
       return w;
     }
@@ -146,17 +213,19 @@ void BM_SonarModel_Fire(benchmark::State& state) {
   state.counters["rays_per_s"] =
       benchmark::Counter(double(sim.rays_cast() - rays0), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_SonarModel_Fire)->Arg(kOffice)->Arg(kClutter10k)->Arg(kHospital);
+BENCHMARK(BM_SonarModel_Fire)->Arg(kOffice)->Arg(kClutter10k)->Arg(kHospital)->Arg(kBuilding);
 
 // Closed loop: N robots with the wander controller (10 Hz), 10 ms steps, sonar with the 30 deg
-// cone sampled by `rays` rays and the incidence model on (rays = 1, model off: Stage-like).
+// cone sampled by `rays` rays and the incidence model on (rays = 1, model off: Stage-like), each
+// robot's minimum clearance tracked (C = 1, as `sim run` does) or not (C = 0). Robots start at
+// random free poses (in the building, enclosed ones: inside its outer wall).
 // One iteration = 1 s of simulated time.
 void BM_Sim_ClosedLoop(benchmark::State& state) {
   const auto kind = static_cast<WorldKind>(state.range(0));
   const int robots = static_cast<int>(state.range(1));
   const bool stage_like = state.range(2) != 0;
   SimConfig cfg;
-  cfg.track_clearance = false;
+  cfg.track_clearance = state.range(3) != 0;
   if (stage_like) {
     cfg.sonar.rays = 1;
     cfg.sonar.incidence_model = false;
@@ -164,7 +233,7 @@ void BM_Sim_ClosedLoop(benchmark::State& state) {
   World w = MakeWorld(kind);
   w.robots.clear();
   Simulator sim(w, cfg, 1);
-  PlaceRobots(sim, robots, 7);
+  PlaceRobots(sim, robots, 7, kind == kBuilding);
   if (sim.robot_count() < robots) {
     state.SkipWithError("not enough free space for the robots");
     return;
@@ -190,7 +259,12 @@ void BM_Sim_ClosedLoop(benchmark::State& state) {
     sim_s += 1.0;
   }
   state.SetLabel(std::string(kWorldNames[kind]) +
-                 (stage_like ? " stage-like" : " cone5+incidence"));
+                 (stage_like ? " stage-like" : " cone5+incidence") +
+                 (cfg.track_clearance ? " clearance" : ""));
+  int collisions = 0;
+  for (int i = 0; i < robots; ++i) collisions += sim.truth(i).collisions;
+  state.counters["collisions"] = collisions;
+  state.counters["robot_s_per_s"] = benchmark::Counter(sim_s * robots, benchmark::Counter::kIsRate);
   state.counters["robot_steps_per_s"] =
       benchmark::Counter(double(sim.robot_steps() - steps0), benchmark::Counter::kIsRate);
   state.counters["rays_per_s"] =
@@ -200,9 +274,10 @@ void BM_Sim_ClosedLoop(benchmark::State& state) {
   state.counters["peak_rss_MB"] = double(PeakRssBytes()) / 1e6;
 }
 BENCHMARK(BM_Sim_ClosedLoop)
-    ->ArgsProduct({{kOffice}, {1, 10, 100}, {0}})
-    ->ArgsProduct({{kClutter10k, kHospital}, {1, 10, 100, 1000}, {0}})
-    ->ArgsProduct({{kHospital}, {1, 1000}, {1}})
+    ->ArgsProduct({{kOffice}, {1, 10, 100}, {0}, {0}})
+    ->ArgsProduct({{kClutter10k, kHospital}, {1, 10, 100, 1000}, {0}, {0}})
+    ->ArgsProduct({{kHospital}, {1, 1000}, {1}, {0}})
+    ->ArgsProduct({{kBuilding}, {1, 1000}, {0}, {1, 0}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
