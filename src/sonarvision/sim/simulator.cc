@@ -90,7 +90,7 @@ class Simulator::Robot final : public RobotInterface {
   double static_free_m = 0.0;          // lower bound on the distance to static geometry
   // The pose of the last Clearance() search (its static part cannot drop while it stays there).
   Pose2 clearance_pose{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
-  double free_travel_m = 0.0;          // footprint travel since the last contact
+  double free_travel_m = 0.0;  // footprint travel since the last contact
   DriveCommand command;
   Pose2 odom_pose;
   double odom_v = 0.0, odom_w = 0.0;
