@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/rng.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -169,6 +170,57 @@ TEST(Simulator, OccupancyMapIsAnObstacle) {
   for (int i = 0; i < 1000; ++i) sim.Step();
   EXPECT_EQ(sim.truth(0).collisions, 1);
   EXPECT_LT(sim.truth(0).pose.x_m, 3.0 - 0.313);
+}
+
+TEST(Simulator, ClearanceIsTheLeastDistanceToTheMapAndEveryOtherRobot) {
+  // Robots packed at random among map cells: Clearance() (which passes over blocks, cells,
+  // robots and edges that cannot lower its best) equals the minimum over every occupied cell
+  // and every edge of every other robot.
+  World w = Parse("size: [6, 6]\n");
+  auto grid = std::make_shared<OccupancyGrid>(300, 300, 0.02, Vec2{0, 0});
+  Rng rng(21);
+  for (int k = 0; k < 30; ++k) {
+    const int x = int(rng.UniformInt(300)), y = int(rng.UniformInt(300));
+    for (int iy = y; iy < std::min(300, y + 1 + int(rng.UniformInt(30))); ++iy)
+      for (int ix = x; ix < std::min(300, x + 1 + int(rng.UniformInt(8))); ++ix)
+        grid->Set(ix, iy, true);
+  }
+  w.grid = grid;
+  Simulator sim(w, Quiet(), 1);
+  for (int tries = 0; sim.robot_count() < 25 && tries < 5000; ++tries) {
+    const Pose2 p{rng.Uniform(0.5, 5.5), rng.Uniform(0.5, 5.5), rng.Uniform(-kPi, kPi)};
+    if (!sim.Collides(sim.Footprint(p), -1)) sim.AddRobot({"r", "p3at", p});
+  }
+  ASSERT_EQ(sim.robot_count(), 25);
+  const double res = 0.02;
+  int lowered_by_robots = 0;
+  for (int i = 0; i < sim.robot_count(); ++i) {
+    for (double radius : {0.05, 0.3, 1.0, 2.0}) {
+      const OrientedBox box = sim.Footprint(sim.truth(i).pose);
+      const BoxTester tester(box);
+      double cells = radius;
+      for (int iy = 0; iy < 300; ++iy) {
+        for (int ix = 0; ix < 300; ++ix) {
+          if (!grid->Occupied(ix, iy)) continue;
+          const Vec2 l = tester.ToLocal({(ix + 0.5) * res, (iy + 0.5) * res});
+          const double dx = std::max(0.0, std::abs(l.x) - box.half_length_m);
+          const double dy = std::max(0.0, std::abs(l.y) - box.half_width_m);
+          cells = std::min(cells, std::max(0.0, std::hypot(dx, dy) - res / 2));
+        }
+      }
+      double robots = cells;
+      for (int j = 0; j < sim.robot_count(); ++j) {
+        if (j == i) continue;
+        const BoxTester other(sim.Footprint(sim.truth(j).pose));
+        const Vec2* c = other.corners();
+        for (int e = 0; e < 4; ++e)
+          robots = std::min(robots, tester.DistanceToSegment({c[e], c[(e + 1) % 4]}));
+      }
+      ASSERT_EQ(sim.Clearance(box, i, radius), robots) << "robot " << i << " radius " << radius;
+      lowered_by_robots += robots < cells;
+    }
+  }
+  EXPECT_GT(lowered_by_robots, 10);
 }
 
 TEST(Simulator, MinimumClearanceIsTheLeastClearanceOfEveryStep) {
