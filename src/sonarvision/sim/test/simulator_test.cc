@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/rng.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -169,6 +170,103 @@ TEST(Simulator, OccupancyMapIsAnObstacle) {
   for (int i = 0; i < 1000; ++i) sim.Step();
   EXPECT_EQ(sim.truth(0).collisions, 1);
   EXPECT_LT(sim.truth(0).pose.x_m, 3.0 - 0.313);
+}
+
+TEST(Simulator, ClearanceIsTheLeastDistanceToTheMapAndEveryOtherRobot) {
+  // Robots packed at random among map cells: Clearance() (which passes over blocks, cells,
+  // robots and edges that cannot lower its best) equals the minimum over every occupied cell
+  // and every edge of every other robot.
+  World w = Parse("size: [6, 6]\n");
+  auto grid = std::make_shared<OccupancyGrid>(300, 300, 0.02, Vec2{0, 0});
+  Rng rng(21);
+  for (int k = 0; k < 30; ++k) {
+    const int x = int(rng.UniformInt(300)), y = int(rng.UniformInt(300));
+    for (int iy = y; iy < std::min(300, y + 1 + int(rng.UniformInt(30))); ++iy)
+      for (int ix = x; ix < std::min(300, x + 1 + int(rng.UniformInt(8))); ++ix)
+        grid->Set(ix, iy, true);
+  }
+  w.grid = grid;
+  Simulator sim(w, Quiet(), 1);
+  for (int tries = 0; sim.robot_count() < 25 && tries < 5000; ++tries) {
+    const Pose2 p{rng.Uniform(0.5, 5.5), rng.Uniform(0.5, 5.5), rng.Uniform(-kPi, kPi)};
+    if (!sim.Collides(sim.Footprint(p), -1)) sim.AddRobot({"r", "p3at", p});
+  }
+  ASSERT_EQ(sim.robot_count(), 25);
+  const double res = 0.02;
+  int lowered_by_robots = 0;
+  for (int i = 0; i < sim.robot_count(); ++i) {
+    for (double radius : {0.05, 0.3, 1.0, 2.0}) {
+      const OrientedBox box = sim.Footprint(sim.truth(i).pose);
+      const BoxTester tester(box);
+      double cells = radius;
+      for (int iy = 0; iy < 300; ++iy) {
+        for (int ix = 0; ix < 300; ++ix) {
+          if (!grid->Occupied(ix, iy)) continue;
+          const Vec2 l = tester.ToLocal({(ix + 0.5) * res, (iy + 0.5) * res});
+          const double dx = std::max(0.0, std::abs(l.x) - box.half_length_m);
+          const double dy = std::max(0.0, std::abs(l.y) - box.half_width_m);
+          cells = std::min(cells, std::max(0.0, std::hypot(dx, dy) - res / 2));
+        }
+      }
+      double robots = cells;
+      for (int j = 0; j < sim.robot_count(); ++j) {
+        if (j == i) continue;
+        const BoxTester other(sim.Footprint(sim.truth(j).pose));
+        const Vec2* c = other.corners();
+        for (int e = 0; e < 4; ++e)
+          robots = std::min(robots, tester.DistanceToSegment({c[e], c[(e + 1) % 4]}));
+      }
+      ASSERT_EQ(sim.Clearance(box, i, radius), robots) << "robot " << i << " radius " << radius;
+      lowered_by_robots += robots < cells;
+    }
+  }
+  EXPECT_GT(lowered_by_robots, 10);
+}
+
+TEST(Simulator, MinimumClearanceIsTheLeastClearanceOfEveryStep) {
+  // Robots driving and turning among map walls, boxes and each other: after every step each
+  // robot's minimum clearance is exactly Clearance() at its pose searched out to the previous
+  // minimum (the steps where the minimum provably stands skip that search).
+  World w = Parse("size: [8, 6]\n");
+  auto grid = std::make_shared<OccupancyGrid>(400, 300, 0.02, Vec2{0, 0});
+  auto fill = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) grid->Set(x, y, true);
+  };
+  fill(0, 0, 400, 5);
+  fill(0, 295, 400, 300);
+  fill(0, 0, 5, 300);
+  fill(395, 0, 400, 300);
+  fill(190, 60, 200, 240);  // a partition
+  fill(90, 120, 130, 150);  // furniture
+  fill(280, 200, 320, 230);
+  w.grid = grid;
+  SimConfig cfg = Quiet();
+  Simulator sim(w, cfg, 3);
+  const Pose2 starts[] = {{1.0, 1.0, 0.3}, {1.2, 4.5, -0.5}, {5.0, 1.2, 2.0},
+                          {6.5, 5.0, 3.0}, {3.0, 3.0, 1.0},  {5.5, 3.0, -2.0}};
+  for (const Pose2& p : starts) sim.AddRobot({"r", "p3at", p});
+  int lowered = 0, stood = 0;
+  for (int step = 0; step < 1500; ++step) {
+    if (step % 50 == 0) {
+      for (int i = 0; i < sim.robot_count(); ++i) {
+        const double turn = ((step / 50 + i) % 3 - 1) * 0.5;
+        sim.robot(i).Drive({0.4, turn});
+      }
+    }
+    std::vector<double> before;
+    for (int i = 0; i < sim.robot_count(); ++i) before.push_back(sim.truth(i).min_clearance_m);
+    sim.Step();
+    for (int i = 0; i < sim.robot_count(); ++i) {
+      const double m = before[std::size_t(i)];
+      const double expected = m > 0.0 ? sim.Clearance(sim.Footprint(sim.truth(i).pose), i, m) : m;
+      ASSERT_EQ(sim.truth(i).min_clearance_m, expected) << "step " << step << " robot " << i;
+      if (expected < m) ++lowered;
+      if (m > 0.0 && expected == m) ++stood;
+    }
+  }
+  EXPECT_GT(lowered, 20);
+  EXPECT_GT(stood, 1000);
 }
 
 }  // namespace
