@@ -3,6 +3,6 @@ target_compile_definitions(sonarvision_core PRIVATE SONARVISION_SOURCE_DIR="${PR
 sv_add_test(core geometry)
 sv_add_test(core rng)
 sv_add_test(core atomic_file)
-sv_add_test(core time)
+sv_add_test(core time DEPS Threads::Threads)
 sv_add_test(core parallel DEPS Threads::Threads)
 sv_add_test(core data_dir)
