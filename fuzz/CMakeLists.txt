@@ -18,3 +18,11 @@ target_link_options(mjpeg_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 add_executable(mcap_fuzz mcap_fuzz.cc)
 target_link_libraries(mcap_fuzz PRIVATE sonarvision::log)
 target_link_options(mcap_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(arff_fuzz arff_fuzz.cc)
+target_link_libraries(arff_fuzz PRIVATE sonarvision::eval)
+target_link_options(arff_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(profile_fuzz profile_fuzz.cc)
+target_link_libraries(profile_fuzz PRIVATE sonarvision::fusion)
+target_link_options(profile_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: set up and build (warnings are errors), then
 #   1. the ASan+UBSan build of the unit tests, and the TSan build of the threaded ones,
-#   2. a short libFuzzer run of each parser (clang): worlds, ARCOS, NXT, MJPEG, MCAP,
+#   2. a short libFuzzer run of each parser (clang): worlds, ARCOS, NXT, MJPEG, MCAP, ARFF/CSV
+#      and controller profiles,
 #   3. every test of the Release build under ctest: end-to-end (the ROS 1 node's too: the test
 #      set-up builds it), the Weka oracle, the ROS messages and the clang-format check. The
 #      modules' unit tests run once, in step 1: the Release tree does not build them
@@ -40,7 +41,8 @@ echo "== fuzz build (clang, libFuzzer)"
 cmake -S . -B build-fuzz -G Ninja "${san_flags[@]}" -DCMAKE_CXX_COMPILER=clang++ \
   -DSONARVISION_FUZZ=ON -DSONARVISION_BUILD_TESTS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz mcap_fuzz
+cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz mcap_fuzz \
+  arff_fuzz profile_fuzz
 # A short run of each parser fuzzer (scripts/fuzz_long.sh runs them for longer).
 fuzz() {  # target seconds [seed corpus]
   local corpus
@@ -55,6 +57,10 @@ fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-6}"
 fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-4}"
 fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-4}"
 fuzz mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-6}" fuzz/corpus/mcap
+arff_seeds=$(bash scripts/fuzz_seeds.sh arff)
+fuzz arff_fuzz "${SV_ARFF_FUZZ_SECONDS:-8}" "$arff_seeds"
+rm -rf "$arff_seeds"
+fuzz profile_fuzz "${SV_PROFILE_FUZZ_SECONDS:-8}" data/profiles
 
 echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

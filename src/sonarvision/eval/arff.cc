@@ -274,6 +274,13 @@ Dataset ParseCsv(std::string_view text, const std::string& filename) {
     }
   }
   if (names.empty()) throw InputError(filename + ": empty CSV file (no header)");
+  // The header names the attributes: as in ARFF, each has a name of its own.
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    if (Trim(names[c]).empty()) L.Fail("column " + std::to_string(c + 1) + ": empty name");
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(c), names[c]) !=
+        names.begin() + static_cast<std::ptrdiff_t>(c))
+      L.Fail("column " + std::to_string(c + 1) + ": duplicate name '" + names[c] + "'");
+  }
   std::vector<std::vector<std::string>> cells;
   while (L.Next(&line)) {
     if (Trim(line).empty()) continue;

@@ -506,6 +506,13 @@ YAML::Node ParseYamlDocument(const std::string& text, const std::string& source)
 }
 
 std::string ReadText(const std::filesystem::path& path) {
+  // A regular file of a sensible size: `base: /dev/zero` or a FIFO must not hang the loader.
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (exists && !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path.string() + ": not a regular file (a profile is a YAML file)");
+  if (exists && std::filesystem::file_size(path, ec) > (1u << 20))
+    throw InputError(path.string() + ": larger than 1 MiB (a profile is a YAML file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot read the profile");
   std::ostringstream ss;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -87,7 +88,12 @@ TEST(Csv, InfersTypes) {
   EXPECT_EQ(d.attributes[2].values, (std::vector<std::string>{"tri", "rect"}));
   EXPECT_TRUE(Dataset::IsMissing(d.rows[1][1]));
   EXPECT_TRUE(Dataset::IsMissing(d.rows[2][0]));
-  EXPECT_THROW(ParseCsv("a,b\n1\n", "s.csv"), InputError);
+  EXPECT_THROW_WITH(ParseCsv("a,b\n1\n", "s.csv"), InputError, "s.csv:2: expected 2 values, got 1");
+  // A header that ToArff could not write back: an unnamed or a repeated column.
+  EXPECT_THROW_WITH(ParseCsv("\n a,,c\n1,2,3\n", "s.csv"), InputError,
+                    "s.csv:2: column 2: empty name");
+  EXPECT_THROW_WITH(ParseCsv("a,b,a\n1,2,3\n", "s.csv"), InputError,
+                    "s.csv:1: column 3: duplicate name 'a'");
 }
 
 }  // namespace

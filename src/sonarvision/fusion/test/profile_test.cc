@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -137,6 +138,17 @@ TEST(Profile, BadDocumentsGetALocatedOneLineError) {
       ErrorOf([] { LoadProfile("no-such-profile"); }).rfind("--profile: 'no-such-profile'", 0), 0u);
   EXPECT_EQ(ErrorOf([] { LoadProfile("/nonexistent/p.yaml"); }),
             "/nonexistent/p.yaml: cannot read the profile");
+  // A base that is no file, or one far too large, is refused before it is read.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "sv_profile_base";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "zero.yaml") << "base: /dev/zero\n";
+  EXPECT_EQ(ErrorOf([&] { LoadProfile((dir / "zero.yaml").string()); }),
+            "/dev/zero: not a regular file (a profile is a YAML file)");
+  std::ofstream(dir / "big.yaml") << "# " << std::string(2u << 20, 'x') << "\n";
+  std::ofstream(dir / "on-big.yaml") << "base: big.yaml\n";
+  EXPECT_EQ(ErrorOf([&] { LoadProfile((dir / "on-big.yaml").string()); }),
+            (dir / "big.yaml").string() + ": larger than 1 MiB (a profile is a YAML file)");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Profile, BadSettingsNameTheFlagAndTheKey) {
