@@ -14,7 +14,8 @@ namespace sv {
 void SpeedRule::Validate() const {
   if (!(max_mps > 0 && max_mps <= 2.0)) throw InputError("speed.max_mps: must be in (0, 2]");
   if (!(min_mps >= 0 && min_mps <= max_mps)) throw InputError("speed.min_mps: 0..max_mps");
-  if (!(stop_m >= 0 && slow_m > stop_m)) throw InputError("speed: need 0 <= stop_m < slow_m");
+  if (!(stop_m >= 0 && slow_m > stop_m))
+    throw InputError("speed.stop_m, speed.slow_m: need 0 <= stop_m < slow_m");
   if (!(turn_slowdown >= 0 && turn_slowdown < 1)) throw InputError("speed.turn_slowdown: [0,1)");
   if (!(max_turn_radps > 0)) throw InputError("speed.max_turn_radps: must be > 0");
   if (!(lateral_margin_m >= 0)) throw InputError("speed.lateral_margin_m: must be >= 0");
@@ -49,12 +50,13 @@ void FusionConfig::Validate() const {
   speed.Validate();
   safety.Validate();
   encoding.Validate();
-  if (max_range_age <= Duration::zero()) throw InputError("fusion.max_range_age: must be > 0");
+  if (max_range_age <= Duration::zero()) throw InputError("fusion.max_range_age_s: must be > 0");
   if (max_landmark_age <= Duration::zero())
-    throw InputError("fusion.max_landmark_age: must be > 0");
+    throw InputError("fusion.max_landmark_age_s: must be > 0");
   if (!ring.empty() && ring.size() != kRingTransducers)
     throw InputError("fusion.ring: needs exactly 8 transducers");
-  if (!(half_length_m > 0 && half_width_m > 0)) throw InputError("fusion: robot size must be > 0");
+  if (!(half_length_m > 0 && half_width_m > 0))
+    throw InputError("fusion.half_length_m, fusion.half_width_m: must be > 0");
 }
 
 namespace {

@@ -1,5 +1,7 @@
 #include "sonarvision/fusion/realtime.h"
 
+#include <string>
+
 #include "sonarvision/core/error.h"
 
 namespace sv {
@@ -7,7 +9,8 @@ namespace sv {
 void RealtimeConfig::Validate() const {
   if (a_poll <= Duration::zero() || b_period <= Duration::zero() || c_period <= Duration::zero())
     throw InputError("realtime: periods must be > 0");
-  if (!(time_scale > 0 && time_scale <= 1000)) throw InputError("realtime: time_scale: (0, 1000]");
+  if (!(time_scale > 0 && time_scale <= 1000))
+    throw InputError("--time-scale: must be in (0, 1000], got " + std::to_string(time_scale));
 }
 
 RealtimeFusion::RealtimeFusion(const Clock& clock, FrameSource& frames, RangeSource& ranges,

@@ -10,7 +10,8 @@ TimePoint ScaledWallClock::Now() const {
 
 void SimulatedRobotConfig::Validate() const {
   run.Validate();
-  if (!(time_scale > 0 && time_scale <= 1000)) throw InputError("time scale: must be in (0, 1000]");
+  if (!(time_scale > 0 && time_scale <= 1000))
+    throw InputError("--time-scale: must be in (0, 1000]");
   if (!(end_s >= 0 && end_s <= 7 * 24 * 3600))
     throw InputError("end time: must be in [0, 604800] s");
 }

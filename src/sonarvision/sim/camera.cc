@@ -115,13 +115,13 @@ double CameraConfig::focal_px() const { return (width / 2.0) / std::tan(hfov.rad
 
 void ImageEffects::Validate() const {
   if (!(illumination >= 0.0 && illumination <= 10.0)) {
-    throw InputError("image effects: illumination: must be in [0, 10]");
+    throw InputError("--illumination: must be in [0, 10]");
   }
   if (!(noise_sigma >= 0.0 && noise_sigma <= 255.0)) {
-    throw InputError("image effects: noise_sigma: must be in [0, 255]");
+    throw InputError("--noise: must be in [0, 255] grey levels");
   }
   if (motion_blur_px < 0 || motion_blur_px > 100) {
-    throw InputError("image effects: motion_blur_px: must be in [0, 100]");
+    throw InputError("--blur: must be in [0, 100] pixels");
   }
 }
 

@@ -1,6 +1,7 @@
 #include "sonarvision/drivers/arcos.h"
 
 #include <gtest/gtest.h>
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -97,7 +98,9 @@ TEST(Arcos, SipRoundTripAndTruncation) {
   EXPECT_EQ(*d.rot_vel, -35);
   // Every truncation is an error naming the field.
   for (std::size_t n = 1; n < 1 + 2 * 5 + 1 + 2 * 3 + 1 + 1; ++n) {
-    EXPECT_THROW(DecodeSip(std::span<const std::uint8_t>(body.data(), n)), ArcosError) << n;
+    SCOPED_TRACE(n);
+    EXPECT_THROW_WITH(DecodeSip(std::span<const std::uint8_t>(body.data(), n)), ArcosError,
+                      "truncated at");
   }
   try {
     DecodeSip(std::span<const std::uint8_t>(body.data(), 3));
@@ -106,9 +109,12 @@ TEST(Arcos, SipRoundTripAndTruncation) {
     EXPECT_NE(std::string(e.what()).find("YPOS"), std::string::npos) << e.what();
   }
   EXPECT_EQ(EncodeSync2Body("MobileSim", "Pioneer", "p3at").size(), 1u + 10 + 8 + 5);
-  EXPECT_THROW(DecodeCommand(Bytes{arcos::kVel, 0x3B, 0x01}), ArcosError);
-  EXPECT_THROW(DecodeCommand(Bytes{arcos::kSimMessage, 0x2B, 0x05, 'a'}), ArcosError);
-  EXPECT_THROW(EncodeCommand(arcos::kVel, 70000), ArcosError);
+  EXPECT_THROW_WITH(DecodeCommand(Bytes{arcos::kVel, 0x3B, 0x01}), ArcosError,
+                    "command 11: integer argument truncated");
+  EXPECT_THROW_WITH(DecodeCommand(Bytes{arcos::kSimMessage, 0x2B, 0x05, 'a'}), ArcosError,
+                    "string argument truncated");
+  EXPECT_THROW_WITH(EncodeCommand(arcos::kVel, 70000), ArcosError,
+                    "integer argument 70000 beyond +-65535");
 }
 
 }  // namespace

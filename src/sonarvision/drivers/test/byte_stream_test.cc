@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -33,8 +34,8 @@ TEST(ByteStream, MemoryPair) {
   auto [a, b] = MemoryStreamPair();
   Exchange(*a, *b);
   a->Close();
-  EXPECT_THROW(b->Read(1, 10ms), IoError);
-  EXPECT_THROW(b->Write({1}), IoError);
+  EXPECT_THROW_WITH(b->Read(1, 10ms), IoError, "memory:b: closed by the peer");
+  EXPECT_THROW_WITH(b->Write({1}), IoError, "memory:b: closed");
 }
 
 TEST(ByteStream, PseudoTerminalPair) {
@@ -54,18 +55,22 @@ TEST(ByteStream, TcpLoopback) {
   ASSERT_NE(server, nullptr);
   Exchange(*client, *server);
   client->Close();
-  EXPECT_THROW(ReadAll(*server, 1), IoError);  // the peer went away
+  EXPECT_THROW_WITH(ReadAll(*server, 1), IoError, "closed by the peer");
 }
 
 TEST(ByteStream, BadLinksAreClearErrors) {
-  EXPECT_THROW(OpenLink("udp:1.2.3.4:5"), InputError);
-  EXPECT_THROW(OpenLink("tcp:localhost"), InputError);
-  EXPECT_THROW(OpenLink("serial:/dev/no-such-port"), IoError);
-  EXPECT_THROW(OpenLink("serial:/dev/null@1234"), InputError);
-  TcpListener l("127.0.0.1", 0);
-  const int port = l.port();
-  EXPECT_THROW(TcpListener("not-an-ip", 0), InputError);
-  (void)port;
+  EXPECT_THROW_WITH(OpenLink("udp:1.2.3.4:5"), InputError, "--connect: expected tcp:HOST:PORT");
+  EXPECT_THROW_WITH(OpenLink("udp:1.2.3.4:5"), InputError, "'udp:1.2.3.4:5'");
+  EXPECT_THROW_WITH(OpenLink("tcp:localhost"), InputError,
+                    "--connect: expected tcp:HOST:PORT, got 'tcp:localhost'");
+  EXPECT_THROW_WITH(OpenLink("tcp:127.0.0.1:70000"), InputError,
+                    "--connect: bad port in 'tcp:127.0.0.1:70000'");
+  EXPECT_THROW_WITH(OpenLink("serial:/dev/no-such-port"), IoError, "/dev/no-such-port");
+  EXPECT_THROW_WITH(OpenLink("serial:/dev/null@fast"), InputError,
+                    "--connect: bad baud rate in 'serial:/dev/null@fast'");
+  EXPECT_THROW_WITH(OpenLink("serial:/dev/null@1234"), InputError,
+                    "/dev/null: unsupported baud rate 1234");
+  EXPECT_THROW_WITH(TcpListener("not-an-ip", 0), InputError, "not an IPv4 address: 'not-an-ip'");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -94,10 +95,14 @@ TEST(CameraSource, FolderOfImagesAndClearErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("z.png: not a readable image"), std::string::npos);
   }
-  EXPECT_THROW(OpenCameraSource("file:/no/such.avi", clock), InputError);
-  EXPECT_THROW(OpenCameraSource("dir:/no/such/dir", clock), InputError);
-  EXPECT_THROW(OpenCameraSource("rtsp://x", clock), InputError);
-  EXPECT_THROW(OpenCameraSource("v4l2:/dev/no-such-video", clock), InputError);
+  EXPECT_THROW_WITH(OpenCameraSource("file:/no/such.avi", clock), InputError,
+                    "file:/no/such.avi: no such file");
+  EXPECT_THROW_WITH(OpenCameraSource("dir:/no/such/dir", clock), InputError,
+                    "dir:/no/such/dir: not a directory");
+  EXPECT_THROW_WITH(OpenCameraSource("rtsp://x", clock), InputError, "--camera: expected");
+  EXPECT_THROW_WITH(OpenCameraSource("rtsp://x", clock), InputError, "got 'rtsp://x'");
+  EXPECT_THROW_WITH(OpenCameraSource("v4l2:/dev/no-such-video", clock), InputError,
+                    "v4l2:/dev/no-such-video: cannot open as a camera source");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "sonarvision/drivers/nxt_protocol.h"
 
 #include <gtest/gtest.h>
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv::nxt {
 namespace {
@@ -11,7 +12,7 @@ using Bytes = std::vector<std::uint8_t>;
 TEST(NxtProtocol, PlayToneMatchesTheDocumentedExample) {
   EXPECT_EQ(FrameBluetooth(PlayTone(523, 500, false)),
             (Bytes{0x06, 0x00, 0x80, 0x03, 0x0B, 0x02, 0xF4, 0x01}));
-  EXPECT_THROW(PlayTone(100, 10, false), NxtError);  // below 200 Hz
+  EXPECT_THROW_WITH(PlayTone(100, 10, false), NxtError, "tone frequency 100 Hz");  // below 200 Hz
 }
 
 TEST(NxtProtocol, SetOutputStateLaysOutItsArguments) {
@@ -32,10 +33,10 @@ TEST(NxtProtocol, SetOutputStateLaysOutItsArguments) {
   EXPECT_TRUE(c.reply_required);
   EXPECT_EQ(DecodeSetOutputState(c), s);
   s.power = 101;
-  EXPECT_THROW(SetOutputState(s, false), NxtError);
+  EXPECT_THROW_WITH(SetOutputState(s, false), NxtError, "power beyond -100..100");
   s.power = 0;
   s.port = 3;  // there is no output D
-  EXPECT_THROW(SetOutputState(s, false), NxtError);
+  EXPECT_THROW_WITH(SetOutputState(s, false), NxtError, "port 3");
 }
 
 // The ultrasonic sensor: input 4 as LOWSPEED_9V raw, then "read byte 0" over I2C.
@@ -49,8 +50,8 @@ TEST(NxtProtocol, UltrasonicSequenceBytes) {
   EXPECT_EQ(GetOutputState(2), (Bytes{0x00, 0x06, 0x02}));
   EXPECT_EQ(GetInputValues(0), (Bytes{0x00, 0x07, 0x00}));
   EXPECT_EQ(ResetMotorPosition(0, true, false), (Bytes{0x80, 0x0A, 0x00, 0x01}));
-  EXPECT_THROW(LsWrite(4, {}, 1, true), NxtError);
-  EXPECT_THROW(LsWrite(3, Bytes(17, 0), 1, true), NxtError);
+  EXPECT_THROW_WITH(LsWrite(4, {}, 1, true), NxtError, "port 4");
+  EXPECT_THROW_WITH(LsWrite(3, Bytes(17, 0), 1, true), NxtError, "LSWRITE of more than 16 bytes");
 }
 
 // Replies have the documented sizes: GETOUTPUTSTATE 25 bytes, GETINPUTVALUES 16, LSREAD 20,
@@ -91,8 +92,9 @@ TEST(NxtProtocol, RepliesDecodeAtTheirDocumentedSizes) {
 TEST(NxtProtocol, BadRepliesNameTheFieldOrTheStatus) {
   const Bytes os = EncodeReply(kGetOutputState, kSuccess, EncodeOutputStateValues({}));
   for (std::size_t n = 3; n < os.size(); ++n) {
-    EXPECT_THROW(DecodeOutputState(DecodeReply(Bytes(os.begin(), os.begin() + long(n)))), NxtError)
-        << n;
+    SCOPED_TRACE(n);
+    EXPECT_THROW_WITH(DecodeOutputState(DecodeReply(Bytes(os.begin(), os.begin() + long(n)))),
+                      NxtError, "truncated at");
   }
   try {
     DecodeOutputState(DecodeReply(Bytes(os.begin(), os.end() - 2)));
@@ -106,13 +108,15 @@ TEST(NxtProtocol, BadRepliesNameTheFieldOrTheStatus) {
   } catch (const NxtError& e) {
     EXPECT_NE(std::string(e.what()).find("communication bus error"), std::string::npos);
   }
-  EXPECT_THROW(DecodeReply(Bytes{0x00, 0x06}), NxtError);                           // too short
-  EXPECT_THROW(DecodeReply(Bytes{0x00, 0x06, 0x00}), NxtError);                     // not a reply
-  EXPECT_THROW(DecodeKeepAliveMs(DecodeReply(Bytes{0x02, kLsRead, 0})), NxtError);  // wrong op
+  EXPECT_THROW_WITH(DecodeReply(Bytes{0x00, 0x06}), NxtError, "reply of 2 bytes");
+  EXPECT_THROW_WITH(DecodeReply(Bytes{0x00, 0x06, 0x00}), NxtError,
+                    "not a reply telegram (type 0)");
+  EXPECT_THROW_WITH(DecodeKeepAliveMs(DecodeReply(Bytes{0x02, kLsRead, 0})), NxtError,
+                    "the reply is to opcode 16");
   Bytes lsbad = {0x02, kLsRead, 0x00, 17};
   lsbad.resize(20, 0);
-  EXPECT_THROW(DecodeLsRead(DecodeReply(lsbad)), NxtError);
-  EXPECT_THROW(DecodeCommand(Bytes{0x55, 0x01}), NxtError);
+  EXPECT_THROW_WITH(DecodeLsRead(DecodeReply(lsbad)), NxtError, "LSREAD reply says 17 bytes");
+  EXPECT_THROW_WITH(DecodeCommand(Bytes{0x55, 0x01}), NxtError, "unknown command type 85");
   EXPECT_EQ(StatusText(0xBE), "unknown command opcode");
 }
 
@@ -128,10 +132,10 @@ TEST(NxtProtocol, BluetoothFramingSplitsTelegramsAndRefusesBadLengths) {
   }
   EXPECT_EQ(got, (std::vector<Bytes>{KeepAlive(true), LsRead(3)}));
   r.Feed(Bytes{0x41, 0x00});  // 65 bytes: beyond the 64-byte maximum
-  EXPECT_THROW(r.Next(), NxtError);
+  EXPECT_THROW_WITH(r.Next(), NxtError, "Bluetooth length 65 (1..64)");
   r.Feed(Bytes{0x02, 0x00, 0x80, 0x0D});  // after the error the reader starts afresh
   EXPECT_EQ(r.Next(), KeepAlive(false));
-  EXPECT_THROW(FrameBluetooth(Bytes(65, 0)), NxtError);
+  EXPECT_THROW_WITH(FrameBluetooth(Bytes(65, 0)), NxtError, "telegram of 65 bytes (1..64)");
 }
 
 }  // namespace

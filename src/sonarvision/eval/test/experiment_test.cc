@@ -8,6 +8,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/eval/arff.h"
 #include "sonarvision/eval/experiment_report.h"
 
@@ -74,7 +75,7 @@ TEST(Experiment, ShardsSplitTheUnits) {
   EXPECT_EQ(RunExperiment(c, s0), 3);
   EXPECT_EQ(SummariseExperiment(c, {s0}).missing_units.size(), 3u);
   c.shard_index = 2;
-  EXPECT_THROW(RunExperiment(c, s0), InputError);
+  EXPECT_THROW_WITH(RunExperiment(c, s0), InputError, "--shard: expected I/N");
   fs::remove_all(s0);
 }
 
@@ -158,7 +159,8 @@ TEST(Experiment, ReportWritesTablesAndAPicturePerDataSet) {
   EXPECT_EQ(back.learning_rates, c.learning_rates);
   EXPECT_EQ(back.epochs, c.epochs);
   EXPECT_EQ(back.baseline_lr, 0.3);
-  EXPECT_THROW(ReadExperimentConfig(out / "cells"), InputError);
+  EXPECT_THROW_WITH(ReadExperimentConfig(out / "cells"), InputError,
+                    "cells/experiment.json: cannot open");
   fs::remove_all(out);
 }
 

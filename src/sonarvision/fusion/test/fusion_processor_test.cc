@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/fusion/test/fixes.h"
 
 namespace sv {
@@ -96,9 +97,9 @@ TEST(FusionProcessor, ConfigErrorsNameTheField) {
     FusionProcessor f(c, &p);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "speed: need 0 <= stop_m < slow_m");
+    EXPECT_EQ(std::string(e.what()), "speed.stop_m, speed.slow_m: need 0 <= stop_m < slow_m");
   }
-  EXPECT_THROW(FusionProcessor(FusionConfig{}, nullptr), InputError);
+  EXPECT_THROW_WITH(FusionProcessor(FusionConfig{}, nullptr), InputError, "no steering policy");
 }
 
 }  // namespace

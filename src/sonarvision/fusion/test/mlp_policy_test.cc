@@ -8,6 +8,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -75,9 +76,11 @@ TEST(MlpPolicy, BadModelFilesAreClearErrors) {
   std::string wrong = good;
   wrong.replace(wrong.find("\"fusion\""), 8, "\"sonar-only\"");
   expect_error(wrong, "inputs");
-  EXPECT_THROW(MlpPolicy::Load("/nonexistent/model.json"), InputError);
+  EXPECT_THROW_WITH(MlpPolicy::Load("/nonexistent/model.json"), InputError,
+                    "/nonexistent/model.json: cannot open model file");
   // A network of the wrong shape for the variant.
-  EXPECT_THROW(MlpPolicy(Mlp::Train(Toy("vision-only", 50), Small()), "fusion"), InputError);
+  EXPECT_THROW_WITH(MlpPolicy(Mlp::Train(Toy("vision-only", 50), Small()), "fusion"), InputError,
+                    "the 'fusion' variant needs");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/fusion/teacher.h"
 
 namespace sv {
@@ -109,7 +110,7 @@ TEST(RealtimeFusion, RunsFasterThanRealTimeWithAScaledClock) {
   EXPECT_GE(rt.stats().c_cycles, 10u);  // 2 s at 10 Hz = 20
   RealtimeConfig bad;
   bad.time_scale = 0.0;
-  EXPECT_THROW(bad.Validate(), InputError);
+  EXPECT_THROW_WITH(bad.Validate(), InputError, "--time-scale: must be in (0, 1000], got 0");
 }
 
 }  // namespace

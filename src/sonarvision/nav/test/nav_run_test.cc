@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/sim/world_io.h"
@@ -81,7 +82,7 @@ TEST(NavRun, FaultsAreAppliedAndReported) {
   EXPECT_EQ(out.metrics.collisions, 0);
   NavFaults bad;
   bad.dead_transducer = 8;
-  EXPECT_THROW(bad.Validate(), InputError);
+  EXPECT_THROW_WITH(bad.Validate(), InputError, "--dead-transducer: must be -1 (none) or 0..7");
   bad = {};
   bad.hide = "top";
   try {

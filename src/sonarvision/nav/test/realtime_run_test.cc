@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/fusion/teacher.h"
 #include "sonarvision/nav/nav_eval.h"
 
@@ -37,7 +38,7 @@ TEST(NavRealtime, ThreadsDriveTheSimulatedRobotAndStopCleanly) {
   }
   RealtimeNavConfig bad;
   bad.time_scale = 0;
-  EXPECT_THROW(bad.Validate(), InputError);
+  EXPECT_THROW_WITH(bad.Validate(), InputError, "--time-scale: (0, 1000]");
 }
 
 TEST(NavEval, ParallelEvaluationEqualsSerial) {
@@ -58,7 +59,8 @@ TEST(NavEval, ParallelEvaluationEqualsSerial) {
   EXPECT_EQ(one.overall.door_runs, 2);
   const std::string md = NavEvalMarkdown({one});
   EXPECT_NE(md.find("| teacher | none | door | 2 |"), std::string::npos) << md;
-  EXPECT_THROW(ParseScenarios("door,attic"), InputError);
+  EXPECT_THROW_WITH(ParseScenarios("door,attic"), InputError,
+                    "--scenario: 'attic' is not door, plain, obstacle or all");
   EXPECT_EQ(ParseScenarios("all").size(), 3u);
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -56,11 +57,12 @@ TEST(SimulatedRobot, DrivesInRealTimeAndHandsOverReadingsAndFrames) {
 TEST(SimulatedRobot, BadSettingsAreClearErrors) {
   SimulatedRobotConfig c;
   c.time_scale = 0;
-  EXPECT_THROW(SimulatedRobot(LoadWorld("builtin:door"), c), InputError);
+  EXPECT_THROW_WITH(SimulatedRobot(LoadWorld("builtin:door"), c), InputError,
+                    "--time-scale: must be in (0, 1000]");
   c.time_scale = 1;
   World empty = LoadWorld("builtin:door");
   empty.robots.clear();
-  EXPECT_THROW(SimulatedRobot(empty, c), InputError);
+  EXPECT_THROW_WITH(SimulatedRobot(empty, c), InputError, "the world has no robot");
 }
 
 TEST(SimulatedRobot, RunsUntilStoppedWithoutAnEnd) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "xor_data.h"
 
 namespace sv {
@@ -33,7 +34,7 @@ TEST(MlpBatchTrainer, LanesLearnTheirOwnDataSets) {
   }
   // Lanes 0 and 2 saw the same data from different streams: different weights, same skill.
   EXPECT_NE(nets[0].ToJson(), nets[2].ToJson());
-  EXPECT_THROW(MlpBatchTrainer::Train({}, c, {}, {}), InputError);
+  EXPECT_THROW_WITH(MlpBatchTrainer::Train({}, c, {}, {}), InputError, "training sets at once");
 }
 
 TEST(MlpBatchTrainer, ALaneDependsOnlyOnItsDataSeedAndRate) {
@@ -50,8 +51,10 @@ TEST(MlpBatchTrainer, ALaneDependsOnlyOnItsDataSeedAndRate) {
   c.learning_rate = 0.3;
   const auto first = MlpBatchTrainer::Train({&x3, &x4}, c, {}, {}, FastMlpIsa::kBest, {1, 7});
   EXPECT_EQ(mixed[0].ToJson(), first[1].ToJson());
-  EXPECT_THROW(MlpBatchTrainer::Train({&x4}, c, {}, {}, FastMlpIsa::kBest, {1, 2}), InputError);
-  EXPECT_THROW(MlpBatchTrainer::Train({&x4}, c, {}, {}, FastMlpIsa::kBest, {}, {0.0}), InputError);
+  EXPECT_THROW_WITH(MlpBatchTrainer::Train({&x4}, c, {}, {}, FastMlpIsa::kBest, {1, 2}), InputError,
+                    "one seed per training set");
+  EXPECT_THROW_WITH(MlpBatchTrainer::Train({&x4}, c, {}, {}, FastMlpIsa::kBest, {}, {0.0}),
+                    InputError, "learning rates must be in (0, 1000]");
 }
 
 TEST(MlpBatchTrainer, EveryInstructionSetGivesTheSameFloats) {
@@ -65,7 +68,9 @@ TEST(MlpBatchTrainer, EveryInstructionSetGivesTheSameFloats) {
   int compared = 0;
   for (FastMlpIsa isa : {FastMlpIsa::kAvx2, FastMlpIsa::kAvx512, FastMlpIsa::kBest}) {
     if (isa != FastMlpIsa::kBest && static_cast<int>(isa) > static_cast<int>(FastMlpBestIsa())) {
-      EXPECT_THROW(MlpBatchTrainer::Train(sets, c, {}, {}, isa), InputError) << ToString(isa);
+      SCOPED_TRACE(ToString(isa));
+      EXPECT_THROW_WITH(MlpBatchTrainer::Train(sets, c, {}, {}, isa), InputError,
+                        "this CPU has no " + std::string(ToString(isa)));
       continue;
     }
     const auto nets = MlpBatchTrainer::Train(sets, c, {}, {}, isa);

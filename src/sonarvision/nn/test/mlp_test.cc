@@ -8,6 +8,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/nn/java_random.h"
 #include "xor_data.h"
 
@@ -33,7 +34,7 @@ TEST(Mlp, WekaTopologyForHiddenA) {
   EXPECT_EQ(Mlp::HiddenSizes("a", 8, 2), std::vector<int>{5});
   EXPECT_EQ(Mlp::HiddenSizes("i,o,t,3", 4, 2), (std::vector<int>{4, 2, 6, 3}));
   EXPECT_EQ(Mlp::HiddenSizes("0", 4, 2), std::vector<int>{});
-  EXPECT_THROW(Mlp::HiddenSizes("x", 4, 2), InputError);
+  EXPECT_THROW_WITH(Mlp::HiddenSizes("x", 4, 2), InputError, "--hidden: 'x'");
 }
 
 TEST(Mlp, LearnsXorAndIsDeterministic) {
@@ -112,7 +113,7 @@ TEST(Mlp, ModelFilesRoundTripAndRejectCorruption) {
   const Mlp m = Mlp::Train(d, c);
   const Mlp back = Mlp::FromJson(m.ToJson(), "m.json");
   for (const auto& row : d.rows) EXPECT_EQ(m.Distribution(row), back.Distribution(row));
-  EXPECT_THROW(Mlp::FromJson("{", "m.json"), InputError);
+  EXPECT_THROW_WITH(Mlp::FromJson("{", "m.json"), InputError, "m.json: not valid JSON");
   try {
     Mlp::FromJson(R"({"format": "sonarvision-mlp", "version": 2})", "m.json");
     FAIL();
@@ -121,8 +122,8 @@ TEST(Mlp, ModelFilesRoundTripAndRejectCorruption) {
   }
   std::string text = m.ToJson();
   text.replace(text.find("\"layers\""), 8, "\"layerz\"");
-  EXPECT_THROW(Mlp::FromJson(text, "m.json"), InputError);
-  EXPECT_THROW(m.Distribution({1.0}), InputError);
+  EXPECT_THROW_WITH(Mlp::FromJson(text, "m.json"), InputError, "key 'layers' not found");
+  EXPECT_THROW_WITH(m.Distribution({1.0}), InputError, "mlp: a row has 1 values");
 }
 
 TEST(Mlp, LoadsAModelFileAndNamesOneItCannotOpen) {
@@ -145,7 +146,7 @@ TEST(Mlp, LoadsAModelFileAndNamesOneItCannotOpen) {
 TEST(Mlp, ValidatesItsConfig) {
   MlpConfig c;
   c.learning_rate = 0;
-  EXPECT_THROW(Mlp::Train(Xor(1), c), InputError);
+  EXPECT_THROW_WITH(Mlp::Train(Xor(1), c), InputError, "--lr: must be in (0, 1]");
 }
 
 }  // namespace

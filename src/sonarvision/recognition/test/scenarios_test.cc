@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/nxt_sim.h"
 #include "sonarvision/sim/shape_worlds.h"
 #include "sonarvision/sim/world_io.h"
@@ -76,8 +77,9 @@ TEST(Scenarios, RuStopsAtAWallWithoutTouchingIt) {
 TEST(Scenarios, RcWithoutACascadeIsAClearError) {
   NxtSim nxt(Ahead("box"), {0.7, 1.5, 0.0}, NxtSimConfig{}, 1);
   Rng rng(1);
-  EXPECT_THROW(RunScenario(Scenario::kRc, nxt, ScenarioConfig{}, rng), InputError);
-  EXPECT_THROW(ParseScenario("rx"), InputError);
+  EXPECT_THROW_WITH(RunScenario(Scenario::kRc, nxt, ScenarioConfig{}, rng), InputError,
+                    "needs a trained cascade (--cascade)");
+  EXPECT_THROW_WITH(ParseScenario("rx"), InputError, "--scenario: must be ru, rc or ruc, not 'rx'");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "sonarvision/core/data_dir.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/vision/cascade_detect.h"
 
 namespace sv {
@@ -60,8 +61,8 @@ TEST(CascadeFiles, AnnotatedPhotosGiveMirroredSamplesAndEqualisedBackgrounds) {
 
 TEST(CascadeFiles, FoldersWithoutImagesAndWrongSizesAreOneLine) {
   const fs::path d = FreshDir("sv_cascade_files_bad");
-  EXPECT_THROW(ImagesIn(d / "missing"), InputError);
-  EXPECT_THROW(ImagesIn(d), InputError);
+  EXPECT_THROW_WITH(ImagesIn(d / "missing"), InputError, "missing: not a directory");
+  EXPECT_THROW_WITH(ImagesIn(d), InputError, "sv_cascade_files_bad: no images");
   fs::create_directories(d / "pos");
   cv::imwrite((d / "pos" / "x.png").string(), Photo(0));  // 160 x 120, not the window
   try {
@@ -71,7 +72,8 @@ TEST(CascadeFiles, FoldersWithoutImagesAndWrongSizesAreOneLine) {
     EXPECT_NE(std::string(e.what()).find("x.png: 160x120, expected 32x24"), std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(OpenCascade((d / "none.xml").string()), InputError);
+  EXPECT_THROW_WITH(OpenCascade((d / "none.xml").string()), InputError,
+                    "none.xml: not a loadable cascade");
 }
 
 TEST(CascadeFiles, DetectionInAFileIsTheDetectorsAndCanBeDrawn) {

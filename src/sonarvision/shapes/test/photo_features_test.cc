@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -48,7 +49,8 @@ TEST(PhotoFeatures, UnknownPipelinesAndPolaritiesAreOneLine) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "--impl: must be fast or reference, not 'slow'");
   }
-  EXPECT_THROW(MakeShapePipeline("fast", "sideways", 1), InputError);
+  EXPECT_THROW_WITH(MakeShapePipeline("fast", "sideways", 1), InputError,
+                    "--polarity: must be auto, dark or bright, not 'sideways'");
   EXPECT_NE(MakeShapePipeline("fast", "dark", 1), nullptr);
 }
 

@@ -7,6 +7,7 @@
 
 #include "sonarvision/core/data_dir.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -44,13 +45,14 @@ TEST(ScenarioSet, AModelOrCascadeThatDoesNotLoadStopsBeforeAnyRun) {
   c.model = (fs::temp_directory_path() / "sv_no_model.json").string();
   c.out = fs::temp_directory_path() / "sv_scenario_set_bad";
   fs::remove_all(c.out);
-  EXPECT_THROW(RunScenarioSet(c, {}), InputError);
+  EXPECT_THROW_WITH(RunScenarioSet(c, {}), InputError, "sv_no_model.json");
   c.model.clear();
   c.scenario = Scenario::kRc;
   c.cascade = (fs::temp_directory_path() / "sv_no_cascade.xml").string();
-  EXPECT_THROW(RunScenarioSet(c, {}), InputError);
+  EXPECT_THROW_WITH(RunScenarioSet(c, {}), InputError, "sv_no_cascade.xml");
   EXPECT_FALSE(fs::exists(c.out));
-  EXPECT_THROW(CollectScenarioDataset(Scenario::kRu, 1, 1, true, 1, {}), InputError);
+  EXPECT_THROW_WITH(CollectScenarioDataset(Scenario::kRu, 1, 1, true, 1, {}), InputError,
+                    "--samples: must be >= 2");
 }
 
 }  // namespace

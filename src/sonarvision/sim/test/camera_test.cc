@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -148,7 +149,8 @@ TEST(Camera, EffectsAreSeededAndDoWhatTheySay) {
   EXPECT_NEAR(std::sqrt(sum2 / n), 8.0, 0.5);
   ImageEffects bad;
   bad.motion_blur_px = -1;
-  EXPECT_THROW(cam.ApplyEffects(bad, a, &n1), InputError);
+  EXPECT_THROW_WITH(cam.ApplyEffects(bad, a, &n1), InputError,
+                    "--blur: must be in [0, 100] pixels");
 }
 
 TEST(Camera, ValidatesItsConfig) {

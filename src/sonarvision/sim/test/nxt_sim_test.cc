@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/shape_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
@@ -123,7 +124,8 @@ TEST(NxtSim, DrivingIntoAnObjectStopsAndCounts) {
   EXPECT_EQ(nxt.collisions(), 1);
   EXPECT_LT(nxt.pose().x_m, 1.5 - 0.08 - 0.1 + 1e-9);
   EXPECT_GT(nxt.pose().x_m, 1.5 - 0.08 - 0.1 - 0.01);
-  EXPECT_THROW(NxtSim(OneObject("box"), {1.5, 1.5, 0.0}, Ideal(), 1), InputError);
+  EXPECT_THROW_WITH(NxtSim(OneObject("box"), {1.5, 1.5, 0.0}, Ideal(), 1), InputError,
+                    "nxt: the start pose overlaps a wall or an object");
 }
 
 TEST(NxtSim, TheWebcamSeesTheObjectAhead) {

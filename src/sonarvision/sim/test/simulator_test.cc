@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -152,8 +153,10 @@ TEST(Simulator, OdometryStartsAtTheOriginAndFollowsTheWheels) {
 
 TEST(Simulator, AddRobotRejectsOverlaps) {
   Simulator sim(Parse(kWallAhead), Quiet(), 1);
-  EXPECT_THROW(sim.AddRobot({"c", "p3at", {1.2, 2, 0}}), InputError);
-  EXPECT_THROW(sim.AddRobot({"d", "p3at", {5, 2, 0}}), InputError);
+  EXPECT_THROW_WITH(sim.AddRobot({"c", "p3at", {1.2, 2, 0}}), InputError,
+                    "robot 'c': start pose overlaps");
+  EXPECT_THROW_WITH(sim.AddRobot({"d", "p3at", {5, 2, 0}}), InputError,
+                    "robot 'd': start pose overlaps");
   EXPECT_EQ(sim.AddRobot({"e", "p3at", {3, 2, 0}}), 1);
 }
 

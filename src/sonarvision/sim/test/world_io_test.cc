@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/nav_worlds.h"
 
 namespace sv {
@@ -133,7 +134,8 @@ TEST(WorldIo, RandomWorldsVaryAndAreReproducible) {
   EXPECT_GT(with_boxes, 10);
   EXPECT_LT(min_w, 0.7);
   EXPECT_GT(max_w, 1.1);
-  EXPECT_THROW(LoadWorld("random:x"), InputError);
+  EXPECT_THROW_WITH(LoadWorld("random:x"), InputError,
+                    "--world: 'random:x' needs a whole-number seed");
 }
 
 TEST(WorldIo, RosMapIsLoadedWithItsImage) {

@@ -4,6 +4,7 @@
 
 #include <thread>
 
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/drivers/arcos.h"
 #include "sonarvision/drivers/pioneer.h"
 #include "sonarvision/sim/world_io.h"
@@ -120,7 +121,7 @@ TEST(ArcosServer, AnAriaStyleSessionDrivesTheRobotAndReadsSonar) {
   EXPECT_GT(s.server->truth(0).pose.x_m, 1.1);
   // CLOSE: the server stops the robot and hangs up; a new session works.
   c.Send(EncodeCommand(arcos::kClose, 1));
-  EXPECT_THROW(c.During(300ms), IoError);
+  EXPECT_THROW_WITH(c.During(300ms), IoError, "closed by the peer");
   Client again(s.server->port(0));
   again.Sync();
   EXPECT_EQ(s.server->stats().sessions, 2u);
@@ -163,7 +164,7 @@ TEST(ArcosServer, HundredSessionsComeAndGo) {
     if (k % 2 == 0) {
       c.Send(EncodeCommand(arcos::kOpen, 1));
       c.Send(EncodeCommand(arcos::kClose, 1));
-      EXPECT_THROW(c.During(2000ms), IoError);  // the server hangs up
+      EXPECT_THROW_WITH(c.During(2000ms), IoError, "closed by the peer");  // the server hangs up
     }
     // Odd rounds vanish without a word: the server notices and drops the session.
   }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -52,7 +53,8 @@ TEST(OutlineScan, WallsAndEmptyViewsAreFlagged) {
   EXPECT_EQ(none.readings, 1);
   OutlineScanConfig bad;
   bad.background_ratio = 1.0;
-  EXPECT_THROW(ScanOutline(bad, [](int, int) { return 20; }), InputError);
+  EXPECT_THROW_WITH(ScanOutline(bad, [](int, int) { return 20; }), InputError,
+                    "background_ratio must be > 1");
 }
 
 TEST(OutlineScan, TheFirstMeasureSetsTheBackgroundLevel) {

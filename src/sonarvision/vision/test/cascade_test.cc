@@ -10,6 +10,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -283,9 +284,10 @@ TEST(Cascade, ExtendedFeaturesTrainALoadableCascade) {
 
 TEST(Cascade, BadInputsAreClearErrors) {
   CascadeTrainConfig c;
-  EXPECT_THROW(CascadeTrainer(c, {}, {cv::Mat(100, 100, CV_8UC1)}), InputError);
-  EXPECT_THROW(CascadeTrainer(c, {cv::Mat(10, 10, CV_8UC1)}, {cv::Mat(100, 100, CV_8UC1)}),
-               InputError);
+  EXPECT_THROW_WITH(CascadeTrainer(c, {}, {cv::Mat(100, 100, CV_8UC1)}), InputError,
+                    "cascade: no positive samples");
+  EXPECT_THROW_WITH(CascadeTrainer(c, {cv::Mat(10, 10, CV_8UC1)}, {cv::Mat(100, 100, CV_8UC1)}),
+                    InputError, "cascade: positive sample 0 is not");
   const fs::path info = fs::temp_directory_path() / "sv_info.txt";
   std::ofstream(info) << "a.png 1 0 0 10 10\nb.png 2 0 0 10 10\n";
   try {

@@ -6,6 +6,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/camera.h"
 #include "sonarvision/sim/world_io.h"
 
@@ -133,9 +134,11 @@ TEST(LandmarkDetector, PairNeedsSimilarLevelCircles) {
 }
 
 TEST(LandmarkDetector, BadImagesAreInputErrors) {
-  EXPECT_THROW(Detector().Detect(cv::Mat()), InputError);
-  EXPECT_THROW(Detector().Detect(cv::Mat(10, 10, CV_8UC1)), InputError);
-  EXPECT_THROW(ReadImageBgr("/nonexistent/x.png"), InputError);
+  EXPECT_THROW_WITH(Detector().Detect(cv::Mat()), InputError, "landmark detector: empty image");
+  EXPECT_THROW_WITH(Detector().Detect(cv::Mat(10, 10, CV_8UC1)), InputError,
+                    "expected an 8-bit BGR image");
+  EXPECT_THROW_WITH(ReadImageBgr("/nonexistent/x.png"), InputError,
+                    "/nonexistent/x.png: no such image file");
 }
 
 // Rendered frames: the camera and the detector together.

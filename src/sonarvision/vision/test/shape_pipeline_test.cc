@@ -8,6 +8,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -150,8 +151,9 @@ TEST(ShapePipeline, RowDifferenceFeaturesCountZerosAndOnes) {
 
 TEST(ShapePipeline, BadFramesAndConfigsAreClearErrors) {
   const FastShapePipeline fast;
-  EXPECT_THROW(fast.Run(cv::Mat()), InputError);
-  EXPECT_THROW(fast.Run(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))), InputError);
+  EXPECT_THROW_WITH(fast.Run(cv::Mat()), InputError, "shape pipeline: empty frame");
+  EXPECT_THROW_WITH(fast.Run(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))), InputError,
+                    "frame must be 8-bit BGR");
   try {
     fast.Run(cv::Mat(241, 320, CV_8UC3, cv::Scalar(0, 0, 0)));
     FAIL();
@@ -160,8 +162,9 @@ TEST(ShapePipeline, BadFramesAndConfigsAreClearErrors) {
   }
   ShapePipelineConfig bad;
   bad.dilate_size = 8;
-  EXPECT_THROW(FastShapePipeline{bad}, InputError);
-  EXPECT_THROW(ImageShapeFeatures(cv::Mat(12, 16, CV_8UC1, cv::Scalar(2))), InputError);
+  EXPECT_THROW_WITH(FastShapePipeline{bad}, InputError, "dilate_size: must be odd, in [1, 63]");
+  EXPECT_THROW_WITH(ImageShapeFeatures(cv::Mat(12, 16, CV_8UC1, cv::Scalar(2))), InputError,
+                    "features: cell values must be 0 or 1");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/world_io.h"
 #include "sonarvision/sonar/ring.h"
 
@@ -68,9 +69,9 @@ TEST(Trajectory, DrawsWallsLandmarkAndPath) {
 
 TEST(Trajectory, UnwritablePathIsAnInputError) {
   const World w = LoadWorld("builtin:corridor-plain");
-  EXPECT_THROW(
+  EXPECT_THROW_WITH(
       WriteTrajectoryPictures(w, {}, Pioneer3AtFrontRing(), {}, "/nonexistent_sv/t.png", ""),
-      InputError);
+      InputError, "/nonexistent_sv/t.png: cannot write PNG");
 }
 
 }  // namespace
