@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -177,8 +178,8 @@ class LiveCapture final : public CameraSource {
 };
 
 // A motion-JPEG stream over HTTP ("mjpeg:HOST:PORT[/PATH]"): a thread reads parts as they
-// come, like a device. A bad stream ends the source (finished(), with the reason in error());
-// an undecodable part is counted as dropped.
+// come, like a device. A bad stream, or one that sends no part for 1.5 s, ends the source
+// (finished(), with the reason in error()); an undecodable part is counted as dropped.
 class MjpegCapture final : public CameraSource {
  public:
   MjpegCapture(const std::string& spec, const Clock& clock) : spec_(spec), clock_(clock) {
@@ -218,13 +219,25 @@ class MjpegCapture final : public CameraSource {
   std::string error() const override { return slot_.error(); }
 
  private:
+  // A stream that stays connected but sends no part this long has stalled: the source ends.
+  static constexpr std::chrono::milliseconds kStallTimeout{1500};
+
   void Loop() {
     MultipartReader parts;
     std::string error;
+    auto last_part = std::chrono::steady_clock::now();
     try {
       while (!stop_) {
         parts.Feed(link_->Read(65536, std::chrono::milliseconds(20)));
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_part > kStallTimeout) {
+          char secs[16];
+          std::snprintf(secs, sizeof secs, "%.2f",
+                        std::chrono::duration<double>(now - last_part).count());
+          throw IoError(std::string("no frame for ") + secs + " s (the camera stream stalled)");
+        }
         while (auto part = parts.Next()) {
+          last_part = now;
           const cv::Mat m = cv::imdecode(part->body, cv::IMREAD_COLOR);
           if (m.empty()) {
             slot_.Drop();

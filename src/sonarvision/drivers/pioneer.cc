@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "sonarvision/sonar/ring.h"
 
@@ -208,6 +209,7 @@ void PioneerDriver::HandleSip(const Sip& sip) {
   stats_.max_sip_gap_s =
       std::max(stats_.max_sip_gap_s, std::chrono::duration<double>(wall - last_sip_wall_).count());
   last_sip_wall_ = wall;
+  junk_at_last_sip_ = Junk();
   if (!have_sip_) {
     have_sip_ = true;
     last_x_ = sip.x;
@@ -271,6 +273,25 @@ void PioneerDriver::Fault(const std::string& why) {
   Log("error", why + ": the robot is told to stop");
 }
 
+std::uint64_t PioneerDriver::Junk() const {
+  return reader_.skipped_bytes() + reader_.bad_checksums() + reader_.bad_lengths() +
+         stats_.bad_sips;
+}
+
+std::string PioneerDriver::SilenceCause(std::chrono::steady_clock::duration silent) {
+  char secs[16];
+  std::snprintf(secs, sizeof secs, "%.2f", std::chrono::duration<double>(silent).count());
+  std::uint64_t junk;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    junk = Junk() - junk_at_last_sip_;
+  }
+  if (junk == 0) return std::string("no SIP for ") + secs + " s (the robot is silent)";
+  return std::string("no valid SIP for ") + secs +
+         " s (the link sends garbage: " + std::to_string(junk) +
+         " bad bytes or packets since the last SIP)";
+}
+
 void PioneerDriver::Loop() {
   std::uint64_t seen_checksums = 0, seen_lengths = 0;
   last_send_wall_ = {};
@@ -303,9 +324,7 @@ void PioneerDriver::Loop() {
         dirty = command_dirty_;
       }
       if (now - last_sip > config_.silence_timeout) {
-        Fault("no SIP for " +
-              std::to_string(std::chrono::duration<double>(now - last_sip).count()).substr(0, 4) +
-              " s (the robot is silent)");
+        Fault(SilenceCause(now - last_sip));
         try {
           link_->Write(EncodeCommand(arcos::kEStop));
         } catch (const IoError&) {

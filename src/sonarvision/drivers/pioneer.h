@@ -5,8 +5,9 @@
 // announced subclass's units) and timestamped sonar readings, and sends the current velocity (VEL +
 // RVEL) every command period (at least every 500 ms, inside the robot's 2 s watchdog). It survives
 // bad checksums, truncated and garbage packets (counted, resynchronised on the next header); a
-// silent robot or a closed port is a fault: the robot is told to stop, Drive() is ignored from then
-// on, and fault() says what happened. Every event goes to the EventLog given.
+// closed port, or no valid SIP for a second (a silent or stalled robot, or one sending only
+// garbage), is a fault: the robot is told to stop, Drive() is ignored from then on, and fault()
+// says what happened in one line. Every event goes to the EventLog given.
 //
 // @code
 //   WallClock clock;
@@ -38,7 +39,8 @@ struct PioneerConfig {
   int sync_attempts = 6;
   std::chrono::milliseconds config_wait{1000};  ///< how long to wait for CONFIG (optional)
   std::chrono::milliseconds command_period{100};
-  std::chrono::milliseconds silence_timeout{2000};  ///< no SIP this long: a fault
+  /// No SIP this long: a fault, reported at once (well inside the robot's own 2 s watchdog).
+  std::chrono::milliseconds silence_timeout{1000};
   /// Serial only: after the handshake switch the link with HOSTBAUD (0..4 = 9600 ... 115200);
   /// -1 keeps 9600.
   int host_baud = -1;
@@ -96,6 +98,10 @@ class PioneerDriver final : public RobotInterface {
   void HandleSip(const Sip& sip);
   void SendMotion();
   void Fault(const std::string& why);
+  /// Skipped bytes, bad checksums, false headers and bad SIPs so far (under mu_).
+  std::uint64_t Junk() const;
+  /// The fault of a link with no SIP for `silent`: silent, or sending only garbage.
+  std::string SilenceCause(std::chrono::steady_clock::duration silent);
   void Log(const std::string& level, const std::string& message);
   void Pump(std::chrono::milliseconds wait);  // reads what is there into reader_
 
@@ -123,6 +129,7 @@ class PioneerDriver final : public RobotInterface {
   std::string fault_;
   PioneerStats stats_;
   std::chrono::steady_clock::time_point last_sip_wall_, last_send_wall_;
+  std::uint64_t junk_at_last_sip_ = 0;
 
   std::atomic<bool> running_{false}, closed_{false};
   std::thread io_;

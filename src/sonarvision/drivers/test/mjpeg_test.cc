@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/drivers/camera_source.h"
 
 namespace sv {
@@ -88,6 +89,50 @@ TEST(Mjpeg, FramesReachTheCameraSourceAcrossTcp) {
   EXPECT_EQ(cam->error(), "");
 }
 
+// A server that stays connected but stops sending frames: the source ends within 2 s of the
+// last frame, naming the stall.
+TEST(Mjpeg, AStalledStreamEndsTheSourceWithinTwoSeconds) {
+  MjpegServer server("127.0.0.1", 0);
+  WallClock clock;
+  auto cam = OpenCameraSource("mjpeg:127.0.0.1:" + std::to_string(server.port()), clock);
+  std::vector<std::uint8_t> jpeg;
+  cv::imencode(".jpg", cv::Mat(24, 32, CV_8UC3, cv::Scalar(9, 9, 9)), jpeg);
+  int got = 0;
+  for (auto end = std::chrono::steady_clock::now() + 3s;
+       got < 3 && std::chrono::steady_clock::now() < end;) {
+    server.Publish(jpeg);
+    std::this_thread::sleep_for(30ms);
+    if (cam->TakeFrame()) ++got;
+  }
+  ASSERT_EQ(got, 3);
+  const auto last = std::chrono::steady_clock::now();
+  while (!cam->finished() && std::chrono::steady_clock::now() - last < 5s)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - last, 2s);
+  EXPECT_TRUE(cam->finished());
+  EXPECT_NE(cam->error().find("(the camera stream stalled)"), std::string::npos) << cam->error();
+  EXPECT_EQ(cam->error().rfind("mjpeg:127.0.0.1:", 0), 0u) << cam->error();
+}
+
+// A server that answers with garbage: the source ends at once, naming what was wrong.
+TEST(Mjpeg, AServerSendingGarbageEndsTheSource) {
+  TcpListener listener("127.0.0.1", 0);
+  std::thread fake([&] {
+    auto link = listener.Accept(3000ms);
+    if (!link) return;
+    link->Write(Bytes(kHead + "\x13\xFA garbage, no boundary\r\n"));
+    std::this_thread::sleep_for(2s);
+  });
+  WallClock clock;
+  auto cam = OpenCameraSource("mjpeg:127.0.0.1:" + std::to_string(listener.port()), clock);
+  const auto start = std::chrono::steady_clock::now();
+  while (!cam->finished() && std::chrono::steady_clock::now() - start < 3s)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 1s);
+  EXPECT_NE(cam->error().find("expected the boundary"), std::string::npos) << cam->error();
+  fake.join();
+}
+
 TEST(Mjpeg, AMissingServerIsAClearError) {
   WallClock clock;
   int free_port;
@@ -101,7 +146,8 @@ TEST(Mjpeg, AMissingServerIsAClearError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot connect"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(OpenCameraSource("mjpeg:nohostport", clock), InputError);
+  EXPECT_THROW_WITH(OpenCameraSource("mjpeg:nohostport", clock), InputError,
+                    "--camera: expected mjpeg:HOST:PORT[/PATH], got 'mjpeg:nohostport'");
 }
 
 TEST(Mjpeg, ANonHttpPeerEndsTheSourceWithTheReason) {

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <thread>
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -26,9 +27,10 @@ class FakeRobot {
   };
   bool answer_sync = true;
   bool send_config = true;
-  int stop_sips_after = -1;  ///< go silent after this many SIPs (-1: never)
-  int hang_up_after = -1;    ///< close the link after this many SIPs
-  int sips_before_sync = 0;  ///< "still open": SIPs sent before answering SYNC0
+  int stop_sips_after = -1;          ///< go silent after this many SIPs (-1: never)
+  bool garbage_when_silent = false;  ///< then send line noise every SIP period instead
+  int hang_up_after = -1;            ///< close the link after this many SIPs
+  int sips_before_sync = 0;          ///< "still open": SIPs sent before answering SYNC0
   std::string subclass = "p3at-sh";
   std::chrono::milliseconds sip_period = 50ms;
 
@@ -40,6 +42,10 @@ class FakeRobot {
   void Stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
+  }
+  /// When the last SIP was sent.
+  SteadyClock::time_point last_sip_at() const {
+    return SteadyClock::time_point(SteadyClock::duration(last_sip_at_.load()));
   }
   std::vector<Received> received() {
     std::lock_guard<std::mutex> lock(mu_);
@@ -89,8 +95,13 @@ class FakeRobot {
             open = false;
           }
         }
-        if (open && SteadyClock::now() >= next_sip &&
-            (stop_sips_after < 0 || sips < stop_sips_after)) {
+        const bool silent = stop_sips_after >= 0 && sips >= stop_sips_after;
+        if (open && silent && garbage_when_silent && SteadyClock::now() >= next_sip) {
+          next_sip += sip_period;
+          link_->Write({0x13, 0xFA, 0xFB, 0x05, 0x32, 0x00, 0x11, 0x22, 0x33, 0x44});
+        }
+        if (open && SteadyClock::now() >= next_sip && !silent) {
+          last_sip_at_ = SteadyClock::now().time_since_epoch().count();
           next_sip += sip_period;
           link_->Write(EncodePacket(EncodeSipBody(make_sip(sips))));
           const auto extra = after_sip(sips);
@@ -110,6 +121,7 @@ class FakeRobot {
   std::unique_ptr<ByteStream> link_;
   PacketReader reader_;
   std::atomic<bool> stop_{false};
+  std::atomic<SteadyClock::rep> last_sip_at_{0};
   std::mutex mu_;
   std::vector<Received> received_;
   std::thread thread_;
@@ -283,6 +295,42 @@ TEST(Pioneer, ASilentRobotIsAFaultAndIsStopped) {
   EXPECT_EQ(robot.Commands(arcos::kVel).size(), before);
 }
 
+// With the default settings a robot that stalls mid-run (connected, but no more SIPs) is a
+// fault within 2 s of its last SIP, one line naming the cause, and it is told to stop.
+TEST(Pioneer, AStalledRobotIsAFaultWithinTwoSeconds) {
+  Pair p;
+  FakeRobot robot(std::move(p.robot_end));
+  robot.stop_sips_after = 10;
+  robot.Start();
+  WallClock clock;
+  PioneerDriver d(std::move(p.driver_end), clock);
+  d.Drive({0.3, 0.0});
+  ASSERT_TRUE(WaitFor([&] { return !d.fault().empty(); }, 5000ms));
+  const auto latency = SteadyClock::now() - robot.last_sip_at();
+  EXPECT_GE(latency, 1000ms);
+  EXPECT_LT(latency, 2000ms);
+  EXPECT_EQ(d.fault().rfind("no SIP for 1.", 0), 0u) << d.fault();
+  EXPECT_NE(d.fault().find("(the robot is silent)"), std::string::npos) << d.fault();
+  EXPECT_EQ(d.fault().find('\n'), std::string::npos);
+  EXPECT_TRUE(WaitFor([&] { return !robot.Commands(arcos::kEStop).empty(); }, 500ms));
+}
+
+// A link that goes on sending bytes, none of them a SIP, is the same fault, and says so.
+TEST(Pioneer, ALinkSendingOnlyGarbageIsAFaultThatNamesTheGarbage) {
+  Pair p;
+  FakeRobot robot(std::move(p.robot_end));
+  robot.stop_sips_after = 10;
+  robot.garbage_when_silent = true;
+  robot.Start();
+  WallClock clock;
+  PioneerDriver d(std::move(p.driver_end), clock);
+  ASSERT_TRUE(WaitFor([&] { return !d.fault().empty(); }, 5000ms));
+  EXPECT_LT(SteadyClock::now() - robot.last_sip_at(), 2000ms);
+  EXPECT_EQ(d.fault().rfind("no valid SIP for 1.", 0), 0u) << d.fault();
+  EXPECT_NE(d.fault().find("the link sends garbage"), std::string::npos) << d.fault();
+  EXPECT_GT(d.stats().skipped_bytes, 20u);
+}
+
 TEST(Pioneer, AClosedPortIsAFault) {
   Pair p;
   FakeRobot robot(std::move(p.robot_end));
@@ -338,7 +386,8 @@ TEST(Pioneer, ConfigPacketRoundTripsAndNamesTruncation) {
   EXPECT_EQ(DecodeConfigBody(body), p);
   for (std::size_t n = 1; n < body.size(); ++n) {
     const std::vector<std::uint8_t> cut(body.begin(), body.begin() + static_cast<long>(n));
-    EXPECT_THROW(DecodeConfigBody(cut), ArcosError) << n;
+    SCOPED_TRACE(n);
+    EXPECT_THROW_WITH(DecodeConfigBody(cut), ArcosError, "CONFIG packet truncated at");
   }
   try {
     DecodeConfigBody(std::vector<std::uint8_t>(body.begin(), body.end() - 1));
