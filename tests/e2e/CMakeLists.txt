@@ -24,7 +24,7 @@ foreach(case ShowDiffAndTheShippedOnes BadProfilesAndSettingsAreLocatedOneLineEr
   set_tests_properties(e2e_profile_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
 
-# robot run against sim serve: real links, real time (each corridor run takes ~45 s of wall
+# robot run against sim serve: real links, real time (each corridor run takes ~15 s of wall
 # time, so the cases are separate ctest entries that run side by side).
 add_executable(e2e_robot_test robot_test.cc)
 target_link_libraries(e2e_robot_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -32,7 +32,10 @@ target_compile_definitions(e2e_robot_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvis
                            SV_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/mcap/check_mcap.mjs")
 sv_target_defaults(e2e_robot_test)
 add_dependencies(e2e_robot_test sonarvision)
-foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal AServerThatDiesIsAFaultAndTheRunIsKept TwoRobotsOnTwoPorts BadLinksAreClearErrors)
+foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal
+             TheFusionControllerPassesTheDoorInVirtualTime AServerThatDiesIsAFaultAndTheRunIsKept
+             AServerThatStallsIsAFaultWithinTwoSecondsAndTheRunIsKept TwoRobotsOnTwoPorts
+             BadLinksAreClearErrors)
   add_test(NAME e2e_robot_${case} COMMAND e2e_robot_test --gtest_filter=RobotRun.${case})
   set_tests_properties(e2e_robot_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
