@@ -24,7 +24,7 @@ foreach(case ShowDiffAndTheShippedOnes BadProfilesAndSettingsAreLocatedOneLineEr
   set_tests_properties(e2e_profile_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
 
-# robot run against sim serve: real links, real time (each corridor run takes ~15 s of wall
+# robot run against sim serve: real links, real time (each corridor run takes ~17 s of wall
 # time, so the cases are separate ctest entries that run side by side).
 add_executable(e2e_robot_test robot_test.cc)
 target_link_libraries(e2e_robot_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)

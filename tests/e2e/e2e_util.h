@@ -3,13 +3,16 @@
 // file, make a fresh temporary folder.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace sv::e2e {
 
@@ -52,11 +55,22 @@ inline std::string Slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// An empty folder $TMPDIR/sv_e2e_NAME.
+/// An empty folder $TMPDIR/sv_e2e_NAME.PID, removed when the test program exits. The process id
+/// keeps test programs that run at the same time (other checkouts' suites too) out of each
+/// other's folders.
 inline std::filesystem::path TempDir(const std::string& name) {
-  const std::filesystem::path d = std::filesystem::temp_directory_path() / ("sv_e2e_" + name);
+  static std::vector<std::filesystem::path> made;
+  if (made.empty()) {
+    std::atexit([] {
+      std::error_code ec;
+      for (const auto& d : made) std::filesystem::remove_all(d, ec);
+    });
+  }
+  const std::filesystem::path d = std::filesystem::temp_directory_path() /
+                                  ("sv_e2e_" + name + "." + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
+  made.push_back(d);
   return d;
 }
 

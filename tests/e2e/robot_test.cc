@@ -77,7 +77,9 @@ class Server {
     pid_ = -1;
   }
   // SIGSTOP: the server stalls, its connections open but silent; SIGCONT resumes it.
-  void Signal(int sig) const { ::kill(pid_, sig); }
+  void Signal(int sig) const {
+    if (pid_ > 0) ::kill(pid_, sig);
+  }
   const std::string& log() const { return log_; }
 
  private:
