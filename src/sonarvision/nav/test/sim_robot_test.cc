@@ -7,6 +7,7 @@
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/nav/nav_worlds.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -57,11 +58,12 @@ TEST(SimulatedRobot, DrivesInRealTimeAndHandsOverReadingsAndFrames) {
 TEST(SimulatedRobot, BadSettingsAreClearErrors) {
   SimulatedRobotConfig c;
   c.time_scale = 0;
-  EXPECT_THROW(SimulatedRobot(LoadNavWorld("builtin:door"), c), InputError);
+  EXPECT_THROW_WITH(SimulatedRobot(LoadNavWorld("builtin:door"), c), InputError,
+                    "--time-scale: must be in (0, 1000]");
   c.time_scale = 1;
   World empty = LoadNavWorld("builtin:door");
   empty.robots.clear();
-  EXPECT_THROW(SimulatedRobot(empty, c), InputError);
+  EXPECT_THROW_WITH(SimulatedRobot(empty, c), InputError, "the world has no robot");
 }
 
 TEST(SimulatedRobot, RunsUntilStoppedWithoutAnEnd) {
