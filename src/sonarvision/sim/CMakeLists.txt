@@ -1,9 +1,10 @@
 sv_add_library(sim
-  SOURCES world_io.cc world_specs.cc builtin_worlds.cc occupancy_grid.cc segment_grid.cc
+  SOURCES world_io.cc aria_map.cc world_specs.cc builtin_worlds.cc occupancy_grid.cc segment_grid.cc
           sonar_model.cc kinematics.cc simulator.cc runner.cc camera.cc nxt_sim.cc
   PUBLIC_DEPS sonarvision::robot sonarvision::sonar sonarvision::core
   PRIVATE_DEPS yaml-cpp opencv_core opencv_imgcodecs)
 sv_add_test(sim world_io DEPS opencv_core opencv_imgcodecs)
+sv_add_test(sim aria_map)
 sv_add_test(sim occupancy_grid)
 sv_add_test(sim segment_grid)
 sv_add_test(sim kinematics)

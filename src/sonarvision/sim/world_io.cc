@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/sim/aria_map.h"
 #include "sonarvision/sim/world_specs.h"
 #include "sonarvision/sonar/ring.h"
 
@@ -603,11 +604,13 @@ std::string ReadWorldFile(const std::string& path) {
 }  // namespace
 
 std::string WorldYamlFor(const std::string& spec) {
+  if (spec.ends_with(".map")) return AriaMapYamlFor(spec);
   if (std::optional<std::string> yaml = GeneratedWorldYaml(spec)) return *yaml;
   return ReadWorldFile(spec);
 }
 
 World LoadWorld(const std::string& spec) {
+  if (spec.ends_with(".map")) return LoadAriaMapWorld(spec);
   const std::optional<std::string> generated = GeneratedWorldYaml(spec);
   const std::string yaml = generated ? *generated : ReadWorldFile(spec);
   const std::filesystem::path base =
