@@ -3,6 +3,10 @@ add_executable(world_parser_fuzz world_parser_fuzz.cc)
 target_link_libraries(world_parser_fuzz PRIVATE sonarvision::sim)
 target_link_options(world_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 
+add_executable(aria_map_fuzz aria_map_fuzz.cc)
+target_link_libraries(aria_map_fuzz PRIVATE sonarvision::sim)
+target_link_options(aria_map_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+
 add_executable(arcos_fuzz arcos_fuzz.cc)
 target_link_libraries(arcos_fuzz PRIVATE sonarvision::drivers)
 target_link_options(arcos_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

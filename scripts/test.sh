@@ -51,7 +51,7 @@ echo "== fuzz build (clang, libFuzzer)"
 cmake -S . -B build-fuzz -G Ninja "${san_flags[@]}" -DCMAKE_CXX_COMPILER=clang++ \
   -DSONARVISION_FUZZ=ON -DSONARVISION_BUILD_TESTS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz mcap_fuzz
+cmake --build build-fuzz -j "$jobs" --target world_parser_fuzz aria_map_fuzz arcos_fuzz nxt_fuzz mjpeg_fuzz mcap_fuzz
 # A short run of each parser fuzzer (scripts/fuzz_long.sh runs them for longer).
 fuzz() {  # target seconds [seed corpus]
   local corpus
@@ -62,6 +62,7 @@ fuzz() {  # target seconds [seed corpus]
   rm -rf "$corpus" "$corpus.log"
 }
 fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-10}" fuzz/corpus/world
+fuzz aria_map_fuzz "${SV_ARIA_FUZZ_SECONDS:-4}" fuzz/corpus/aria
 fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-6}"
 fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-4}"
 fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-4}"
