@@ -32,7 +32,8 @@ target_compile_definitions(e2e_robot_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvis
                            SV_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/mcap/check_mcap.mjs")
 sv_target_defaults(e2e_robot_test)
 add_dependencies(e2e_robot_test sonarvision)
-foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal AServerThatDiesIsAFaultAndTheRunIsKept TwoRobotsOnTwoPorts BadLinksAreClearErrors)
+foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal AServerThatDiesIsAFaultAndTheRunIsKept TwoRobotsOnTwoPorts BadLinksAreClearErrors
+    APeerThatIsNotARobotIsAOneLineError)
   add_test(NAME e2e_robot_${case} COMMAND e2e_robot_test --gtest_filter=RobotRun.${case})
   set_tests_properties(e2e_robot_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()

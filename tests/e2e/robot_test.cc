@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
 #include "e2e_util.h"
 
 #include <array>
@@ -183,6 +187,56 @@ TEST(RobotRun, BadLinksAreClearErrors) {
   r = Shell(std::string(SV_CLI) + " robot run --connect tcp:127.0.0.1:1 --controller nope --out " +
             d.string());
   EXPECT_EQ(r.code, 2) << r.out;
+}
+
+// A TCP peer on 127.0.0.1 that accepts one connection, sends `reply` (maybe nothing) and
+// keeps the connection open until destroyed: not a robot.
+class FakePeer {
+ public:
+  explicit FakePeer(std::string reply) : reply_(std::move(reply)) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    if (::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd_, 1) != 0 ||
+        ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+      return;
+    }
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] {
+      client_ = ::accept(fd_, nullptr, nullptr);
+      if (client_ >= 0 && !reply_.empty()) (void)::write(client_, reply_.data(), reply_.size());
+    });
+  }
+  ~FakePeer() {
+    ::shutdown(fd_, SHUT_RDWR);
+    thread_.join();
+    if (client_ >= 0) ::close(client_);
+    ::close(fd_);
+  }
+  std::string Link() const { return "tcp:127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  std::string reply_;
+  int fd_ = -1, client_ = -1, port_ = 0;
+  std::thread thread_;
+};
+
+TEST(RobotRun, APeerThatIsNotARobotIsAOneLineError) {
+  const fs::path d = TempDir("robot_not_a_robot");
+  const std::string garbage("hello\xfa\xfb\x03\x00\x00\x00\xff\xfe garbage", 22);
+  for (const std::string& reply : {std::string(), garbage}) {
+    FakePeer peer(reply);
+    // The driver's warnings (one per attempt) are dropped; what is left is the exit code and
+    // the error line.
+    const Result r = Shell(std::string(SV_CLI) + " robot run --connect " + peer.Link() +
+                           " --duration 1 --out " + d.string() + " > " + (d / "out").string() +
+                           " 2>&1; echo \"exit $?\"; grep -v '^warn: ' " + (d / "out").string());
+    EXPECT_EQ(r.out, "exit 2\nsonarvision: error: " + peer.Link() +
+                         ": the robot did not complete the SYNC0/1/2 handshake in 6 attempts\n")
+        << reply.size();
+  }
 }
 
 }  // namespace

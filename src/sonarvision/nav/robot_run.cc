@@ -194,6 +194,8 @@ nlohmann::json Summary(const RobotRunConfig& r, PioneerDriver& robot, const Odom
       {"controller_stats", controller_stats}};
 }
 
+/// Opens r.connect and completes the robot's handshake; a link that cannot be opened or a
+/// peer that does not answer SYNC0/1/2 is an InputError naming the link once.
 std::unique_ptr<PioneerDriver> Connect(const RobotRunConfig& r, const Clock& clock,
                                        EventLog* events) {
   std::unique_ptr<ByteStream> link;
@@ -204,7 +206,15 @@ std::unique_ptr<PioneerDriver> Connect(const RobotRunConfig& r, const Clock& clo
   }
   PioneerConfig pc;
   pc.host_baud = r.host_baud;
-  auto robot = std::make_unique<PioneerDriver>(std::move(link), clock, pc, events);
+  std::unique_ptr<PioneerDriver> robot;
+  try {
+    robot = std::make_unique<PioneerDriver>(std::move(link), clock, pc, events);
+  } catch (const DriverError& e) {
+    // A failed SYNC0/1/2 handshake: something answers on the link, but not a robot. The
+    // driver's message already names the link.
+    const std::string msg = e.what();
+    throw InputError(msg.starts_with(r.connect) ? msg : r.connect + ": " + msg);
+  }
   std::fprintf(stderr, "connected to %s (%s) on %s\n", robot->identity().name.c_str(),
                robot->identity().subclass.c_str(), r.connect.c_str());
   return robot;
