@@ -49,7 +49,8 @@ void AddSimRunCommand(CLI::App* sim, Action* action) {
       sim->add_subcommand("run", "Run a controller in a world (virtual time by default)");
   run->add_option(
          "--world", req->world,
-         "World: builtin:NAME (corridor, corridor-plain, office), random:SEED or a YAML file")
+         "World: builtin:NAME (corridor, corridor-plain, office), random:SEED, a YAML file or an "
+         "ARIA .map")
       ->capture_default_str();
   run->add_option("--controller", req->controller, "Controller: wander or idle")
       ->capture_default_str();
@@ -146,8 +147,9 @@ void AddWorldCommand(CLI::App* sim, Action* action) {
   auto yaml = std::make_shared<bool>(false);
   auto wjson = std::make_shared<bool>(false);
   CLI::App* w = sim->add_subcommand("world", "Check a world and print what it holds");
-  w->add_option("world", *world, "builtin:NAME, random:SEED or a YAML file")->required();
-  w->add_flag("--yaml", *yaml, "Print the world's YAML (for built-in and random worlds)");
+  w->add_option("world", *world, "builtin:NAME, random:SEED, a YAML file or an ARIA .map")
+      ->required();
+  w->add_flag("--yaml", *yaml, "Print the world's YAML (for built-in, random and .map worlds)");
   w->add_flag("--json", *wjson, "Print the summary as JSON");
   w->callback([=] {
     *action = [=] {

@@ -134,6 +134,57 @@ TEST(Cli, WorldCommandDescribesAndDumps) {
   EXPECT_NE(y.out.find("# random world, seed 4"), std::string::npos);
 }
 
+/// An ARIA map of `rooms` x `rooms` 4 m rooms with 1 m doorways: 4 lines and 60 points each.
+std::string AriaBuilding(int rooms) {
+  std::ostringstream s;
+  s << "2D-Map\nResolution: 100\nCairn: Dock 2000 2000 0 \"\" ICON \"dock\"\n"
+    << "Cairn: Goal 6000 6000 0 \"\" ICON \"room 1 1\"\nLINES\n";
+  for (int i = 0; i < rooms; ++i) {
+    for (int j = 0; j < rooms; ++j) {
+      const int x = i * 4000, y = j * 4000;
+      s << x << " " << y << " " << x + 1500 << " " << y << "\n"
+        << x + 2500 << " " << y << " " << x + 4000 << " " << y << "\n"
+        << x << " " << y << " " << x << " " << y + 1500 << "\n"
+        << x << " " << y + 2500 << " " << x << " " << y + 4000 << "\n";
+    }
+  }
+  s << "DATA\n";
+  for (int i = 0; i < rooms * rooms; ++i) {
+    for (int k = 0; k < 60; ++k) {
+      s << (i / rooms) * 4000 + 3050 + (k % 10) * 100 << " "
+        << (i % rooms) * 4000 + 3050 + (k / 10) * 100 << "\n";
+    }
+  }
+  return s.str();
+}
+
+TEST(Cli, AriaMapsAreWorlds) {
+  const fs::path d = TempDir("aria");
+  const std::string map = (d / "building.map").string();
+  std::ofstream(map) << AriaBuilding(19);  // 1444 lines, 21660 points
+  const Result w = RunCli("sim world " + map + " --json");
+  ASSERT_EQ(w.code, 0) << w.out;
+  const auto j = nlohmann::json::parse(w.out);
+  EXPECT_EQ(j["walls"].get<int>(), 1444);
+  EXPECT_EQ(j["robots"].get<int>(), 1);  // at the Dock
+  const Result y = RunCli("sim world " + map + " --yaml");
+  ASSERT_EQ(y.code, 0);
+  EXPECT_NE(y.out.find("# from an ARIA map; 21660 DATA points"), std::string::npos);
+  const Result run = RunCli("sim run --world " + map +
+                            " --robots 20 --controller wander --duration 5 --seed 1 --json --out " +
+                            (d / "sim").string());
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_EQ(nlohmann::json::parse(Slurp(d / "sim" / "run.json"))["robots"].size(), 21u);
+  const Result nav =
+      RunCli("nav run --world " + map + " --max-time 5 --json --out " + (d / "nav").string());
+  ASSERT_EQ(nav.code, 0) << nav.out;
+  std::ofstream(d / "bad.map") << "2D-Map\nLINES\n0 0 1000\n";
+  const Result bad = RunCli("sim run --world " + (d / "bad.map").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.out, "sonarvision: error: " + (d / "bad.map").string() +
+                         ":3: LINES: expected 4 numbers (mm), got 3\n");
+}
+
 // The visual sonar on a rendered view of builtin:door's end wall, 1.9 m ahead of the camera:
 // its foot either side of the 0.75 m door (2.225-2.975 m; the camera at y = 2.2).
 TEST(Cli, RenderThenScanTheFloor) {
