@@ -4,6 +4,10 @@ target_link_libraries(sim_bench PRIVATE sonarvision::sim sonarvision::fusion ben
                       opencv_core opencv_imgcodecs)
 sv_target_defaults(sim_bench)
 
+add_executable(aria_map_bench aria_map_bench.cc)
+target_link_libraries(aria_map_bench PRIVATE sonarvision::sim benchmark::benchmark)
+sv_target_defaults(aria_map_bench)
+
 add_executable(sim_floorplan_memory floorplan_memory.cc bench_worlds.cc)
 target_link_libraries(sim_floorplan_memory PRIVATE sonarvision::sim opencv_core opencv_imgcodecs)
 sv_target_defaults(sim_floorplan_memory)
