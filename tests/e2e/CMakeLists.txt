@@ -35,7 +35,7 @@ add_dependencies(e2e_robot_test sonarvision)
 foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal
              TheFusionControllerPassesTheDoorInVirtualTime AServerThatDiesIsAFaultAndTheRunIsKept
              AServerThatStallsIsAFaultWithinTwoSecondsAndTheRunIsKept TwoRobotsOnTwoPorts
-             BadLinksAreClearErrors)
+             BadLinksAreClearErrors APeerThatIsNotARobotIsAOneLineError)
   add_test(NAME e2e_robot_${case} COMMAND e2e_robot_test --gtest_filter=RobotRun.${case})
   set_tests_properties(e2e_robot_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
