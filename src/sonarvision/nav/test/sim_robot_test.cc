@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
-#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/core/test/expect_error.h"
+#include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "sonarvision/core/error.h"
-#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/core/rng.h"
+#include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
