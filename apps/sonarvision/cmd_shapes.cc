@@ -77,12 +77,15 @@ struct ScenarioArgs {
   std::string scenario = "ruc";
   ScenarioSetConfig cfg;
   std::string out = "shapes-out";
+  std::string rc_stop = "frames", ruc_track = "cascade";
   bool json = false;
 };
 
 int RunScenarios(ScenarioArgs& sa) {
   sa.cfg.scenario = ParseScenario(sa.scenario);
   sa.cfg.out = sa.out;
+  sa.cfg.rc_stop = ParseRcStop(sa.rc_stop);
+  sa.cfg.ruc_tracker = ParseRucTracker(sa.ruc_track);
   Progress progress("shapes scenario " + sa.scenario, !sa.json);
   ScenarioSetReport rep =
       RunScenarioSet(sa.cfg, [&](int done) { progress.Update(done, sa.cfg.runs); });
@@ -115,7 +118,11 @@ void AddScenarioCommand(CLI::App* sh, Action* action) {
   sc->add_option("--model", sa->cfg.model,
                  "Classifier model (default: data/models/shapes-ultrasonic.json for ru, "
                  "shapes-image.json otherwise; none if absent)");
-  sc->add_option("--cascade", sa->cfg.cascade, "Rc's detector (default: data/cascades/shapes.xml)");
+  sc->add_option("--cascade", sa->cfg.cascade, "The detector (default: data/cascades/shapes.xml)");
+  sc->add_option("--rc-stop", sa->rc_stop, "Rc's stop: frames (detected 6 frames in a row), hits")
+      ->capture_default_str();
+  sc->add_option("--ruc-track", sa->ruc_track, "Ruc's tracker: cascade, or blob (k-means blob)")
+      ->capture_default_str();
   sc->add_option("--jobs", sa->cfg.jobs, "Runs in parallel")->capture_default_str();
   sc->add_option("--pictures", sa->cfg.pictures,
                  "Trajectory pictures of the first N runs (default: every run)");

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
+#include <optional>
 #include <utility>
 
 #include "sonarvision/core/error.h"
@@ -30,6 +31,26 @@ Scenario ParseScenario(const std::string& s) {
   throw InputError("--scenario: must be ru, rc or ruc, not '" + s + "'");
 }
 
+const char* ToString(RcStop r) { return r == RcStop::kFrames ? "frames" : "hits"; }
+
+RcStop ParseRcStop(const std::string& s) {
+  if (s == "frames") return RcStop::kFrames;
+  if (s == "hits") return RcStop::kHits;
+  throw InputError("--rc-stop: must be frames or hits, not '" + s + "'");
+}
+
+const char* ToString(RucTracker t) { return t == RucTracker::kCascade ? "cascade" : "blob"; }
+
+RucTracker ParseRucTracker(const std::string& s) {
+  if (s == "cascade") return RucTracker::kCascade;
+  if (s == "blob") return RucTracker::kBlob;
+  throw InputError("--ruc-track: must be cascade or blob, not '" + s + "'");
+}
+
+bool NeedsCascade(Scenario s, const ScenarioConfig& c) {
+  return s == Scenario::kRc || (s == Scenario::kRuc && c.ruc_tracker == RucTracker::kCascade);
+}
+
 void ScenarioConfig::Validate() const {
   if (!(cruise_mps > 0 && approach_mps > 0)) throw InputError("scenario: speeds must be > 0");
   if (stop_cm < 1 || stop_cm > 254) throw InputError("scenario: stop_cm must be in [1, 254]");
@@ -40,6 +61,7 @@ void ScenarioConfig::Validate() const {
   scan.Validate();
   pipeline.Validate();
   if (rc_min_detections < 1) throw InputError("scenario: rc_min_detections must be >= 1");
+  if (rc_min_frames < 1) throw InputError("scenario: rc_min_frames must be >= 1");
   if (!(rc_scale_factor > 1.0)) throw InputError("scenario: rc_scale_factor must be > 1");
 }
 
@@ -188,15 +210,40 @@ class ScenarioRun {
     return Next::kAcquired;
   }
 
-  // Ruc: track the pipeline's blob, stop at the sensor's reading, take the picture.
+  // The tracked object's horizontal centre (-1..1) in a frame: the cascade's largest
+  // detection, with its raw hits, or (Ruc's kBlob) the pipeline's largest blob.
+  struct Seen {
+    double x = 0.0;
+    int hits = 0;
+  };
+  std::optional<Seen> Track(const cv::Mat& frame, bool blob) {
+    if (blob) {
+      const TrackedBlob b = TrackBlob(pipe_, frame, c_.min_contrast);
+      if (!b.seen) return std::nullopt;
+      return Seen{b.x, 0};
+    }
+    // Detections grouped as OpenCV groups them, with how many raw hits each group holds.
+    std::vector<cv::Rect> groups;
+    std::vector<int> hits;
+    cascade_->detectMultiScale(CascadeInput(frame), groups, hits, c_.rc_scale_factor, 3);
+    std::size_t best = groups.size();
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      if (best == groups.size() || groups[i].area() > groups[best].area()) best = i;
+    }
+    if (best == groups.size()) return std::nullopt;
+    const cv::Rect& r = groups[best];
+    return Seen{(r.x + r.width / 2.0) / frame.cols * 2.0 - 1.0, hits[best]};
+  }
+
+  // Ruc: track the object, stop at the sensor's reading, take the picture.
   Next StepRuc(double now, DriveCommand* cmd) {
     const cv::Mat frame = ToMat(robot_.Grab().image);
     ++a_.frames;
-    const TrackedBlob blob = TrackBlob(pipe_, frame, c_.min_contrast);
+    const std::optional<Seen> seen = Track(frame, c_.ruc_tracker == RucTracker::kBlob);
     const UltrasonicReading u = robot_.Ping();
     if (Stopping(u, c_)) {
       robot_.Drive({});
-      if (!blob.seen) {
+      if (!seen) {
         TurnAway(robot_, wander_, rng_);
         return Next::kAgain;
       }
@@ -204,36 +251,33 @@ class ScenarioRun {
       TakePicture(robot_, c_, &a_);
       return Next::kAcquired;
     }
-    if (blob.seen && now >= ignore_camera_until_s_)
-      *cmd = {c_.approach_mps, -c_.track_gain_radps * blob.x};
+    if (seen && now >= ignore_camera_until_s_)
+      *cmd = {c_.approach_mps, -c_.track_gain_radps * seen->x};
     return Next::kDrive;
   }
 
-  // Rc: track the cascade's largest detection, take the picture once it holds enough hits.
+  // Rc: track the cascade's largest detection, take the picture once the stop rule holds:
+  // "more than 5 positive patterns" as that many frames in a row with a detection (kFrames),
+  // or as raw hits on the tracked detection in one frame (kHits).
   Next StepRc(double now, DriveCommand* cmd) {
     const cv::Mat frame = ToMat(robot_.Grab().image);
     ++a_.frames;
-    // Detections grouped as OpenCV groups them, with how many raw hits each group holds.
-    std::vector<cv::Rect> groups;
-    std::vector<int> hits;
-    cascade_->detectMultiScale(CascadeInput(frame), groups, hits, c_.rc_scale_factor, 3);
-    int best = -1;
-    for (std::size_t i = 0; i < groups.size(); ++i) {
-      if (best < 0 || groups[i].area() > groups[static_cast<std::size_t>(best)].area())
-        best = static_cast<int>(i);
+    const std::optional<Seen> seen = Track(frame, false);
+    if (!seen || now < ignore_camera_until_s_) {
+      frames_in_a_row_ = 0;
+      return Next::kDrive;
     }
-    if (best < 0 || now < ignore_camera_until_s_) return Next::kDrive;
-    const cv::Rect& r = groups[static_cast<std::size_t>(best)];
-    // "More than 5 positive patterns detected simultaneously": the raw hits on the tracked
-    // object, which multiply as it grows in the frame.
-    if (hits[static_cast<std::size_t>(best)] >= c_.rc_min_detections) {
+    ++frames_in_a_row_;
+    const bool stop = c_.rc_stop == RcStop::kFrames ? frames_in_a_row_ >= c_.rc_min_frames
+                                                    : seen->hits >= c_.rc_min_detections;
+    if (stop) {
       robot_.Drive({});
-      a_.rc_detections = hits[static_cast<std::size_t>(best)];
+      a_.rc_detections = seen->hits;
+      a_.rc_frames = frames_in_a_row_;
       TakePicture(robot_, c_, &a_);
       return Next::kAcquired;
     }
-    const double x = (r.x + r.width / 2.0) / frame.cols * 2.0 - 1.0;
-    *cmd = {c_.approach_mps, -c_.track_gain_radps * x};
+    *cmd = {c_.approach_mps, -c_.track_gain_radps * seen->x};
     return Next::kDrive;
   }
 
@@ -246,6 +290,7 @@ class ScenarioRun {
   const FastShapePipeline pipe_;
   Acquisition a_;
   double ignore_camera_until_s_ = -1.0;
+  int frames_in_a_row_ = 0;  // Rc: consecutive frames with a detection
 };
 
 }  // namespace
@@ -253,8 +298,9 @@ class ScenarioRun {
 Acquisition RunScenario(Scenario s, NxtInterface& robot, const ScenarioConfig& c, Rng& rng,
                         cv::CascadeClassifier* cascade) {
   c.Validate();
-  if (s == Scenario::kRc && (cascade == nullptr || cascade->empty()))
-    throw InputError("scenario rc: needs a trained cascade (--cascade)");
+  if (NeedsCascade(s, c) && (cascade == nullptr || cascade->empty()))
+    throw InputError(std::string("scenario ") + ToString(s) +
+                     ": needs a trained cascade (--cascade)");
   const double t0 = ToSeconds(robot.Now());
   ScenarioRun run(s, robot, c, rng, cascade, t0);
   PointSensor(robot, Angle::Degrees(0), c.drive_tilt);

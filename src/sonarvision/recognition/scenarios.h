@@ -6,14 +6,13 @@
 //    object's outline (sonar/outline_scan.h); 8 features. A scan that finds no side edge is a
 //    wall: the robot backs off, turns away and wanders on.
 //  - Rc (camera): a random trajectory until the Haar cascade detects an object; steer to keep
-//    the detection centred; stop when more than 5 raw detections are seen in one frame; take
+//    the detection centred; stop when the object has been detected in more than 5 consecutive
+//    frames (RcStop::kFrames; RcStop::kHits stops at a number of raw hits in one frame); take
 //    the picture; 13 features (vision/shape_pipeline.h).
-//  - Ruc (both): the camera keeps the object centred while approaching; the ultrasonic sensor
-//    stops the robot at 20 cm; take the picture; 13 features.
-//
-// Ruc's tracker is the shape pipeline's own segmentation of each frame (the largest object
-// blob of the 16x12 cells, when the two k-means clusters differ by enough grey levels); Rc
-// uses the cascade, as the paper does for its tracking scenario.
+//  - Ruc (both): the camera keeps the object centred while approaching, with the same cascade
+//    as Rc (RucTracker::kCascade; RucTracker::kBlob tracks the shape pipeline's largest blob of
+//    the 16x12 cells instead); the ultrasonic sensor stops the robot at 20 cm; take the
+//    picture; 13 features.
 //
 // @code
 //   Rng rng(7);
@@ -42,6 +41,22 @@ enum class Scenario { kRu, kRc, kRuc };
 const char* ToString(Scenario s);              ///< "ru", "rc", "ruc"
 Scenario ParseScenario(const std::string& s);  ///< throws InputError naming --scenario
 
+/// Rc's stop rule.
+enum class RcStop {
+  kFrames,  ///< the tracked object detected in rc_min_frames consecutive frames (default)
+  kHits,    ///< the tracked detection holding rc_min_detections raw hits in one frame
+};
+const char* ToString(RcStop r);            ///< "frames", "hits"
+RcStop ParseRcStop(const std::string& s);  ///< throws InputError naming --rc-stop
+
+/// Ruc's tracker.
+enum class RucTracker {
+  kCascade,  ///< the largest detection of Rc's Haar cascade (default)
+  kBlob,     ///< the shape pipeline's largest blob (TrackBlob)
+};
+const char* ToString(RucTracker t);                ///< "cascade", "blob"
+RucTracker ParseRucTracker(const std::string& s);  ///< throws InputError naming --ruc-track
+
 struct ScenarioConfig {
   double cruise_mps = 0.12;
   double approach_mps = 0.08;              ///< while tracking
@@ -54,10 +69,16 @@ struct ScenarioConfig {
   ShapePipelineConfig pipeline;
   double track_gain_radps = 1.2;  ///< turn per unit of horizontal image offset (-1..1)
   int min_contrast = 40;          ///< grey levels between the clusters for a tracked blob
-  int rc_min_detections = 60;     ///< raw hits on the tracked object (see docs/recognition.md)
+  RcStop rc_stop = RcStop::kFrames;
+  int rc_min_frames = 6;       ///< kFrames: "more than 5" frames in a row with a detection
+  int rc_min_detections = 60;  ///< kHits: raw hits on the tracked object in one frame
   double rc_scale_factor = 1.1;
+  RucTracker ruc_tracker = RucTracker::kCascade;
   void Validate() const;
 };
+
+/// Whether scenario `s` with config `c` needs the Haar cascade (Rc always; Ruc with kCascade).
+bool NeedsCascade(Scenario s, const ScenarioConfig& c);
 
 struct Acquisition {
   Scenario scenario = Scenario::kRu;
@@ -68,6 +89,7 @@ struct Acquisition {
   ShapeStages stages;         ///< Rc, Ruc: the pipeline's stages of that picture
   int stop_reading_cm = -1;   ///< the reading that stopped the robot (Ru, Ruc)
   int rc_detections = 0;      ///< Rc: raw detections in the picture's frame
+  int rc_frames = 0;          ///< Rc: consecutive frames with a detection at the stop
   int walls_rejected = 0;     ///< Ru: stops whose scan found a wall
   int bumps = 0;              ///< times the robot backed off after touching something
   int frames = 0;             ///< camera frames processed
@@ -83,8 +105,8 @@ struct TrackedBlob {
 };
 TrackedBlob TrackBlob(const FastShapePipeline& pipe, const cv::Mat& bgr, int min_contrast);
 
-/// Runs one scenario until a representation is acquired or max_time_s passes. Rc needs the
-/// cascade (throws InputError without one).
+/// Runs one scenario until a representation is acquired or max_time_s passes. Rc, and Ruc
+/// with the cascade tracker, need the cascade (throws InputError without one).
 Acquisition RunScenario(Scenario s, NxtInterface& robot, const ScenarioConfig& config, Rng& rng,
                         cv::CascadeClassifier* cascade = nullptr);
 

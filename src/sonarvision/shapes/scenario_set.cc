@@ -47,7 +47,9 @@ ScenarioSetup SetUp(const ScenarioSetConfig& c) {
         Mlp::FromJson(ReadTextFile(s.model_path.string()), s.model_path.string()));
     s.config.model = s.model.get();
   }
-  if (c.scenario == Scenario::kRc) {
+  s.config.scenario_config.rc_stop = c.rc_stop;
+  s.config.scenario_config.ruc_tracker = c.ruc_tracker;
+  if (NeedsCascade(c.scenario, s.config.scenario_config)) {
     s.config.cascade = c.cascade.empty() ? DefaultShapeCascade().string() : c.cascade;
     LoadCascade(s.config.cascade);  // a bad file is one line before any run starts
   }
@@ -103,7 +105,7 @@ ScenarioSetReport RunScenarioSet(const ScenarioSetConfig& c,
 Dataset CollectScenarioDataset(Scenario s, int samples, std::uint64_t seed, bool balanced, int jobs,
                                const std::function<void(int, int)>& progress) {
   ShapeRunConfig cfg;
-  if (s == Scenario::kRc) {
+  if (NeedsCascade(s, cfg.scenario_config)) {
     cfg.cascade = DefaultShapeCascade().string();
     LoadCascade(cfg.cascade);
   }

@@ -1,5 +1,5 @@
 #pragma once
-// A set of scenario runs as `sonarvision shapes scenario` makes it: the classifier and Rc's
+// A set of scenario runs as `sonarvision shapes scenario` makes it: the classifier and the
 // cascade (by default the shipped ones in the data folder), the runs in arenas seed ..
 // seed + runs - 1, one trajectory picture per run and summary.json (the summary, the model
 // used and every run) in the output folder; and the datasets of `shapes dataset`.
@@ -33,7 +33,9 @@ struct ScenarioSetConfig {
   std::uint64_t seed = 1;
   std::filesystem::path out = "shapes-out";
   std::string model;    ///< the classifier; empty: DefaultShapeModel, none if it is absent
-  std::string cascade;  ///< Rc's detector; empty: DefaultShapeCascade
+  std::string cascade;  ///< Rc's (and Ruc's) detector; empty: DefaultShapeCascade
+  RcStop rc_stop = RcStop::kFrames;               ///< Rc's stop rule
+  RucTracker ruc_tracker = RucTracker::kCascade;  ///< Ruc's tracker
   int jobs = 2;
   int pictures = -1;  ///< trajectory pictures of the first N runs; < 0: every run
 };
@@ -49,7 +51,7 @@ struct ScenarioSetReport {
 ScenarioSetReport RunScenarioSet(const ScenarioSetConfig& config,
                                  const std::function<void(int done)>& progress);
 
-/// CollectShapeDataset with the default run config and, for Rc, the shipped cascade
+/// CollectShapeDataset with the default run config and, for Rc and Ruc, the shipped cascade
 /// (InputError before any run when it does not load).
 Dataset CollectScenarioDataset(Scenario s, int samples, std::uint64_t seed, bool balanced, int jobs,
                                const std::function<void(int kept, int runs)>& progress);

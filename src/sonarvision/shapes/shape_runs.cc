@@ -21,7 +21,8 @@ cv::CascadeClassifier LoadCascade(const std::string& path) {
 
 ShapeRunResult RunShapeScenario(const ShapeRunConfig& cfg, cv::CascadeClassifier* cascade) {
   cv::CascadeClassifier own;
-  if (cascade == nullptr && cfg.scenario == Scenario::kRc && !cfg.cascade.empty()) {
+  if (cascade == nullptr && NeedsCascade(cfg.scenario, cfg.scenario_config) &&
+      !cfg.cascade.empty()) {
     own = LoadCascade(cfg.cascade);
     cascade = &own;
   }
@@ -160,7 +161,7 @@ class CascadePool {
 std::vector<ShapeRunResult> ParallelRuns(const ShapeRunConfig& base, std::uint64_t from, int n,
                                          int jobs) {
   std::vector<ShapeRunResult> out(static_cast<std::size_t>(n));
-  const bool rc = base.scenario == Scenario::kRc && !base.cascade.empty();
+  const bool rc = NeedsCascade(base.scenario, base.scenario_config) && !base.cascade.empty();
   CascadePool cascades(base.cascade);
   ParallelFor(n, std::max(1, jobs), [&](int i) {
     ShapeRunConfig c = base;

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <opencv2/objdetect.hpp>
+#include <string>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/shapes/shape_worlds.h"
@@ -42,17 +45,53 @@ TEST(Scenarios, RuStopsAtTwentyCentimetresAndScansTheOutline) {
   }
 }
 
+// The shipped detector (data/cascades/shapes.xml).
+cv::CascadeClassifier ShippedCascade() {
+  const char* data = std::getenv("SV_DATA_DIR");
+  cv::CascadeClassifier c;
+  if (data != nullptr) c.load(std::string(data) + "/cascades/shapes.xml");
+  return c;
+}
+
 TEST(Scenarios, RucTracksTheObjectAndTakesItsPicture) {
-  NxtSim nxt(Ahead("pyramid"), {0.6, 1.3, 0.3}, NxtSimConfig{}, 5);  // off to one side, turned
-  Rng rng(2);
-  const Acquisition a = RunScenario(Scenario::kRuc, nxt, Straight(), rng);
-  ASSERT_TRUE(a.acquired) << a.failure;
-  ASSERT_EQ(a.features.size(), 13u);
-  EXPECT_EQ(a.frame.cols, 320);
-  EXPECT_EQ(nxt.collisions(), 0);
-  // The tracker turned it toward the object: it ends facing it.
-  const Vec2 to = Vec2{1.5, 1.5} - nxt.pose().position();
-  EXPECT_LT(std::abs(WrapAngle(std::atan2(to.y, to.x) - nxt.pose().heading_rad)), 0.35);
+  cv::CascadeClassifier cascade = ShippedCascade();
+  ASSERT_FALSE(cascade.empty());
+  for (RucTracker tracker : {RucTracker::kCascade, RucTracker::kBlob}) {
+    SCOPED_TRACE(ToString(tracker));
+    NxtSim nxt(Ahead("pyramid"), {0.6, 1.3, 0.3}, NxtSimConfig{}, 5);  // off to one side, turned
+    Rng rng(2);
+    ScenarioConfig c = Straight();
+    c.ruc_tracker = tracker;
+    const Acquisition a = RunScenario(Scenario::kRuc, nxt, c, rng, &cascade);
+    ASSERT_TRUE(a.acquired) << a.failure;
+    EXPECT_LE(a.stop_reading_cm, 20);
+    ASSERT_EQ(a.features.size(), 13u);
+    EXPECT_EQ(a.frame.cols, 320);
+    EXPECT_EQ(nxt.collisions(), 0);
+    // The tracker turned it toward the object: it ends facing it.
+    const Vec2 to = Vec2{1.5, 1.5} - nxt.pose().position();
+    EXPECT_LT(std::abs(WrapAngle(std::atan2(to.y, to.x) - nxt.pose().heading_rad)), 0.35);
+  }
+}
+
+TEST(Scenarios, RcStopsByItsRule) {
+  cv::CascadeClassifier cascade = ShippedCascade();
+  ASSERT_FALSE(cascade.empty());
+  ScenarioConfig c = Straight();
+  for (RcStop rule : {RcStop::kFrames, RcStop::kHits}) {
+    SCOPED_TRACE(ToString(rule));
+    NxtSim nxt(Ahead("box"), {0.3, 1.5, 0.0}, NxtSimConfig{}, 4);
+    Rng rng(5);
+    c.rc_stop = rule;
+    const Acquisition a = RunScenario(Scenario::kRc, nxt, c, rng, &cascade);
+    ASSERT_TRUE(a.acquired) << a.failure;
+    ASSERT_EQ(a.features.size(), 13u);
+    if (rule == RcStop::kFrames) {
+      EXPECT_EQ(a.rc_frames, c.rc_min_frames);  // the first frame the run reaches 6
+    } else {
+      EXPECT_GE(a.rc_detections, c.rc_min_detections);
+    }
+  }
 }
 
 TEST(Scenarios, RuStopsAtAWallWithoutTouchingIt) {
@@ -77,7 +116,12 @@ TEST(Scenarios, RcWithoutACascadeIsAClearError) {
   NxtSim nxt(Ahead("box"), {0.7, 1.5, 0.0}, NxtSimConfig{}, 1);
   Rng rng(1);
   EXPECT_THROW(RunScenario(Scenario::kRc, nxt, ScenarioConfig{}, rng), InputError);
+  EXPECT_THROW(RunScenario(Scenario::kRuc, nxt, ScenarioConfig{}, rng), InputError);
   EXPECT_THROW(ParseScenario("rx"), InputError);
+  EXPECT_EQ(ParseRcStop("hits"), RcStop::kHits);
+  EXPECT_EQ(ParseRucTracker("blob"), RucTracker::kBlob);
+  EXPECT_THROW(ParseRcStop("5"), InputError);
+  EXPECT_THROW(ParseRucTracker("kmeans"), InputError);
 }
 
 }  // namespace

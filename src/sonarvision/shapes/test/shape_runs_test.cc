@@ -10,9 +10,16 @@
 namespace sv {
 namespace {
 
+// The shipped detector, which Ruc tracks with.
+std::string ShippedCascadePath() {
+  const char* data = std::getenv("SV_DATA_DIR");
+  return data == nullptr ? std::string() : std::string(data) + "/cascades/shapes.xml";
+}
+
 TEST(ShapeRuns, RunsAreReproducibleAndCarryTheirTruth) {
   ShapeRunConfig c;
   c.scenario = Scenario::kRuc;
+  c.cascade = ShippedCascadePath();
   c.seed = 3;
   const ShapeRunResult a = RunShapeScenario(c), b = RunShapeScenario(c);
   EXPECT_EQ(a.acquisition.features, b.acquisition.features);
@@ -22,6 +29,7 @@ TEST(ShapeRuns, RunsAreReproducibleAndCarryTheirTruth) {
 
 TEST(ShapeRuns, DatasetsAreBalancedAndIndependentOfJobs) {
   ShapeRunConfig c;
+  c.cascade = ShippedCascadePath();
   const Dataset one = CollectShapeDataset(Scenario::kRuc, 6, 100, true, c, 1, nullptr);
   const Dataset two = CollectShapeDataset(Scenario::kRuc, 6, 100, true, c, 2, nullptr);
   ASSERT_EQ(one.size(), 6u);
