@@ -74,7 +74,8 @@ void AddEvalCommand(CLI::App* nav, Action* action) {
       "eval", "Evaluate a controller over random navigation worlds (or one world)");
   eval->add_option("--world", ev->world, "random (nav-SCENARIO:SEED worlds) or one world spec")
       ->capture_default_str();
-  eval->add_option("--scenario", req->scenarios, "door, plain, obstacle (comma list) or all")
+  eval->add_option("--scenario", req->scenarios,
+                   "door, plain, obstacle, trap (comma list) or all (the first three)")
       ->capture_default_str();
   eval->add_option("--controller", ev->controller, kControllerHelp)->capture_default_str();
   eval->add_option("--model", ev->model, kModelHelp);

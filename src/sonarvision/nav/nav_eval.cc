@@ -41,8 +41,10 @@ std::vector<NavWorldKind> ParseScenarios(const std::string& text) {
       out.push_back(NavWorldKind::kPlain);
     } else if (item == "obstacle") {
       out.push_back(NavWorldKind::kObstacle);
+    } else if (item == "trap") {
+      out.push_back(NavWorldKind::kTrap);
     } else {
-      throw InputError("--scenario: '" + item + "' is not door, plain, obstacle or all");
+      throw InputError("--scenario: '" + item + "' is not door, plain, obstacle, trap or all");
     }
   }
   if (out.empty()) throw InputError("--scenario: empty");

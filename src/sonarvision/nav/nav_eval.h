@@ -34,7 +34,7 @@ namespace sv {
 /// `run` with the profile's processors A, B and C for `controller` (FusionConfigFor).
 void ApplyProfile(const ControllerProfile& profile, const std::string& controller,
                   NavRunConfig* run);
-/// Scenario names: "door", "plain", "obstacle"; "all" is the three.
+/// Scenario names: "door", "plain", "obstacle", "trap"; "all" is the first three.
 std::vector<NavWorldKind> ParseScenarios(const std::string& text);
 
 struct NavEvalConfig {

@@ -20,7 +20,54 @@ std::string F(double v) {
 
 std::string P(double x, double y) { return "[" + F(x) + ", " + F(y) + "]"; }
 
+// The trap of a kTrap layout on the line from the start to the door, leaving a way round of at
+// least 0.8 m on the side away from the door (the robot is 0.505 m wide).
+void AddTrap(NavLayout* l) {
+  Rng rng(l->seed * 0xA24BAED4963EE407ull + 11);
+  l->trap = static_cast<NavTrap>(1 + rng.UniformInt(3));
+  const double off = l->door_y_m - l->CentreLineY();
+  const double side = off > 0 ? -1.0 : 1.0;             // toward the way round
+  const double room = l->width_m / 2 + std::abs(off);   // door line to the far side wall
+  const double span = std::min(2 * (room - 0.8), 1.5);  // widest trap keeping 0.8 m free
+  const double yc = l->door_y_m;
+  constexpr double kThick = 0.1;
+  if (l->trap == NavTrap::kU) {
+    const double x = l->length_m - rng.Uniform(3.0, 4.0), w = rng.Uniform(0.9, span);
+    const double depth = rng.Uniform(0.9, 1.2);
+    l->trap_boxes.push_back({{x, yc}, kThick, w, 0.0});
+    for (double s : {-1.0, 1.0})
+      l->trap_boxes.push_back({{x - depth / 2, yc + s * (w - kThick) / 2}, depth, kThick, 0.0});
+  } else if (l->trap == NavTrap::kCorner) {
+    const double a = std::min(rng.Uniform(0.7, 0.9), (span - 0.2) / std::sqrt(2.0));  // +-0.1 m
+    l->trap_boxes.push_back(
+        {{l->length_m - rng.Uniform(2.2, 3.0), yc + rng.Uniform(-0.1, 0.1)}, a, a, 45.0});
+  } else {
+    // Across the corridor but for a gap at the far side wall.
+    const double gap = rng.Uniform(0.9, 1.1);
+    const double y_gap_edge = side < 0 ? l->y0_m + gap : l->y0_m + l->width_m - gap;
+    const double y_wall_end = side < 0 ? l->y0_m + l->width_m : l->y0_m;
+    l->trap_boxes.push_back({{l->length_m - rng.Uniform(2.0, 3.0), (y_gap_edge + y_wall_end) / 2},
+                             kThick,
+                             std::abs(y_wall_end - y_gap_edge),
+                             0.0});
+  }
+}
+
 }  // namespace
+
+const char* ToString(NavTrap t) {
+  switch (t) {
+    case NavTrap::kNone:
+      return "none";
+    case NavTrap::kU:
+      return "u";
+    case NavTrap::kCorner:
+      return "corner";
+    case NavTrap::kClosed:
+      return "closed";
+  }
+  return "?";
+}
 
 const char* ToString(NavWorldKind k) {
   switch (k) {
@@ -30,6 +77,8 @@ const char* ToString(NavWorldKind k) {
       return "plain";
     case NavWorldKind::kObstacle:
       return "obstacle";
+    case NavWorldKind::kTrap:
+      return "trap";
   }
   return "?";
 }
@@ -69,6 +118,7 @@ NavLayout MakeNavLayout(NavWorldKind kind, std::uint64_t seed) {
     // It appears when a robot cruising at 0.4 m/s would be 2 m from it.
     l.obstacle_appear_s = std::max(0.5, (x - l.start.x_m - 2.0) / 0.4);
   }
+  if (kind == NavWorldKind::kTrap) AddTrap(&l);
   return l;
 }
 
@@ -118,6 +168,14 @@ std::string NavWorldYaml(const NavLayout& l) {
         << ", color: brown, appear_at_s: " << F(l.obstacle_appear_s) << "}\n";
     }
   }
+  if (!l.trap_boxes.empty()) {
+    if (!l.figure8 && !l.obstacle) y << "boxes:\n";
+    for (const NavBox& b : l.trap_boxes) {
+      y << "  - {center: " << Q(b.center.x, b.center.y) << ", size: [" << F(b.size_x_m) << ", "
+        << F(b.size_y_m) << "], heading_deg: " << F(b.heading_deg)
+        << ", height: " << F(l.trap_height_m) << ", color: brown}\n";
+    }
+  }
   y << "robots:\n  - {name: r0, model: p3at, pose: [" << F(l.start.x_m) << ", " << F(l.start.y_m)
     << ", " << F(Angle::Radians(l.start.heading_rad).degrees()) << "]}\n";
   return y.str();
@@ -137,7 +195,8 @@ std::optional<NavLayout> NavLayoutForSpec(const std::string& spec) {
     NavWorldKind kind;
   } kKinds[] = {{"nav-door:", NavWorldKind::kDoor},
                 {"nav-plain:", NavWorldKind::kPlain},
-                {"nav-obstacle:", NavWorldKind::kObstacle}};
+                {"nav-obstacle:", NavWorldKind::kObstacle},
+                {"nav-trap:", NavWorldKind::kTrap}};
   for (const auto& k : kKinds) {
     const std::string prefix = k.prefix;
     if (spec.rfind(prefix, 0) != 0) continue;
@@ -174,7 +233,9 @@ void RegisterNavWorlds() {
         {"nav-door:", NavWorldKind::kDoor, "a seeded door corridor, landmark at the door"},
         {"nav-plain:", NavWorldKind::kPlain, "the same corridor without the landmark"},
         {"nav-obstacle:", NavWorldKind::kObstacle,
-         "the same corridor with a pillar appearing in the way"}};
+         "the same corridor with a pillar appearing in the way"},
+        {"nav-trap:", NavWorldKind::kTrap,
+         "the same corridor with a local minimum (U, box corner or cross wall) before the door"}};
     for (const auto& f : kFamilies) {
       const NavWorldKind kind = f.kind;
       RegisterWorldFamily({f.prefix, f.doc, [kind](std::uint64_t seed) {

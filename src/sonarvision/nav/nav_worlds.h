@@ -11,22 +11,39 @@
 //  - plain:    no landmark (the paper's Fig. 10b: the robot should keep to the corridor centre);
 //  - obstacle: the landmark, and a person-sized pillar (four boxes turned by 22.5 deg, 0.4 m
 //              across, 1.7 m tall) that appears in the robot's way when it is about 2 m
-//              from it (at cruise speed), so vision alone would walk into it.
+//              from it (at cruise speed), so vision alone would walk into it;
+//  - trap:     the landmark, and a local minimum between the start and the door, one of three
+//              (by the seed): a U-shaped dead end open toward the robot, a box turned by 45 deg
+//              with its corner toward the robot, or a wall across the corridor with a gap at
+//              the side away from the door. Each is a low obstacle (0.45 m) on the line to the
+//              door, so the landmark stays in view above it and pulls the robot into it.
 // Specs, registered with sim/world_specs.h: "nav-door:SEED", "nav-plain:SEED",
-// "nav-obstacle:SEED"; the built-in worlds "door", "door-plain", "door-obstacle" and
-// "door-fig8" are one fixed layout.
+// "nav-obstacle:SEED", "nav-trap:SEED"; the built-in worlds "door", "door-plain", "door-obstacle"
+// and "door-fig8" are one fixed layout.
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sonarvision/core/geometry.h"
 #include "sonarvision/sim/world.h"
 
 namespace sv {
 
-enum class NavWorldKind { kDoor, kPlain, kObstacle };
+enum class NavWorldKind { kDoor, kPlain, kObstacle, kTrap };
 const char* ToString(NavWorldKind k);
+
+/// The trap of a kTrap world.
+enum class NavTrap { kNone, kU, kCorner, kClosed };
+const char* ToString(NavTrap t);  ///< "none", "u", "corner", "closed"
+
+/// A box of a trap (metres, degrees).
+struct NavBox {
+  Vec2 center;
+  double size_x_m = 0.1, size_y_m = 0.1;
+  double heading_deg = 0.0;
+};
 
 /// The geometry of one navigation world (everything in metres, corridor along +x).
 struct NavLayout {
@@ -48,6 +65,9 @@ struct NavLayout {
   double obstacle_size_m = 0.4;
   double obstacle_height_m = 1.7;
   double obstacle_appear_s = 0.0;
+  NavTrap trap = NavTrap::kNone;
+  std::vector<NavBox> trap_boxes;
+  double trap_height_m = 0.45;
   /// The paper's Fig. 8: a second landmark where it cannot be detected (on a side wall, seen
   /// at a grazing angle), and a box to avoid on the way. Only builtin:door-fig8 has them.
   bool figure8 = false;
@@ -60,7 +80,8 @@ struct NavLayout {
 NavLayout MakeNavLayout(NavWorldKind kind, std::uint64_t seed);
 /// World YAML for a layout.
 std::string NavWorldYaml(const NavLayout& layout);
-/// Parses "nav-door:SEED" / "nav-plain:SEED" / "nav-obstacle:SEED" / "builtin:door" /
+/// Parses "nav-door:SEED" / "nav-plain:SEED" / "nav-obstacle:SEED" / "nav-trap:SEED" /
+/// "builtin:door" /
 /// "builtin:door-plain"; nullopt for any other spec. Throws InputError on a bad seed.
 std::optional<NavLayout> NavLayoutForSpec(const std::string& spec);
 /// Registers the specs above with sim/world_specs.h (once; later calls do nothing). The

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/nav/nav_eval.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -45,12 +46,57 @@ TEST(NavWorlds, KindsShareOneLayoutPerSeedAndTheLandmarkFlanksTheDoor) {
   }
 }
 
+// Whether point p lies inside box b (turned by its heading).
+bool Inside(const NavBox& b, Vec2 p) {
+  const double a = b.heading_deg * M_PI / 180, dx = p.x - b.center.x, dy = p.y - b.center.y;
+  const double u = std::cos(a) * dx + std::sin(a) * dy, v = -std::sin(a) * dx + std::cos(a) * dy;
+  return std::abs(u) <= b.size_x_m / 2 && std::abs(v) <= b.size_y_m / 2;
+}
+
+TEST(NavWorlds, TrapsBlockTheLineToTheDoorAndLeaveAWayRound) {
+  RegisterNavWorlds();
+  int kinds[4] = {0, 0, 0, 0};
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    SCOPED_TRACE(seed);
+    const NavLayout t = MakeNavLayout(NavWorldKind::kTrap, seed);
+    const NavLayout d = MakeNavLayout(NavWorldKind::kDoor, seed);
+    EXPECT_EQ(t.door_y_m, d.door_y_m);  // the door world's layout, plus the trap
+    ASSERT_NE(t.trap, NavTrap::kNone);
+    ++kinds[static_cast<int>(t.trap)];
+    // Some box stands on the straight line from the start to the door.
+    bool blocked = false;
+    for (double f = 0.0; f <= 1.0; f += 0.002) {
+      const Vec2 p{t.start.x_m + f * (t.length_m - t.start.x_m),
+                   t.start.y_m + f * (t.door_y_m - t.start.y_m)};
+      for (const NavBox& b : t.trap_boxes) blocked = blocked || Inside(b, p);
+    }
+    EXPECT_TRUE(blocked) << ToString(t.trap);
+    // A lane of 0.8 m along one side wall, free of every box, at every x.
+    const double y0 = t.y0_m, y1 = t.y0_m + t.width_m;
+    bool low_free = true, high_free = true;
+    for (double x = 0; x < t.length_m; x += 0.02) {
+      for (double y = 0; y < 0.8; y += 0.02) {
+        for (const NavBox& b : t.trap_boxes) {
+          low_free = low_free && !Inside(b, {x, y0 + y});
+          high_free = high_free && !Inside(b, {x, y1 - y});
+        }
+      }
+    }
+    EXPECT_TRUE(low_free || high_free) << ToString(t.trap);
+    EXPECT_EQ(LoadWorld("nav-trap:" + std::to_string(seed)).boxes.size(), t.trap_boxes.size());
+  }
+  EXPECT_EQ(kinds[0], 0);
+  for (int k = 1; k < 4; ++k) EXPECT_GT(kinds[k], 0) << "trap kind " << k << " never drawn";
+  EXPECT_EQ(ParseScenarios("trap"), std::vector<NavWorldKind>{NavWorldKind::kTrap});
+  EXPECT_EQ(ParseScenarios("all").size(), 3u);
+}
+
 TEST(NavWorlds, TheDoorWorldsAreBuiltInAndTheFamiliesRegistered) {
   const std::vector<std::string> names = BuiltinWorldNames();
   for (const char* n : {"door", "door-plain", "door-obstacle", "door-fig8", "corridor"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   const std::vector<std::string> prefixes = WorldFamilyPrefixes();
-  for (const char* p : {"nav-door:", "nav-plain:", "nav-obstacle:"})
+  for (const char* p : {"nav-door:", "nav-plain:", "nav-obstacle:", "nav-trap:"})
     EXPECT_NE(std::find(prefixes.begin(), prefixes.end(), p), prefixes.end()) << p;
   EXPECT_EQ(WorldYamlFor("builtin:door"), NavWorldYaml(MakeNavLayout(NavWorldKind::kDoor, 0)));
   try {
