@@ -82,7 +82,9 @@ void AddCollectCommand(CLI::App* nav, Action* action) {
       "collect", "Drive the teacher in random worlds and record (36 inputs, teacher turn)");
   collect->add_option("--runs", co->runs, "Runs per scenario")->capture_default_str();
   collect->add_option("--seed", co->seed, "First world seed")->capture_default_str();
-  collect->add_option("--scenario", req->scenarios, "door, plain, obstacle (comma list) or all")
+  collect
+      ->add_option("--scenario", req->scenarios,
+                   "door, plain, obstacle, trap (comma list) or all (the first three)")
       ->capture_default_str();
   collect
       ->add_option("--perturb", co->perturb_sigma_radps,
