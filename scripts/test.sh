@@ -50,7 +50,7 @@ echo "== thread sanitizer build (the threaded units)"
 cmake -S . -B build-tsan -G Ninja "${san_flags[@]}" -DSONARVISION_SANITIZE=thread \
   -DSONARVISION_BUILD_TESTS=ON -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_WERROR=ON >/dev/null
-cmake --build build-tsan -j "$jobs" --target core_parallel_test fusion_mailbox_test fusion_realtime_test nav_realtime_run_test nav_sim_robot_test nav_run_log_test eval_experiment_test \
+cmake --build build-tsan -j "$jobs" --target core_parallel_test fusion_mailbox_test fusion_realtime_test nav_realtime_run_test nav_sim_robot_test log_run_log_test eval_experiment_test \
   drivers_pioneer_test drivers_mjpeg_test sim_server_nxt_brick_test sim_server_arcos_server_test
 
 echo "== fuzz build (clang, libFuzzer)"
@@ -84,7 +84,7 @@ ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" U
   ctest --test-dir build-asan -L unit --output-on-failure -j "$jobs"
 
 echo "== threaded unit tests under TSan"
-TSAN_OPTIONS=halt_on_error=1:suppressions=$PWD/scripts/tsan.supp ctest --test-dir build-tsan -R 'core_parallel_test|fusion_mailbox_test|fusion_realtime_test|nav_realtime_run_test|nav_sim_robot_test|nav_run_log_test|eval_experiment_test|drivers_pioneer_test|drivers_mjpeg_test|sim_server_nxt_brick_test|sim_server_arcos_server_test' \
+TSAN_OPTIONS=halt_on_error=1:suppressions=$PWD/scripts/tsan.supp ctest --test-dir build-tsan -R 'core_parallel_test|fusion_mailbox_test|fusion_realtime_test|nav_realtime_run_test|nav_sim_robot_test|log_run_log_test|eval_experiment_test|drivers_pioneer_test|drivers_mjpeg_test|sim_server_nxt_brick_test|sim_server_arcos_server_test' \
   --output-on-failure
 
 echo "== all tests (Release)"
