@@ -60,7 +60,7 @@ TEST(NavEval, ParallelEvaluationEqualsSerial) {
   const std::string md = NavEvalMarkdown({one});
   EXPECT_NE(md.find("| teacher | none | door | 2 |"), std::string::npos) << md;
   EXPECT_THROW_WITH(ParseScenarios("door,attic"), InputError,
-                    "--scenario: 'attic' is not door, plain, obstacle or all");
+                    "--scenario: 'attic' is not door, plain, obstacle, trap or all");
   EXPECT_EQ(ParseScenarios("all").size(), 3u);
 }
 

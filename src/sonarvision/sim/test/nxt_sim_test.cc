@@ -141,6 +141,7 @@ TEST(NxtSim, TheWebcamSeesTheObjectAhead) {
 }
 
 TEST(NxtSim, ArenasAreReproducibleAndValid) {
+  RegisterShapeWorlds();  // "shapes:SEED" below
   for (std::uint64_t seed = 0; seed < 50; ++seed) {
     const ShapeArena a = MakeShapeArena(seed), b = MakeShapeArena(seed);
     EXPECT_EQ(ShapeArenaYaml(a), ShapeArenaYaml(b));
