@@ -55,7 +55,6 @@ bool Inside(const NavBox& b, Vec2 p) {
 
 TEST(NavWorlds, TrapsBlockTheLineToTheDoorAndLeaveAWayRound) {
   RegisterNavWorlds();
-  RegisterNavWorlds();
   int kinds[4] = {0, 0, 0, 0};
   for (std::uint64_t seed = 1; seed <= 30; ++seed) {
     SCOPED_TRACE(seed);
