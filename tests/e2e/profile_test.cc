@@ -86,7 +86,8 @@ TEST(Profiles, TheRemovedExperimentsHaveNoOptions) {
   const std::regex option("\n  -");
   const auto n = std::distance(std::sregex_iterator(help.out.begin(), help.out.end(), option),
                                std::sregex_iterator());
-  EXPECT_LE(n, 20) << help.out;
+  // 20 controller and run options, and --shard, --merge and --log-profile.
+  EXPECT_LE(n, 23) << help.out;
   for (const char* flag :
        {"--beside-clear",   "--echo-memory",  "--echo-memory-range", "--echo-memory-front",
         "--jamb-echo-near", "--echo-arc",     "--echo-arc-range",    "--escape-stall",
