@@ -30,10 +30,12 @@ if(SONARVISION_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SONARVISION_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
   endif()
-  # Coverage for libFuzzer in every object; ASan+UBSan everywhere. Debug info comes from the
-  # build type or CMAKE_CXX_FLAGS (scripts/test.sh: -O1 -g1). The same tree can build the unit
-  # tests with SONARVISION_SANITIZE=address (scripts/test.sh does: one clang tree for both).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  # ASan+UBSan everywhere; libFuzzer's coverage only in the fuzz targets and the modules whose
+  # parsers they exercise (SV_FUZZ_COVERAGE_MODULES, cmake/sv_helpers.cmake), so that the other
+  # modules' unit tests in the same tree do not pay for a callback at every comparison. Debug
+  # info comes from the build type or CMAKE_CXX_FLAGS (scripts/test.sh: -O1 -g1). The same tree
+  # can build the unit tests with SONARVISION_SANITIZE=address (scripts/test.sh does).
+  add_compile_options(-fsanitize=address,undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

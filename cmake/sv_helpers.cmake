@@ -25,6 +25,11 @@ function(sv_target_defaults target)
   target_link_options(${target} PRIVATE ${SV_SANITIZE_FLAGS})
 endfunction()
 
+# With SONARVISION_FUZZ, the modules compiled with libFuzzer's coverage: those holding the
+# parsers that fuzz/ exercises (worlds and ARIA maps, ARCOS/NXT/MJPEG, MCAP, ARFF, profiles,
+# robot parameters, the live view's protocol) and the core they call.
+set(SV_FUZZ_COVERAGE_MODULES core sim drivers log eval fusion robot live)
+
 # The headers generated at configure time (sonarvision/core/version.h).
 set(SV_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
 
@@ -44,6 +49,9 @@ function(sv_add_library module)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${module})
   sv_target_defaults(${target})
+  if(SONARVISION_FUZZ AND module IN_LIST SV_FUZZ_COVERAGE_MODULES)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 
   install(TARGETS ${target} EXPORT sonarvisionTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)

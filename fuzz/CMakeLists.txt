@@ -1,4 +1,6 @@
 # libFuzzer targets (clang only): cmake -DCMAKE_CXX_COMPILER=clang++ -DSONARVISION_FUZZ=ON
+# The targets' own sources get libFuzzer's coverage, as the parsers' modules do.
+add_compile_options(-fsanitize=fuzzer-no-link)
 add_executable(world_parser_fuzz world_parser_fuzz.cc)
 target_link_libraries(world_parser_fuzz PRIVATE sonarvision::sim)
 target_link_options(world_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
