@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "experiment_report.h"
+#include "shard_options.h"
 #include "sim_session.h"
 #include "sonarvision/core/atomic_file.h"
 #include "sonarvision/core/data_dir.h"
@@ -75,39 +76,70 @@ void AddFeaturesCommand(CLI::App* sh, Action* action) {
 
 constexpr const char* kCameraHelp = "webcam (docs/camera-model.md) or clean (the plain renderer)";
 
+struct DatasetArgs {
+  std::string scenario = "ru", out, camera = "webcam";
+  ScenarioDatasetConfig cfg;
+  bool unbalanced = false;
+  ShardOptions shard;
+  nlohmann::json settings;  ///< the flags, for a partial's header
+};
+
+int RunDataset(DatasetArgs& da) {
+  da.cfg.data.scenario = ParseScenario(da.scenario);
+  da.cfg.data.balanced = !da.unbalanced;
+  da.cfg.clean_camera = ParseCleanCamera(da.camera);
+  Progress progress("shapes dataset " + da.scenario, true);
+  if (!da.shard.shard.empty()) {
+    if (da.cfg.data.max_runs == 0)
+      throw InputError(
+          "--shard needs --runs: the arenas the shards share out (an unsharded "
+          "run says how many it took)");
+    const PartialHeader h = ScenarioDatasetPartialHeader(da.cfg, da.settings, da.shard.Spec());
+    const int computed =
+        RunScenarioDatasetShard(da.cfg, da.cfg.data.max_runs, h, da.out,
+                                [&](int done, int total) { progress.Update(done, total); });
+    progress.Finish();
+    std::cout << "shard " << h.shard.Text() << ": computed " << computed
+              << " runs (the rest were already on disk); partial in " << da.out << "\n";
+    return 0;
+  }
+  int runs = 0;
+  const Dataset d =
+      da.shard.merge.empty()
+          ? CollectScenarioDataset(
+                da.cfg, [&](int kept, int) { progress.Update(kept, da.cfg.data.samples); }, &runs)
+          : MergeScenarioDatasetShards(da.cfg,
+                                       ScenarioDatasetPartialHeader(da.cfg, da.settings, {}),
+                                       da.shard.Dirs(), &runs);
+  progress.Finish();
+  WriteArff(d, da.out);
+  std::cout << "wrote " << d.size() << " samples (from the first " << runs << " runs) to " << da.out
+            << "\n";
+  return 0;
+}
+
 void AddDatasetCommand(CLI::App* sh, Action* action) {
-  struct DatasetArgs {
-    std::string scenario = "ru";
-    int samples = 60;
-    std::uint64_t seed = 1000;
-    std::string out, camera = "webcam";
-    int jobs = 2;
-    bool unbalanced = false;
-  };
   auto da = std::make_shared<DatasetArgs>();
   CLI::App* ds = sh->add_subcommand(
       "dataset", "Collect a dataset by running a scenario in random arenas (ARFF)");
   ds->add_option("--scenario", da->scenario, "ru (8 ultrasonic features), rc or ruc (13 image)")
       ->capture_default_str();
-  ds->add_option("--samples", da->samples, "Samples (the paper: 60 ultrasonic, 222 image)")
+  ds->add_option("--samples", da->cfg.data.samples, "Samples (the paper: 60 ultrasonic, 222 image)")
       ->capture_default_str();
-  ds->add_option("--seed", da->seed, "First arena and seed")->capture_default_str();
-  ds->add_option("--out", da->out, "ARFF file to write")->required();
-  ds->add_option("--jobs", da->jobs, "Runs in parallel")->capture_default_str();
+  ds->add_option("--seed", da->cfg.data.seed, "First arena and seed")->capture_default_str();
+  ds->add_option("--runs", da->cfg.data.max_runs,
+                 "Arenas SEED .. SEED+RUNS-1 at most (default 40 x samples); with --shard, "
+                 "required: the runs the shards share out (started again with more, a shard "
+                 "keeps its runs)");
+  ds->add_option("--out", da->out, "ARFF file to write (with --shard: a directory)")->required();
+  ds->add_option("--jobs", da->cfg.jobs, "Runs in parallel")->capture_default_str();
   ds->add_option("--camera", da->camera, kCameraHelp)->capture_default_str();
   ds->add_flag("--unbalanced", da->unbalanced, "Keep every sample (default: half of each class)");
+  AddShardOptions(ds, &da->shard);
   ds->callback([=] {
-    *action = [=] {
-      const Scenario s = ParseScenario(da->scenario);
-      Progress progress("shapes dataset " + da->scenario, true);
-      const Dataset d = CollectScenarioDataset(
-          s, da->samples, da->seed, !da->unbalanced, da->jobs,
-          [&](int kept, int) { progress.Update(kept, da->samples); }, ParseCleanCamera(da->camera));
-      progress.Finish();
-      WriteArff(d, da->out);
-      std::cout << "wrote " << d.size() << " samples to " << da->out << "\n";
-      return 0;
-    };
+    da->settings = ShardSettings(ds);
+    da->settings.erase("--runs");  // the merge takes the runs in order until it has enough
+    *action = [=] { return RunDataset(*da); };
   });
 }
 

@@ -88,7 +88,8 @@ foreach(case NavEvalShardsMergeToTheUnshardedOutput NavCollectShardsMergeToTheUn
              MergeRefusesPartialsThatDoNotBelongTogether
              LandmarkEvalShardsMergeToTheUnshardedOutput ExperimentShardsMergeToTheUnshardedTables
              ExperimentMergeRefusesMissingUnitsAndForeignShards
-             ShapesScenarioShardsMergeToTheUnshardedOutput)
+             ShapesScenarioShardsMergeToTheUnshardedOutput
+             ShapesDatasetShardsMergeToTheUnshardedDataset)
   add_test(NAME e2e_shard_${case} COMMAND e2e_shard_test --gtest_filter=Shards.${case})
   set_tests_properties(e2e_shard_${case} PROPERTIES LABELS "e2e" TIMEOUT 600)
 endforeach()
@@ -160,7 +161,7 @@ target_compile_definitions(e2e_resume_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvi
 sv_target_defaults(e2e_resume_test)
 add_dependencies(e2e_resume_test sonarvision)
 foreach(case ExperimentEndsWithTheUninterruptedBytes NavEvalShardEndsWithTheUninterruptedBytes
-             CascadeTrainEndsWithTheUninterruptedBytes)
+             CascadeTrainEndsWithTheUninterruptedBytes ShapesDatasetShardEndsWithTheUninterruptedBytes)
   add_test(NAME e2e_resume_${case} COMMAND e2e_resume_test --gtest_filter=KillResume.${case})
   set_tests_properties(e2e_resume_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()

@@ -1,6 +1,7 @@
 // Batch commands killed with SIGKILL at random moments (a seeded generator picks them, so each
 // run of the test tries the same delays) and started again end with the same bytes as a run
-// that was never interrupted: `experiment`, `nav eval --shard` and `cascade train --resume`.
+// that was never interrupted: `experiment`, `nav eval --shard`, `shapes dataset --shard` and
+// `cascade train --resume`.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -129,6 +130,20 @@ TEST(KillResume, NavEvalShardEndsWithTheUninterruptedBytes) {
       RunCli(eval + " --merge " + (d / "part").string() + " --out " + (d / "merged").string());
   ASSERT_EQ(m.code, 0) << m.out;
   EXPECT_GE(ExpectSameTree(d / "one", d / "merged"), 4);
+}
+
+TEST(KillResume, ShapesDatasetShardEndsWithTheUninterruptedBytes) {
+  const fs::path d = TempDir("kill_shapes_dataset");
+  const std::string ds = "shapes dataset --scenario ru --samples 8 --seed 1000 --jobs 1";
+  const int killed =
+      KillAndResume(ds + " --out " + (d / "one.arff").string(),
+                    ds + " --runs 30 --shard 0/1 --out " + (d / "part").string(), d, 4, 3);
+  EXPECT_GE(killed, 1);
+  const Result m =
+      RunCli(ds + " --merge " + (d / "part").string() + " --out " + (d / "merged.arff").string());
+  ASSERT_EQ(m.code, 0) << m.out;
+  EXPECT_GT(Slurp(d / "one.arff").size(), 300u);
+  EXPECT_TRUE(Slurp(d / "one.arff") == Slurp(d / "merged.arff"));
 }
 
 TEST(KillResume, CascadeTrainEndsWithTheUninterruptedBytes) {

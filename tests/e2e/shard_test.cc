@@ -103,6 +103,69 @@ TEST(Shards, ShapesScenarioShardsMergeToTheUnshardedOutput) {
   EXPECT_NE(other.out.find("setting '--pictures' is"), std::string::npos) << other.out;
 }
 
+// `shapes dataset` stops when it holds its samples: the shards share out the first --runs
+// arenas, and the merge takes their runs in seed order until the dataset is full.
+TEST(Shards, ShapesDatasetShardsMergeToTheUnshardedDataset) {
+  const auto d = TempDir("shard_shapes_dataset");
+  auto p = [&](const std::string& name) { return (d / name).string(); };
+  const std::string ds = "shapes dataset --scenario ru --samples 6 --seed 1000";
+  const Result whole = RunCli(ds + " --out " + p("one.arff"));
+  ASSERT_EQ(whole.code, 0) << whole.out;
+  const std::size_t at = whole.out.find("(from the first ");
+  ASSERT_NE(at, std::string::npos) << whole.out;
+  const int used = std::stoi(whole.out.substr(at + 16));
+  EXPECT_GT(used, 6);
+  // Too few runs: the merge says which run it lacks and how to get it; nothing is written.
+  const std::string dirs = RunShards(ds + " --jobs 1 --runs " + std::to_string(used - 1), 2, d);
+  Result m = RunCli(ds + " --merge" + dirs + " --out " + p("merged.arff"));
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.out.find(": unit " + std::to_string(used - 1) + " is missing (shard "),
+            std::string::npos)
+      << m.out;
+  EXPECT_NE(m.out.find("samples before it: run the shards again with --runs " +
+                       std::to_string(used) + " or more"),
+            std::string::npos)
+      << m.out;
+  EXPECT_FALSE(std::filesystem::exists(d / "merged.arff"));
+  // Started again with more runs, each shard does only the runs it lacks.
+  const int more = used + 3;
+  int computed = 0;
+  for (int i = 0; i < 2; ++i) {
+    const Result r = RunCli(ds + " --runs " + std::to_string(more) + " --shard " +
+                            std::to_string(i) + "/2 --out " + p("p" + std::to_string(i)));
+    ASSERT_EQ(r.code, 0) << r.out;
+    const std::size_t c = r.out.find("computed ");
+    ASSERT_NE(c, std::string::npos) << r.out;
+    computed += std::stoi(r.out.substr(c + 9));
+  }
+  EXPECT_EQ(computed, more - (used - 1));
+  m = RunCli(ds + " --merge" + dirs + " --out " + p("merged.arff"));
+  ASSERT_EQ(m.code, 0) << m.out;
+  EXPECT_GT(Slurp(d / "one.arff").size(), 300u);
+  EXPECT_TRUE(Slurp(d / "one.arff") == Slurp(d / "merged.arff"));
+  EXPECT_NE(m.out.find("(from the first " + std::to_string(used) + " runs)"), std::string::npos);
+  // A lost run is computed again alone.
+  std::filesystem::remove(d / "p1" / "units" / "00000003.json");
+  const Result again =
+      RunCli(ds + " --runs " + std::to_string(more) + " --shard 1/2 --out " + p("p1"));
+  EXPECT_NE(again.out.find("computed 1 runs"), std::string::npos) << again.out;
+  // Partials of other settings, and a shard without its share, are refused.
+  Result r = RunCli("shapes dataset --scenario ru --samples 6 --seed 1001 --merge" + dirs +
+                    " --out " + p("x.arff"));
+  EXPECT_NE(r.out.find(p("p0") + ": does not belong to this merge (seed is 1000, not 1001)"),
+            std::string::npos)
+      << r.out;
+  r = RunCli(ds + " --unbalanced --merge" + dirs + " --out " + p("x.arff"));
+  EXPECT_NE(r.out.find("setting '--unbalanced' is"), std::string::npos) << r.out;
+  r = RunCli(ds + " --shard 0/2 --out " + p("p9"));
+  EXPECT_NE(r.out.find("--shard needs --runs"), std::string::npos) << r.out;
+  r = RunCli(ds + " --shard 0/2 --runs 241 --out " + p("p9"));
+  EXPECT_NE(r.out.find("--runs: must be 1 to 240 (40 x --samples) with --shard, not 241"),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(std::filesystem::exists(d / "x.arff"));
+}
+
 const std::string kGrid = "experiment " + std::string(SV_DATA) +
                           "/weka/us60.arff --lr 0.3,0.9 --epochs 5,10 --runs 3 --folds 3 "
                           "--baseline 0.3,5";

@@ -194,6 +194,25 @@ std::vector<nlohmann::json> MergePartials(const std::vector<std::filesystem::pat
   return out;
 }
 
+std::size_t MergePartialsWhile(const std::vector<std::filesystem::path>& dirs,
+                               const PartialHeader& expected, std::size_t units,
+                               const std::function<bool(std::size_t, const nlohmann::json&)>& take,
+                               const std::function<std::string(std::size_t)>& missing_hint) {
+  if (dirs.empty()) throw InputError("merge: give at least one partial directory");
+  const auto by_index = CheckHeaders(dirs, HeaderJson(Stamped(expected), units));
+  const std::size_t count = by_index.size();
+  for (std::size_t k = 0; k < units; ++k) {
+    const ShardSpec shard{static_cast<int>(k % count), static_cast<int>(count)};
+    const std::filesystem::path& d = by_index.at(shard.index);
+    nlohmann::json unit;
+    if (!ReadJsonFile(PartialUnitPath(d, k), &unit))
+      throw InputError(d.string() + ": unit " + std::to_string(k) + " is missing (shard " +
+                       shard.Text() + ")" + (missing_hint ? missing_hint(k) : ""));
+    if (!take(k, unit)) return k + 1;
+  }
+  return units;
+}
+
 std::string JsonDigest(const nlohmann::json& value) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : value.dump()) {

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -79,6 +80,16 @@ std::filesystem::path PartialUnitPath(const std::filesystem::path& dir, std::siz
 /// naming the directory (or directories) and the reason.
 std::vector<nlohmann::json> MergePartials(const std::vector<std::filesystem::path>& dirs,
                                           const PartialHeader& expected, std::size_t units);
+
+/// MergePartials for work that ends when its results are enough (a collection that stops once
+/// it holds its samples): checks the partials as MergePartials does, with `units` the most the
+/// work may take, then hands `take` units 0, 1, ... in order while it returns true. Returns the
+/// number of units taken. A unit missing before `take` had enough: an InputError naming its
+/// directory, shard and number, followed by `missing_hint(unit)`.
+std::size_t MergePartialsWhile(const std::vector<std::filesystem::path>& dirs,
+                               const PartialHeader& expected, std::size_t units,
+                               const std::function<bool(std::size_t, const nlohmann::json&)>& take,
+                               const std::function<std::string(std::size_t)>& missing_hint);
 
 /// A short stable identity of a JSON value (FNV-1a of its dump, 16 hex digits).
 std::string JsonDigest(const nlohmann::json& value);

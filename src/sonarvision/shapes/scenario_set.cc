@@ -221,15 +221,110 @@ bool ParseCleanCamera(const std::string& camera) {
   return camera == "clean";
 }
 
-Dataset CollectScenarioDataset(Scenario s, int samples, std::uint64_t seed, bool balanced, int jobs,
-                               const std::function<void(int, int)>& progress, bool clean_camera) {
+namespace {
+
+// The runs' config of a collection; the cascade loaded once to check it.
+ShapeRunConfig DatasetRunConfig(const ScenarioDatasetConfig& c) {
   ShapeRunConfig cfg;
-  if (clean_camera) cfg.sim = NxtSimConfig{};
-  if (NeedsCascade(s, cfg.scenario_config)) {
+  cfg.scenario = c.data.scenario;
+  if (c.clean_camera) cfg.sim = NxtSimConfig{};
+  if (NeedsCascade(c.data.scenario, cfg.scenario_config)) {
     cfg.cascade = DefaultShapeCascade().string();
     LoadCascade(cfg.cascade);
   }
-  return CollectShapeDataset(s, samples, seed, balanced, cfg, jobs, progress);
+  return cfg;
+}
+
+// The units of a sharded collection: the collection's own cap, whatever --runs is.
+std::size_t DatasetUnits(const ScenarioDatasetConfig& c) {
+  ShapeDatasetConfig d = c.data;
+  d.max_runs = 0;
+  return static_cast<std::size_t>(d.RunCap());
+}
+
+}  // namespace
+
+Dataset CollectScenarioDataset(const ScenarioDatasetConfig& c,
+                               const std::function<void(int, int)>& progress, int* runs_used) {
+  c.data.RunCap();
+  return CollectShapeDataset(c.data, DatasetRunConfig(c), c.jobs, progress, runs_used);
+}
+
+PartialHeader ScenarioDatasetPartialHeader(const ScenarioDatasetConfig& c, nlohmann::json settings,
+                                           ShardSpec shard) {
+  const ShapeRunConfig run = DatasetRunConfig(c);
+  PartialHeader h;
+  h.command = "shapes dataset";
+  h.seed = c.data.seed;
+  settings["cascade"] = run.cascade.empty() ? "" : JsonDigest(ReadTextFile(run.cascade));
+  h.settings = std::move(settings);
+  h.shard = shard;
+  return h;
+}
+
+int RunScenarioDatasetShard(const ScenarioDatasetConfig& c, int runs, const PartialHeader& h,
+                            const std::filesystem::path& dir,
+                            const std::function<void(int, int)>& progress) {
+  const std::size_t units = DatasetUnits(c);
+  if (runs < 1 || static_cast<std::size_t>(runs) > units)
+    throw InputError("--runs: must be 1 to " + std::to_string(units) +
+                     " (40 x --samples) with --shard, not " + std::to_string(runs));
+  const ShapeRunConfig base = DatasetRunConfig(c);
+  const PartialStore store(dir, h, units);
+  std::vector<std::size_t> todo = store.Pending();
+  todo.erase(std::lower_bound(todo.begin(), todo.end(), static_cast<std::size_t>(runs)),
+             todo.end());
+  ParallelFor(
+      static_cast<int>(todo.size()), std::max(1, c.jobs),
+      [&](int n) {
+        const std::size_t k = todo[static_cast<std::size_t>(n)];
+        ShapeRunConfig rc = base;
+        rc.seed = c.data.seed + k;
+        const ShapeRunResult r = RunShapeScenario(rc);
+        store.Write(k, {{"seed", r.seed},
+                        {"sample", IsShapeSample(r)},
+                        {"class", ToString(r.truth)},
+                        {"features", r.acquisition.features}});
+      },
+      progress);
+  return static_cast<int>(todo.size());
+}
+
+Dataset MergeScenarioDatasetShards(const ScenarioDatasetConfig& c, const PartialHeader& h,
+                                   const std::vector<std::filesystem::path>& dirs, int* runs_used) {
+  ShapeDatasetBuilder b(c.data);
+  const std::size_t units = DatasetUnits(c);
+  const std::size_t width = b.dataset().attributes.size() - 1;
+  auto take = [&](std::size_t k, const nlohmann::json& u) {
+    const std::string source = "unit " + std::to_string(k) + " of the partials";
+    try {
+      if (u.at("seed").get<std::uint64_t>() != c.data.seed + k)
+        throw InputError(source + ": seed " + u["seed"].dump() + ", not " +
+                         std::to_string(c.data.seed + k));
+      const std::string cls = u.at("class").get<std::string>();
+      const auto features = u.at("features").get<std::vector<int>>();
+      const bool sample = u.at("sample").get<bool>();
+      if ((cls != "triangle" && cls != "rectangle") || (sample && features.size() != width))
+        throw InputError(source + ": a sample of class '" + cls + "' with " +
+                         std::to_string(features.size()) + " features, not " +
+                         std::to_string(width));
+      return b.Take(sample, cls == "triangle" ? ShapeClass::kTriangle : ShapeClass::kRectangle,
+                    features);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(source + ": malformed dataset run (" + e.what() + ")");
+    }
+  };
+  auto hint = [&](std::size_t k) {
+    return ", and the dataset has " + std::to_string(b.dataset().size()) + " of its " +
+           std::to_string(c.data.samples) + " samples before it: run the shards again with " +
+           "--runs " + std::to_string(k + 1) + " or more (the runs done are kept)";
+  };
+  MergePartialsWhile(dirs, h, units, take, hint);
+  if (!b.Full())
+    throw InputError("shapes dataset: only " + std::to_string(b.dataset().size()) + " samples in " +
+                     std::to_string(units) + " runs");
+  if (runs_used) *runs_used = b.runs();
+  return b.dataset();
 }
 
 }  // namespace sv

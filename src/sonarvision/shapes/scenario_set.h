@@ -70,15 +70,39 @@ ScenarioSetReport MergeScenarioSetShards(const ScenarioSetConfig& config,
                                          const PartialHeader& header,
                                          const std::vector<std::filesystem::path>& dirs);
 
-/// CollectShapeDataset with the default run config and, for Rc and Ruc, the shipped cascade
-/// (InputError before any run when it does not load).
 /// --camera's value: "webcam" (false) or "clean" (true, the clean renderer); else InputError.
 bool ParseCleanCamera(const std::string& camera);
 
-/// `clean_camera`: the clean renderer instead of the realistic webcam.
-Dataset CollectScenarioDataset(Scenario s, int samples, std::uint64_t seed, bool balanced, int jobs,
+/// A dataset collection as `shapes dataset` makes it.
+struct ScenarioDatasetConfig {
+  ShapeDatasetConfig data;
+  bool clean_camera = false;  ///< the clean renderer instead of the realistic webcam
+  int jobs = 2;
+};
+
+/// CollectShapeDataset with the default run config and, for Rc and Ruc, the shipped cascade
+/// (InputError before any run when it does not load).
+Dataset CollectScenarioDataset(const ScenarioDatasetConfig& config,
                                const std::function<void(int kept, int runs)>& progress,
-                               bool clean_camera = false);
+                               int* runs_used = nullptr);
+
+/// The partial header of `shapes dataset` (core/shard.h): a unit is the run in arena seed + k,
+/// of at most 40 x samples (the collection's own cap, whatever --runs is); the first seed,
+/// `settings` (the command's flags) and the cascade's digest, of shard `shard`.
+PartialHeader ScenarioDatasetPartialHeader(const ScenarioDatasetConfig& config,
+                                           nlohmann::json settings, ShardSpec shard);
+/// Runs the shard's runs among the first `runs` that are not yet in `dir` (resume; a later
+/// call with more `runs` extends the partial), config.jobs at a time, each written as soon
+/// as it is done. Returns the number computed now.
+int RunScenarioDatasetShard(const ScenarioDatasetConfig& config, int runs,
+                            const PartialHeader& header, const std::filesystem::path& dir,
+                            const std::function<void(int, int)>& progress = {});
+/// CollectScenarioDataset's dataset, row for row, from the partials in `dirs`: their runs in
+/// seed order until it has its samples (MergePartialsWhile); a run missing before that is an
+/// InputError naming its shard and the --runs that would hold it.
+Dataset MergeScenarioDatasetShards(const ScenarioDatasetConfig& config, const PartialHeader& header,
+                                   const std::vector<std::filesystem::path>& dirs,
+                                   int* runs_used = nullptr);
 
 /// A run's trajectory in its arena as PNG, titled with the seed and the outcome.
 void WriteRunPicture(const ShapeRunResult& run, const std::filesystem::path& png);

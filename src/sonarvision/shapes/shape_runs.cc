@@ -194,40 +194,60 @@ std::vector<ShapeRunResult> RunShapeScenarios(const ShapeRunConfig& base, int ru
   return all;
 }
 
-Dataset CollectShapeDataset(Scenario s, int samples, std::uint64_t seed, bool balanced,
-                            const ShapeRunConfig& base, int jobs,
-                            const std::function<void(int, int)>& progress) {
+int ShapeDatasetConfig::RunCap() const {
   if (samples < 2) throw InputError("--samples: must be >= 2");
   if (balanced && samples % 2 != 0) throw InputError("--samples: must be even when balanced");
-  Dataset d = ShapeDatasetHeader(s);
-  ShapeRunConfig c = base;
-  c.scenario = s;
-  c.model = nullptr;
-  int per_class[2] = {0, 0};
-  const int max_runs = 40 * samples;
-  int runs = 0;
-  const int batch = std::max(1, jobs) * 4;
-  while (static_cast<int>(d.size()) < samples) {
-    if (runs >= max_runs) {
-      throw InputError("shapes dataset: only " + std::to_string(d.size()) + " samples in " +
-                       std::to_string(runs) + " runs");
-    }
-    const auto part = ParallelRuns(c, seed + static_cast<std::uint64_t>(runs), batch, jobs);
-    runs += batch;
-    for (const ShapeRunResult& r : part) {
-      if (static_cast<int>(d.size()) >= samples) break;
-      if (!r.acquisition.acquired || !r.object_found) continue;
-      const int k = r.truth == ShapeClass::kTriangle ? 0 : 1;
-      if (balanced && per_class[k] >= samples / 2) continue;
-      ++per_class[k];
-      std::vector<double> row(r.acquisition.features.begin(), r.acquisition.features.end());
-      row.push_back(k);
-      d.rows.push_back(std::move(row));
-      d.weights.push_back(1.0);
-    }
-    if (progress) progress(static_cast<int>(d.size()), runs);
+  if (max_runs < 0) throw InputError("--runs: must be >= 1");
+  return max_runs > 0 ? max_runs : 40 * samples;
+}
+
+ShapeDatasetBuilder::ShapeDatasetBuilder(const ShapeDatasetConfig& c)
+    : data_(ShapeDatasetHeader(c.scenario)), samples_(c.samples), balanced_(c.balanced) {
+  c.RunCap();
+}
+
+bool ShapeDatasetBuilder::Take(bool sample, ShapeClass truth, const std::vector<int>& features) {
+  if (Full()) return false;
+  ++runs_;
+  const int k = truth == ShapeClass::kTriangle ? 0 : 1;
+  if (sample && !(balanced_ && per_class_[k] >= samples_ / 2)) {
+    ++per_class_[k];
+    std::vector<double> row(features.begin(), features.end());
+    row.push_back(k);
+    data_.rows.push_back(std::move(row));
+    data_.weights.push_back(1.0);
   }
-  return d;
+  return !Full();
+}
+
+bool IsShapeSample(const ShapeRunResult& r) { return r.acquisition.acquired && r.object_found; }
+
+bool ShapeDatasetBuilder::Take(const ShapeRunResult& r) {
+  return Take(IsShapeSample(r), r.truth, r.acquisition.features);
+}
+
+Dataset CollectShapeDataset(const ShapeDatasetConfig& config, const ShapeRunConfig& base, int jobs,
+                            const std::function<void(int, int)>& progress, int* runs_used) {
+  const int cap = config.RunCap();
+  ShapeDatasetBuilder b(config);
+  ShapeRunConfig c = base;
+  c.scenario = config.scenario;
+  c.model = nullptr;
+  const int batch = std::max(1, jobs) * 4;
+  for (int runs = 0; !b.Full(); runs += batch) {
+    if (runs >= cap) {
+      throw InputError("shapes dataset: only " + std::to_string(b.dataset().size()) +
+                       " samples in " + std::to_string(cap) + " runs");
+    }
+    const auto part = ParallelRuns(c, config.seed + static_cast<std::uint64_t>(runs),
+                                   std::min(batch, cap - runs), jobs);
+    for (const ShapeRunResult& r : part)
+      if (!b.Take(r)) break;
+    if (progress)
+      progress(static_cast<int>(b.dataset().size()), runs + static_cast<int>(part.size()));
+  }
+  if (runs_used) *runs_used = b.runs();
+  return b.dataset();
 }
 
 }  // namespace sv

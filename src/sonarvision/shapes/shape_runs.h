@@ -9,7 +9,7 @@
 //   cfg.scenario = Scenario::kRuc;
 //   cfg.seed = 4;
 //   ShapeRunResult r = RunShapeScenario(cfg);
-//   Dataset d = CollectShapeDataset(Scenario::kRu, 60, /*seed=*/1000, {}, nullptr);
+//   Dataset d = CollectShapeDataset(ShapeDatasetConfig{}, {}, /*jobs=*/2, nullptr);
 // @endcode
 
 #include <functional>
@@ -78,12 +78,48 @@ nlohmann::json ToJson(const ShapeRunResult& r);
 /// {triangle, rectangle}.
 Dataset ShapeDatasetHeader(Scenario s);
 
-/// Runs the scenario in arenas seed, seed + 1, ... and keeps each run that acquired a
-/// representation of an object (the truth labels it), until `samples` are kept; with
-/// `balanced`, half of each class. `jobs` runs in parallel, results taken in seed order.
-Dataset CollectShapeDataset(Scenario s, int samples, std::uint64_t seed, bool balanced,
-                            const ShapeRunConfig& base, int jobs,
-                            const std::function<void(int kept, int runs)>& progress);
+/// A dataset collection: the scenario run in arenas seed, seed + 1, ..., each run that
+/// acquired a representation of an object a sample (the truth labels it), until `samples` are
+/// kept; with `balanced`, half of each class.
+struct ShapeDatasetConfig {
+  Scenario scenario = Scenario::kRu;
+  int samples = 60;
+  std::uint64_t seed = 1000;
+  bool balanced = true;
+  int max_runs = 0;  ///< arenas seed .. seed + max_runs - 1 at most; 0: 40 x samples
+  /// max_runs, or its default; InputError on a bad sample count or cap.
+  int RunCap() const;
+};
+
+/// The samples of a collection as its runs arrive, in seed order.
+class ShapeDatasetBuilder {
+ public:
+  explicit ShapeDatasetBuilder(const ShapeDatasetConfig& config);
+  /// Takes the next run: a sample when `sample` (of class `truth`, with `features`) unless
+  /// its class is full. Returns false once the dataset has its samples (and takes no more).
+  bool Take(bool sample, ShapeClass truth, const std::vector<int>& features);
+  bool Take(const ShapeRunResult& run);
+  bool Full() const { return static_cast<int>(data_.size()) >= samples_; }
+  int runs() const { return runs_; }  ///< the runs taken
+  const Dataset& dataset() const { return data_; }
+
+ private:
+  Dataset data_;
+  int samples_;
+  bool balanced_;
+  int per_class_[2] = {0, 0};
+  int runs_ = 0;
+};
+
+/// Whether a run gives a collection a sample: it acquired a representation at an object.
+bool IsShapeSample(const ShapeRunResult& run);
+
+/// Collects `config`'s dataset, `base` the runs' config, `jobs` runs in parallel, results
+/// taken in seed order; InputError when the cap is reached first. `runs_used`: the runs it
+/// took (the last one gave the last sample).
+Dataset CollectShapeDataset(const ShapeDatasetConfig& config, const ShapeRunConfig& base, int jobs,
+                            const std::function<void(int kept, int runs)>& progress,
+                            int* runs_used = nullptr);
 
 /// Runs `runs` scenarios in arenas seed .. seed + runs - 1, `jobs` in parallel.
 std::vector<ShapeRunResult> RunShapeScenarios(const ShapeRunConfig& base, int runs,

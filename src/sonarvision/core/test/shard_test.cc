@@ -85,6 +85,37 @@ TEST(Shard, MergeReturnsUnitsInOrder) {
   for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(units[k]["k"], k);
 }
 
+TEST(Shard, MergeWhileStopsWhereTheWorkHasEnough) {
+  const auto root = FreshDir("while");
+  std::vector<std::filesystem::path> dirs;
+  for (int i = 0; i < 2; ++i) {
+    dirs.push_back(root / std::to_string(i));
+    PartialStore s(dirs.back(), Header(i, 2), 20);
+    for (std::size_t k : s.Pending())
+      if (k < 6) s.Write(k, {{"k", k}});  // the first 6 of at most 20 units
+  }
+  std::vector<std::size_t> seen;
+  auto take_until = [&](std::size_t last) {
+    seen.clear();
+    return [&seen, last](std::size_t k, const nlohmann::json& u) {
+      EXPECT_EQ(u["k"], k);
+      seen.push_back(k);
+      return k < last;
+    };
+  };
+  EXPECT_EQ(MergePartialsWhile(dirs, Header(0, 1), 20, take_until(5), {}), 6u);
+  EXPECT_EQ(seen, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5}));
+  const std::string short_of = ErrorOf([&] {
+    MergePartialsWhile(dirs, Header(0, 1), 20, take_until(8),
+                       [](std::size_t k) { return ": run beyond " + std::to_string(k); });
+  });
+  EXPECT_EQ(short_of, dirs[0].string() + ": unit 6 is missing (shard 0/2): run beyond 6");
+  EXPECT_NE(ErrorOf([&] {
+              MergePartialsWhile(dirs, Header(0, 1), 21, take_until(5), {});
+            }).find("units is 20, not 21"),
+            std::string::npos);
+}
+
 TEST(Shard, MergeRefusesPartialsThatDoNotBelongTogether) {
   const auto root = FreshDir("refuse");
   auto make = [&](const std::string& name, int i, int n, std::uint64_t seed, bool finish) {

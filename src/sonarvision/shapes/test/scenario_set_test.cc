@@ -51,8 +51,9 @@ TEST(ScenarioSet, AModelOrCascadeThatDoesNotLoadStopsBeforeAnyRun) {
   c.cascade = (fs::temp_directory_path() / "sv_no_cascade.xml").string();
   EXPECT_THROW_WITH(RunScenarioSet(c, {}), InputError, "sv_no_cascade.xml");
   EXPECT_FALSE(fs::exists(c.out));
-  EXPECT_THROW_WITH(CollectScenarioDataset(Scenario::kRu, 1, 1, true, 1, {}), InputError,
-                    "--samples: must be >= 2");
+  ScenarioDatasetConfig dc;
+  dc.data.samples = 1;
+  EXPECT_THROW_WITH(CollectScenarioDataset(dc, {}), InputError, "--samples: must be >= 2");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -33,8 +34,12 @@ TEST(ShapeRuns, DatasetsAreBalancedAndIndependentOfJobs) {
   ShapeRunConfig c;
   c.sim = NxtSimConfig{};
   c.cascade = ShippedCascadePath();
-  const Dataset one = CollectShapeDataset(Scenario::kRuc, 6, 100, true, c, 1, nullptr);
-  const Dataset two = CollectShapeDataset(Scenario::kRuc, 6, 100, true, c, 2, nullptr);
+  ShapeDatasetConfig dc;
+  dc.scenario = Scenario::kRuc;
+  dc.samples = 6;
+  dc.seed = 100;
+  const Dataset one = CollectShapeDataset(dc, c, 1, nullptr);
+  const Dataset two = CollectShapeDataset(dc, c, 2, nullptr);
   ASSERT_EQ(one.size(), 6u);
   EXPECT_EQ(one.rows, two.rows);
   int tri = 0;
@@ -42,6 +47,26 @@ TEST(ShapeRuns, DatasetsAreBalancedAndIndependentOfJobs) {
   EXPECT_EQ(tri, 3);
   EXPECT_EQ(one.attributes.size(), 14u);
   EXPECT_EQ(ShapeDatasetHeader(Scenario::kRu).attributes.size(), 9u);
+}
+
+TEST(ShapeRuns, TheBuilderKeepsHalfOfEachClassAndStopsWhenFull) {
+  ShapeDatasetConfig dc;
+  dc.samples = 4;
+  ShapeDatasetBuilder b(dc);
+  const std::vector<int> f = {1, 2, 3, 4, 5, 6, 7, 8};
+  EXPECT_TRUE(b.Take(true, ShapeClass::kTriangle, f));
+  EXPECT_TRUE(b.Take(false, ShapeClass::kRectangle, f));  // no sample: counted, not kept
+  EXPECT_TRUE(b.Take(true, ShapeClass::kTriangle, f));
+  EXPECT_TRUE(b.Take(true, ShapeClass::kTriangle, f));  // its class is full
+  EXPECT_TRUE(b.Take(true, ShapeClass::kRectangle, f));
+  EXPECT_FALSE(b.Take(true, ShapeClass::kRectangle, f));
+  EXPECT_FALSE(b.Take(true, ShapeClass::kRectangle, f));  // full: not taken
+  EXPECT_EQ(b.runs(), 6);
+  ASSERT_EQ(b.dataset().size(), 4u);
+  EXPECT_EQ(b.dataset().rows[0], (std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 0}));
+  EXPECT_EQ(b.dataset().rows[3].back(), 1.0);
+  dc.samples = 3;
+  EXPECT_THROW_WITH(ShapeDatasetBuilder{dc}, InputError, "--samples: must be even when balanced");
 }
 
 // Rc on two threads: each run has a classifier of its own (detectMultiScale keeps per-call
