@@ -5,7 +5,8 @@
 # 2-shard `landmark eval` (one run: shard 1 has none) submitted through sbatch as job arrays
 # with their merge jobs (afterok), the merged outputs compared with the one-machine runs byte
 # for byte, the DAgger chain (dagger.sh) compared with the one-machine `nav train --dagger 2`,
-# then every daemon stopped by its pid.
+# the recognition chain (recognition.sh: sharded `shapes dataset`s, then a sharded grid on
+# them) compared with the one-machine commands, then every daemon stopped by its pid.
 #   tests/slurm/slurm_test.sh SONARVISION_BIN SOURCE_DIR
 set -euo pipefail
 bin=$(realpath "$1")
@@ -141,6 +142,21 @@ for cmd in "shapes scenario ru --runs 3 --seed 1" "landmark eval --world random 
   wait_job "$job" "$T/$name"
   same_tree "$T/$name-one" "$T/$name/merged" || fail "$cmd: merged differs from the one-machine run"
 done
+# The recognition chain (recognition.sh): two data sets of 2 shards each, merged, then a
+# 2-shard grid on them; the data sets against the one-machine `shapes dataset`, the grid
+# against the one-machine `experiment` on the merged files.
+# (Ruc's 2 samples take its first 3 runs: RUNS_IMAGE=3 runs no more than they need.)
+"$bin" shapes dataset --scenario ru --samples 4 --out "$T/ru-one.arff" >/dev/null
+"$bin" shapes dataset --scenario ruc --samples 2 --camera clean --jobs 1 --out "$T/ruc-one.arff" >/dev/null
+grid=(--runs 1 --folds 2 --lr 0.3 --epochs 5 --baseline 0.3,5)
+job=$(SAMPLES_RU=4 RUNS_RU=12 SAMPLES_IMAGE=2 RUNS_IMAGE=3 DATASET="--camera clean" GRID_SHARDS=2 \
+  EXPERIMENT="${grid[*]}" bash "$src/scripts/slurm/recognition.sh" 2 "$T/rec")
+wait_job "$job" "$T/rec"
+cmp "$T/ru-one.arff" "$T/rec/ultrasonic.arff" || fail "recognition chain: ultrasonic.arff differs"
+cmp "$T/ruc-one.arff" "$T/rec/image.arff" || fail "recognition chain: image.arff differs"
+"$bin" experiment "$T/rec/image.arff" "$T/rec/ultrasonic.arff" "${grid[@]}" --out "$T/grid-one" >/dev/null
+rm -rf "$T/grid-one/cells" "$T/grid-one/experiment.json"
+same_tree "$T/grid-one" "$T/rec/grid/merged" || fail "recognition chain: the grid differs"
 # The DAgger chain: 2 rounds, each collected in 2 shards, merged, trained.
 "$bin" nav train --runs 1 --dagger-runs 1 --epochs 5 --dagger 2 --out "$T/dagger-one.json" 2>/dev/null >/dev/null
 job=$(RUNS=1 DAGGER_RUNS=1 TRAIN="--epochs 5" bash "$src/scripts/slurm/dagger.sh" 2 "$T/dagger" 2)
