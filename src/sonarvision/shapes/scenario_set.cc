@@ -290,29 +290,47 @@ int RunScenarioDatasetShard(const ScenarioDatasetConfig& c, int runs, const Part
   return static_cast<int>(todo.size());
 }
 
+namespace {
+
+// What a merge needs of a `shapes dataset` unit.
+struct DatasetUnit {
+  bool sample = false;
+  ShapeClass truth = ShapeClass::kRectangle;
+  std::vector<int> features;
+};
+
+// Unit `k` of the partials, checked: the run in arena `seed`, a sample of `width` features.
+DatasetUnit DatasetUnitFromJson(const nlohmann::json& u, std::size_t k, std::uint64_t seed,
+                                std::size_t width) {
+  const std::string source = "unit " + std::to_string(k) + " of the partials";
+  DatasetUnit d;
+  std::string cls;
+  try {
+    if (u.at("seed").get<std::uint64_t>() != seed)
+      throw InputError(source + ": seed " + u.at("seed").dump() + ", not " + std::to_string(seed));
+    cls = u.at("class").get<std::string>();
+    d.features = u.at("features").get<std::vector<int>>();
+    d.sample = u.at("sample").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": malformed dataset run (" + e.what() + ")");
+  }
+  if ((cls != "triangle" && cls != "rectangle") || (d.sample && d.features.size() != width))
+    throw InputError(source + ": a sample of class '" + cls + "' with " +
+                     std::to_string(d.features.size()) + " features, not " + std::to_string(width));
+  d.truth = cls == "triangle" ? ShapeClass::kTriangle : ShapeClass::kRectangle;
+  return d;
+}
+
+}  // namespace
+
 Dataset MergeScenarioDatasetShards(const ScenarioDatasetConfig& c, const PartialHeader& h,
                                    const std::vector<std::filesystem::path>& dirs, int* runs_used) {
   ShapeDatasetBuilder b(c.data);
   const std::size_t units = DatasetUnits(c);
   const std::size_t width = b.dataset().attributes.size() - 1;
   auto take = [&](std::size_t k, const nlohmann::json& u) {
-    const std::string source = "unit " + std::to_string(k) + " of the partials";
-    try {
-      if (u.at("seed").get<std::uint64_t>() != c.data.seed + k)
-        throw InputError(source + ": seed " + u["seed"].dump() + ", not " +
-                         std::to_string(c.data.seed + k));
-      const std::string cls = u.at("class").get<std::string>();
-      const auto features = u.at("features").get<std::vector<int>>();
-      const bool sample = u.at("sample").get<bool>();
-      if ((cls != "triangle" && cls != "rectangle") || (sample && features.size() != width))
-        throw InputError(source + ": a sample of class '" + cls + "' with " +
-                         std::to_string(features.size()) + " features, not " +
-                         std::to_string(width));
-      return b.Take(sample, cls == "triangle" ? ShapeClass::kTriangle : ShapeClass::kRectangle,
-                    features);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(source + ": malformed dataset run (" + e.what() + ")");
-    }
+    const DatasetUnit d = DatasetUnitFromJson(u, k, c.data.seed + k, width);
+    return b.Take(d.sample, d.truth, d.features);
   };
   auto hint = [&](std::size_t k) {
     return ", and the dataset has " + std::to_string(b.dataset().size()) + " of its " +
