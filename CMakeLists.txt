@@ -45,6 +45,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect videoio
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # CRC-32 of run logs
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 

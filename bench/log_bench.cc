@@ -6,6 +6,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -23,13 +25,32 @@
 namespace sv::bench {
 namespace {
 
+double CpuSeconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+// The CPU time of the process's other threads (the log's writer) since the last call.
+class OtherThreadsCpu {
+ public:
+  OtherThreadsCpu() { Restart(); }
+  void Restart() { base_ = Others(); }
+  double Seconds() const { return Others() - base_; }
+
+ private:
+  static double Others() {
+    return CpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - CpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+  }
+  double base_ = 0;
+};
+
 void SimRun(benchmark::State& state, bool log, bool camera,
             LogProfile profile = LogProfile::kJson) {
   const std::string spec = "builtin:office";
   const World world = LoadWorld(spec);
   const std::string yaml = WorldYamlFor(spec);
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "sv_log_bench.mcap";
-  double sim_s = 0, open_s = 0, close_s = 0;
+  double sim_s = 0, open_s = 0, close_s = 0, writer_s = 0;
   std::uint64_t bytes = 0;
   using Steady = std::chrono::steady_clock;
   auto since = [](Steady::time_point t0) {
@@ -41,6 +62,7 @@ void SimRun(benchmark::State& state, bool log, bool camera,
     state.PauseTiming();
     std::filesystem::remove(path);
     state.ResumeTiming();
+    const OtherThreadsCpu writer;
     Simulator sim(world, SimConfig{}, 1);
     WanderController wander({}, Rng(7));
     std::vector<Controller*> controllers{&wander};
@@ -74,6 +96,7 @@ void SimRun(benchmark::State& state, bool log, bool camera,
       close_s += since(t0);
       bytes = std::filesystem::file_size(path);
     }
+    writer_s += writer.Seconds();
     sim_s += r.sim_time_s;
   }
   state.counters["sim_s_per_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
@@ -83,6 +106,8 @@ void SimRun(benchmark::State& state, bool log, bool camera,
   const double n = static_cast<double>(state.iterations());
   state.counters["open_ms"] = 1e3 * open_s / n;
   state.counters["close_ms"] = 1e3 * close_s / n;
+  // The writer thread's CPU per run, beside the run's own (the benchmark's CPU column).
+  state.counters["writer_cpu_ms"] = 1e3 * writer_s / n;
 }
 
 void BM_SimRun_NoLog(benchmark::State& s) { SimRun(s, false, false); }
@@ -108,8 +133,9 @@ void NavRun(benchmark::State& state, bool log, bool images,
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "sv_log_bench_nav.mcap";
   const NavController ctl = MakeNavController("fusion", "");
-  double sim_s = 0;
+  double sim_s = 0, close_s = 0, writer_s = 0;
   for (auto _ : state) {
+    const OtherThreadsCpu writer;
     auto policy = ctl.make();
     std::unique_ptr<RunLog> run_log;
     if (log) {
@@ -119,11 +145,21 @@ void NavRun(benchmark::State& state, bool log, bool images,
       run_log = std::make_unique<RunLog>(path, RunLogSceneFor(world), yaml, o);
     }
     const NavRunOutput out = RunNavigation(spec, *policy, nullptr, NavRunConfig{}, run_log.get());
-    if (run_log) run_log->Close();
+    if (run_log) {
+      const auto t0 = std::chrono::steady_clock::now();
+      run_log->Close();
+      close_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    writer_s += writer.Seconds();
     sim_s += out.metrics.time_s;
   }
   state.counters["sim_s_per_s"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
-  if (log) state.counters["log_bytes"] = static_cast<double>(std::filesystem::file_size(path));
+  const double n = static_cast<double>(state.iterations());
+  if (log) {
+    state.counters["log_bytes"] = static_cast<double>(std::filesystem::file_size(path));
+    state.counters["close_ms"] = 1e3 * close_s / n;
+  }
+  state.counters["writer_cpu_ms"] = 1e3 * writer_s / n;
 }
 void BM_NavRun_NoLog(benchmark::State& s) { NavRun(s, false, false); }
 void BM_NavRun_Log(benchmark::State& s) { NavRun(s, true, false); }

@@ -11,7 +11,7 @@ packages=(
   clang clang-format libclang-rt-14-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev libyaml-cpp-dev libcairo2-dev libcli11-dev nlohmann-json3-dev libeigen3-dev
-  weka openjdk-17-jdk-headless libfann-dev zlib1g-dev libzstd-dev libboost-dev
+  weka openjdk-17-jdk-headless libfann-dev zlib1g-dev libzstd-dev libdeflate-dev libboost-dev
   libfastcdr-dev  # bench/cdr_bench only: the ros2 profile writes CDR with its own writer
 )
 # The ROS 1 bridge (sonarvision_ros) is optional: SONARVISION_ROS=ON (as scripts/test.sh sets)

@@ -23,8 +23,8 @@ static_assert(std::endian::native == std::endian::little, "CdrWriter copies nati
 class CdrWriter {
  public:
   CdrWriter() {
-    b_.reserve(256);
-    b_.append("\x00\x01\x00\x00", 4);
+    b_.resize(256);
+    std::memcpy(b_.data(), "\x00\x01\x00\x00", 4);
   }
   CdrWriter& U8(std::uint8_t v) { return Put(v); }
   CdrWriter& Bool(bool v) { return Put(static_cast<std::uint8_t>(v ? 1 : 0)); }
@@ -34,14 +34,15 @@ class CdrWriter {
   CdrWriter& F64(double v) { return Put(v); }
   CdrWriter& Str(std::string_view s) {
     U32(static_cast<std::uint32_t>(s.size() + 1));
-    b_.append(s);
-    b_.push_back('\0');
+    char* p = Room(s.size() + 1);
+    std::memcpy(p, s.data(), s.size());
+    p[s.size()] = '\0';
     return *this;
   }
   /// A sequence<uint8> (the count, then the bytes).
   CdrWriter& Bytes(std::string_view s) {
     U32(static_cast<std::uint32_t>(s.size()));
-    b_.append(s);
+    std::memcpy(Room(s.size()), s.data(), s.size());
     return *this;
   }
   /// builtin_interfaces/Time of a run time in seconds (negative: 0).
@@ -54,21 +55,31 @@ class CdrWriter {
   }
   /// std_msgs/Header: the stamp, then the frame.
   CdrWriter& Header(double t_s, std::string_view frame_id) { return Time(t_s).Str(frame_id); }
-  std::string Done() { return std::move(b_); }
-  std::size_t size() const { return b_.size(); }
+  std::string Done() {
+    b_.resize(n_);
+    return std::move(b_);
+  }
+  std::size_t size() const { return n_; }
 
  private:
   template <typename T>
   CdrWriter& Put(T v) {
     // Alignment counts from the end of the encapsulation header.
-    const std::size_t pad = (sizeof(T) - (b_.size() - 4) % sizeof(T)) % sizeof(T);
-    b_.append(pad, '\0');
-    char raw[sizeof(T)];
-    std::memcpy(raw, &v, sizeof(T));
-    b_.append(raw, sizeof(T));
+    const std::size_t pad = (sizeof(T) - (n_ - 4) % sizeof(T)) % sizeof(T);
+    char* p = Room(pad + sizeof(T));
+    std::memset(p, 0, pad);
+    std::memcpy(p + pad, &v, sizeof(T));
     return *this;
   }
+  // k more bytes at the end, returned for writing (the buffer at least doubles when it grows).
+  char* Room(std::size_t k) {
+    if (n_ + k > b_.size()) b_.resize(std::max(2 * b_.size(), n_ + k));
+    char* p = b_.data() + n_;
+    n_ += k;
+    return p;
+  }
   std::string b_;
+  std::size_t n_ = 4;
 };
 
 /// Reads one CDR-encoded message as CdrWriter writes it; a field past the end, or an

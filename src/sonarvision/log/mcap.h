@@ -124,13 +124,18 @@ class McapWriter {
   std::uint32_t data_crc_ = 0;
   bool closed_ = false;
   std::vector<std::string> schema_records_, channel_records_;
-  std::map<std::uint16_t, std::uint32_t> sequence_;
-  std::map<std::uint16_t, std::uint64_t> channel_counts_;
+  std::vector<std::uint32_t> sequence_;        // by channel id
+  std::vector<std::uint64_t> channel_counts_;  // by channel id
   std::uint64_t first_ns_ = UINT64_MAX, last_ns_ = 0;
   // The open chunk.
   std::string chunk_records_;
   std::uint64_t chunk_start_ns_ = UINT64_MAX, chunk_end_ns_ = 0;
-  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
+  struct IndexEntry {  // a Message Index entry, laid out as in the file (little-endian host)
+    std::uint64_t log_time_ns, offset;
+  };
+  static constexpr std::size_t kMessageHead = 31;     // opcode, length, the fields before the data
+  std::vector<std::vector<IndexEntry>> chunk_index_;  // by channel id
+  std::vector<std::uint16_t> chunk_channels_;         // those with entries in the open chunk
   std::vector<ChunkIndexEntry> chunk_indexes_;
   std::vector<AttachmentIndexEntry> attachment_indexes_;
   McapWriterStats stats_;

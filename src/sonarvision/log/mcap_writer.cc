@@ -1,11 +1,13 @@
 // McapWriter: the data section (header, schemas, channels, chunks with their message indexes,
 // attachments, Data End), then the summary and the footer at Close().
 #include <fcntl.h>
+#include <libdeflate.h>
 #include <unistd.h>
-#include <zlib.h>
 #include <zstd.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <tuple>
 
 #include "sonarvision/log/mcap.h"
@@ -18,9 +20,13 @@ using mcap::Record;
 using mcap::Str;
 using mcap::U8;
 
+static_assert(std::endian::native == std::endian::little, "the writer copies native bytes");
+
+// libdeflate's CRC-32 folds with carry-less multiplication where the processor has it: a
+// tenth of the instructions of zlib's (the writer checksums every byte twice, uncompressed in
+// the chunk and as written).
 std::uint32_t Crc32(std::string_view bytes, std::uint32_t crc) {
-  return static_cast<std::uint32_t>(
-      ::crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
+  return ::libdeflate_crc32(crc, bytes.data(), bytes.size());
 }
 
 McapWriter::McapWriter(std::filesystem::path path, McapWriterOptions options)
@@ -97,7 +103,9 @@ std::uint16_t McapWriter::AddChannel(const std::string& topic, std::uint16_t sch
   Str(c, m);
   channel_records_.push_back(Record(mcap::kChannel, c));
   Emit(channel_records_.back());
-  channel_counts_[id] = 0;
+  channel_counts_.push_back(0);
+  sequence_.push_back(0);
+  chunk_index_.emplace_back();
   return id;
 }
 
@@ -109,14 +117,21 @@ void McapWriter::Write(std::uint16_t channel, std::uint64_t log_time_ns,
                        std::uint64_t publish_time_ns, std::string_view data) {
   if (closed_) throw McapError(path_.string() + ": write after close");
   if (channel >= channel_records_.size()) throw McapError("mcap: message on an unknown channel");
-  // Straight into the open chunk: opcode, length, then the fields (no intermediate copies).
-  chunk_index_[channel].emplace_back(log_time_ns, chunk_records_.size());
-  U8(chunk_records_, mcap::kMessage);
-  Le<std::uint64_t>(chunk_records_, 22 + data.size());
-  Le<std::uint16_t>(chunk_records_, channel);
-  Le<std::uint32_t>(chunk_records_, sequence_[channel]++);
-  Le<std::uint64_t>(chunk_records_, log_time_ns);
-  Le<std::uint64_t>(chunk_records_, publish_time_ns);
+  // Straight into the open chunk: opcode, length, then the fields, as one copy of a
+  // little-endian header (no intermediate buffers).
+  std::vector<IndexEntry>& index = chunk_index_[channel];
+  if (index.empty()) chunk_channels_.push_back(channel);
+  index.push_back({log_time_ns, chunk_records_.size()});
+  char head[kMessageHead];
+  head[0] = static_cast<char>(mcap::kMessage);
+  const std::uint64_t length = 22 + data.size();
+  const std::uint32_t sequence = sequence_[channel]++;
+  std::memcpy(head + 1, &length, 8);
+  std::memcpy(head + 9, &channel, 2);
+  std::memcpy(head + 11, &sequence, 4);
+  std::memcpy(head + 15, &log_time_ns, 8);
+  std::memcpy(head + 23, &publish_time_ns, 8);
+  chunk_records_.append(head, kMessageHead);
   chunk_records_.append(data);
   chunk_start_ns_ = std::min(chunk_start_ns_, log_time_ns);
   chunk_end_ns_ = std::max(chunk_end_ns_, log_time_ns);
@@ -143,17 +158,23 @@ const std::string& McapWriter::CompressChunk(std::string* compression) {
 
 void McapWriter::EmitMessageIndexes(ChunkIndexEntry* e) {
   const std::uint64_t index_start = offset_;
-  for (const auto& [ch, entries] : chunk_index_) {
-    std::string m, arr;
+  // In channel order; each entry's (log time, offset) pair is the record's layout already.
+  std::sort(chunk_channels_.begin(), chunk_channels_.end());
+  std::string m;
+  for (const std::uint16_t ch : chunk_channels_) {
+    std::vector<IndexEntry>& entries = chunk_index_[ch];
+    const std::uint64_t bytes = entries.size() * sizeof(IndexEntry);
+    m.clear();
+    U8(m, mcap::kMessageIndex);
+    Le<std::uint64_t>(m, 2 + 4 + bytes);
     Le<std::uint16_t>(m, ch);
-    for (const auto& [t, off] : entries) {
-      Le<std::uint64_t>(arr, t);
-      Le<std::uint64_t>(arr, off);
-    }
-    Str(m, arr);
+    Le<std::uint32_t>(m, static_cast<std::uint32_t>(bytes));
+    m.append(reinterpret_cast<const char*>(entries.data()), bytes);
     e->index_offsets[ch] = offset_;
-    Emit(Record(mcap::kMessageIndex, m));
+    Emit(m);
+    entries.clear();  // keeps its capacity for the next chunk
   }
+  chunk_channels_.clear();
   e->index_length = offset_ - index_start;
 }
 
@@ -197,7 +218,6 @@ void McapWriter::FlushChunk() {
     synced_offset_ = offset_;
   }
   chunk_records_.clear();  // keeps its capacity for the next chunk
-  chunk_index_.clear();
   chunk_start_ns_ = UINT64_MAX;
   chunk_end_ns_ = 0;
 }
@@ -236,9 +256,9 @@ std::string McapWriter::StatisticsRecord() const {
   Le<std::uint32_t>(s, static_cast<std::uint32_t>(chunk_indexes_.size()));
   Le<std::uint64_t>(s, stats_.messages ? first_ns_ : 0);
   Le<std::uint64_t>(s, stats_.messages ? last_ns_ : 0);
-  for (const auto& [ch, n] : channel_counts_) {
-    Le<std::uint16_t>(counts, ch);
-    Le<std::uint64_t>(counts, n);
+  for (std::size_t ch = 0; ch < channel_counts_.size(); ++ch) {
+    Le<std::uint16_t>(counts, static_cast<std::uint16_t>(ch));
+    Le<std::uint64_t>(counts, channel_counts_[ch]);
   }
   Str(s, counts);
   return Record(mcap::kStatistics, s);

@@ -258,9 +258,10 @@ void JsonEncoder::Pose(double t, const Pose2& p, MessageSink& out) {
                              .Raw("}}]")
                              .Done();
   out.Put(ch_.tf, LogTimeNs(t), tf);
-  // The ring's scene at 2 Hz: enough to watch, a few MB an hour.
+  // The ring's scene once a simulated second: each transducer fires about three times in it,
+  // enough to watch; the cones were half the bytes of a bare run's log at 2 Hz.
   if (latest_.empty() || t < next_cones_s_) return;
-  next_cones_s_ = t + 0.5;
+  next_cones_s_ = t + 1.0;
   out.Put(ch_.cones, LogTimeNs(t), logjson::SonarCones(t, scene_.rig, latest_));
   out.Put(ch_.points, LogTimeNs(t), logjson::EchoPoints(t, scene_.rig, latest_));
 }

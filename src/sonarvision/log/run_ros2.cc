@@ -102,6 +102,7 @@ class Ros2Encoder final : public RunEncoder {
   RunLogRig rig_;
   RunEncoderOptions options_;
   Ids ch_{};
+  std::vector<std::string> sonar_frames_;  // "sonar_0" ...
 };
 
 void Ros2Encoder::AddChannels() {
@@ -109,8 +110,10 @@ void Ros2Encoder::AddChannels() {
   ch_.tf = Channel("/tf", "tf2_msgs/msg/TFMessage");
   ch_.odom = Channel("/odom", "nav_msgs/msg/Odometry");
   ch_.pose = Channel("/robot/pose", "geometry_msgs/msg/PoseStamped");
-  for (std::size_t k = 0; k < rig_.sonars.size(); ++k)
+  for (std::size_t k = 0; k < rig_.sonars.size(); ++k) {
     ch_.ranges.push_back(Channel("/sonar/range_" + std::to_string(k), "sensor_msgs/msg/Range"));
+    sonar_frames_.push_back("sonar_" + std::to_string(k));
+  }
   ch_.filtered = Channel("/sonar/filtered", "std_msgs/msg/Float32MultiArray");
   ch_.image = Channel("/camera/image/compressed", "sensor_msgs/msg/CompressedImage");
   ch_.camera_info = Channel("/camera/camera_info", "sensor_msgs/msg/CameraInfo");
@@ -169,7 +172,7 @@ void Ros2Encoder::Odometry(double t, const OdometryReading& o, MessageSink& out)
 void Ros2Encoder::Range(double t, const RangeReading& r, MessageSink& out) {
   if (r.transducer < 0 || static_cast<std::size_t>(r.transducer) >= ch_.ranges.size()) return;
   CdrWriter c;
-  c.Header(t, "sonar_" + std::to_string(r.transducer)).U8(0);  // ULTRASOUND
+  c.Header(t, sonar_frames_[static_cast<std::size_t>(r.transducer)]).U8(0);  // ULTRASOUND
   c.F32(static_cast<float>(rig_.sonar_fov_rad))
       .F32(static_cast<float>(rig_.sonar_min_m))
       .F32(static_cast<float>(rig_.sonar_max_m));

@@ -195,6 +195,27 @@ TEST(RunLog, Ros2ProfileWritesStandardTypesInCdr) {
   fs::remove(p);
 }
 
+// The ring's cones and echo points follow the poses once a simulated second, the frame tree
+// with every pose.
+TEST(RunLog, JsonProfileWritesTheConesOnceASecond) {
+  const fs::path p = fs::temp_directory_path() / "sv_run_log_cones.mcap";
+  {
+    RunLog log(p, RunLogScene{}, "", {});
+    RangeReading r;
+    r.transducer = 0;
+    r.range_m = 2.0;
+    log.Range(0.05, r);
+    for (int k = 1; k <= 30; ++k) log.Pose(0.1 * k, {0.0, 0.0, 0.0});
+    log.Close();
+  }
+  auto m = ReadAll(p);
+  EXPECT_EQ(m["/tf"].size(), 30u);
+  ASSERT_EQ(m["/sonar/cones"].size(), 3u);  // at 0.1, 1.1 and 2.1 s
+  EXPECT_EQ(m["/sonar/cones"][1]["entities"][0]["timestamp"]["sec"], 1);
+  EXPECT_EQ(m["/sonar/points"].size(), 3u);
+  fs::remove(p);
+}
+
 // The JSON profile's 3-D scene: the frame tree, the sonar cones and echo points in base_link,
 // the camera's calibration.
 TEST(RunLog, JsonProfileHasTheFrameTreeConesPointsAndCalibration) {
