@@ -1,6 +1,8 @@
-// The cost of --log: a `sim run` (one wandering robot, builtin:office, 60 simulated seconds)
-// with and without its MCAP log, without a camera and with the camera rendered at 15 Hz (and
-// its frames logged as JPEG). Each pair runs in the same process; the ratio is the overhead.
+// The cost of --log: a `sim run` (one wandering robot, builtin:office, 60 to 3600 simulated
+// seconds) and a `nav run` with and without their MCAP log (json or ros2 profile), without a
+// camera and with the camera rendered at 15 Hz (and its frames logged as JPEG). Each pair runs
+// in the same process; the ratio is the overhead. The CPU column is the run's own thread;
+// writer_cpu_ms is the log's writer thread beside it, close_ms the wait at Close().
 // Run: ./build/bench/log_bench --benchmark_min_time=2 --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true
 
@@ -8,6 +10,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -35,7 +38,9 @@ class OtherThreadsCpu {
  public:
   OtherThreadsCpu() { Restart(); }
   void Restart() { base_ = Others(); }
-  double Seconds() const { return Others() - base_; }
+  // The two clocks are read one after the other: without other threads this can read a
+  // microsecond below zero.
+  double Seconds() const { return std::max(0.0, Others() - base_); }
 
  private:
   static double Others() {
