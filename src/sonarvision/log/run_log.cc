@@ -48,15 +48,24 @@ RunLog::RunLog(const std::filesystem::path& path, const RunLogScene& scene,
   o.zstd_level = options_.zstd_level;
   o.chunk_size = options_.chunk_bytes;
   o.in_place = true;
-  if (!path.empty()) w_ = std::make_unique<McapWriter>(path, o);
-  RunEncoderOptions eo;
-  eo.pose_frame = options_.pose_frame;
-  enc_ = MakeRunEncoder(options_.profile, scene, eo);
+  if (!path.empty()) w_ = std::make_unique<McapWriter>(path, o);  // a bad path throws here
   sink_ = std::make_unique<Sink>(w_.get(), options_.also);
-  sink_->AddChannels(enc_->channels());
-  if (w_ && !world_yaml.empty()) w_->Attach("world.yaml", "application/yaml", world_yaml, 0);
-  enc_->Start(*sink_);
-  worker_ = std::thread([this] { Work(); });
+  // The encoder, the file's schemas, channels and world, and the first messages (the world's
+  // scene, the static transforms) are made on the writer's thread too: opening costs the
+  // caller the file's creation alone. A failure there is Close()'s to report.
+  worker_ = std::thread([this, scene, yaml = world_yaml] {
+    try {
+      RunEncoderOptions eo;
+      eo.pose_frame = options_.pose_frame;
+      enc_ = MakeRunEncoder(options_.profile, scene, eo);
+      sink_->AddChannels(enc_->channels());
+      if (w_ && !yaml.empty()) w_->Attach("world.yaml", "application/yaml", yaml, 0);
+      enc_->Start(*sink_);
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+    Work();
+  });
 }
 
 RunLog::~RunLog() {
