@@ -55,6 +55,7 @@ struct NavRunRequest {
   std::filesystem::path log;
   LogProfile log_profile = LogProfile::kJson;
   LiveViewRequest live;
+  std::filesystem::path robot_params;
   bool json = false;
 };
 
@@ -67,6 +68,10 @@ int RunNavCommand(const NavRunRequest& rr) {
   cfg.record_ticks = true;
   cfg.record_floor_feet = true;
   ApplyProfile(profile, rr.controller, &cfg);
+  if (!rr.robot_params.empty()) {
+    cfg.sim.body = LoadRobotBody(rr.robot_params);
+    CheckControllerFrontRing(cfg.sim.body.transducers, rr.robot_params.string());
+  }
   const NavController ctl = MakeNavController(rr.controller, rr.model, profile);
   NoteInputMismatches(ctl, profile);
   auto policy = ctl.make();
@@ -113,6 +118,9 @@ void AddRunCommand(CLI::App* nav, Action* action) {
   run->add_flag("--webcam", rr->faults.webcam,
                 "The camera as a cheap webcam: light, shadows, exposure, white balance, noise, "
                 "motion blur, JPEG (docs/camera-model.md)");
+  run->add_option("--robot-params", rr->robot_params,
+                  "ARIA robot parameter file (.p): the simulated body and sonar ring (units 0-7 "
+                  "must be a front ring: the controller reads those)");
   run->add_flag("--json", rr->json, "Print the metrics as JSON");
   run->callback([=] { *action = [=] { return RunNavCommand(*rr); }; });
 }

@@ -63,6 +63,9 @@ void AddSimRunCommand(CLI::App* sim, Action* action) {
   run->add_option("--robots", req->extra_robots, "Extra robots placed at random free poses")
       ->capture_default_str();
   run->add_option("--step-ms", req->step_ms, "Physics step in milliseconds")->capture_default_str();
+  run->add_option("--robot-params", req->robot_params,
+                  "ARIA robot parameter file (.p): every robot's body and sonar ring (default: "
+                  "a Pioneer 3-AT's body and front ring)");
   run->add_flag("--realtime", req->realtime, "Pace virtual time against the wall clock");
   run->add_option("--record", req->record,
                   "Save robot 0's camera frames (15 Hz PNG) in this directory");
@@ -206,8 +209,8 @@ void AddServeCommand(CLI::App* sim, Action* action) {
   serve->add_option("--subclass", sv_args->subclass, "p3at (DistConvFactor 0.465) or p3at-sh (1.0)")
       ->capture_default_str();
   serve->add_option("--robot-params", sv_args->robot_params,
-                    "ARIA robot parameter file (.p): the subclass served, its DistConvFactor and "
-                    "top speeds (instead of --subclass)");
+                    "ARIA robot parameter file (.p): the robots' body and sonar ring, the "
+                    "subclass served, its DistConvFactor and top speeds (instead of --subclass)");
   serve->add_flag("--pty", sv_args->pty,
                   "Serve each robot on a pseudo-terminal (serial clients) instead of TCP");
   serve

@@ -93,8 +93,7 @@ class ServeRecorder {
     std::cout.flush();
   }
 
-  // Called after every simulator step.
-  void OnStep() {
+  void OnStep() {  // after every simulator step
     const TimePoint now = sim_.now();
     const double t = ToSeconds(now);
     for (int i = 0; i < n_; ++i) door(i).Update(sim_.truth(i).pose, t);
@@ -223,10 +222,13 @@ int RunSimServe(const SimServeRequest& r) {
   const World world = LoadWorld(r.world);
   SimConfig sc = DefaultNavSimConfig();
   sc.sonar.edge_echoes = r.edge_echoes;
+  const ArcosServerConfig server_config = ServerConfigFor(r);
+  if (const auto& p = server_config.robot_params)
+    sc.body = RobotBodyFromParams(*p, r.robot_params.string());
   Simulator sim(world, sc, r.seed);
   PlaceRequestedRobots(r, sim);
   ServeLiveView live(r.foxglove, r.world, sim);  // first: a bad --foxglove fails before serving
-  ArcosServer server(sim, ServerConfigFor(r));
+  ArcosServer server(sim, server_config);
   ServeRecorder rec(r, sim);
   rec.PrintEndpoints(r, server);
   rec.on_frame = [&](int i, double t, const ImageBgr& f) { live.OnFrame(i, t, f); };

@@ -23,7 +23,7 @@ struct SimServeRequest {
   std::uint64_t seed = 1;
   std::filesystem::path out;  ///< summary.json + trajectory.png/.svg on exit ("" none)
   bool edge_echoes = false;
-  std::filesystem::path robot_params;  ///< --robot-params: the served subclass and its units
+  std::filesystem::path robot_params;  ///< --robot-params: the served model, body and sonars
   std::string foxglove;                ///< --foxglove [HOST:]PORT: robot 0 live; empty: none
 };
 

@@ -103,6 +103,7 @@ nlohmann::json WriteSimRunOutputs(const SimRunRequest& req, const World& world,
   j["steps"] = run.steps;
   j["rays_cast"] = run.rays;
   j["robots"] = robots;
+  if (!req.robot_params.empty()) j["robot_params"] = req.robot_params.string();
   // File names relative to run.json's directory, so that outputs do not depend on --out.
   j["outputs"] = {{"png", "trajectory.png"}, {"svg", "trajectory.svg"}, {"json", "run.json"}};
   if (!req.record.empty()) j["frames_recorded"] = frames_recorded;
@@ -146,6 +147,11 @@ nlohmann::json RunSimulation(const SimRunRequest& req) {
   World world = LoadWorld(req.world);
   SimConfig cfg;
   cfg.step = FromSeconds(req.step_ms / 1000.0);
+  if (!req.robot_params.empty()) {
+    cfg.body = LoadRobotBody(req.robot_params);
+    if (req.controller == "wander")
+      CheckControllerFrontRing(cfg.body.transducers, req.robot_params.string());
+  }
   Simulator sim(world, cfg, req.seed);
   Rng place_rng = Rng(req.seed).Fork(1000003);
   PlaceExtraRobots(sim, req.extra_robots, place_rng);

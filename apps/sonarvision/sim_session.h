@@ -26,8 +26,9 @@ struct SimRunRequest {
   bool progress = true;
   std::filesystem::path record;  ///< non-empty: save robot 0's camera frames (PNG) here
   std::filesystem::path log;     ///< non-empty: robot 0's run as an MCAP log
-  LogProfile log_profile = LogProfile::kJson;      ///< --log-profile
-  std::string foxglove;                            ///< --foxglove [HOST:]PORT; empty: none
+  LogProfile log_profile = LogProfile::kJson;  ///< --log-profile
+  std::string foxglove;                        ///< --foxglove [HOST:]PORT; empty: none
+  std::filesystem::path robot_params;  ///< --robot-params: every robot's body and sonar ring
   const std::atomic<bool>* interrupted = nullptr;  ///< stop early (SIGINT), files finished
 };
 

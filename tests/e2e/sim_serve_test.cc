@@ -137,6 +137,25 @@ TEST(SimServe, BadPosesAndParameterFilesAreOneLineErrors) {
   EXPECT_NE(parse.code, 0);
   EXPECT_NE(parse.out.find("bad.p:2: SonarUnit: expected 4 numbers"), std::string::npos)
       << parse.out;
+  // A file the simulator cannot model, and one that cannot feed the controller.
+  {
+    std::ofstream none(d / "nosonar.p");
+    none << "Subclass x\nRobotLength 500\nRobotWidth 400\n";
+    std::ofstream four(d / "four.p");
+    four << "Subclass x\nRobotLength 500\nRobotWidth 400\nSonarNum 4\nSonarUnit 0 100 100 90\n"
+            "SonarUnit 1 100 50 30\nSonarUnit 2 100 -50 -30\nSonarUnit 3 100 -100 -90\n";
+  }
+  const Result nosonar = sv::e2e::RunCli("sim serve --port 0 --duration 1 --robot-params " +
+                                         (d / "nosonar.p").string());
+  EXPECT_NE(nosonar.code, 0);
+  EXPECT_NE(nosonar.out.find("nosonar.p: SonarNum: the simulated robot needs at least one"),
+            std::string::npos)
+      << nosonar.out;
+  const Result four = sv::e2e::RunCli("nav run --out " + (d / "nav").string() + " --robot-params " +
+                                      (d / "four.p").string());
+  EXPECT_NE(four.code, 0);
+  EXPECT_NE(four.out.find("four.p: the controllers need 8 front sonars"), std::string::npos)
+      << four.out;
 }
 
 }  // namespace

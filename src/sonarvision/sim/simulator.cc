@@ -18,6 +18,7 @@ void SimConfig::Validate() const {
   }
   sonar.Validate();
   limits.Validate();
+  body.Validate();
   if (!(clearance_radius_m > 0.0)) throw InputError("sim: clearance_radius_m must be > 0");
   if (odometry.forward_frac_sigma < 0 || odometry.turn_frac_sigma < 0) {
     throw InputError("sim: odometry noise sigmas must be >= 0");
@@ -106,8 +107,9 @@ Simulator::Simulator(World world, SimConfig config, std::uint64_t seed)
       config_(config),
       seed_(seed),
       sonar_(config.sonar),
-      transducers_(Pioneer3AtFrontRing()) {
+      transducers_(config.body.transducers) {
   config_.Validate();
+  robot_pad_m_ = std::max(0.5, config_.body.ReachFromCenter_m() + 0.1);
   std::vector<IndexedSegment> segs;
   segs.reserve(world_.walls.size());
   for (const Wall& w : world_.walls) segs.push_back({w.segment, w.appear_s});
@@ -180,12 +182,16 @@ const std::optional<SonarMeasurement>& Simulator::last_sonar(int i, int k) const
 }
 
 OrientedBox Simulator::Footprint(const Pose2& pose) const {
-  return {pose, kP3atLength_m / 2, kP3atWidth_m / 2};
+  const RobotBody& b = config_.body;
+  if (b.center_offset_m == 0.0) return {pose, b.length_m / 2, b.width_m / 2};
+  const Vec2 c = pose.Transform({b.center_offset_m, 0.0});
+  return {{c.x, c.y, pose.heading_rad}, b.length_m / 2, b.width_m / 2};
 }
 
 std::size_t Simulator::MemoryBytes() const {
   std::size_t n = walls_->MemoryBytes() + (world_.grid ? world_.grid->MemoryBytes() : 0) +
-                  robots_.size() * (sizeof(Robot) + 8 * sizeof(std::optional<SonarMeasurement>)) +
+                  robots_.size() * (sizeof(Robot) +
+                                    transducers_.size() * sizeof(std::optional<SonarMeasurement>)) +
                   (robot_cell_start_.capacity() + robot_cell_items_.capacity()) * 4;
   return n;
 }
@@ -232,8 +238,8 @@ void Simulator::ForRobotsNear(Vec2 lo, Vec2 hi, int ignore, F&& f) const {
     }
     return;
   }
-  // Robots move less than a cell between index rebuilds; widen by one robot radius + slack.
-  const double pad = 0.5;
+  // Robots move less than a cell between index rebuilds; widen by one robot's reach + slack.
+  const double pad = robot_pad_m_;
   const int x0 =
       std::clamp(static_cast<int>((lo.x - pad - robot_lo_.x) / robot_cell_m_), 0, robot_nx_ - 1);
   const int x1 =
@@ -354,12 +360,14 @@ inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, doub
   // Sub-steps small enough that no footprint point moves more than 1 cm between checks.
   const int n = std::max(1, static_cast<int>(std::ceil(sweep / 0.01)));
   const double c0 = r.footprint.cos_heading(), s0 = r.footprint.sin_heading();
-  const double hl = kP3atLength_m / 2, hw = kP3atWidth_m / 2;
+  const double hl = config_.body.length_m / 2, hw = config_.body.width_m / 2;
+  const double off = config_.body.center_offset_m;
   // Pose after `frac` of the step, with the footprint there (one sincos).
   auto advance = [&](double frac, BoxTester* box) {
     double c1, s1;
     const Pose2 p = IntegrateUnicycle(t.pose, c0, s0, v, w, dt * frac, &c1, &s1);
-    *box = BoxTester({p.x_m, p.y_m}, c1, s1, hl, hw);
+    const Vec2 center = off == 0.0 ? Vec2{p.x_m, p.y_m} : Vec2{p.x_m + off * c1, p.y_m + off * s1};
+    *box = BoxTester(center, c1, s1, hl, hw);
     return p;
   };
   auto collides = [&](const BoxTester& box) {
@@ -406,7 +414,9 @@ void Simulator::MoveRobot(Robot& r, double dt) {
     return;
   }
   // `sweep` bounds how far any footprint point moves this step.
-  const double sweep = std::abs(v) * dt + std::abs(w) * dt * r.footprint.radius();
+  const double sweep =
+      std::abs(v) * dt +
+      std::abs(w) * dt * (r.footprint.radius() + std::abs(config_.body.center_offset_m));
   // Static geometry (walls, boxes, map) is skipped while the robot provably cannot reach it:
   // static_free_m is a lower bound on its distance, spent as the robot moves.
   const bool check_static = !(r.static_free_m > sweep);

@@ -1,8 +1,10 @@
 #pragma once
-// The 2D simulator: Pioneer 3-AT robots with their front sonar rings in a World, stepped in
-// virtual time. Deterministic: the same world, config and seed give the same run, bit for bit.
-// One thread drives a Simulator (its queries update counters and index marks); real-time runs
-// put the simulator behind the robot interfaces and mailboxes.
+// The 2D simulator: robots with their sonar rings in a World, stepped in virtual time. Every
+// robot of a run has the body SimConfig::body gives (by default a Pioneer 3-AT with its front
+// ring; sim/robot_body.h reads another model from an ARIA `.p` file). Deterministic: the same
+// world, config and seed give the same run, bit for bit. One thread drives a Simulator (its queries
+// update counters and index marks); real-time runs put the simulator behind the robot interfaces
+// and mailboxes.
 //
 // @code
 //   Simulator sim(LoadWorld("builtin:corridor"), SimConfig{}, /*seed=*/1);
@@ -21,6 +23,7 @@
 #include "sonarvision/core/time.h"
 #include "sonarvision/robot/robot.h"
 #include "sonarvision/sim/kinematics.h"
+#include "sonarvision/sim/robot_body.h"
 #include "sonarvision/sim/segment_grid.h"
 #include "sonarvision/sim/sonar_model.h"
 #include "sonarvision/sim/world.h"
@@ -38,6 +41,7 @@ struct SimConfig {
   SonarModelConfig sonar;
   DriveLimits limits;
   OdometryNoise odometry;
+  RobotBody body;                   ///< every robot's footprint and sonar ring
   bool track_clearance = true;      ///< compute each robot's minimum clearance every step
   double clearance_radius_m = 2.0;  ///< clearances beyond this read as this
   void Validate() const;
@@ -89,6 +93,7 @@ class Simulator {
   bool Collides(const OrientedBox& box, int ignore_robot) const;
   /// Distance to the nearest obstacle, searched up to radius_m (returns radius_m if none).
   double Clearance(const OrientedBox& box, int ignore_robot, double radius_m) const;
+  /// The body's rectangle of a robot whose centre of rotation is at `pose`.
   OrientedBox Footprint(const Pose2& pose) const;
 
   std::uint64_t rays_cast() const { return rays_cast_; }
@@ -133,6 +138,7 @@ class Simulator {
   std::vector<std::unique_ptr<Robot>> robots_;
   // Robot index: a uniform grid rebuilt every step (CSR).
   double robot_cell_m_ = 2.0;
+  double robot_pad_m_ = 0.5;  // how far a footprint reaches from its robot's indexed pose
   Vec2 robot_lo_, robot_hi_;
   int robot_nx_ = 1, robot_ny_ = 1;
   std::vector<std::uint32_t> robot_cell_start_, robot_cell_items_;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <mutex>
 
 #include "aria_client.h"
@@ -199,6 +200,46 @@ TEST(ArcosSimCommands, ARobotParameterFileSetsTheSubclassUnitsAndSonarPoses) {
   EXPECT_GT(robot.Odometry().pose.x_m, 0.1);
   EXPECT_NEAR(robot.Odometry().pose.x_m, w.server->truth(0).distance_m, 0.05);
   robot.Close();
+}
+
+// sim serve --robot-params p3dx.p: the simulated robot has the file's 16 sonars, and an
+// ARIA-protocol client gets each one's reading in the SIPs, at the range its pose in the file
+// sees (one axis ray, no noise: the range along the transducer's axis).
+TEST(ArcosSimCommands, AP3dxParameterFileServesSixteenSonarsAtTheFilesPoses) {
+  const char* data = std::getenv("SV_DATA_DIR");
+  const std::filesystem::path file =
+      std::filesystem::path(data ? data : "data") / "robots" / "p3dx.p";
+  SimConfig sc;
+  sc.body = LoadRobotBody(file);
+  sc.sonar.rays = 1;
+  sc.sonar.incidence_model = false;
+  sc.sonar.dropout_prob = 0;
+  sc.sonar.noise_sigma_m = 0;
+  sc.sonar.false_echo_rate_per_m = 0;
+  sc.sonar.edge_echoes = false;
+  ServedWorld w(1, sc);
+  w.cfg.robot_params = LoadRobotParams(file);
+  w.Start();
+  AriaClient c(w.server->port(0));
+  c.Open();
+  std::map<int, int> range_mm;  // transducer -> its latest reading
+  for (const Sip& sip : test::SipsOf(c.During(1500ms)))
+    for (const auto& [k, r] : sip.sonar) range_mm[k] = r;
+  w.Stop();
+  ASSERT_EQ(range_mm.size(), 16u);
+  EXPECT_EQ(range_mm.begin()->first, 0);
+  EXPECT_EQ(range_mm.rbegin()->first, 15);
+  const Pose2 pose = w.sim.truth(0).pose;  // the robot stood still
+  const RobotParams p = LoadRobotParams(file);
+  for (const SonarUnit& u : p.sonar) {
+    const Vec2 at = pose.Transform({u.x_mm / 1000, u.y_mm / 1000});
+    const Vec2 dir = UnitFromAngle(pose.heading_rad + u.th_deg * kPi / 180);
+    const auto hit = w.sim.CastRay(at, dir, 5.0, 0);
+    const double expected_mm = hit ? hit->distance_m * 1000 : 5000;
+    EXPECT_NEAR(range_mm[u.index], expected_mm, 1.0) << "transducer " << u.index;
+  }
+  // The rear ring hears what is behind: its readings are not the front ring's.
+  EXPECT_NE(range_mm[3], range_mm[12]);
 }
 
 }  // namespace

@@ -74,12 +74,13 @@ class AriaClient {
 /// The door world with `robots` robots, each at a free pose of its own, served on any free
 /// ports by a thread of its own until Stop().
 struct ServedWorld {
-  Simulator sim{LoadNavWorld("builtin:door"), SimConfig{}, 1};
+  Simulator sim;
   ArcosServerConfig cfg;
   std::unique_ptr<ArcosServer> server;
   std::atomic<bool> stop{false};
   std::thread thread;
-  explicit ServedWorld(int robots = 1) {
+  explicit ServedWorld(int robots = 1, const SimConfig& sim_config = SimConfig{})
+      : sim(LoadNavWorld("builtin:door"), sim_config, 1) {
     // Robot 0 keeps the world's start; the others stand in a row across the room.
     for (int i = sim.robot_count(); i < robots; ++i)
       sim.AddRobot({"r" + std::to_string(i), "p3at", {1.0 + 1.0 * i, 2.5, 0.0}});
