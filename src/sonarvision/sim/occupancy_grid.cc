@@ -314,27 +314,51 @@ unsigned OccupancyGrid::RowBits7(int ix0, int iy) const {
 }
 
 bool OccupancyGrid::Collides(const BoxTester& box) const {
-  const double r = box.radius();
   const double inv = 1.0 / resolution_m_;
   const Vec2 c = box.center() - origin_m_;
-  const int x0 = std::max(0, static_cast<int>(std::floor((c.x - r) * inv)));
-  const int x1 = std::min(width_ - 1, static_cast<int>(std::floor((c.x + r) * inv)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((c.y - r) * inv)));
-  const int y1 = std::min(height_ - 1, static_cast<int>(std::floor((c.y + r) * inv)));
-  if (x0 > x1 || y0 > y1) return false;
   {
-    // Fast path: every block the bounding square touches is farther than it from anything.
+    // Fast path: every block the bounding circle's square touches is farther than it from
+    // anything.
+    const double r = box.radius();
+    const int x0 = std::max(0, static_cast<int>(std::floor((c.x - r) * inv)));
+    const int x1 = std::min(width_ - 1, static_cast<int>(std::floor((c.x + r) * inv)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((c.y - r) * inv)));
+    const int y1 = std::min(height_ - 1, static_cast<int>(std::floor((c.y + r) * inv)));
+    if (x0 > x1 || y0 > y1) return false;
     const int bx = ((x0 + x1) / 2) >> kBlockShift, by = ((y0 + y1) / 2) >> kBlockShift;
     const int span = std::max(x1 - x0, y1 - y0) / (1 << kBlockShift) + 2;
     if (BlockDistance(bx, by) > span) return false;
   }
-  // The occupied cells of the bounding square, block by block from the block bits.
+  // The cells a square can overlap lie in the box's axis-aligned bounds (IntersectsAxisSquare()
+  // rejects every other one on the world axes); the margin is far above rounding.
+  constexpr double kMargin_m = 1e-6;
+  double ex = 0.0, ey = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    ex = std::max(ex, std::abs(box.corners()[i].x - box.center().x));
+    ey = std::max(ey, std::abs(box.corners()[i].y - box.center().y));
+  }
+  ex += kMargin_m;
+  ey += kMargin_m;
+  const int x0 = std::max(0, static_cast<int>(std::floor((c.x - ex) * inv)));
+  const int x1 = std::min(width_ - 1, static_cast<int>(std::floor((c.x + ex) * inv)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((c.y - ey) * inv)));
+  const int y1 = std::min(height_ - 1, static_cast<int>(std::floor((c.y + ey) * inv)));
+  if (x0 > x1 || y0 > y1) return false;
+  // The occupied cells of those bounds, block by block from the block bits; a block whose
+  // square (widened by the margin) the box misses holds no cell it overlaps.
   const double h = resolution_m_ / 2;
+  constexpr int kB = 1 << kBlockShift;
+  const double block_half = kB * h + kMargin_m;
   for (int by = y0 >> kBlockShift; by <= (y1 >> kBlockShift); ++by) {
     const int ry0 = std::max(y0, by << kBlockShift), ry1 = std::min(y1, (by << kBlockShift) + 7);
+    const double my = origin_m_.y + (by * kB + kB / 2) * resolution_m_;
     for (int bx = x0 >> kBlockShift; bx <= (x1 >> kBlockShift); ++bx) {
       const std::uint64_t bits = BlockBits(bx, by);
       if (bits == 0) continue;
+      if (!box.IntersectsAxisSquare({origin_m_.x + (bx * kB + kB / 2) * resolution_m_, my},
+                                    block_half)) {
+        continue;
+      }
       const int cx0 = std::max(x0, bx << kBlockShift) & 7;
       const int cx1 = std::min(x1, (bx << kBlockShift) + 7) & 7;
       const unsigned columns = ((2u << cx1) - 1) & ~((1u << cx0) - 1);

@@ -10,6 +10,8 @@
 namespace sv {
 namespace {
 constexpr std::size_t kBruteForceRobots = 8;
+// How far beyond a robot's minimum clearance its static clearance is searched.
+constexpr double kStaticSearchMargin_m = 0.02;
 }  // namespace
 
 void SimConfig::Validate() const {
@@ -37,6 +39,7 @@ class Simulator::Robot final : public RobotInterface {
     truth.pose = spec.start;
     start = spec.start;
     footprint = BoxTester(sim.Footprint(spec.start));
+    footprint_heading_rad = spec.start.heading_rad;
     truth.min_clearance_m = sim.config_.clearance_radius_m;
     odom_pose = {0, 0, 0};  // like ARIA: odometry starts at the origin
     // Stagger the first firing so robots do not all fire on the same step.
@@ -87,9 +90,12 @@ class Simulator::Robot final : public RobotInterface {
   Rng sonar_rng_, odom_rng_;
   RobotTruth truth;
   BoxTester footprint{OrientedBox{}};  // at truth.pose, kept in step with it
+  double footprint_heading_rad = 0.0;  // the heading whose cosine and sine it holds
   double static_free_m = 0.0;          // lower bound on the distance to static geometry
   // The pose of the last Clearance() search (its static part cannot drop while it stays there).
   Pose2 clearance_pose{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  // That search's static clearance, less the footprint travel since (a lower bound on it).
+  double static_seen_m = 0.0;
   double free_travel_m = 0.0;  // footprint travel since the last contact
   DriveCommand command;
   Pose2 odom_pose;
@@ -319,8 +325,18 @@ bool Simulator::CollidesRobots(const BoxTester& tester, int ignore_robot) const 
 
 double Simulator::Clearance(const OrientedBox& box, int ignore_robot, double radius) const {
   const BoxTester tester(box);
-  double best = walls_->Clearance(tester, radius, ToSeconds(now()));
-  if (world_.grid && best > 0.0) best = std::min(best, world_.grid->Clearance(box, tester, best));
+  return RobotClearance(box, tester, ignore_robot, StaticClearance(box, tester, radius));
+}
+
+double Simulator::StaticClearance(const OrientedBox& box, const BoxTester& tester,
+                                  double radius) const {
+  const double best = walls_->Clearance(tester, radius, ToSeconds(now()));
+  return world_.grid && best > 0.0 ? std::min(best, world_.grid->Clearance(box, tester, best))
+                                   : best;
+}
+
+double Simulator::RobotClearance(const OrientedBox& box, const BoxTester& tester, int ignore_robot,
+                                 double best) const {
   const double r = box.BoundingRadius() + best;
   const Vec2 c = box.pose.position();
   ForRobotsNear(c - Vec2{r, r}, c + Vec2{r, r}, ignore_robot, [&](const Robot& o) {
@@ -408,11 +424,18 @@ void Simulator::MoveRobot(Robot& r, double dt) {
   // `sweep` bounds how far any footprint point moves this step.
   const double sweep = std::abs(v) * dt + std::abs(w) * dt * r.footprint.radius();
   // Static geometry (walls, boxes, map) is skipped while the robot provably cannot reach it:
-  // static_free_m is a lower bound on its distance, spent as the robot moves.
+  // static_free_m is a lower bound on its distance, spent as the robot moves. The last
+  // clearance search bounds it too: a map cell's clearance is measured from its centre, so its
+  // square may reach (sqrt(2) - 1) / 2 of a cell nearer.
+  const double cell_m = world_.grid ? world_.grid->resolution_m() : 0.0;
+  r.static_free_m = std::max(r.static_free_m, r.static_seen_m - 0.5 * cell_m - 1e-9);
   const bool check_static = !(r.static_free_m > sweep);
+  r.static_seen_m -= sweep;
   double bound = 0.0;  // static distance bound at the last pose checked
   const Sweep m = SweepFootprint(r, v, w, dt, sweep, check_static, &bound);
   t.distance_m += (m.free.position() - t.pose.position()).Norm();
+  // The heading IntegrateUnicycle() took the footprint's cosine and sine of (before wrapping).
+  r.footprint_heading_rad = t.pose.heading_rad + w * (dt * m.free_frac);
   t.pose = m.free;
   r.footprint = m.free_box;
   r.static_free_m = !check_static ? r.static_free_m - sweep : (m.hit ? 0.0 : bound);
@@ -420,14 +443,9 @@ void Simulator::MoveRobot(Robot& r, double dt) {
   r.IntegrateOdometry(config_.odometry, v, w, m.free_frac * dt, m.hit);
 }
 
-bool Simulator::ClearanceCannotDrop(const Robot& r) const {
-  // Clearance(footprint, m) returns m itself unless something is nearer than m. The static
-  // bound covers walls, boxes and the map (with a margin far above rounding); at the pose of
-  // the last search the static values are the same numbers, none below that search's result,
-  // which m does not exceed. Other robots are passed over by Clearance()'s own bounding-circle
-  // test, repeated here as it computes it.
-  const double m = r.truth.min_clearance_m;
-  if (!(r.static_free_m >= m + 1e-9) && !(r.truth.pose == r.clearance_pose)) return false;
+bool Simulator::RobotNearerThan(const Robot& r, double m) const {
+  // RobotClearance()'s bounding-circle test, as it computes it: false when it passes over every
+  // other robot (and so returns m itself).
   const OrientedBox box = Footprint(r.truth.pose);
   const double reach = box.BoundingRadius() + m;
   const Vec2 c = box.pose.position();
@@ -437,15 +455,34 @@ bool Simulator::ClearanceCannotDrop(const Robot& r) const {
     const double gap = (o.footprint.center() - c).Norm() - o.footprint.radius() - own;
     if (!(gap >= m)) near = true;
   });
-  return !near;
+  return near;
 }
 
 void Simulator::UpdateClearance(Robot& r) {
-  // Only a nearer obstacle can lower the minimum: search no further than it.
+  // Only a nearer obstacle can lower the minimum m: search no further than it. The static part
+  // (walls, boxes, map) returns m itself while a lower bound on its distance exceeds m (with a
+  // margin far above rounding): the bound of the motion checks, the last static search's value
+  // less the travel since, or the pose of that search.
   RobotTruth& t = r.truth;
-  if (!(t.min_clearance_m > 0.0) || ClearanceCannotDrop(r)) return;
-  t.min_clearance_m = Clearance(Footprint(t.pose), r.index_, t.min_clearance_m);
-  r.clearance_pose = t.pose;
+  const double m = t.min_clearance_m;
+  if (!(m > 0.0)) return;
+  const bool static_far =
+      r.static_free_m >= m + 1e-9 || r.static_seen_m >= m + 1e-9 || t.pose == r.clearance_pose;
+  if (static_far && !RobotNearerThan(r, m)) return;
+  const OrientedBox box = Footprint(t.pose);
+  // BoxTester(box) is the footprint itself unless wrapping changed the heading.
+  const BoxTester tester =
+      t.pose.heading_rad == r.footprint_heading_rad ? r.footprint : BoxTester(box);
+  double best = m;
+  if (!static_far) {
+    // Searched beyond m, the value bounds the static distance for the steps that follow; the
+    // minimum over the same values below m is the same number.
+    const double s = StaticClearance(box, tester, m + kStaticSearchMargin_m);
+    r.static_seen_m = s;
+    r.clearance_pose = t.pose;
+    best = std::min(m, s);
+  }
+  t.min_clearance_m = RobotClearance(box, tester, r.index_, best);
 }
 
 void Simulator::UpdateActiveEdges(double now_s) {
@@ -486,7 +523,9 @@ bool Simulator::Teleport(int i, const Pose2& pose) {
   if (Collides(Footprint(pose), i)) return false;
   r.truth.pose = pose;
   r.footprint = BoxTester(Footprint(pose));
+  r.footprint_heading_rad = pose.heading_rad;
   r.static_free_m = 0.0;
+  r.static_seen_m = 0.0;
   r.free_travel_m = 0.0;
   RebuildRobotIndex();
   return true;
@@ -507,6 +546,7 @@ void Simulator::ResetRobot(int i) {
 void Simulator::ForgetStaticBounds() {
   for (auto& r : robots_) {
     r->static_free_m = 0.0;
+    r->static_seen_m = 0.0;
     r->clearance_pose.x_m = std::numeric_limits<double>::quiet_NaN();
   }
 }

@@ -116,8 +116,14 @@ class Simulator {
   /// Voids every robot's static distance bound (and the pose of its last clearance search).
   void ForgetStaticBounds();
   void FireSonars(Robot& r);
-  /// True when r's minimum clearance provably stands at its pose (no Clearance() needed).
-  bool ClearanceCannotDrop(const Robot& r) const;
+  /// Clearance() of walls, present boxes and the map alone.
+  double StaticClearance(const OrientedBox& box, const BoxTester& tester, double radius) const;
+  /// `best` lowered to the distance to any other robot nearer than it.
+  double RobotClearance(const OrientedBox& box, const BoxTester& tester, int ignore_robot,
+                        double best) const;
+  /// True when another robot's bounding circle is nearer to r than m (RobotClearance() may
+  /// then return less than m).
+  bool RobotNearerThan(const Robot& r, double m) const;
   /// Lowers r's minimum clearance to its clearance now, when that is less.
   void UpdateClearance(Robot& r);
   /// Brings active_edges_ up to date with the boxes that have appeared by `now_s`.
