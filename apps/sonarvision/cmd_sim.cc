@@ -225,9 +225,10 @@ void AddServeCommand(CLI::App* sim, Action* action) {
   serve->add_flag("--edge-echoes", sv_args->edge_echoes,
                   "The sonar hears wall ends and corners (door jambs) as point reflectors");
   auto live = std::make_shared<LiveViewRequest>();
-  AddFoxgloveOptions(serve, live.get());
+  AddFoxgloveOptions(serve, live.get(), /*teleop=*/true);
   serve->callback([=] {
     sv_args->foxglove = live->foxglove;
+    sv_args->foxglove_teleop = live->teleop;
     *action = [=] { return RunSimServe(*sv_args); };
   });
 }

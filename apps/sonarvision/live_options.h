@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "sonarvision/core/error.h"
 #include "sonarvision/live/live_server.h"
 #include "sonarvision/log/run_log.h"
 
@@ -64,11 +65,18 @@ class TeleopLatch {
   std::chrono::steady_clock::time_point at_;
 };
 
+/// Throws InputError for --foxglove-teleop without --foxglove (there is no viewer to drive).
+inline void CheckLiveViewRequest(const LiveViewRequest& r) {
+  if (r.teleop && r.foxglove.empty())
+    throw InputError("--foxglove-teleop: needs --foxglove [HOST:]PORT");
+}
+
 /// The live view's server for a run's channels, or null when --foxglove was not given. Prints
 /// the URL on stderr.
 inline std::unique_ptr<FoxgloveServer> StartLiveView(
     const LiveViewRequest& r, LogProfile profile, const RunLogScene& scene,
     const std::string& pose_frame = "world", std::function<void(const DriveCommand&)> teleop = {}) {
+  CheckLiveViewRequest(r);
   if (r.foxglove.empty()) return nullptr;
   FoxgloveServerOptions o;
   ParseListenAddress(r.foxglove, "--foxglove", &o.host, &o.port);

@@ -225,7 +225,8 @@ int RunSimServe(const SimServeRequest& r) {
   sc.sonar.edge_echoes = r.edge_echoes;
   Simulator sim(world, sc, r.seed);
   PlaceRequestedRobots(r, sim);
-  ServeLiveView live(r.foxglove, r.world, sim);  // first: a bad --foxglove fails before serving
+  ServeLiveView live({r.foxglove, r.foxglove_teleop}, r.world,
+                     sim);  // first: a bad --foxglove fails before serving
   ArcosServer server(sim, ServerConfigFor(r));
   ServeRecorder rec(r, sim);
   rec.PrintEndpoints(r, server);

@@ -25,6 +25,7 @@ struct SimServeRequest {
   bool edge_echoes = false;
   std::filesystem::path robot_params;  ///< --robot-params: the served subclass and its units
   std::string foxglove;                ///< --foxglove [HOST:]PORT: robot 0 live; empty: none
+  bool foxglove_teleop = false;        ///< --foxglove-teleop: the viewer's Twist drives robot 0
 };
 
 int RunSimServe(const SimServeRequest& request);

@@ -54,7 +54,8 @@ set_tests_properties(e2e_log_test PROPERTIES LABELS "e2e" TIMEOUT 300)
 add_executable(e2e_live_test live_test.cc)
 target_link_libraries(e2e_live_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(e2e_live_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvision>"
-                           SV_LIVE_CHECK="${PROJECT_SOURCE_DIR}/tests/foxglove/check_live.mjs")
+                           SV_LIVE_CHECK="${PROJECT_SOURCE_DIR}/tests/foxglove/check_live.mjs"
+                           SV_TELEOP_SERVE="${PROJECT_SOURCE_DIR}/tests/foxglove/teleop_serve.mjs")
 sv_target_defaults(e2e_live_test)
 add_dependencies(e2e_live_test sonarvision)
 add_test(NAME e2e_live_test COMMAND e2e_live_test)

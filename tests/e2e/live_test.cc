@@ -187,6 +187,40 @@ TEST(LiveView, SimServeStreamsItsFirstRobot) {
       << o.dump() << Slurp(d / "robot.log");
 }
 
+// sim serve --foxglove-teleop: the viewer's Twist drives robot 0 (tests/foxglove/teleop_serve.mjs),
+// within the robot's limits; garbage gets an error status; the robot stops once the viewer's
+// command has timed out.
+TEST(LiveView, SimServeTakesTheViewersTeleop) {
+  if (!ClientInstalled()) return;
+  const fs::path d = TempDir("live_serve_teleop");
+  LiveRun serve(d, "sim serve --port 0 --duration 60 --foxglove-teleop");
+  ASSERT_FALSE(serve.url().empty()) << serve.log();
+  const Result r = Shell("node " + std::string(SV_TELEOP_SERVE) + " " + serve.url(), 60);
+  ASSERT_EQ(r.code, 0) << r.out << serve.log();
+  const json j = json::parse(r.out.substr(r.out.rfind("\n{") + 1), nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_EQ(j["capabilities"], json::array({"time", "clientPublish"}));
+  const auto moved = [](const json& a, const json& b) {
+    return std::hypot(b["x"].get<double>() - a["x"].get<double>(),
+                      b["y"].get<double>() - a["y"].get<double>());
+  };
+  // 1.5 s of 0.3 m/s and 0.5 rad/s (from rest, at the robot's accelerations): forward and left.
+  EXPECT_GT(moved(j["before"], j["driven"]), 0.15) << j.dump();
+  EXPECT_GT(j["driven"]["yaw"].get<double>() - j["before"]["yaw"].get<double>(), 0.2) << j.dump();
+  ASSERT_FALSE(j["plain_commands"].empty()) << j.dump();
+  EXPECT_EQ(j["plain_commands"][0], (json{{"forward_mps", 0.3}, {"turn_radps", 0.5}}));
+  // A Twist of 1e300 drives at the robot's limits (0.6 m/s, 0.75 rad/s), never beyond.
+  EXPECT_EQ(j["huge_commands"].back(), (json{{"forward_mps", 0.6}, {"turn_radps", -0.75}}));
+  for (const json& c : j["huge_commands"]) EXPECT_LE(c["forward_mps"].get<double>(), 0.6);
+  ASSERT_FALSE(j["garbage_errors"].empty()) << j.dump();
+  EXPECT_EQ(j["garbage_errors"][0], "twist: \"linear.x\" is not a finite number");
+  EXPECT_EQ(moved(j["stopped"], j["later"]), 0.0) << j.dump();  // the viewer gone: it stands
+  EXPECT_EQ(j["stopped"]["yaw"], j["later"]["yaw"]) << j.dump();
+  const std::string log = serve.log();
+  EXPECT_NE(log.find("robot r0: the viewer's teleop drives it"), std::string::npos) << log;
+  EXPECT_NE(log.find("robot r0: the viewer's teleop timed out"), std::string::npos) << log;
+}
+
 // nav soak's real-time run live: the processors' outputs stream beside the robot's.
 TEST(LiveView, NavSoakStreamsTheProcessors) {
   if (!ClientInstalled()) return;
@@ -224,6 +258,9 @@ TEST(LiveView, BadAddressesAreOneLineErrors) {
   r = RunCli("sim serve --port 0 --duration 1 --foxglove 70000");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(r.out, "sonarvision: error: --foxglove: port 70000 is over 65535\n");
+  r = RunCli("sim serve --port 0 --duration 1 --foxglove-teleop");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.out, "sonarvision: error: --foxglove-teleop: needs --foxglove [HOST:]PORT\n");
   r = RunCli("nav soak --duration 1 --foxglove nowhere:80");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--foxglove: 'nowhere' is not an IP address"), std::string::npos) << r.out;

@@ -216,6 +216,7 @@ void ArcosServer::Run(const std::atomic<bool>& stop) {
       }
       if (s.link) Serve(i, s);
     }
+    OverrideDrives();
     // Keep simulated time in step with the wall clock.
     const double target_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() *
@@ -249,6 +250,21 @@ void ArcosServer::Run(const std::atomic<bool>& stop) {
   }
   std::lock_guard<std::mutex> lock(sim_mu_);
   for (int i = 0; i < sim_.robot_count(); ++i) sim_.robot(i).Drive({});
+}
+
+void ArcosServer::OverrideDrives() {
+  if (!drive_override_) return;
+  overridden_.resize(static_cast<std::size_t>(sim_.robot_count()), false);
+  for (int i = 0; i < sim_.robot_count(); ++i) {
+    const std::optional<DriveCommand> c = drive_override_(i);
+    const Session& s = *sessions_[static_cast<std::size_t>(i)];
+    if (c) {
+      sim_.robot(i).Drive(*c);
+    } else if (overridden_[static_cast<std::size_t>(i)] && !s.link) {
+      sim_.robot(i).Drive({});  // no client to give it back to (Serve() drives a linked one)
+    }
+    overridden_[static_cast<std::size_t>(i)] = c.has_value();
+  }
 }
 
 RobotTruth ArcosServer::truth(int robot) const {

@@ -92,6 +92,14 @@ class ArcosServer {
   void SetRangeHook(std::function<void(int robot, const RangeReading&)> hook) {
     range_hook_ = std::move(hook);
   }
+  /// Called by Run(), on its thread, for each robot before each batch of simulator steps: a
+  /// command it returns replaces the one the robot's client gave, for that batch (the client's
+  /// session, its commands and its SIPs go on as before; e.g. a viewer's teleop). Once it
+  /// returns none again, the robot follows its client's latest command (stands, without one).
+  /// Set before Run().
+  void SetDriveOverride(std::function<std::optional<DriveCommand>(int robot)> hook) {
+    drive_override_ = std::move(hook);
+  }
   /// Called on Run()'s thread with each SIM_MESSAGE a client sends and each line the server
   /// says about a simulator command (SIM_EXIT, SIM_CTRL). Set before Run().
   void SetMessageHook(std::function<void(int robot, const std::string& text)> hook) {
@@ -108,6 +116,7 @@ class ArcosServer {
  private:
   struct Session;
   void Serve(int robot, Session& s);
+  void OverrideDrives();
   void Handle(int robot, Session& s, const std::vector<std::uint8_t>& body);
   void SendSip(int robot, Session& s);
   void SendSimStat(int robot, Session& s);
@@ -124,6 +133,8 @@ class ArcosServer {
   std::function<void()> step_hook_;
   std::function<void(int, const RangeReading&)> range_hook_;
   std::function<void(int, const std::string&)> message_hook_;
+  std::function<std::optional<DriveCommand>(int)> drive_override_;
+  std::vector<bool> overridden_;  // Run()'s: robot i drove by the override last batch
   std::atomic<int> exit_code_{-1};
   std::vector<std::unique_ptr<Session>> sessions_;
   mutable std::atomic<std::uint64_t> sessions_count_{0}, sips_{0}, commands_{0}, bad_{0},

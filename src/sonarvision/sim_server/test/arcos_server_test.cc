@@ -65,11 +65,13 @@ struct Served {
   std::unique_ptr<ArcosServer> server;
   std::atomic<bool> stop{false};
   std::thread thread;
-  explicit Served(std::chrono::milliseconds watchdog = 2000ms, bool pty = false) {
+  explicit Served(std::chrono::milliseconds watchdog = 2000ms, bool pty = false,
+                  std::function<std::optional<DriveCommand>(int)> drive_override = {}) {
     cfg.port = 0;
     cfg.watchdog = watchdog;
     cfg.pty = pty;
     server = std::make_unique<ArcosServer>(sim, cfg);
+    if (drive_override) server->SetDriveOverride(std::move(drive_override));
     thread = std::thread([this] { server->Run(stop); });
   }
   ~Served() { Stop(); }
@@ -155,6 +157,33 @@ TEST(ArcosServer, GarbageIsSkippedAndTheWatchdogStopsASilentClient) {
   c.During(200ms);
   EXPECT_NEAR(s.server->truth(0).pose.x_m, 4.0, 0.05);
   EXPECT_NEAR(s.server->truth(0).pose.y_m, 2.5, 0.05);
+}
+
+// A drive override (a viewer's teleop) drives the robot in place of its client while it gives a
+// command; the client's SIPs show it; then the client's own command drives it again.
+TEST(ArcosServer, ADriveOverrideTakesTheRobotFromItsClientAndGivesItBack) {
+  std::atomic<bool> viewer{false};
+  Served s(2000ms, false, [&](int robot) -> std::optional<DriveCommand> {
+    if (robot == 0 && viewer) return DriveCommand{-0.3, 0.0};
+    return std::nullopt;
+  });
+  Client c(s.server->port(0));
+  c.Sync();
+  c.Send(EncodeCommand(arcos::kOpen, 1));
+  c.Send(EncodeCommand(arcos::kEnable, 1));
+  c.Send(EncodeCommand(arcos::kVel, 200));
+  const auto wheels = [&](std::chrono::milliseconds d) {
+    const std::vector<Sip> sips = Sips(c.During(d));
+    c.Send(EncodeCommand(arcos::kPulse));
+    EXPECT_FALSE(sips.empty());
+    return sips.empty() ? 0 : (sips.back().left_vel + sips.back().right_vel) / 2;
+  };
+  EXPECT_GT(wheels(800ms), 50);  // the client's 200 mm/s forward
+  viewer = true;
+  EXPECT_LT(wheels(1000ms), -50);  // the override's 0.3 m/s backward
+  EXPECT_LT(s.server->truth(0).drive.forward_mps, -0.05);
+  viewer = false;
+  EXPECT_GT(wheels(1200ms), 50);  // the client's command again
 }
 
 TEST(ArcosServer, HundredSessionsComeAndGo) {
