@@ -2,9 +2,14 @@
 // tick: C's step, the command, the pose, the odometry and a ring of 8 readings, into a RunLog
 // that writes no file and feeds a FoxgloveServer) and a closed-loop run's real-time factor, each
 // with 0 and with 4 WebSocket clients subscribed to every channel and reading all they get. The
-// clients are plain sockets (RFC 6455 framing by hand), so Beast stays in the server's file.
+// clients are plain sockets (RFC 6455 framing by hand), so Beast stays in the server's file; they
+// read as cheaply as they can and on another CPU than the measured thread (a real viewer runs on
+// another machine), and C's cycle is reported both in wall time and in the calling thread's own
+// CPU time. Run the two arguments interleaved (--benchmark_enable_random_interleaving).
 #include <benchmark/benchmark.h>
 #include <netinet/in.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -32,6 +37,24 @@
 namespace sv::bench {
 namespace {
 
+// On a machine of two or more CPUs the measured (calling) thread runs on CPU 0 and the
+// clients on CPU 1: a viewer runs on another machine, so its reading must not land on the
+// measured thread's core (its caches, its interrupts) and be charged to the server. The server's
+// and the log writer's threads run where the scheduler puts them, as in a run.
+bool Pinned() { return std::thread::hardware_concurrency() >= 2; }
+void PinTo(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set);
+}
+void Unpin() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (unsigned k = 0; k < std::thread::hardware_concurrency(); ++k) CPU_SET(k, &set);
+  ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set);
+}
+
 // A client on a socket: the upgrade request, then every frame read; each advertised channel
 // subscribed (client frames masked, with a zero key).
 class RawClient {
@@ -48,7 +71,10 @@ class RawClient {
         "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n"
         "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n\r\n";
     Send(req);
-    thread_ = std::thread([this] { Loop(); });
+    thread_ = std::thread([this] {
+      if (Pinned()) PinTo(1);
+      Loop();
+    });
   }
   ~RawClient() {
     ::shutdown(fd_, SHUT_RDWR);
@@ -79,52 +105,71 @@ class RawClient {
     f.append(4, '\0');  // the mask key: zero, so the payload goes as it is
     Send(f + text);
   }
+  // Reads as a viewer would, at little cost of its own: frames parsed where they lie in the
+  // buffer (text ones read for advertise, binary ones skipped), the buffer compacted once per
+  // read.
   void Loop() {
-    std::string buf;
-    char chunk[1 << 16];
+    std::vector<char> buf(1 << 20);
+    std::size_t begin = 0, end = 0;
     bool upgraded = false;
     int next_sub = 0;
     for (;;) {
-      const ssize_t n = ::recv(fd_, chunk, sizeof chunk, 0);
+      if (end == buf.size()) {  // compact, or grow for a frame larger than the buffer
+        if (begin == 0) buf.resize(buf.size() * 2);
+        std::copy(buf.begin() + static_cast<std::ptrdiff_t>(begin),
+                  buf.begin() + static_cast<std::ptrdiff_t>(end), buf.begin());
+        end -= begin;
+        begin = 0;
+      }
+      const ssize_t n = ::recv(fd_, buf.data() + end, buf.size() - end, 0);
       if (n <= 0) return;
       bytes_ += static_cast<std::uint64_t>(n);
-      buf.append(chunk, static_cast<std::size_t>(n));
+      end += static_cast<std::size_t>(n);
       if (!upgraded) {
-        const auto end = buf.find("\r\n\r\n");
-        if (end == std::string::npos) continue;
-        buf.erase(0, end + 4);
+        const std::string_view head(buf.data() + begin, end - begin);
+        const auto at = head.find("\r\n\r\n");
+        if (at == std::string_view::npos) continue;
+        begin += at + 4;
         upgraded = true;
       }
-      // Frames: text ones parsed (advertise), binary ones skipped.
-      for (;;) {
-        if (buf.size() < 2) break;
-        const auto b1 = static_cast<std::uint8_t>(buf[1]) & 0x7f;
-        std::size_t head = 2, len = b1;
-        if (b1 == 126) {
-          if (buf.size() < 4) break;
-          head = 4;
-          len = (std::size_t(std::uint8_t(buf[2])) << 8) | std::uint8_t(buf[3]);
-        } else if (b1 == 127) {
-          if (buf.size() < 10) break;
-          head = 10;
-          len = 0;
-          for (int i = 0; i < 8; ++i) len = (len << 8) | std::uint8_t(buf[2 + i]);
+      while (const std::size_t frame = FrameSize(buf.data() + begin, end - begin)) {
+        const auto* b = reinterpret_cast<const std::uint8_t*>(buf.data() + begin);
+        if ((b[0] & 0x0f) == 1) {
+          const std::size_t head = frame - PayloadSize(b);
+          next_sub = Subscribe(std::string_view(buf.data() + begin + head, frame - head), next_sub);
         }
-        if (buf.size() < head + len) break;
-        if ((static_cast<std::uint8_t>(buf[0]) & 0x0f) == 1) {
-          const auto j = nlohmann::json::parse(buf.substr(head, len), nullptr, false);
-          if (j.is_object() && j.value("op", "") == "advertise")
-            for (const auto& c : j["channels"]) {
-              SendText(
-                  nlohmann::json{{"op", "subscribe"},
-                                 {"subscriptions", {{{"id", next_sub++}, {"channelId", c["id"]}}}}}
-                      .dump());
-              ++subscribed_;
-            }
-        }
-        buf.erase(0, head + len);
+        begin += frame;
       }
+      if (begin == end) begin = end = 0;
     }
+  }
+  // The length of the frame at `p` (header and payload), 0 while it is incomplete.
+  static std::size_t FrameSize(const char* p, std::size_t n) {
+    const auto* b = reinterpret_cast<const std::uint8_t*>(p);
+    if (n < 2) return 0;
+    const std::size_t len7 = b[1] & 0x7f, head = len7 == 126 ? 4 : len7 == 127 ? 10 : 2;
+    if (n < head) return 0;
+    const std::size_t frame = head + PayloadSize(b);
+    return n < frame ? 0 : frame;
+  }
+  static std::size_t PayloadSize(const std::uint8_t* b) {
+    const std::size_t len7 = b[1] & 0x7f;
+    if (len7 < 126) return len7;
+    std::size_t len = 0;
+    for (int i = 0; i < (len7 == 126 ? 2 : 8); ++i) len = (len << 8) | b[2 + i];
+    return len;
+  }
+  // Subscribes to each channel an advertise message names; returns the next subscription id.
+  int Subscribe(std::string_view text, int next_sub) {
+    const auto j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_object() || j.value("op", "") != "advertise") return next_sub;
+    for (const auto& c : j["channels"]) {
+      SendText(nlohmann::json{{"op", "subscribe"},
+                              {"subscriptions", {{{"id", next_sub++}, {"channelId", c["id"]}}}}}
+                   .dump());
+      ++subscribed_;
+    }
+    return next_sub;
   }
   int fd_ = -1;
   std::thread thread_;
@@ -152,6 +197,35 @@ FoxgloveServerOptions AnyPort() {
   return o;
 }
 
+// One tick of C and what a run logs with it: C's step, the command, the pose, the odometry,
+// B's fix and a ring of 8 readings (the ranges and pose of tick `i`).
+DriveCommand Cycle(FusionProcessor& c, RunLog& log, std::size_t i) {
+  const double t = 0.1 * static_cast<double>(i);
+  const TimePoint now = TimePoint(std::chrono::milliseconds(100 * static_cast<long>(i)));
+  RangeFix r;
+  r.stamp = now;
+  for (std::size_t k = 0; k < r.range_m.size(); ++k) {
+    r.range_m[k] = 1.0 + 0.1 * static_cast<double>((i + k) % 20);
+    r.valid[k] = true;
+  }
+  const Pose2 pose{2.0 + 0.01 * static_cast<double>(i % 300), 1.0, 0.0};
+  r.odometry_pose = pose;
+  const FusionStep s = c.Step(r, std::nullopt, now);
+  log.Fusion(t, s);
+  OdometryReading o;
+  o.pose = pose;
+  log.Step(t, s.command, pose, o);
+  log.Filtered(t, r);
+  for (int k = 0; k < 8; ++k) {
+    RangeReading rr;
+    rr.transducer = k;
+    rr.range_m = r.range_m[static_cast<std::size_t>(k)];
+    rr.echo = true;
+    log.Range(t, rr);
+  }
+  return s.command;
+}
+
 // C's cycle and what the run logs with it, into the live view; arg: clients. Counters: the
 // cycle's p50/p99 in microseconds (C's step and the log calls, on the calling thread), of the
 // wall clock and of the thread's CPU time.
@@ -169,35 +243,19 @@ void BM_LiveView_FusionCycle(benchmark::State& state) {
   us.reserve(1 << 20);
   cpu_us.reserve(1 << 20);
   std::size_t i = 0;
+  if (Pinned()) PinTo(0);
+  // A second of cycles first, untimed: every client has subscribed to every channel.
+  for (int k = 0; k < 200; ++k) {
+    Cycle(c, log, i++);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   for (auto _ : state) {
-    const double t = 0.1 * static_cast<double>(i);
-    const TimePoint now = TimePoint(std::chrono::milliseconds(100 * static_cast<long>(i)));
-    RangeFix r;
-    r.stamp = now;
-    for (std::size_t k = 0; k < r.range_m.size(); ++k) {
-      r.range_m[k] = 1.0 + 0.1 * static_cast<double>((i + k) % 20);
-      r.valid[k] = true;
-    }
-    const Pose2 pose{2.0 + 0.01 * static_cast<double>(i % 300), 1.0, 0.0};
-    r.odometry_pose = pose;
     const double c0 = ThreadCpuUs();
     const auto t0 = std::chrono::steady_clock::now();
-    const FusionStep s = c.Step(r, std::nullopt, now);
-    log.Fusion(t, s);
-    OdometryReading o;
-    o.pose = pose;
-    log.Step(t, s.command, pose, o);
-    log.Filtered(t, r);
-    for (int k = 0; k < 8; ++k) {
-      RangeReading rr;
-      rr.transducer = k;
-      rr.range_m = r.range_m[static_cast<std::size_t>(k)];
-      rr.echo = true;
-      log.Range(t, rr);
-    }
+    const DriveCommand cmd = Cycle(c, log, i);
     const auto t1 = std::chrono::steady_clock::now();
     const double c1 = ThreadCpuUs();
-    benchmark::DoNotOptimize(s.command);
+    benchmark::DoNotOptimize(cmd);
     if (us.size() < us.capacity()) {
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
       cpu_us.push_back(c1 - c0);
@@ -207,6 +265,7 @@ void BM_LiveView_FusionCycle(benchmark::State& state) {
     // as in a run, instead of the queue's backpressure being measured.
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  if (Pinned()) Unpin();
   log.Close();
   std::sort(us.begin(), us.end());
   if (!us.empty()) {
@@ -226,10 +285,12 @@ void BM_LiveView_FusionCycle(benchmark::State& state) {
   state.counters["subscriptions"] = subs;
   state.counters["dropped"] = static_cast<double>(server.stats().dropped);
 }
-BENCHMARK(BM_LiveView_FusionCycle)->ArgName("clients")->Arg(0)->Arg(4)->Iterations(1000);
+BENCHMARK(BM_LiveView_FusionCycle)->ArgName("clients")->Arg(0)->Arg(4)->Iterations(2000);
 
 // Whole runs of the teacher in builtin:door (virtual time, as fast as it goes) streamed to the
-// live view; x_real_time: simulated seconds per wall second. arg: clients.
+// live view; x_real_time: simulated seconds per wall second; x_real_time_cpu: per second of the
+// run's thread's CPU time (what the run costs its own thread, waits for a CPU left out). arg:
+// clients.
 void BM_LiveView_ClosedLoop(benchmark::State& state) {
   RegisterNavWorlds();
   const RunLogScene scene = RunLogSceneFor(LoadWorld("builtin:door"));
@@ -237,6 +298,7 @@ void BM_LiveView_ClosedLoop(benchmark::State& state) {
   const auto clients = Clients(static_cast<int>(state.range(0)), server);
   NavRunConfig c;
   double sim_s = 0;
+  const auto wall0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     RunLogOptions lo;
     lo.also = &server;
@@ -246,7 +308,11 @@ void BM_LiveView_ClosedLoop(benchmark::State& state) {
     log.Close();
     sim_s += o.metrics.time_s;
   }
-  state.counters["x_real_time"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  state.counters["x_real_time"] = sim_s / wall_s;
+  // kIsRate divides by the thread's CPU time.
+  state.counters["x_real_time_cpu"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
   std::uint64_t bytes = 0;
   for (const auto& cl : clients) bytes += cl->bytes();
   state.counters["client_MB"] = static_cast<double>(bytes) / 1e6;

@@ -130,6 +130,8 @@ void RunLog::Work() {
                   DoFiltered(x.t, x.fix);
                 else if constexpr (std::is_same_v<T, CommandItem>)
                   DoCommand(x.t, x.command);
+                else if constexpr (std::is_same_v<T, FusionItem>)
+                  DoFusion(x.t, x.step);
                 else if constexpr (std::is_same_v<T, StepItem>) {
                   DoCommand(x.t, x.command);
                   DoPose(x.t, x.pose);
@@ -181,9 +183,7 @@ void RunLog::Image(double t, const ImageBgr& image) {
 void RunLog::Landmark(double t, const LandmarkFix& f) {
   Post(std::function<void()>([this, t, f] { DoLandmark(t, f); }));
 }
-void RunLog::Fusion(double t, const FusionStep& s) {
-  Post(std::function<void()>([this, t, s] { DoFusion(t, s); }));
-}
+void RunLog::Fusion(double t, const FusionStep& s) { Post(FusionItem{t, s}); }
 void RunLog::Command(double t, const DriveCommand& c) { Post(CommandItem{t, c}); }
 void RunLog::Step(double t, const DriveCommand& c, const Pose2& p, const OdometryReading& o) {
   Post(StepItem{t, c, p, o});

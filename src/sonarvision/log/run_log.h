@@ -102,7 +102,8 @@ class RunLog {
  private:
   class Sink;
   static constexpr std::size_t kMaxPending = 1 << 16, kWakeAt = 512;
-  // What a call queues: the frequent messages by value (no allocation), the rest as a job.
+  // What a call queues: the frequent messages by value (no allocation on the caller's thread,
+  // whose heap the writer would otherwise free into), the rest as a job.
   struct PoseItem {
     double t;
     Pose2 pose;
@@ -123,6 +124,10 @@ class RunLog {
     double t;
     DriveCommand command;
   };
+  struct FusionItem {
+    double t;
+    FusionStep step;
+  };
   struct StepItem {
     double t;
     DriveCommand command;
@@ -130,7 +135,7 @@ class RunLog {
     OdometryReading odometry;
   };
   using Item = std::variant<PoseItem, OdometryItem, RangeItem, FilteredItem, CommandItem, StepItem,
-                            std::function<void()>>;
+                            FusionItem, std::function<void()>>;
   void Post(Item item);
   void Work();
   void DoPose(double t_s, const Pose2& pose);
