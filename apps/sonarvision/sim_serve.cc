@@ -227,7 +227,8 @@ int RunSimServe(const SimServeRequest& r) {
     sc.body = RobotBodyFromParams(*p, r.robot_params.string());
   Simulator sim(world, sc, r.seed);
   PlaceRequestedRobots(r, sim);
-  ServeLiveView live(r.foxglove, r.world, sim);  // first: a bad --foxglove fails before serving
+  ServeLiveView live({r.foxglove, r.foxglove_teleop}, r.world,
+                     sim);  // first: a bad --foxglove fails before serving
   ArcosServer server(sim, server_config);
   ServeRecorder rec(r, sim);
   rec.PrintEndpoints(r, server);
