@@ -227,8 +227,8 @@ int RunSimServe(const SimServeRequest& r) {
     sc.body = RobotBodyFromParams(*p, r.robot_params.string());
   Simulator sim(world, sc, r.seed);
   PlaceRequestedRobots(r, sim);
-  ServeLiveView live({r.foxglove, r.foxglove_teleop}, r.world,
-                     sim);  // first: a bad --foxglove fails before serving
+  // First: a bad --foxglove fails before serving.
+  ServeLiveView live({r.foxglove, r.foxglove_teleop}, r.world, sim);
   ArcosServer server(sim, server_config);
   ServeRecorder rec(r, sim);
   rec.PrintEndpoints(r, server);
@@ -239,7 +239,6 @@ int RunSimServe(const SimServeRequest& r) {
   });
   ServeUntilStopped(r, server);
   live.Close(ToSeconds(sim.now()));
-
   const ArcosServerStats st = server.stats();
   std::cout << "served " << st.sessions << " sessions, " << st.sips_sent << " SIPs, " << st.commands
             << " commands, " << st.bad_packets << " bad packets\n";
