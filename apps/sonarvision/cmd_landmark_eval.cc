@@ -47,21 +47,23 @@ void WriteLandmarkEval(const LandmarkEvalRequest& req, const LandmarkEvalResult&
   const LandmarkEvalConfig& ec = req.config;
   BarChart chart;
   chart.title = "landmark detection rate by distance (" + ec.world + ", " +
-                std::to_string(ec.runs) + " runs)";
+                std::to_string(ec.runs) + " runs" + (ec.camera != "clean" ? ", " + ec.camera : "") +
+                ")";
   chart.x_label = "distance from the camera to the landmark (m)";
   const nlohmann::json bands = BandsJson(r, &chart);
-  const nlohmann::json j = {{"world", ec.world},
-                            {"runs", ec.runs},
-                            {"seed", ec.seed},
-                            {"frames", r.frames},
-                            {"first_detection_m", r.first_detection_m},
-                            {"first_detection_per_run_m", r.first_detection_per_run_m},
-                            {"false_positive_rate", r.false_positive_rate},
-                            {"false_positive_frames", r.false_positive_frames},
-                            {"centre_error_mean_px", r.centre_error_mean_px},
-                            {"centre_error_median_px", r.centre_error_median_px},
-                            {"bands", bands},
-                            {"worlds", r.worlds}};
+  nlohmann::json j = {{"world", ec.world},
+                      {"runs", ec.runs},
+                      {"seed", ec.seed},
+                      {"frames", r.frames},
+                      {"first_detection_m", r.first_detection_m},
+                      {"first_detection_per_run_m", r.first_detection_per_run_m},
+                      {"false_positive_rate", r.false_positive_rate},
+                      {"false_positive_frames", r.false_positive_frames},
+                      {"centre_error_mean_px", r.centre_error_mean_px},
+                      {"centre_error_median_px", r.centre_error_median_px},
+                      {"bands", bands},
+                      {"worlds", r.worlds}};
+  if (ec.camera != "clean") j["camera"] = ec.camera;  // only a non-default camera is named
   std::filesystem::create_directories(req.out);
   WriteFileAtomic(req.out / "landmark_eval.json", j.dump(2) + "\n");
   WriteBarChartPng(chart, req.out / "detection_rate.png");
@@ -110,7 +112,12 @@ void AddLandmarkEvalCommand(CLI::App* lm, Action* action) {
       ->capture_default_str();
   ev->add_option("--runs", ec->runs, "Approaches to drive")->capture_default_str();
   ev->add_option("--seed", ec->seed, "Seed")->capture_default_str();
-  ev->add_option("--noise", ec->noise_sigma, "Sensor noise sigma")->capture_default_str();
+  ev->add_option("--noise", ec->noise_sigma, "Sensor noise sigma (the clean camera)")
+      ->capture_default_str();
+  ev->add_option("--camera", ec->camera,
+                 "clean (the plain renderer) or webcam (a lit scene through the webcam model: "
+                 "docs/camera-model.md)")
+      ->capture_default_str();
   ev->add_flag("!--no-distractors", ec->distractors, "Do not paint distractors");
   ev->add_option("--jobs", ec->jobs, "Worker threads (the results do not depend on it)")
       ->capture_default_str();

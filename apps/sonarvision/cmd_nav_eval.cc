@@ -98,6 +98,9 @@ void AddEvalCommand(CLI::App* nav, Action* action) {
                    "with --shard, the partial result)")
       ->capture_default_str();
   AddFaultOptions(eval, &ev->run.faults);
+  eval->add_flag("--webcam", ev->run.faults.webcam,
+                 "The camera as a cheap webcam in every run (as nav run --webcam; "
+                 "docs/camera-model.md)");
   AddShardOptions(eval, &req->shard);
   eval->add_flag("--json", req->json, "Print the summary as JSON");
   eval->callback([=] {

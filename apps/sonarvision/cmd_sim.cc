@@ -10,11 +10,11 @@
 #include "sim_serve.h"
 #include "sim_session.h"
 #include "sonarvision/core/error.h"
+#include "sonarvision/shapes/scenario_set.h"
 #include "sonarvision/sim/camera.h"
+#include "sonarvision/sim/webcam.h"
 #include "sonarvision/sim/world_io.h"
 #include "sonarvision/viz/image_png.h"
-
-#include "sim_serve.h"
 
 namespace sv::cli {
 namespace {
@@ -104,12 +104,10 @@ void AddRenderCommand(CLI::App* sim, Action* action) {
     std::string world = "builtin:corridor";
     std::string pose = "1,1,0";
     std::string out = "frame.png";
-    double time_s = 0.0;
-    double pitch_deg = 0.0;
-    double illumination = 1.0;
-    double noise = 0.0;
+    double time_s = 0.0, pitch_deg = 0.0, illumination = 1.0, noise = 0.0, turn_radps = 0.0;
     int blur = 0;
     std::uint64_t seed = 1;
+    std::string camera = "clean";
   };
   auto ra = std::make_shared<RenderArgs>();
   CLI::App* render = sim->add_subcommand("render", "Render one camera frame (320x240 PNG)");
@@ -125,14 +123,19 @@ void AddRenderCommand(CLI::App* sim, Action* action) {
   render->add_option("--noise", ra->noise, "Sensor noise sigma (grey levels)")
       ->capture_default_str();
   render->add_option("--blur", ra->blur, "Horizontal motion blur (pixels)")->capture_default_str();
-  render->add_option("--seed", ra->seed, "Seed for the noise")->capture_default_str();
+  render->add_option("--seed", ra->seed, "Seed of the noise and the webcam")->capture_default_str();
+  render->add_option("--camera", ra->camera, "webcam (docs/camera-model.md) or clean")
+      ->capture_default_str();
+  render->add_option("--turn", ra->turn_radps, "Turn rate in the exposure (rad/s; webcam blur)");
   render->callback([=] {
     *action = [=] {
+      const bool webcam = !ParseCleanCamera(ra->camera);
       const World wd = LoadWorld(ra->world);
       const Pose2 pose = ParsePose(ra->pose, "--pose");
       CameraConfig cc;
       cc.pitch = Angle::Degrees(ra->pitch_deg);
-      const CameraRenderer cam(wd, cc);
+      CameraRenderer cam(wd, cc);
+      if (webcam) cam.SetLight(SceneLight{.enabled = true});
       ImageBgr img;
       cam.Render(pose, ra->time_s, {}, &img);
       ImageEffects fx;
@@ -141,6 +144,7 @@ void AddRenderCommand(CLI::App* sim, Action* action) {
       fx.motion_blur_px = ra->blur;
       Rng rng(ra->seed);
       cam.ApplyEffects(fx, rng, &img);
+      ApplyWebcam(WebcamConfig{.enabled = webcam}, cc, {ra->turn_radps}, rng, &img);
       WritePng(img, ra->out);
       std::cout << "wrote " << ra->out << " (" << img.width << "x" << img.height << ")\n";
       return 0;

@@ -6,6 +6,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/parallel.h"
 #include "sonarvision/nav/nav_worlds.h"
+#include "sonarvision/sim/webcam.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -16,6 +17,8 @@ void LandmarkEvalConfig::Validate() const {
   if (!(noise_sigma >= 0.0)) throw InputError("noise: must be >= 0");
   if (!(match_px > 0.0)) throw InputError("match_px: must be > 0");
   if (jobs < 1 || jobs > 256) throw InputError("--jobs: must be in [1, 256]");
+  if (camera != "clean" && camera != "webcam")
+    throw InputError("--camera: must be webcam or clean, not '" + camera + "'");
 }
 
 namespace {
@@ -126,13 +129,26 @@ double DriveRun(const LandmarkEvalConfig& cfg, const LandmarkDetector& detector,
                 Rng& rng, LandmarkRunResult* res) {
   std::vector<double>* errors = &res->centre_errors_px;
   const CameraConfig cc;
-  const CameraRenderer cam(w, cc);
+  CameraRenderer cam(w, cc);
   const Landmark& lm = w.landmarks[0];
   const Vec3 lc{lm.LeftCircle().x, lm.LeftCircle().y, lm.height_m};
   const Vec3 rc{lm.RightCircle().x, lm.RightCircle().y, lm.height_m};
   ImageEffects fx;
   fx.noise_sigma = cfg.noise_sigma;
   fx.illumination = rng.Uniform(0.7, 1.2);
+  // The webcam's draws come from a stream of their own: the clean camera's are unchanged.
+  const bool webcam = cfg.camera == "webcam";
+  Rng webcam_rng = rng.Fork(0x77ebca);
+  WebcamConfig wc;
+  wc.enabled = webcam;
+  if (webcam) {
+    fx.noise_sigma = 0.0;  // the webcam's sensor noise instead
+    SceneLight light;
+    light.enabled = true;
+    light.azimuth = Angle::Radians(webcam_rng.Uniform(-kPi, kPi));
+    light.elevation = Angle::Degrees(webcam_rng.Uniform(35.0, 65.0));
+    cam.SetLight(light);
+  }
   Pose2 pose = w.robots[0].start;
   pose.y_m += rng.Uniform(-0.25, 0.25);
   const double wobble = Angle::Degrees(rng.Uniform(0.0, 4.0)).radians();
@@ -146,6 +162,7 @@ double DriveRun(const LandmarkEvalConfig& cfg, const LandmarkDetector& detector,
     pose.heading_rad = std::atan2(to.y, to.x) + wobble * std::sin(0.7 * frame * dt);
     cam.Render(pose, frame * dt, {}, &img);
     cam.ApplyEffects(fx, rng, &img);
+    ApplyWebcam(wc, cc, {0.7 * wobble * std::cos(0.7 * frame * dt)}, webcam_rng, &img);
     const cv::Mat m(img.height, img.width, CV_8UC3, img.data.data());
     const LandmarkDetection d = detector.Detect(m);
     const FrameScore s = ScoreFrame(cfg, cam, pose, frame * dt, lm, lc, rc, d, errors);

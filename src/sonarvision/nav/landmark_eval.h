@@ -22,7 +22,10 @@ struct LandmarkEvalConfig {
   std::uint64_t seed = 1;
   double speed_mps = 0.3;
   bool distractors = true;
-  double noise_sigma = 3.0;
+  double noise_sigma = 3.0;  ///< the clean camera's noise (the webcam has its own sensor model)
+  /// "clean": the plain renderer with noise_sigma; "webcam": a lit scene (a light drawn per
+  /// run, shadows, textures) through the webcam model (sim/webcam.h, docs/camera-model.md).
+  std::string camera = "clean";
   double match_px = 4.0;  ///< a detected centre within this of the truth is correct
   double stop_distance_m = 1.0;
   int jobs = 1;  ///< worker threads (the results do not depend on it)

@@ -8,6 +8,7 @@
 #include "sonarvision/core/rng.h"
 #include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/camera.h"
+#include "sonarvision/sim/webcam.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -219,4 +220,51 @@ TEST(LandmarkDetector, FastAndReferenceAgreeOnRenderedFrames) {
 }
 
 }  // namespace
+TEST(LandmarkDetector, FindsTheDoorLandmarkThroughTheWebcamAt3m) {
+  // builtin:door's landmark (0.15 m circles 1.2 m apart at x = 12) from 3 m, through the
+  // webcam model under a light drawn per seed; the navigation detector's settings.
+  LandmarkDetectorConfig cfg;
+  cfg.min_pixels = 600;
+  cfg.max_pixels = 12000;
+  cfg.min_spacing_over_radius = 3.0;
+  cfg.max_spacing_over_radius = 10.0;
+  const LandmarkDetector det(cfg);
+  const std::string y =
+      "name: door\nsize: [15, 4.6]\nwalls:\n"
+      "  - {from: [0, 1], to: [12, 1], color: beige}\n"
+      "  - {from: [0, 3.4], to: [12, 3.4], color: beige}\n"
+      "  - {from: [12, 1], to: [12, 4.1], color: cream}\n"
+      "landmarks:\n"
+      "  - {at: [12, 2.6], facing_deg: 180, radius: 0.15, spacing: 1.2, height: 0.7, color: blue}\n"
+      "robots:\n  - {name: r0, model: p3at, pose: [1, 2.2, 0]}\n";
+  const World w = ParseWorldYaml(y, "door.yaml", ".");
+  const CameraConfig cc;
+  int found = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    Rng rng(seed);
+    CameraRenderer cam(w, cc);
+    SceneLight light;
+    light.enabled = true;
+    light.azimuth = Angle::Radians(rng.Uniform(-kPi, kPi));
+    light.elevation = Angle::Degrees(rng.Uniform(35.0, 65.0));
+    cam.SetLight(light);
+    const Pose2 pose{12.0 - 3.0 - cc.forward_m, 2.6 + rng.Uniform(-0.2, 0.2), 0.0};
+    ImageBgr img;
+    cam.Render(pose, 0.0, {}, &img);
+    WebcamConfig wc;
+    wc.enabled = true;
+    ApplyWebcam(wc, cc, {0.0}, rng, &img);
+    const cv::Mat m(img.height, img.width, CV_8UC3, img.data.data());
+    const LandmarkDetection d = det.Detect(m);
+    if (d.found != LandmarkFound::kPair) continue;
+    ++found;
+    const Landmark& lm = w.landmarks[0];
+    const auto left = cam.Project(pose, {lm.LeftCircle().x, lm.LeftCircle().y, lm.height_m});
+    ASSERT_TRUE(left);
+    EXPECT_NEAR(d.circles[0].center_px.x, left->x, 1.5) << "seed " << seed;
+    EXPECT_NEAR(d.circles[0].center_px.y, left->y, 1.5) << "seed " << seed;
+  }
+  EXPECT_EQ(found, 8);
+}
+
 }  // namespace sv
