@@ -98,8 +98,6 @@ void AddSimRunCommand(CLI::App* sim, Action* action) {
       return 0;
     };
   });
-
-  // sim render: one camera frame.
 }
 
 void AddRenderCommand(CLI::App* sim, Action* action) {
@@ -141,10 +139,8 @@ void AddRenderCommand(CLI::App* sim, Action* action) {
       if (webcam) cam.SetLight(SceneLight{.enabled = true});
       ImageBgr img;
       cam.Render(pose, ra->time_s, {}, &img);
-      ImageEffects fx;
-      fx.illumination = ra->illumination;
-      fx.noise_sigma = ra->noise;
-      fx.motion_blur_px = ra->blur;
+      const ImageEffects fx{
+          .illumination = ra->illumination, .noise_sigma = ra->noise, .motion_blur_px = ra->blur};
       Rng rng(ra->seed);
       cam.ApplyEffects(fx, rng, &img);
       ApplyWebcam(WebcamConfig{.enabled = webcam}, cc, {ra->turn_radps}, rng, &img);
