@@ -86,8 +86,8 @@ TEST(Profiles, TheRemovedExperimentsHaveNoOptions) {
   const std::regex option("\n  -");
   const auto n = std::distance(std::sregex_iterator(help.out.begin(), help.out.end(), option),
                                std::sregex_iterator());
-  // 20 controller and run options, and --shard, --merge and --log-profile.
-  EXPECT_LE(n, 23) << help.out;
+  // 20 controller and run options, --shard, --merge, --log-profile and --webcam.
+  EXPECT_LE(n, 24) << help.out;
   for (const char* flag :
        {"--beside-clear",   "--echo-memory",  "--echo-memory-range", "--echo-memory-front",
         "--jamb-echo-near", "--echo-arc",     "--echo-arc-range",    "--escape-stall",
