@@ -7,10 +7,5 @@ target_include_directories(sonarvision_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIR
 sv_add_test(vision landmark_detector DEPS sonarvision::sim opencv_imgproc)
 sv_add_test(vision shape_pipeline DEPS opencv_imgproc)
 sv_add_test(vision cascade DEPS opencv_imgproc opencv_objdetect)
-# It trains several small cascades: over 5 minutes in the sanitizer tree (ASan, UBSan and
-# libFuzzer's coverage in every comparison).
-if(TEST vision_cascade_test)
-  set_tests_properties(vision_cascade_test PROPERTIES TIMEOUT 900)
-endif()
 sv_add_test(vision floor_scan DEPS sonarvision::nav opencv_imgproc)
 sv_add_test(vision cascade_detect DEPS opencv_imgproc opencv_objdetect)
