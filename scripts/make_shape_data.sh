@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The recognition paper's datasets and the default classifiers, from their seeds (about a
-# minute on 2 cores): 60 ultrasonic samples from Ru runs in arenas shapes:1000.., 222 image
-# samples (111 per class) from Ruc runs in arenas shapes:2000.., and the 8-5-2 and 13-7-2
+# The recognition paper's datasets and the default classifiers, from their seeds (about 16
+# minutes on 2 cores, nearly all of it the Ruc runs through the webcam: 1,850 CPU-s): 60
+# ultrasonic samples from Ru runs in arenas shapes:1000.., 222 image samples (111 per class)
+# from Ruc runs in arenas shapes:2000.., and the 8-5-2 and 13-7-2
 # networks trained on them with the paper's parameters (lr 0.9, momentum 0.2, 25 epochs).
 # Scenario evaluations use arenas from shapes:1, well clear of both.
 set -euo pipefail
