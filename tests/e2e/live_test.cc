@@ -157,8 +157,15 @@ TEST(LiveView, SimServeStreamsItsFirstRobot) {
   const fs::path d = TempDir("live_serve");
   LiveRun serve(d, "sim serve --port 0 --camera-port 0 --duration 60");
   ASSERT_FALSE(serve.url().empty()) << serve.log();
-  const std::string log = serve.log();
-  const auto on = log.find(" on "), end = log.find(',', on);
+  // The live view's address is printed before the ARCOS endpoints: wait for those too.
+  std::string log = serve.log();
+  auto on = log.find(" on "), end = on == std::string::npos ? on : log.find(',', on);
+  for (int i = 0; i < 500 && end == std::string::npos; ++i) {
+    std::this_thread::sleep_for(20ms);
+    log = serve.log();
+    on = log.find(" on ");
+    end = on == std::string::npos ? on : log.find(',', on);
+  }
   ASSERT_NE(end, std::string::npos) << log;
   const int client = std::stoi(
       Shell(std::string(SV_CLI) + " robot run --connect tcp:" + log.substr(on + 4, end - on - 4) +
