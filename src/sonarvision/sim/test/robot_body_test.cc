@@ -8,6 +8,7 @@
 #include "sonarvision/core/error.h"
 #include "sonarvision/core/test/expect_error.h"
 #include "sonarvision/sim/simulator.h"
+#include "sonarvision/sim/test/axis_sonar.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -16,20 +17,6 @@ namespace {
 std::filesystem::path Shipped(const std::string& name) {
   const char* dir = std::getenv("SV_DATA_DIR");
   return std::filesystem::path(dir ? dir : "data") / "robots" / name;
-}
-
-// One axis ray per firing, every hit echoes, no noise: a reading is the distance along the
-// transducer's axis.
-SimConfig AxisSonar(const RobotBody& body) {
-  SimConfig c;
-  c.body = body;
-  c.sonar.rays = 1;
-  c.sonar.incidence_model = false;
-  c.sonar.dropout_prob = 0;
-  c.sonar.noise_sigma_m = 0;
-  c.sonar.false_echo_rate_per_m = 0;
-  c.sonar.edge_echoes = false;
-  return c;
 }
 
 World Room(const std::string& walls, const std::string& pose) {
@@ -65,7 +52,7 @@ TEST(RobotBody, AP3dxFileGivesItsBodyPlacedByFrontAndRearAndAllSixteenSonars) {
 TEST(RobotBody, AP3dxStopsWithItsOwnFrontRearAndSideAtTheWall) {
   const RobotBody dx = LoadRobotBody(Shipped("p3dx.p"));
   {  // forward into a wall at x = 5: the front is 210 mm ahead of the centre of rotation
-    Simulator sim(Room("{from: [5, 0], to: [5, 4]}", "1, 2, 0"), AxisSonar(dx), 1);
+    Simulator sim(Room("{from: [5, 0], to: [5, 4]}", "1, 2, 0"), AxisSonarConfig(dx), 1);
     sim.robot(0).Drive({0.6, 0.0});
     for (int i = 0; i < 1500; ++i) sim.Step();
     EXPECT_EQ(sim.truth(0).collisions, 1);
@@ -73,7 +60,7 @@ TEST(RobotBody, AP3dxStopsWithItsOwnFrontRearAndSideAtTheWall) {
     EXPECT_GT(sim.truth(0).pose.x_m + 0.210, 5.0 - 0.002);
   }
   {  // backward into a wall at x = 1: the rear is 301 mm behind it
-    Simulator sim(Room("{from: [1, 0], to: [1, 4]}", "3, 2, 0"), AxisSonar(dx), 1);
+    Simulator sim(Room("{from: [1, 0], to: [1, 4]}", "3, 2, 0"), AxisSonarConfig(dx), 1);
     sim.robot(0).Drive({-0.3, 0.0});
     for (int i = 0; i < 1500; ++i) sim.Step();
     EXPECT_EQ(sim.truth(0).collisions, 1);
@@ -82,9 +69,9 @@ TEST(RobotBody, AP3dxStopsWithItsOwnFrontRearAndSideAtTheWall) {
   }
   {  // the side: a P3-DX (425 mm wide) fits between walls 480 mm apart, a P3-AT (505 mm) not
     const std::string walls = "{from: [0, 1.75], to: [6, 1.75]}, {from: [0, 2.23], to: [6, 2.23]}";
-    Simulator at(Room(walls, "8, 2, 0"), AxisSonar(RobotBody{}), 1);
+    Simulator at(Room(walls, "8, 2, 0"), AxisSonarConfig(RobotBody{}), 1);
     EXPECT_FALSE(at.Teleport(0, {3, 1.99, 0}));
-    Simulator sim(Room(walls, "8, 2, 0"), AxisSonar(dx), 1);
+    Simulator sim(Room(walls, "8, 2, 0"), AxisSonarConfig(dx), 1);
     EXPECT_TRUE(sim.Teleport(0, {3, 1.99, 0}));
     EXPECT_FALSE(sim.Teleport(0, {3, 1.95, 0}));  // 1.95 - 0.2125 < 1.75
     EXPECT_TRUE(sim.Teleport(0, {3, 1.97, 0}));
@@ -98,7 +85,7 @@ TEST(RobotBody, AP3dxFiresItsSixteenTransducersAtTheFilesPoses) {
       "{from: [0, 0], to: [10, 0]}, {from: [10, 0], to: [10, 4]}, {from: [10, 4], to: [0, 4]}, "
       "{from: [0, 4], to: [0, 0]}";
   const Pose2 pose{4, 2, 30 * kPi / 180};
-  Simulator sim(Room(walls, "4, 2, 30"), AxisSonar(dx), 1);
+  Simulator sim(Room(walls, "4, 2, 30"), AxisSonarConfig(dx), 1);
   ASSERT_EQ(sim.transducers().size(), 16u);
   ASSERT_EQ(sim.robot(0).Transducers().size(), 16u);
   for (int i = 0; i < 70; ++i) sim.Step();  // 0.7 s: 16 firings 40 ms apart

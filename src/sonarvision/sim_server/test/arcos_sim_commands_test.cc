@@ -13,6 +13,7 @@
 #include "aria_client.h"
 #include "sonarvision/drivers/pioneer.h"
 #include "sonarvision/robot/robot_params.h"
+#include "sonarvision/sim/test/axis_sonar.h"
 
 namespace sv {
 namespace {
@@ -209,15 +210,7 @@ TEST(ArcosSimCommands, AP3dxParameterFileServesSixteenSonarsAtTheFilesPoses) {
   const char* data = std::getenv("SV_DATA_DIR");
   const std::filesystem::path file =
       std::filesystem::path(data ? data : "data") / "robots" / "p3dx.p";
-  SimConfig sc;
-  sc.body = LoadRobotBody(file);
-  sc.sonar.rays = 1;
-  sc.sonar.incidence_model = false;
-  sc.sonar.dropout_prob = 0;
-  sc.sonar.noise_sigma_m = 0;
-  sc.sonar.false_echo_rate_per_m = 0;
-  sc.sonar.edge_echoes = false;
-  ServedWorld w(1, sc);
+  ServedWorld w(1, AxisSonarConfig(LoadRobotBody(file)));
   w.cfg.robot_params = LoadRobotParams(file);
   w.Start();
   AriaClient c(w.server->port(0));
