@@ -117,7 +117,8 @@ void AddRunCommand(CLI::App* nav, Action* action) {
   AddFoxgloveOptions(run, &rr->live);
   run->add_flag("--webcam", rr->faults.webcam,
                 "The camera as a cheap webcam: light, shadows, exposure, white balance, noise, "
-                "motion blur, JPEG (docs/camera-model.md)");
+                "motion blur, JPEG (docs/camera-model.md); drive it with --profile webcam, "
+                "whose visual sonar learns the floor from each frame");
   run->add_option("--robot-params", rr->robot_params,
                   "ARIA robot parameter file (.p): the simulated body and sonar ring (units 0-7 "
                   "must be a front ring: the controller reads those)");

@@ -99,7 +99,8 @@ void AddEvalCommand(CLI::App* nav, Action* action) {
       ->capture_default_str();
   AddFaultOptions(eval, &ev->run.faults);
   eval->add_flag("--webcam", ev->run.faults.webcam,
-                 "The camera as a cheap webcam in every run (as nav run --webcam; "
+                 "The camera as a cheap webcam in every run (as nav run --webcam, with "
+                 "--profile webcam for a visual sonar that learns the floor; "
                  "docs/camera-model.md)");
   AddShardOptions(eval, &req->shard);
   eval->add_flag("--json", req->json, "Print the summary as JSON");

@@ -46,6 +46,9 @@ TEST(Profiles, ShowDiffAndTheShippedOnes) {
             "safety.enabled: true -> false\n"
             "safety.door_guard_m: 0.35 -> 0\n"
             "safety.floor_memory_m: 4 -> 0\n");
+  r = RunCli("nav profile diff default webcam");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, "vision.floor_scan.learn_floor: false -> true\n");
   r = RunCli("nav profile diff default default");
   EXPECT_EQ(r.out, "the profiles are the same\n");
 }

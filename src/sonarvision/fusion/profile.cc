@@ -225,6 +225,18 @@ void AddVisionFields(std::vector<ProfileField>* out) {
                   "consecutive non-floor pixels that make a foot (px)"));
   o.push_back(Num(s + "max_range_m", SV_AT(double, vision.floor_scan.max_range_m), Positive(),
                   "the scan's reach (m)"));
+  o.push_back(Bool(s + "learn_floor", SV_AT(bool, vision.floor_scan.learn_floor),
+                   "learn the floor from each frame's nearest floor instead of floor_bgr and "
+                   "the gains (a webcam: exposure, white balance, shadows)"));
+  o.push_back(Int(s + "learn_rows_px", SV_AT(int, vision.floor_scan.learn_rows_px), AtLeast(1),
+                  "learn_floor: the bottom rows the floor is learned from (px)"));
+  o.push_back(Num(s + "chroma_tolerance", SV_AT(double, vision.floor_scan.chroma_tolerance),
+                  NonNegative(),
+                  "learn_floor: the blue and red shares' summed difference a floor pixel keeps"));
+  o.push_back(Num(s + "min_brightness", SV_AT(double, vision.floor_scan.min_brightness), Positive(),
+                  "learn_floor: the darkest floor (a shadow), as a share of the lit floor"));
+  o.push_back(Num(s + "max_brightness", SV_AT(double, vision.floor_scan.max_brightness), Positive(),
+                  "learn_floor: the brightest floor, as a share of the lit floor"));
 }
 
 void AddSonarAndFusionFields(std::vector<ProfileField>* out) {

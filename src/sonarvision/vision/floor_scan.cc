@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <vector>
 
 #include "sonarvision/core/error.h"
 
@@ -19,6 +20,10 @@ void FloorScanConfig::Validate() const {
   if (column_step_px < 1) throw InputError("floor_scan.column_step_px: must be >= 1");
   if (min_run_px < 1) throw InputError("floor_scan.min_run_px: must be >= 1");
   if (!(max_range_m > 0)) throw InputError("floor_scan.max_range_m: must be > 0");
+  if (learn_rows_px < 1) throw InputError("floor_scan.learn_rows_px: must be >= 1");
+  if (!(chroma_tolerance >= 0)) throw InputError("floor_scan.chroma_tolerance: must be >= 0");
+  if (!(min_brightness > 0 && min_brightness <= max_brightness))
+    throw InputError("floor_scan.min_brightness: must be > 0 and <= max_brightness");
 }
 
 namespace {
@@ -87,12 +92,79 @@ void ScanColumn(int u, int H, const FloorScanConfig& config, ScanSetup* s, IsFlo
   s->scan.points_m.push_back({depth, -(u + 0.5 - s->cx) * depth / s->f});
 }
 
+// The floor as the bottom rows show it: its chromaticity (blue and red shares of B + G + R)
+// and its lit brightness; is_floor tells a pixel of it.
+struct LearnedFloor {
+  double blue = 0, red = 0;  // shares, medians over the band
+  double lo = 0, hi = 0;     // accepted B + G + R
+  double tolerance = 0;
+  bool IsFloor(const std::uint8_t* p) const {
+    const double sum = static_cast<double>(p[0]) + p[1] + p[2];
+    if (sum < lo || sum > hi || sum <= 0) return false;
+    return std::abs(p[0] / sum - blue) + std::abs(p[2] / sum - red) <= tolerance;
+  }
+};
+
+double Quantile(std::vector<double>* v, double q) {
+  const auto at = v->begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v->size() - 1));
+  std::nth_element(v->begin(), at, v->end());
+  return *at;
+}
+
+LearnedFloor LearnFloor(const cv::Mat& bgr, const FloorScanConfig& config) {
+  std::vector<double> blue, red, sum;
+  const int W = bgr.cols, H = bgr.rows;
+  for (int v = std::max(0, H - config.learn_rows_px); v < H; ++v)
+    for (int u = W / 4; u < W - W / 4; u += 2) {
+      const std::uint8_t* p = bgr.ptr<std::uint8_t>(v) + 3 * u;
+      const double s = static_cast<double>(p[0]) + p[1] + p[2];
+      if (s <= 0) continue;
+      blue.push_back(p[0] / s);
+      red.push_back(p[2] / s);
+      sum.push_back(s);
+    }
+  LearnedFloor f;
+  if (sum.empty()) return f;  // lo = hi = 0: nothing is floor
+  f.blue = Quantile(&blue, 0.5);
+  f.red = Quantile(&red, 0.5);
+  const double lit = Quantile(&sum, 0.75);
+  f.lo = lit * config.min_brightness;
+  f.hi = lit * config.max_brightness;
+  f.tolerance = config.chroma_tolerance;
+  return f;
+}
+
+// LearnedFloor::IsFloor over a band as OpenCV array operations: 255 where floor.
+cv::Mat LearnedFloorMask(const cv::Mat& band, const LearnedFloor& f) {
+  cv::Mat d;
+  band.convertTo(d, CV_64FC3);
+  std::vector<cv::Mat> c;
+  cv::split(d, c);
+  const cv::Mat sum = c[0] + c[1] + c[2];
+  cv::Mat blue, red, lit, positive;
+  cv::divide(c[0], sum, blue);
+  cv::divide(c[2], sum, red);
+  const cv::Mat chroma = cv::abs(blue - f.blue) + cv::abs(red - f.red);
+  cv::inRange(sum, f.lo, f.hi, lit);
+  cv::compare(sum, 0.0, positive, cv::CMP_GT);
+  cv::Mat near_hue;
+  cv::compare(chroma, f.tolerance, near_hue, cv::CMP_LE);
+  return lit & positive & near_hue;
+}
+
 }  // namespace
 
 FloorScan ScanFloor(const cv::Mat& bgr, const FloorScanConfig& config,
                     const CameraIntrinsics& intrinsics, double camera_height_m) {
   ScanSetup s = Setup(bgr, config, intrinsics, camera_height_m);
   if (!s.any_rows) return s.scan;
+  if (config.learn_floor) {
+    const LearnedFloor floor = LearnFloor(bgr, config);
+    for (int u = config.column_step_px / 2; u < bgr.cols; u += config.column_step_px)
+      ScanColumn(u, bgr.rows, config, &s,
+                 [&](int v) { return floor.IsFloor(bgr.ptr<std::uint8_t>(v) + 3 * u); });
+    return s.scan;
+  }
   // Only the sampled columns' pixels are read (a quarter of the band's by default).
   const int lo0 = s.lo[0], lo1 = s.lo[1], lo2 = s.lo[2];
   const int hi0 = s.hi[0], hi1 = s.hi[1], hi2 = s.hi[2];
@@ -110,8 +182,12 @@ FloorScan ScanFloorReference(const cv::Mat& bgr, const FloorScanConfig& config,
   ScanSetup s = Setup(bgr, config, intrinsics, camera_height_m);
   if (!s.any_rows) return s.scan;
   cv::Mat floor;
-  cv::inRange(bgr.rowRange(s.top, bgr.rows), cv::Scalar(s.lo[0], s.lo[1], s.lo[2]),
-              cv::Scalar(s.hi[0], s.hi[1], s.hi[2]), floor);  // 255 where floor
+  if (config.learn_floor) {
+    floor = LearnedFloorMask(bgr.rowRange(s.top, bgr.rows), LearnFloor(bgr, config));
+  } else {
+    cv::inRange(bgr.rowRange(s.top, bgr.rows), cv::Scalar(s.lo[0], s.lo[1], s.lo[2]),
+                cv::Scalar(s.hi[0], s.hi[1], s.hi[2]), floor);  // 255 where floor
+  }
   for (int u = config.column_step_px / 2; u < bgr.cols; u += config.column_step_px) {
     ScanColumn(u, bgr.rows, config, &s,
                [&](int v) { return floor.at<std::uint8_t>(v - s.top, u) != 0; });

@@ -43,6 +43,19 @@ struct FloorScanConfig {
   int column_step_px = 4;  ///< scan every this many columns (the first at step / 2)
   int min_run_px = 3;      ///< consecutive non-floor pixels that make a foot (noise: fewer)
   double max_range_m = 3.0;
+  /// Learn the floor from each frame instead of floor_bgr and the gains: the nearest floor in
+  /// view (the bottom learn_rows_px rows of the middle half of the columns) gives the floor's
+  /// chromaticity (its median) and brightness (the upper quartile of B + G + R, the lit
+  /// floor); a pixel is floor when its chromaticity lies within chroma_tolerance of the
+  /// floor's (the sum of the blue and red shares' differences) and its brightness within
+  /// [min_brightness, max_brightness] of the floor's. For a camera whose exposure, white
+  /// balance and lighting change (a webcam): shadows and vignetting darken the floor without
+  /// changing its hue.
+  bool learn_floor = false;
+  int learn_rows_px = 6;
+  double chroma_tolerance = 0.03;
+  double min_brightness = 0.45;
+  double max_brightness = 1.3;
   /// @throws InputError naming the field.
   void Validate() const;
 };

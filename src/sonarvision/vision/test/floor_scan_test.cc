@@ -9,6 +9,7 @@
 #include "sonarvision/core/rng.h"
 #include "sonarvision/nav/nav_worlds.h"
 #include "sonarvision/sim/camera.h"
+#include "sonarvision/sim/webcam.h"
 #include "sonarvision/sim/world_io.h"
 
 namespace sv {
@@ -64,6 +65,48 @@ TEST(FloorScan, PlacesTheEndWallsFootAndLeavesTheDoorOpen) {
     // Columns are 4 px apart: 2 cm at 1.9 m.
     EXPECT_NEAR(jamb_y, 2.225, 0.025);
   }
+}
+
+// A lit frame through the webcam model, as `nav run --webcam` sees one.
+cv::Mat RenderWebcam(const World& w, const Pose2& pose, std::uint64_t seed) {
+  CameraRenderer cam(w, kCam);
+  cam.SetLight(SceneLight{.enabled = true});
+  ImageBgr img;
+  cam.Render(pose, 0.0, {}, &img);
+  Rng rng(seed);
+  ApplyWebcam(WebcamConfig{.enabled = true}, kCam, {0.0}, rng, &img);
+  return cv::Mat(img.height, img.width, CV_8UC3, img.data.data()).clone();
+}
+
+TEST(FloorScan, LearnsTheFloorThroughTheWebcam) {
+  // builtin:door as above, lit and through the webcam, in ten frames of their own exposure,
+  // white balance and noise. The fixed colour bounds take the darker, textured floor for
+  // obstacles all over; the learned floor places (almost) no foot off the end wall, though the
+  // end wall in the shade, as dark as the lit floor and of nearly its hue, mostly reads as
+  // floor too. Without the webcam the learned floor finds the end wall as the bounds do.
+  const World w = LoadNavWorld("builtin:door");
+  const Pose2 pose{10.0, 2.2, 0.0};
+  FloorScanConfig learned;
+  learned.learn_floor = true;
+  auto stray = [&](const FloorScan& s) {
+    int n = 0;
+    for (const Vec2& p : WorldPoints(s, pose)) {
+      const bool in_door = p.y > 2.225 + 0.01 && p.y < 2.975 - 0.01;
+      n += std::abs(p.x - 12.0) < 0.1 && !in_door ? 0 : 1;
+    }
+    return n;
+  };
+  int learned_stray = 0, fixed_stray = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const cv::Mat m = RenderWebcam(w, pose, seed);
+    learned_stray += stray(ScanFloor(m, learned, Intrinsics(), kCam.height_m));
+    fixed_stray += stray(ScanFloor(m, {}, Intrinsics(), kCam.height_m));
+  }
+  EXPECT_LE(learned_stray, 10);
+  EXPECT_GT(fixed_stray, 10 * 10);
+  const FloorScan clean = ScanFloor(Render(w, pose, 0.0, 2.0), learned, Intrinsics(), 0.4);
+  EXPECT_EQ(stray(clean), 0);
+  EXPECT_GT(clean.points_m.size(), 30u);
 }
 
 TEST(FloorScan, FindsAPillarsFootAndTheSideWalls) {
@@ -148,6 +191,8 @@ TEST(FloorScan, FastAndReferenceAgree) {
     FloorScanConfig cfg;
     cfg.column_step_px = 1 + k % 5;
     cfg.tolerance = k % 3 == 0 ? 20 : 8;
+    cfg.learn_floor = k % 4 == 1;
+    cfg.chroma_tolerance = k % 8 == 1 ? 0.01 : 0.03;
     const FloorScan fast = ScanFloor(m, cfg, Intrinsics(), kCam.height_m);
     points += static_cast<int>(fast.points_m.size());
     same(fast, ScanFloorReference(m, cfg, Intrinsics(), kCam.height_m));
@@ -186,6 +231,16 @@ TEST(FloorScan, RejectsBadInputWithTheFieldsName) {
   bad = {};
   bad.column_step_px = 0;
   EXPECT_NE(message([&] { bad.Validate(); }).find("floor_scan.column_step_px"), std::string::npos);
+  bad = {};
+  bad.learn_rows_px = 0;
+  EXPECT_NE(message([&] { bad.Validate(); }).find("floor_scan.learn_rows_px"), std::string::npos);
+  bad = {};
+  bad.min_brightness = 1.5;
+  EXPECT_NE(message([&] { bad.Validate(); }).find("floor_scan.min_brightness"), std::string::npos);
+  bad = {};
+  bad.chroma_tolerance = std::nan("");
+  EXPECT_NE(message([&] { bad.Validate(); }).find("floor_scan.chroma_tolerance"),
+            std::string::npos);
 }
 
 }  // namespace
