@@ -34,7 +34,7 @@ vision:
     max_range_m: 3  # the scan's reach (m)
     learn_floor: false  # learn the floor from each frame's nearest floor instead of floor_bgr and the gains (a webcam: exposure, white balance, shadows)
     learn_rows_px: 6  # learn_floor: the bottom rows the floor is learned from (px)
-    chroma_tolerance: 0.03  # learn_floor: the blue and red shares' summed difference a floor pixel keeps
+    chroma_tolerance: 0.045  # learn_floor: the blue and red shares' summed difference a floor pixel keeps
     min_brightness: 0.45  # learn_floor: the darkest floor (a shadow), as a share of the lit floor
     max_brightness: 1.3  # learn_floor: the brightest floor, as a share of the lit floor
 sonar:

@@ -53,7 +53,7 @@ struct FloorScanConfig {
   /// changing its hue.
   bool learn_floor = false;
   int learn_rows_px = 6;
-  double chroma_tolerance = 0.03;
+  double chroma_tolerance = 0.045;
   double min_brightness = 0.45;
   double max_brightness = 1.3;
   /// @throws InputError naming the field.
