@@ -12,6 +12,7 @@
 #include "floor_plan.h"
 #include "sonarvision/core/rng.h"
 #include "sonarvision/fusion/wander.h"
+#include "sonarvision/sim/point_grid.h"
 #include "sonarvision/sim/segment_grid.h"
 #include "sonarvision/sim/sonar_model.h"
 #include "sonarvision/sim/world_io.h"
@@ -214,6 +215,53 @@ void BM_SonarModel_Fire(benchmark::State& state) {
       benchmark::Counter(double(sim.rays_cast() - rays0), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SonarModel_Fire)->Arg(kOffice)->Arg(kClutter10k)->Arg(kHospital)->Arg(kBuilding);
+
+// Sonar firings with edge echoes in clutter10k (20,000 wall ends), from 1024 random free poses:
+// the ends within the edge range from a PointGrid (A = 0) or every end of the world, which the
+// model filters itself (A = 1, the baseline). Both are checked to give the same readings first.
+void BM_SonarModel_FireEdges(benchmark::State& state) {
+  World w = MakeWorld(kClutter10k);
+  w.robots.clear();
+  const Simulator sim(w, SimConfig{}, 1);
+  const SonarModel model(SonarModelConfig{});
+  std::vector<Vec2> ends;
+  for (const Wall& wall : w.walls) {
+    ends.push_back(wall.segment.a);
+    ends.push_back(wall.segment.b);
+  }
+  const PointGrid index(ends, model.config().edge_range_m);
+  Rng pose_rng(3);
+  std::vector<Pose2> poses;
+  while (poses.size() < 1024) {
+    const Pose2 p{pose_rng.Uniform(0.5, w.size_m.x - 0.5), pose_rng.Uniform(0.5, w.size_m.y - 0.5),
+                  pose_rng.Uniform(-kPi, kPi)};
+    if (!sim.Collides(sim.Footprint(p), -1)) poses.push_back(p);
+  }
+  auto cast = [&](Vec2 o, Vec2 d, double max_m) { return sim.CastRay(o, d, max_m, -1); };
+  std::vector<Vec2> near;
+  auto fire = [&](const Pose2& p, bool every_end, Rng& rng) {
+    if (every_end) return model.Fire(p, cast, std::span<const Vec2>(ends), rng);
+    index.Within(p.position(), &near);
+    return model.Fire(p, cast, std::span<const Vec2>(near), rng);
+  };
+  Rng check_a(4), check_b(4);
+  for (const Pose2& p : poses) {
+    const SonarMeasurement a = fire(p, false, check_a), b = fire(p, true, check_b);
+    if (a.range_m != b.range_m || a.cause != b.cause) {
+      state.SkipWithError("the indexed edges give another reading than every edge");
+      return;
+    }
+  }
+  const bool every_end = state.range(0) != 0;
+  Rng rng(5);
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) sum += fire(poses[i++ & 1023], every_end, rng).range_m;
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(every_end ? "every edge (baseline)" : "point grid");
+  state.counters["firings_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SonarModel_FireEdges)->Arg(0)->Arg(1);
 
 // Closed loop: N robots with the wander controller (10 Hz), 10 ms steps, sonar with the 30 deg
 // cone sampled by `rays` rays and the incidence model on (rays = 1, model off: Stage-like), each

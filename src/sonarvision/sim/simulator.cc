@@ -198,7 +198,8 @@ std::size_t Simulator::MemoryBytes() const {
   std::size_t n = walls_->MemoryBytes() + (world_.grid ? world_.grid->MemoryBytes() : 0) +
                   robots_.size() * (sizeof(Robot) +
                                     transducers_.size() * sizeof(std::optional<SonarMeasurement>)) +
-                  (robot_cell_start_.capacity() + robot_cell_items_.capacity()) * 4;
+                  (robot_cell_start_.capacity() + robot_cell_items_.capacity()) * 4 +
+                  active_edges_.MemoryBytes();
   return n;
 }
 
@@ -497,15 +498,16 @@ void Simulator::UpdateClearance(Robot& r) {
 
 void Simulator::UpdateActiveEdges(double now_s) {
   if (now_s < next_edge_appear_s_) return;
-  active_edges_.clear();
+  std::vector<Vec2> active;
   next_edge_appear_s_ = std::numeric_limits<double>::infinity();
   for (const EdgePoint& e : edges_) {
     if (e.appear_s <= now_s) {
-      active_edges_.push_back(e.p);
+      active.push_back(e.p);
     } else {
       next_edge_appear_s_ = std::min(next_edge_appear_s_, e.appear_s);
     }
   }
+  active_edges_ = PointGrid(std::move(active), config_.sonar.edge_range_m);
 }
 
 void Simulator::FireSonars(Robot& r) {
@@ -517,9 +519,11 @@ void Simulator::FireSonars(Robot& r) {
     const Vec2 at = r.truth.pose.Transform(tp.position_m);
     const Pose2 world_pose{at.x, at.y, r.truth.pose.heading_rad + tp.heading_rad};
     const int self = r.index_;
+    // The sonar model skips every edge beyond its edge range: it sees only those within.
+    if (config_.sonar.edge_echoes) active_edges_.Within(at, &edges_in_reach_);
     const SonarMeasurement m = sonar_.Fire(
         world_pose, [&](Vec2 o, Vec2 d, double max_m) { return CastRay(o, d, max_m, self); },
-        std::span<const Vec2>(active_edges_), r.sonar_rng_);
+        std::span<const Vec2>(edges_in_reach_), r.sonar_rng_);
     r.last_[static_cast<std::size_t>(k)] = m;
     r.pending.push_back({k, m.range_m, m.echo, r.next_fire});
     if (r.pending.size() > 4096) r.pending.erase(r.pending.begin());  // nobody reads: bound it

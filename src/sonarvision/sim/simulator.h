@@ -23,6 +23,7 @@
 #include "sonarvision/core/time.h"
 #include "sonarvision/robot/robot.h"
 #include "sonarvision/sim/kinematics.h"
+#include "sonarvision/sim/point_grid.h"
 #include "sonarvision/sim/robot_body.h"
 #include "sonarvision/sim/segment_grid.h"
 #include "sonarvision/sim/sonar_model.h"
@@ -155,7 +156,8 @@ class Simulator {
     double appear_s;
   };
   std::vector<EdgePoint> edges_;
-  std::vector<Vec2> active_edges_;
+  PointGrid active_edges_;            // those present now, indexed for the sonar's edge range
+  std::vector<Vec2> edges_in_reach_;  // one firing's share of them
   double next_edge_appear_s_ = -std::numeric_limits<double>::infinity();
   mutable std::uint64_t rays_cast_ = 0;
   std::uint64_t robot_steps_ = 0;
