@@ -1,6 +1,7 @@
 #include "sonarvision/sim/simulator.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -81,9 +82,34 @@ class Simulator::Robot final : public RobotInterface {
     if (on.forward_frac_sigma > 0) ov *= 1.0 + odom_rng_.Normal(0.0, on.forward_frac_sigma);
     if (on.turn_frac_sigma > 0) ow *= 1.0 + odom_rng_.Normal(0.0, on.turn_frac_sigma);
     ow += on.turn_bias_radps;
-    odom_pose = IntegrateUnicycle(odom_pose, ov, ow, moved);
+    odom_pose = OdometryStep(ov, ow, moved);
     odom_v = hit ? 0.0 : ov;
     odom_w = hit ? 0.0 : ow;
+  }
+
+  /// IntegrateUnicycle(odom_pose, v, w, dt), bit for bit, with the sine and cosine of the
+  /// starting heading kept from the step before (where it was the end heading).
+  Pose2 OdometryStep(double v, double w, double dt) {
+    const Pose2& p = odom_pose;
+    const double dth = w * dt;
+    if (std::abs(dth) < 1e-9) return IntegrateUnicycle(p, v, w, dt);
+    const double h1 = p.heading_rad + dth;
+    const double s1 = std::sin(h1), c1 = std::cos(h1);
+    if (std::bit_cast<std::uint64_t>(odom_trig_heading_rad) !=
+        std::bit_cast<std::uint64_t>(p.heading_rad)) {
+      odom_sin = std::sin(p.heading_rad);
+      odom_cos = std::cos(p.heading_rad);
+    }
+    const double r = v / w;
+    const Pose2 next{p.x_m + r * (s1 - odom_sin), p.y_m + -r * (c1 - odom_cos), WrapAngle(h1)};
+    // Kept only when the end heading needed no wrapping (the values are those of h1).
+    odom_trig_heading_rad =
+        std::bit_cast<std::uint64_t>(next.heading_rad) == std::bit_cast<std::uint64_t>(h1)
+            ? h1
+            : std::numeric_limits<double>::quiet_NaN();
+    odom_sin = s1;
+    odom_cos = c1;
+    return next;
   }
 
   Simulator& sim_;
@@ -98,9 +124,16 @@ class Simulator::Robot final : public RobotInterface {
   // That search's static clearance, less the footprint travel since (a lower bound on it).
   double static_seen_m = 0.0;
   double free_travel_m = 0.0;  // footprint travel since the last contact
+  // When the footprint last changed, and how many footprint changes the last robot part of a
+  // clearance search had seen (as values of Simulator::footprint_changes_).
+  std::uint64_t footprint_changed = 0;
+  std::uint64_t robots_seen = 0;
   DriveCommand command;
   Pose2 odom_pose;
   double odom_v = 0.0, odom_w = 0.0;
+  // The heading whose sine and cosine odom_sin and odom_cos hold (NaN: none).
+  double odom_trig_heading_rad = std::numeric_limits<double>::quiet_NaN();
+  double odom_sin = 0.0, odom_cos = 0.0;
   TimePoint next_fire;
   Pose2 start;
   int next_transducer = 0;
@@ -167,6 +200,7 @@ int Simulator::AddRobot(const RobotSpec& spec) {
   }
   const int index = robot_count();
   robots_.push_back(std::make_unique<Robot>(*this, index, spec));
+  FootprintChanged(*robots_.back());
   robots_.back()->truth.min_clearance_m = config_.track_clearance
                                               ? Clearance(fp, index, config_.clearance_radius_m)
                                               : config_.clearance_radius_m;
@@ -346,12 +380,32 @@ double Simulator::RobotClearance(const OrientedBox& box, const BoxTester& tester
                                  double best) const {
   const double r = box.BoundingRadius() + best;
   const Vec2 c = box.pose.position();
+  const double hl = box.half_length_m, hw = box.half_width_m;
   ForRobotsNear(c - Vec2{r, r}, c + Vec2{r, r}, ignore_robot, [&](const Robot& o) {
     // Bounding circles first: most robots are farther than the current best.
     const double gap = (o.footprint.center() - c).Norm() - o.footprint.radius() - tester.radius();
     if (gap >= best) return;
     const Vec2* k = o.footprint.corners();
+    // In the box's frame, how far a piece of o lies beyond the box along either axis: a lower
+    // bound on its distance (far above rounding with the margin below).
+    Vec2 l[4];
+    for (int i = 0; i < 4; ++i) l[i] = tester.ToLocal(k[i]);
+    auto beyond = [&](Vec2 lo, Vec2 hi) {
+      return std::max(std::max(lo.x - hl, -hl - hi.x), std::max(lo.y - hw, -hw - hi.y));
+    };
+    const double far = best + 1e-9;
+    Vec2 lo = l[0], hi = l[0];
+    for (int i = 1; i < 4; ++i) {
+      lo = {std::min(lo.x, l[i].x), std::min(lo.y, l[i].y)};
+      hi = {std::max(hi.x, l[i].x), std::max(hi.y, l[i].y)};
+    }
+    if (beyond(lo, hi) > far) return;
     for (int i = 0; i < 4; ++i) {
+      const Vec2 a = l[i], b = l[(i + 1) % 4];
+      if (beyond({std::min(a.x, b.x), std::min(a.y, b.y)},
+                 {std::max(a.x, b.x), std::max(a.y, b.y)}) > best + 1e-9) {
+        continue;
+      }
       const Segment edge{k[i], k[(i + 1) % 4]};
       // The box lies within its radius of c: an edge that far beyond the best cannot lower it.
       if (DistancePointSegment(c, edge) - tester.radius() > best + 1e-9) continue;
@@ -446,15 +500,24 @@ void Simulator::MoveRobot(Robot& r, double dt) {
   const Sweep m = SweepFootprint(r, v, w, dt, sweep, check_static, &bound);
   t.distance_m += (m.free.position() - t.pose.position()).Norm();
   // The heading IntegrateUnicycle() took the footprint's cosine and sine of (before wrapping).
-  r.footprint_heading_rad = t.pose.heading_rad + w * (dt * m.free_frac);
+  const double footprint_heading_rad = t.pose.heading_rad + w * (dt * m.free_frac);
+  // Bit for bit: UpdateClearance() skips robots whose pose and footprint stand still.
+  const bool changed = !(m.free == t.pose) || footprint_heading_rad != r.footprint_heading_rad ||
+                       !(m.free_box.center() == r.footprint.center()) ||
+                       m.free_box.cos_heading() != r.footprint.cos_heading() ||
+                       m.free_box.sin_heading() != r.footprint.sin_heading();
+  r.footprint_heading_rad = footprint_heading_rad;
   t.pose = m.free;
   r.footprint = m.free_box;
+  if (changed) FootprintChanged(r);
   r.static_free_m = !check_static ? r.static_free_m - sweep : (m.hit ? 0.0 : bound);
   r.UpdateContact(m.hit, sweep);
   r.IntegrateOdometry(config_.odometry, v, w, m.free_frac * dt, m.hit);
 }
 
-bool Simulator::RobotNearerThan(const Robot& r, double m) const {
+void Simulator::FootprintChanged(Robot& r) { r.footprint_changed = ++footprint_changes_; }
+
+bool Simulator::RobotNearerThan(const Robot& r, double m, std::uint64_t changed_after) const {
   // RobotClearance()'s bounding-circle test, as it computes it: false when it passes over every
   // other robot (and so returns m itself).
   const OrientedBox box = Footprint(r.truth.pose);
@@ -463,6 +526,7 @@ bool Simulator::RobotNearerThan(const Robot& r, double m) const {
   const double own = r.footprint.radius();
   bool near = false;
   ForRobotsNear(c - Vec2{reach, reach}, c + Vec2{reach, reach}, r.index_, [&](const Robot& o) {
+    if (o.footprint_changed <= changed_after) return;
     const double gap = (o.footprint.center() - c).Norm() - o.footprint.radius() - own;
     if (!(gap >= m)) near = true;
   });
@@ -479,7 +543,10 @@ void Simulator::UpdateClearance(Robot& r) {
   if (!(m > 0.0)) return;
   const bool static_far =
       r.static_free_m >= m + 1e-9 || r.static_seen_m >= m + 1e-9 || t.pose == r.clearance_pose;
-  if (static_far && !RobotNearerThan(r, m)) return;
+  // Nor can the robot part when r and every robot nearer than m stand as they stood at the
+  // last search (it then found nothing nearer than m, which has only dropped since).
+  const std::uint64_t changed_after = r.footprint_changed <= r.robots_seen ? r.robots_seen : 0;
+  if (static_far && !RobotNearerThan(r, m, changed_after)) return;
   const OrientedBox box = Footprint(t.pose);
   // BoxTester(box) is the footprint itself unless wrapping changed the heading.
   const BoxTester tester =
@@ -494,6 +561,7 @@ void Simulator::UpdateClearance(Robot& r) {
     best = std::min(m, s);
   }
   t.min_clearance_m = RobotClearance(box, tester, r.index_, best);
+  r.robots_seen = footprint_changes_;
 }
 
 void Simulator::UpdateActiveEdges(double now_s) {
@@ -537,6 +605,7 @@ bool Simulator::Teleport(int i, const Pose2& pose) {
   if (Collides(Footprint(pose), i)) return false;
   r.truth.pose = pose;
   r.footprint = BoxTester(Footprint(pose));
+  FootprintChanged(r);
   r.footprint_heading_rad = pose.heading_rad;
   r.static_free_m = 0.0;
   r.static_seen_m = 0.0;

@@ -127,9 +127,12 @@ class Simulator {
   /// `best` lowered to the distance to any other robot nearer than it.
   double RobotClearance(const OrientedBox& box, const BoxTester& tester, int ignore_robot,
                         double best) const;
-  /// True when another robot's bounding circle is nearer to r than m (RobotClearance() may
-  /// then return less than m).
-  bool RobotNearerThan(const Robot& r, double m) const;
+  /// True when the bounding circle of another robot whose footprint changed after
+  /// `changed_after` (every robot: 0) is nearer to r than m (RobotClearance() may then return
+  /// less than m).
+  bool RobotNearerThan(const Robot& r, double m, std::uint64_t changed_after) const;
+  /// Marks r's footprint as changed (a new value of footprint_changes_).
+  void FootprintChanged(Robot& r);
   /// Lowers r's minimum clearance to its clearance now, when that is less.
   void UpdateClearance(Robot& r);
   /// Brings active_edges_ up to date with the boxes that have appeared by `now_s`.
@@ -159,6 +162,7 @@ class Simulator {
   PointGrid active_edges_;            // those present now, indexed for the sonar's edge range
   std::vector<Vec2> edges_in_reach_;  // one firing's share of them
   double next_edge_appear_s_ = -std::numeric_limits<double>::infinity();
+  std::uint64_t footprint_changes_ = 0;  // how many times any robot's footprint changed
   mutable std::uint64_t rays_cast_ = 0;
   std::uint64_t robot_steps_ = 0;
 };

@@ -322,3 +322,67 @@ TEST(Simulator, MinimumClearanceIsTheLeastClearanceOfEveryStep) {
 
 }  // namespace
 }  // namespace sv
+
+namespace sv {
+namespace {
+
+TEST(Simulator, MinimumClearanceStaysExactForRobotsPushingEachOther) {
+  // Two robots drive into each other and keep pushing (standing still, a bisection gap apart);
+  // a third one comes to them later and a fourth one turns on the spot beside them. Each robot's
+  // minimum stays exactly Clearance() at its pose, searched out to the previous minimum.
+  World w = Parse("size: [12, 6]\n");
+  Simulator sim(w, Quiet(), 5);
+  sim.AddRobot({"a", "p3at", {3.0, 3.0, 0.0}});
+  sim.AddRobot({"b", "p3at", {5.0, 3.0, kPi}});
+  sim.AddRobot({"c", "p3at", {7.0, 3.05, kPi}});
+  sim.AddRobot({"d", "p3at", {4.0, 4.2, 0.0}});
+  int pushing = 0;
+  for (int step = 0; step < 1000; ++step) {
+    sim.robot(0).Drive({0.3, 0.0});
+    sim.robot(1).Drive({0.3, 0.0});
+    sim.robot(2).Drive({step > 300 ? 0.4 : 0.0, 0.0});
+    sim.robot(3).Drive({0.0, step > 500 ? 0.5 : 0.0});
+    std::vector<double> before;
+    for (int i = 0; i < sim.robot_count(); ++i) before.push_back(sim.truth(i).min_clearance_m);
+    sim.Step();
+    for (int i = 0; i < sim.robot_count(); ++i) {
+      const double m = before[std::size_t(i)];
+      const double expected = m > 0.0 ? sim.Clearance(sim.Footprint(sim.truth(i).pose), i, m) : m;
+      ASSERT_EQ(sim.truth(i).min_clearance_m, expected) << "step " << step << " robot " << i;
+    }
+    pushing += sim.truth(0).stalled && sim.truth(1).stalled;
+  }
+  EXPECT_GT(pushing, 100);
+  EXPECT_GE(sim.truth(2).collisions, 1);
+}
+
+}  // namespace
+}  // namespace sv
+
+namespace sv {
+namespace {
+
+TEST(Simulator, OdometryIsTheUnicycleIntegralOfTheWheelsBitForBit) {
+  // Turning circles in the open (the heading wraps past +-pi many times), straight runs and
+  // stops: every step's odometry is IntegrateUnicycle() of the last one at the wheels' speeds.
+  World w = Parse("size: [20, 20]\n");
+  Simulator sim(w, Quiet(), 2);
+  sim.AddRobot({"a", "p3at", {10.0, 10.0, 0.0}});
+  Pose2 expected = sim.robot(0).Odometry().pose;
+  const double dt = ToSeconds(sim.config().step);
+  for (int step = 0; step < 3000; ++step) {
+    const int phase = step / 300;
+    sim.robot(0).Drive({phase % 3 == 2 ? 0.0 : 0.2, phase % 3 == 1 ? 0.0 : 1.2 - 0.3 * phase});
+    sim.Step();
+    const DriveState d = sim.truth(0).drive;
+    if (d.forward_mps != 0.0 || d.turn_radps != 0.0) {
+      expected = IntegrateUnicycle(expected, d.forward_mps, d.turn_radps, dt);
+    }
+    const Pose2 got = sim.robot(0).Odometry().pose;
+    ASSERT_EQ(got, expected) << "step " << step;
+  }
+  EXPECT_EQ(sim.truth(0).collisions, 0);
+}
+
+}  // namespace
+}  // namespace sv
