@@ -386,3 +386,48 @@ TEST(Simulator, OdometryIsTheUnicycleIntegralOfTheWheelsBitForBit) {
 
 }  // namespace
 }  // namespace sv
+
+namespace sv {
+namespace {
+
+TEST(Simulator, RayCastsAmongManyRobotsMatchEveryRobotTested) {
+  // 300 standing robots (the index's cells, not one by one): every ray's hit is the one of a
+  // test against every other robot's footprint, distance and normal alike.
+  World w = Parse("size: [40, 40]\n");
+  Simulator sim(w, Quiet(), 4);
+  Rng rng(17);
+  std::vector<BoxTester> boxes;
+  while (sim.robot_count() < 300) {
+    const Pose2 p{rng.Uniform(1, 39), rng.Uniform(1, 39), rng.Uniform(-kPi, kPi)};
+    if (sim.Collides(sim.Footprint(p), -1)) continue;
+    sim.AddRobot({"r", "p3at", p});
+    boxes.emplace_back(sim.Footprint(p));
+  }
+  int hits = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Vec2 o{rng.Uniform(-1, 41), rng.Uniform(-1, 41)};
+    const Vec2 d =
+        k % 5 == 0 ? Vec2{k % 2 ? 1.0 : -1.0, 0.0} : UnitFromAngle(rng.Uniform(-kPi, kPi));
+    const int ignore = k % sim.robot_count();
+    std::optional<SurfaceHit> want;
+    double reach = 5.0;
+    for (int i = 0; i < sim.robot_count(); ++i) {
+      SurfaceHit h;
+      if (i != ignore && boxes[std::size_t(i)].Ray(o, d, reach, &h.distance_m, &h.normal) &&
+          h.distance_m < reach) {
+        want = h;
+        reach = h.distance_m;
+      }
+    }
+    const std::optional<SurfaceHit> got = sim.CastRay(o, d, 5.0, ignore);
+    ASSERT_EQ(got.has_value(), want.has_value()) << "ray " << k;
+    if (!want) continue;
+    ++hits;
+    EXPECT_EQ(got->distance_m, want->distance_m) << "ray " << k;
+    EXPECT_EQ(got->normal, want->normal) << "ray " << k;
+  }
+  EXPECT_GT(hits, 500);
+}
+
+}  // namespace
+}  // namespace sv
