@@ -154,6 +154,105 @@ void BM_OccupancyGrid_Clearance(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyGrid_Clearance)->ArgsProduct({{30, 200}, {0, 1}});
 
+// Ray casts of 5 m in the generated building (140 m x 60 m at 2 cm, many small rooms), from
+// random free points.
+void BM_OccupancyGrid_CastBuilding(benchmark::State& state) {
+  static const auto grid = BuildingGrid(1);
+  Rng rng(5);
+  std::vector<Vec2> o, d;
+  while (o.size() < 4096) {
+    const Vec2 p{rng.Uniform(1, 139), rng.Uniform(1, 59)};
+    if (grid->Occupied(int(p.x / 0.02), int(p.y / 0.02))) continue;
+    o.push_back(p);
+    d.push_back(UnitFromAngle(rng.Uniform(-kPi, kPi)));
+  }
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    hits += grid->Cast(o[i & 4095], d[i & 4095], 5.0).has_value();
+    ++i;
+  }
+  benchmark::DoNotOptimize(hits);
+  state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OccupancyGrid_CastBuilding);
+
+// The normal fit of EstimateNormal() over Occupied() cell by cell (the baseline): the principal
+// axis of the occupied cells of the 7x7 neighbourhood, by the same arithmetic.
+Vec2 NormalFromEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, Vec2 face_normal) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (int dy = -3; dy <= 3; ++dy) {
+    int c = 0, s = 0, s2 = 0;
+    for (int dx = -3; dx <= 3; ++dx) {
+      if (!g.Occupied(ix + dx, iy + dy)) continue;
+      ++c;
+      s += dx;
+      s2 += dx * dx;
+    }
+    if (c == 0) continue;
+    n += c;
+    sx += s;
+    sxx += s2;
+    sy += c * dy;
+    syy += c * dy * dy;
+    sxy += dy * s;
+  }
+  if (n < 3) return face_normal;
+  const double mx = sx / n, my = sy / n;
+  const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
+  const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
+  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double l1 = tr / 2 + disc, l2 = tr / 2 - disc;
+  if (l1 < 1.5 * std::max(l2, 1e-12)) return face_normal;
+  Vec2 t = std::abs(cxy) > 1e-12 ? Vec2{l1 - cyy, cxy} : (cxx >= cyy ? Vec2{1, 0} : Vec2{0, 1});
+  t = t * (1.0 / t.Norm());
+  Vec2 normal{-t.y, t.x};
+  if (Dot(normal, dir) > 0.0) normal = -normal;
+  return normal;
+}
+
+// Surface normals at 4096 random boundary cells of the building (occupied, a free 4-neighbour):
+// OccupancyGrid::EstimateNormal (A = 0) and the fit over every cell (A = 1), checked equal first.
+void BM_OccupancyGrid_Normal(benchmark::State& state) {
+  static const auto grid = BuildingGrid(1);
+  const OccupancyGrid& g = *grid;
+  Rng rng(6);
+  struct Query {
+    int ix, iy;
+    Vec2 dir;
+  };
+  std::vector<Query> q;
+  while (q.size() < 4096) {
+    const int ix = int(rng.UniformInt(std::uint64_t(g.width())));
+    const int iy = int(rng.UniformInt(std::uint64_t(g.height())));
+    if (!g.Occupied(ix, iy) || (g.Occupied(ix - 1, iy) && g.Occupied(ix + 1, iy) &&
+                                g.Occupied(ix, iy - 1) && g.Occupied(ix, iy + 1))) {
+      continue;
+    }
+    q.push_back({ix, iy, UnitFromAngle(rng.Uniform(-kPi, kPi))});
+  }
+  const Vec2 face{0.0, -1.0};
+  for (const auto& x : q) {
+    const Vec2 a = g.EstimateNormal(x.ix, x.iy, x.dir, face);
+    const Vec2 b = NormalFromEveryCell(g, x.ix, x.iy, x.dir, face);
+    if (a.x != b.x || a.y != b.y) {
+      state.SkipWithError("EstimateNormal differs from the fit over every cell");
+      return;
+    }
+  }
+  const bool every_cell = state.range(0) != 0;
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const Query& x = q[i++ & 4095];
+    sum += (every_cell ? NormalFromEveryCell(g, x.ix, x.iy, x.dir, face)
+                       : g.EstimateNormal(x.ix, x.iy, x.dir, face))
+               .x;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(every_cell ? "every cell (baseline)" : "block words");
+}
+BENCHMARK(BM_OccupancyGrid_Normal)->Arg(0)->Arg(1);
+
 enum WorldKind { kOffice = 0, kClutter10k = 1, kHospital = 2, kBuilding = 3 };
 World MakeWorld(int kind);
 const char* kWorldNames[] = {"office", "clutter10k", "hospital", "building"};

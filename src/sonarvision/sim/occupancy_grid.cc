@@ -33,9 +33,7 @@ void OccupancyGrid::Set(int ix, int iy, bool occupied) {
                         static_cast<std::size_t>(ix);
   const bool was = (bits_[i >> 6] >> (i & 63)) & 1u;
   if (was == occupied) return;
-  std::uint64_t& block = block_bits_[static_cast<std::size_t>(iy >> kBlockShift) *
-                                         static_cast<std::size_t>(blocks_x_) +
-                                     static_cast<std::size_t>(ix >> kBlockShift)];
+  std::uint64_t& block = block_bits_[BlockIndex(ix >> kBlockShift, iy >> kBlockShift)];
   const std::uint64_t in_block = std::uint64_t{1} << (((iy & 7) << 3) | (ix & 7));
   block_dist_dirty_ = true;
   if (occupied) {
@@ -51,11 +49,8 @@ void OccupancyGrid::ComputeBlockDistance() const {
   // Two-pass chamfer transform with unit weights on all eight neighbours: the exact
   // Chebyshev distance to the nearest occupied block.
   const int W = blocks_x_, H = blocks_y_;
-  block_dist_.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 255);
-  auto at = [&](int x, int y) -> std::uint8_t& {
-    return block_dist_[static_cast<std::size_t>(y) * static_cast<std::size_t>(W) +
-                       static_cast<std::size_t>(x)];
-  };
+  block_dist_.assign(block_bits_.size(), 255);
+  auto at = [&](int x, int y) -> std::uint8_t& { return block_dist_[BlockIndex(x, y)]; };
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
       if (BlockOccupied(x, y)) at(x, y) = 0;
@@ -121,8 +116,14 @@ Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) c
   // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
   // facing the ray.
   double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  // The window [ix - 3, ix + 3] x [iy - 3, iy + 3] lies in the 2x2 blocks from (bx, by).
+  const int x0 = ix - 3, bx = x0 >> kBlockShift, by = (iy - 3) >> kBlockShift;
+  const std::uint64_t w[2][2] = {{WindowBlock(bx, by), WindowBlock(bx + 1, by)},
+                                 {WindowBlock(bx, by + 1), WindowBlock(bx + 1, by + 1)}};
   for (int dy = -3; dy <= 3; ++dy) {
-    const unsigned m = RowBits7(ix - 3, iy + dy);
+    const int y = iy + dy, r = (y >> kBlockShift) - by, row = (y & 7) << 3;
+    const unsigned m = static_cast<unsigned>(
+        ((((w[r][0] >> row) & 0xffu) | (((w[r][1] >> row) & 0xffu) << 8)) >> (x0 & 7)) & 0x7fu);
     if (m == 0) continue;
     const int c = kRowStats.count[m];
     n += c;
@@ -221,27 +222,34 @@ struct OccupancyGrid::RayWalk {
                         std::min(grid.height_ - 1, ((by + 1) << kBlockShift) - 1));
     double tmx = ExitX(ix, 1), tmy = ExitY(iy, 1);
     double t = t_in;
-    Vec2 f = face;
-    // The block's cells in a register (cells outside the map are never set).
+    // The block's cells in a register (cells outside the map are never set); k is the current
+    // cell's bit, nx and ny the steps left on each axis before the ray leaves the block.
     const std::uint64_t bits = grid.BlockBits(bx, by);
+    int k = ((iy & 7) << 3) | (ix & 7);
+    int nx = sx > 0 ? 7 - (ix & 7) : (ix & 7), ny = sy > 0 ? 7 - (iy & 7) : (iy & 7);
+    int axis = -1;  // the axis of the last step (-1: none yet, the cell of entry)
     for (;;) {
-      if ((bits >> (((iy & 7) << 3) | (ix & 7))) & 1u) {
+      if ((bits >> k) & 1u) {
+        Vec2 f = axis < 0 ? face : axis == 0 ? Vec2{double(-sx), 0.0} : Vec2{0.0, double(-sy)};
         if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
-        *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(ix, iy, dir, f)};
+        const int hx = (bx << kBlockShift) | (k & 7), hy = (by << kBlockShift) | (k >> 3);
+        *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(hx, hy, dir, f)};
         return true;
       }
       if (tmx < tmy) {
         t = tmx;
         tmx += tdx;
-        ix += sx;
-        f = {double(-sx), 0.0};
+        if (nx-- == 0) return false;
+        k += sx;
+        axis = 0;
       } else {
         t = tmy;
         tmy += tdy;
-        iy += sy;
-        f = {0.0, double(-sy)};
+        if (ny-- == 0) return false;
+        k += 8 * sy;
+        axis = 1;
       }
-      if (t >= t_out || (ix >> kBlockShift) != bx || (iy >> kBlockShift) != by) return false;
+      if (t >= t_out) return false;
     }
   }
 };
@@ -302,15 +310,6 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
       if (by < 0 || by >= blocks_y_) return std::nullopt;
     }
   }
-}
-
-unsigned OccupancyGrid::RowBits7(int ix0, int iy) const {
-  const int by = iy >> kBlockShift, bx = ix0 >> kBlockShift, row = (iy & 7) << 3;
-  if (by < 0 || by >= blocks_y_) return 0;
-  auto block_row = [&](int x) -> unsigned {
-    return x < 0 || x >= blocks_x_ ? 0u : static_cast<unsigned>((BlockBits(x, by) >> row) & 0xffu);
-  };
-  return ((block_row(bx) | (block_row(bx + 1) << 8)) >> (ix0 & 7)) & 0x7fu;
 }
 
 bool OccupancyGrid::Collides(const BoxTester& box) const {

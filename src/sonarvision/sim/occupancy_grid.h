@@ -50,6 +50,11 @@ class OccupancyGrid {
   double Clearance(const OrientedBox& box, double radius_m) const;
   /// The same, given BoxTester(box) (the same numbers, without building it again).
   double Clearance(const OrientedBox& box, const BoxTester& tester, double radius_m) const;
+  /// The surface normal Cast() reports at cell (ix, iy) for a ray along `dir` that entered it
+  /// through the face with outward normal `face_normal`: perpendicular to the principal axis of
+  /// the occupied cells of the 7x7 neighbourhood, facing the ray (`face_normal` where that axis
+  /// is unclear).
+  Vec2 EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
   /// A cheap lower bound on Clearance() from the block distance map (0 near anything).
   double ClearanceLowerBound(const BoxTester& box) const;
   std::size_t MemoryBytes() const;
@@ -57,26 +62,28 @@ class OccupancyGrid {
  private:
   static constexpr int kBlockShift = 3;  // 8x8-cell blocks
   struct RayWalk;                        // one ray of Cast() (occupancy_grid.cc)
-  /// The occupancy of block (bx, by): bit 8 * (iy & 7) + (ix & 7) is cell (ix, iy).
-  std::uint64_t BlockBits(int bx, int by) const {
-    return block_bits_[static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_x_) +
-                       static_cast<std::size_t>(bx)];
+  /// Where block (bx, by) is kept in the per-block arrays (row-major).
+  std::size_t BlockIndex(int bx, int by) const {
+    return static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_x_) +
+           static_cast<std::size_t>(bx);
   }
+  /// The occupancy of block (bx, by): bit 8 * (iy & 7) + (ix & 7) is cell (ix, iy).
+  std::uint64_t BlockBits(int bx, int by) const { return block_bits_[BlockIndex(bx, by)]; }
   bool BlockOccupied(int bx, int by) const { return BlockBits(bx, by) != 0; }
   /// Chebyshev distance, in blocks, from block (bx, by) to the nearest block holding an
   /// occupied cell (0 = this block; capped at 255). Recomputed lazily after Set().
   int BlockDistance(int bx, int by) const {
     if (block_dist_dirty_) ComputeBlockDistance();
-    return block_dist_[static_cast<std::size_t>(by) * static_cast<std::size_t>(blocks_x_) +
-                       static_cast<std::size_t>(bx)];
+    return block_dist_[BlockIndex(bx, by)];
   }
   void ComputeBlockDistance() const;
   /// Clearance()'s minimum lowered by the occupied cells [x0, x1] x [y0, y1] of one block.
   double BlockClearance(const OrientedBox& box, const BoxTester& tester, int x0, int x1, int y0,
                         int y1, double best) const;
-  Vec2 EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
-  /// Bit k = Occupied(ix0 + k, iy) for k < 7, from the block bits (two blocks at most).
-  unsigned RowBits7(int ix0, int iy) const;
+  /// BlockBits(bx, by), or 0 for a block outside the map.
+  std::uint64_t WindowBlock(int bx, int by) const {
+    return bx < 0 || by < 0 || bx >= blocks_x_ || by >= blocks_y_ ? 0 : BlockBits(bx, by);
+  }
 
   int width_, height_;
   double resolution_m_;
