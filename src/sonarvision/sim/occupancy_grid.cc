@@ -115,7 +115,8 @@ Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) c
   // The surface direction is the principal axis of the occupied cells in the 7x7 neighbourhood
   // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
   // facing the ray.
-  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  // The sums are integers (at most 49 * 9), summed exactly as ints and converted once.
+  int in = 0, isx = 0, isy = 0, isxx = 0, isyy = 0, isxy = 0;
   // The window [ix - 3, ix + 3] x [iy - 3, iy + 3] lies in the 2x2 blocks from (bx, by).
   const int x0 = ix - 3, bx = x0 >> kBlockShift, by = (iy - 3) >> kBlockShift;
   const std::uint64_t w[2][2] = {{WindowBlock(bx, by), WindowBlock(bx + 1, by)},
@@ -126,14 +127,15 @@ Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) c
         ((((w[r][0] >> row) & 0xffu) | (((w[r][1] >> row) & 0xffu) << 8)) >> (x0 & 7)) & 0x7fu);
     if (m == 0) continue;
     const int c = kRowStats.count[m];
-    n += c;
-    sx += kRowStats.sum[m];
-    sxx += kRowStats.sum2[m];
-    sy += c * dy;
-    syy += c * dy * dy;
-    sxy += dy * kRowStats.sum[m];
+    in += c;
+    isx += kRowStats.sum[m];
+    isxx += kRowStats.sum2[m];
+    isy += c * dy;
+    isyy += c * dy * dy;
+    isxy += dy * kRowStats.sum[m];
   }
-  if (n < 3) return face_normal;
+  if (in < 3) return face_normal;
+  const double n = in, sx = isx, sy = isy, sxx = isxx, syy = isyy, sxy = isxy;
   const double mx = sx / n, my = sy / n;
   const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
   // Eigen-decomposition of the 2x2 covariance.
