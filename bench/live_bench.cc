@@ -284,6 +284,7 @@ void BM_LiveView_FusionCycle(benchmark::State& state) {
   state.counters["client_MB"] = static_cast<double>(bytes) / 1e6;
   state.counters["subscriptions"] = subs;
   state.counters["dropped"] = static_cast<double>(server.stats().dropped);
+  state.counters["inbox_dropped"] = static_cast<double>(server.stats().inbox_dropped);
 }
 BENCHMARK(BM_LiveView_FusionCycle)->ArgName("clients")->Arg(0)->Arg(4)->Iterations(2000);
 
@@ -317,6 +318,7 @@ void BM_LiveView_ClosedLoop(benchmark::State& state) {
   for (const auto& cl : clients) bytes += cl->bytes();
   state.counters["client_MB"] = static_cast<double>(bytes) / 1e6;
   state.counters["dropped"] = static_cast<double>(server.stats().dropped);
+  state.counters["inbox_dropped"] = static_cast<double>(server.stats().inbox_dropped);
 }
 BENCHMARK(BM_LiveView_ClosedLoop)
     ->ArgName("clients")

@@ -43,9 +43,14 @@ std::string_view ToStd(beast::string_view s) { return {s.data(), s.size()}; }
 Bytes Share(std::string s) { return std::make_shared<const std::string>(std::move(s)); }
 
 constexpr std::size_t kInboxMax = 8192;   // messages waiting for the server thread
+constexpr std::size_t kInboxWake = 512;   // messages that wake it before a Flush()
 constexpr std::size_t kControlMax = 256;  // control frames queued for one client
 constexpr std::size_t kMaxClientChannels = 64;
 constexpr std::size_t kRequestHeaderMax = 8 << 10;
+// One socket write of a client carries up to this many frames and bytes (the rest stays in the
+// client's queue, where the oldest can still be dropped).
+constexpr std::size_t kBatchFrames = 256;
+constexpr std::size_t kBatchBytes = 256 << 10;
 
 // The Sec-WebSocket-Protocol value the server answers with, or "" when the client offers none
 // it speaks.
@@ -63,6 +68,139 @@ std::string ChooseSubprotocol(std::string_view offered) {
   for (std::string_view p : foxglove::kSubprotocols)
     if (tokens.count(p)) return std::string(p);
   return "";
+}
+
+/// Work to run once the bytes kept before it have gone to the socket.
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual void Run(beast::error_code ec) = 0;
+};
+template <class F>
+class TaskOf final : public Task {
+ public:
+  explicit TaskOf(F f) : f_(std::move(f)) {}
+  void Run(beast::error_code ec) override { f_(ec); }
+
+ private:
+  F f_;
+};
+template <class F>
+std::unique_ptr<Task> MakeTask(F f) {
+  return std::make_unique<TaskOf<F>>(std::move(f));
+}
+
+/// The layer under a session's WebSocket stream that gathers its frames into one system call.
+/// A synchronous write (the session framing its queued messages) is kept and returns at once; an
+/// asynchronous one (the stream's own pongs and close) completes when its bytes are on the
+/// socket. After() writes all that is kept in one socket write. One socket write is in flight
+/// at a time, so the bytes keep their order and a slow client holds its writers up as before.
+/// Reads pass through; nothing here blocks.
+class GatherStream {
+ public:
+  using executor_type = beast::tcp_stream::executor_type;
+  using next_layer_type = beast::tcp_stream;
+
+  explicit GatherStream(tcp::socket socket) : next_(std::move(socket)) {}
+
+  executor_type get_executor() noexcept { return next_.get_executor(); }
+  next_layer_type& next_layer() noexcept { return next_; }
+
+  template <class Buffers, class Handler>
+  auto async_read_some(const Buffers& buffers, Handler&& handler) {
+    return next_.async_read_some(buffers, std::forward<Handler>(handler));
+  }
+  template <class Buffers>
+  std::size_t read_some(const Buffers& buffers, beast::error_code& ec) {
+    return next_.socket().read_some(buffers, ec);
+  }
+  template <class Buffers>
+  std::size_t read_some(const Buffers& buffers) {
+    return next_.socket().read_some(buffers);
+  }
+
+  template <class Buffers>
+  std::size_t write_some(const Buffers& buffers, beast::error_code& ec) {
+    ec = {};
+    return Keep(buffers);
+  }
+  template <class Buffers>
+  std::size_t write_some(const Buffers& buffers) {
+    return Keep(buffers);
+  }
+  template <class Buffers, class Handler>
+  auto async_write_some(const Buffers& buffers, Handler&& handler) {
+    return asio::async_initiate<Handler, void(beast::error_code, std::size_t)>(
+        [this](auto h, const Buffers& b) {
+          const std::size_t n = Keep(b);
+          After([h = std::move(h), n](beast::error_code ec) mutable { h(ec, ec ? 0 : n); });
+        },
+        handler, buffers);
+  }
+
+  /// Runs `f(ec)` when the bytes kept so far are on the socket (soon if none are).
+  template <class F>
+  void After(F f) {
+    waiting_.push_back(MakeTask(std::move(f)));
+    Send();
+  }
+
+ private:
+  template <class Buffers>
+  std::size_t Keep(const Buffers& b) {
+    const std::size_t n = asio::buffer_size(b);
+    const std::size_t at = kept_.size();
+    kept_.resize(at + n);
+    asio::buffer_copy(asio::buffer(kept_.data() + at, n), b);
+    return n;
+  }
+
+  // The tasks go with the write that carries their bytes: they hold the session (and so this
+  // stream) while it is in flight.
+  void Send() {
+    if (busy_ || waiting_.empty()) return;
+    std::vector<std::unique_ptr<Task>> tasks;
+    tasks.swap(waiting_);
+    if (kept_.empty()) {
+      Run(std::move(tasks), {});
+      return;
+    }
+    busy_ = true;
+    sending_.swap(kept_);
+    kept_.clear();
+    asio::async_write(next_.socket(), asio::buffer(sending_),
+                      [this, tasks = std::move(tasks)](beast::error_code ec, std::size_t) mutable {
+                        busy_ = false;
+                        sending_.clear();
+                        Run(std::move(tasks), ec);
+                        Send();
+                      });
+  }
+
+  // Each task as a handler of its own (never inside the call that queued it).
+  void Run(std::vector<std::unique_ptr<Task>> tasks, beast::error_code ec) {
+    for (auto& t : tasks)
+      asio::post(get_executor(), [t = std::move(t), ec]() mutable { t->Run(ec); });
+  }
+
+  beast::tcp_stream next_;
+  std::string kept_, sending_;
+  std::vector<std::unique_ptr<Task>> waiting_;
+  bool busy_ = false;
+};
+
+// The WebSocket stream's teardown of its next layer (found by argument-dependent lookup), after
+// what is kept (the close frame) is sent.
+[[maybe_unused]] void teardown(beast::role_type role, GatherStream& s, beast::error_code& ec) {
+  using beast::websocket::teardown;
+  teardown(role, s.next_layer(), ec);
+}
+template <class Handler>
+void async_teardown(beast::role_type role, GatherStream& s, Handler&& handler) {
+  s.After([role, &s, h = std::forward<Handler>(handler)](beast::error_code) mutable {
+    using beast::websocket::async_teardown;
+    async_teardown(role, s.next_layer(), std::move(h));
+  });
 }
 
 }  // namespace
@@ -110,10 +248,20 @@ class FoxgloveServer::Impl {
         ++stats_.inbox_dropped;
       }
       inbox_.push_back(std::move(in));
-      post = !drain_posted_;
-      drain_posted_ = true;
+      // A long batch is handed over in parts, before the inbox is full.
+      post = inbox_.size() >= kInboxWake && !drain_posted_;
+      if (post) drain_posted_ = true;
     }
     if (post) asio::post(ioc_, [this] { Drain(); });
+  }
+
+  void Flush() {
+    {
+      std::lock_guard<std::mutex> lock(inbox_mu_);
+      if (inbox_.empty() || drain_posted_) return;
+      drain_posted_ = true;
+    }
+    asio::post(ioc_, [this] { Drain(); });
   }
 
   FoxgloveServerStats stats() const {
@@ -233,6 +381,8 @@ class FoxgloveServer::Impl::Session : public std::enable_shared_from_this<Sessio
     f.payload = data;
     PushData(std::move(f));
   }
+  /// Writes what Data() and Binary() queued (one socket write for all of it).
+  void Send() { Write(); }
   void Text(std::string text) {
     if (!open_) return;
     if (control_.size() >= kControlMax) {  // a client that sends and never reads
@@ -383,6 +533,7 @@ class FoxgloveServer::Impl::Session : public std::enable_shared_from_this<Sessio
         if (l.data) QueueData(s.id, l.t_ns, l.data);
       }
     }
+    Write();
   }
   void On(const foxglove::UnsubscribeOp& op) {
     for (std::uint32_t id : op.subscription_ids) {
@@ -451,48 +602,67 @@ class FoxgloveServer::Impl::Session : public std::enable_shared_from_this<Sessio
     }
     data_bytes_ += f.size();
     data_.push_back(std::move(f));
-    Write();
   }
 
+  // The control frames, then the oldest data frames, up to kBatchFrames and kBatchBytes: each
+  // framed by the stream into its lower layer, then one socket write for them all. The stream's
+  // synchronous write only copies (GatherStream); its own pongs and close go between frames.
   void Write() {
-    if (writing_ || !open_) return;
-    if (!control_.empty()) {
-      current_ = std::move(control_.front());
+    if (writing_ || !open_ || (control_.empty() && data_.empty())) return;
+    std::size_t frames = 0, bytes = 0;
+    beast::error_code ec;
+    in_flight_ = 0;
+    while (!ec && !control_.empty() && frames < kBatchFrames) {
+      Append(control_.front(), ec);
       control_.pop_front();
-    } else if (!data_.empty()) {
-      current_ = std::move(data_.front());
+      ++frames;
+    }
+    while (!ec && !data_.empty() && frames < kBatchFrames &&
+           (frames == 0 || bytes + data_.front().size() <= kBatchBytes)) {
+      bytes += data_.front().size();
+      data_bytes_ -= data_.front().size();
+      in_flight_ += data_.front().has_header ? 1 : 0;
+      Append(data_.front(), ec);
       data_.pop_front();
-      data_bytes_ -= current_.size();
-    } else {
+      ++frames;
+    }
+    if (ec) {  // the stream is closing
+      Kill();
       return;
     }
     writing_ = true;
     write_started_ = SteadyClock::now();
-    ws_.text(current_.text);
-    std::array<asio::const_buffer, 2> buffers{
-        asio::buffer(current_.header.data(), current_.has_header ? current_.header.size() : 0),
-        asio::buffer(*current_.payload)};
-    ws_.async_write(buffers, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      self->writing_ = false;
-      if (ec) {
-        self->Kill();
-        return;
-      }
-      if (self->current_.has_header) ++self->server_->counters().sent;
-      self->current_.payload.reset();
-      self->Write();
-    });
+    ws_.next_layer().After([self = shared_from_this()](beast::error_code e) { self->Sent(e); });
+  }
+
+  // One frame, framed by the stream into GatherStream's buffer.
+  void Append(const Frame& f, beast::error_code& ec) {
+    ws_.text(f.text);
+    const std::array<asio::const_buffer, 2> buffers{
+        asio::buffer(f.header.data(), f.has_header ? f.header.size() : 0),
+        asio::buffer(*f.payload)};
+    ws_.write(buffers, ec);
+  }
+
+  void Sent(beast::error_code ec) {
+    writing_ = false;
+    if (ec) {
+      Kill();
+      return;
+    }
+    server_->counters().sent += in_flight_;
+    Write();
   }
 
   Impl* server_;
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<GatherStream> ws_;
   beast::flat_buffer hbuf_, rbuf_;
   std::optional<http::request_parser<http::empty_body>> parser_;
   bool open_ = false, dead_ = false, writing_ = false;
   SteadyClock::time_point write_started_, told_at_;
   std::deque<Frame> control_, data_;
   std::size_t data_bytes_ = 0;
-  Frame current_;
+  std::uint64_t in_flight_ = 0;  // messageData frames in the socket write
   std::uint64_t dropped_ = 0, told_dropped_ = 0;
   std::map<std::uint32_t, std::uint32_t> channel_of_sub_, sub_of_channel_;
   std::set<std::uint32_t> twist_channels_;
@@ -546,6 +716,7 @@ void FoxgloveServer::Impl::Tick() {
   timer_.expires_after(std::chrono::milliseconds(100));
   timer_.async_wait([this](beast::error_code ec) {
     if (ec || stopping_) return;
+    Drain();  // what was Put() and never flushed
     const auto now = SteadyClock::now();
     const auto sessions = sessions_;  // Check may close one
     for (const auto& s : sessions) s->Check(now);
@@ -580,6 +751,7 @@ void FoxgloveServer::Impl::Drain() {
       for (const auto& s : sessions) s->Binary(msg);
     }
   }
+  for (const auto& s : sessions) s->Send();
 }
 
 void FoxgloveServer::Impl::Shutdown() {
@@ -611,6 +783,8 @@ std::string FoxgloveServer::url() const {
 void FoxgloveServer::Put(std::size_t channel, std::uint64_t log_time_ns, std::string_view data) {
   impl_->Put(channel, log_time_ns, data);
 }
+
+void FoxgloveServer::Flush() { impl_->Flush(); }
 
 FoxgloveServerStats FoxgloveServer::stats() const { return impl_->stats(); }
 

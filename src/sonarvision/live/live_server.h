@@ -5,7 +5,8 @@
 // and the static transforms come once, at the start of a run).
 //
 // Nothing here blocks the caller for long: Put() copies the message into a bounded inbox and a
-// server thread of its own does the rest (framing, each client's queue, the sockets). Each
+// server thread of its own, woken once per Flush(), does the rest (framing, each client's queue,
+// the sockets: all of a client's queued frames go in one socket write). Each
 // client's queue is bounded and drops its oldest messages (counted, and told to the client in a
 // status message); a client that reads nothing for `stall_timeout_s` is closed. A client's
 // protocol errors (garbage, unknown ops, unknown channels) get a status message; a frame over
@@ -73,8 +74,11 @@ class FoxgloveServer final : public MessageSink {
   int port() const;
   /// "ws://HOST:PORT".
   std::string url() const;
-  /// A message of channel `channel` (an index of the table). Never waits for a client.
+  /// A message of channel `channel` (an index of the table). Never waits for a client. It goes
+  /// out at the next Flush(), or within 0.1 s without one.
   void Put(std::size_t channel, std::uint64_t log_time_ns, std::string_view data) override;
+  /// Wakes the server's thread for the messages Put() so far (once per batch of them).
+  void Flush() override;
   FoxgloveServerStats stats() const;
 
  private:

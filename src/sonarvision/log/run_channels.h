@@ -48,6 +48,9 @@ class MessageSink {
  public:
   virtual ~MessageSink() = default;
   virtual void Put(std::size_t channel, std::uint64_t log_time_ns, std::string_view data) = 0;
+  /// The end of a batch of Put() calls: a sink that holds messages to pass them on together
+  /// (one wake-up of its own thread per batch) passes them on now.
+  virtual void Flush() {}
 };
 
 /// Severity of an event, as the run names it ("debug", "info", "warning", "error").

@@ -14,6 +14,9 @@ class RunLog::Sink final : public MessageSink {
     if (w_) w_->Write(ids_[channel], log_time_ns, data);
     if (also_) also_->Put(channel, log_time_ns, data);
   }
+  void Flush() override {
+    if (also_) also_->Flush();
+  }
   /// Adds the encoder's channels to the file, sharing a schema between channels that have the
   /// same one.
   void AddChannels(const std::vector<ChannelSpec>& channels) {
@@ -61,6 +64,7 @@ RunLog::RunLog(const std::filesystem::path& path, const RunLogScene& scene,
       sink_->AddChannels(enc_->channels());
       if (w_ && !yaml.empty()) w_->Attach("world.yaml", "application/yaml", yaml, 0);
       enc_->Start(*sink_);
+      sink_->Flush();
     } catch (const std::exception& e) {
       error_ = e.what();
     }
@@ -155,6 +159,7 @@ void RunLog::Work() {
       }
     }
     batch.clear();
+    sink_->Flush();  // one hand-over of the batch to the live view
     // A slow run's chunk closes after chunk_max_s of wall time, so that a kill loses little.
     const auto now = std::chrono::steady_clock::now();
     if (w_ && error_.empty() &&

@@ -109,6 +109,7 @@ TEST(LiveServer, AdvertisesOnTheFirstMessageAndStreamsToSubscribers) {
   EXPECT_EQ(info["capabilities"], json::array({"time"}));
   EXPECT_TRUE(c.Op("advertise")["channels"].empty());  // nothing sent yet
   server.Put(1, 1500000000, R"({"b":1})");
+  server.Flush();
   const json ad = c.Op("advertise");
   ASSERT_EQ(ad["channels"].size(), 1u);
   EXPECT_EQ(ad["channels"][0]["id"], 1);
@@ -119,6 +120,7 @@ TEST(LiveServer, AdvertisesOnTheFirstMessageAndStreamsToSubscribers) {
   EXPECT_EQ(t, 1500000000u);
   EXPECT_EQ(payload, R"({"b":1})");
   server.Put(1, 1600000000, R"({"b":2})");
+  server.Flush();
   std::tie(id, t, payload) = c.Data();
   EXPECT_EQ(t, 1600000000u);
   EXPECT_EQ(payload, R"({"b":2})");
@@ -129,6 +131,57 @@ TEST(LiveServer, AdvertisesOnTheFirstMessageAndStreamsToSubscribers) {
   EXPECT_TRUE(Eventually([&] { return server.stats().clients == 2; }));
 }
 
+TEST(LiveServer, ManyMessagesArriveWholeAndInOrder) {
+  FoxgloveServer server(Table(), Any());
+  Client c(server.port());
+  c.Op("advertise");
+  server.Put(0, 0, "\"a0\"");
+  server.Put(1, 0, "\"b0\"");
+  server.Flush();
+  c.Op("advertise");
+  c.Subscribe(10, 0);
+  c.Subscribe(11, 1);
+  for (int k = 0; k < 2; ++k) c.Data();  // the latest of each
+  // Batches of various sizes, written by the server in one go each.
+  constexpr int kMessages = 1000;
+  for (int i = 1; i <= kMessages; ++i) {
+    server.Put(static_cast<std::size_t>(i % 2), std::uint64_t(i), "\"" + std::to_string(i) + "\"");
+    if (i % 37 == 0) server.Flush();
+  }
+  server.Flush();
+  for (int i = 1; i <= kMessages; ++i) {
+    const auto [id, t, payload] = c.Data();
+    ASSERT_EQ(t, std::uint64_t(i));
+    EXPECT_EQ(id, i % 2 ? 11u : 10u);
+    EXPECT_EQ(payload, "\"" + std::to_string(i) + "\"");
+  }
+  EXPECT_EQ(server.stats().dropped, 0u);
+}
+
+TEST(LiveServer, PingsArePongedAndACloseIsAnswered) {
+  FoxgloveServer server(Table(), Any());
+  Client c(server.port());
+  c.Op("advertise");
+  server.Put(0, 1, "{}");
+  server.Flush();
+  c.Op("advertise");
+  c.Subscribe(1, 0);
+  c.Data();
+  bool pong = false;
+  c.ws.control_callback([&](websocket::frame_type kind, beast::string_view payload) {
+    if (kind == websocket::frame_type::pong && payload == "p") pong = true;
+  });
+  c.ws.ping("p");
+  for (std::uint64_t i = 2; i < 200 && !pong; ++i) {  // the pong comes among the data
+    server.Put(0, i, "{}");
+    server.Flush();
+    c.Data();
+  }
+  EXPECT_TRUE(pong);
+  c.ws.close(websocket::close_code::normal);  // throws unless the server answers and closes
+  EXPECT_TRUE(Eventually([&] { return server.stats().clients == 0; }));
+}
+
 TEST(LiveServer, SendsTimeMessagesInTheRunsTime) {
   FoxgloveServerOptions o = Any();
   o.time_period_s = 0.5;
@@ -136,6 +189,7 @@ TEST(LiveServer, SendsTimeMessagesInTheRunsTime) {
   Client c(server.port());
   c.Op("advertise");
   for (int i = 0; i <= 10; ++i) server.Put(0, std::uint64_t(i) * 100000000, "{}");
+  server.Flush();
   std::vector<std::uint64_t> times;
   while (times.size() < 3) {
     auto [text, m] = c.Read();
@@ -151,6 +205,7 @@ TEST(LiveServer, SendsTimeMessagesInTheRunsTime) {
 TEST(LiveServer, ProtocolErrorsGetAStatusAndTheConnectionServesOn) {
   FoxgloveServer server(Table(), Any());
   server.Put(0, 1, "{}");
+  server.Flush();
   Client c(server.port());
   c.Op("serverInfo");
   for (const char* bad :
@@ -196,6 +251,7 @@ TEST(LiveServer, AnOversizedFrameIsClosedAndOthersServeOn) {
   EXPECT_TRUE(Eventually([&] { return server.stats().protocol_errors == 1; }));
   EXPECT_TRUE(Eventually([&] { return server.stats().clients == 1; }));
   server.Put(0, 5, "{}");
+  server.Flush();
   good.Op("advertise");
   good.Subscribe(1, 0);
   EXPECT_EQ(std::get<1>(good.Data()), 5u);
@@ -271,6 +327,7 @@ TEST(LiveServer, AClientThatNeverReadsLosesItsOwnMessagesAndIsClosed) {
   o.stall_timeout_s = 0.5;
   FoxgloveServer server(Table(), o);
   server.Put(0, 0, "{}");
+  server.Flush();
   Client stuck(server.port()), good(server.port());
   ReceiveTimeout(stuck.ws.next_layer().native_handle(), 200);
   ::setsockopt(stuck.ws.next_layer().native_handle(), SOL_SOCKET, SO_RCVBUF,
@@ -289,13 +346,16 @@ TEST(LiveServer, AClientThatNeverReadsLosesItsOwnMessagesAndIsClosed) {
   const std::string payload(16 << 10, 'x');
   for (std::uint64_t i = 1; i <= 4000; ++i) {
     server.Put(0, i, "\"" + payload + "\"");
+    server.Flush();
     if (i % 100 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   EXPECT_TRUE(Eventually([&] { return server.stats().closed_stalled == 1; }));
   server.Put(0, 5000, "{}");
+  server.Flush();
   EXPECT_TRUE(Eventually([&] { return last == 5000; }));
   done = true;
   server.Put(0, 5001, "{}");
+  server.Flush();
   reader.join();
   EXPECT_GT(server.stats().dropped, 0u);
   EXPECT_EQ(server.stats().clients, 1u);
