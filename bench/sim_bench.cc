@@ -78,25 +78,30 @@ void BM_LinearScan_Cast(benchmark::State& state) {
 }
 BENCHMARK(BM_LinearScan_Cast)->Arg(100)->Arg(1000)->Arg(10000);
 
-// Ray casts in the occupancy-grid floor plan (140 m x 60 m at 2 cm).
-void BM_OccupancyGrid_Cast(benchmark::State& state) {
-  static const auto grid = HospitalGrid();
+// 5 m ray casts through `grid` (140 m x 60 m at 2 cm) from 4096 random free points in random
+// directions; counter rays_per_s.
+void CastFromFreePoints(benchmark::State& state, const OccupancyGrid& grid) {
   Rng rng(5);
   std::vector<Vec2> o, d;
   while (o.size() < 4096) {
     const Vec2 p{rng.Uniform(1, 139), rng.Uniform(1, 59)};
-    const int ix = int(p.x / 0.02), iy = int(p.y / 0.02);
-    if (grid->Occupied(ix, iy)) continue;
+    if (grid.Occupied(int(p.x / 0.02), int(p.y / 0.02))) continue;
     o.push_back(p);
     d.push_back(UnitFromAngle(rng.Uniform(-kPi, kPi)));
   }
   std::size_t i = 0, hits = 0;
   for (auto _ : state) {
-    hits += grid->Cast(o[i & 4095], d[i & 4095], 5.0).has_value();
+    hits += grid.Cast(o[i & 4095], d[i & 4095], 5.0).has_value();
     ++i;
   }
   benchmark::DoNotOptimize(hits);
   state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+}
+
+// Ray casts in the occupancy-grid floor plan (140 m x 60 m at 2 cm).
+void BM_OccupancyGrid_Cast(benchmark::State& state) {
+  static const auto grid = HospitalGrid();
+  CastFromFreePoints(state, *grid);
 }
 BENCHMARK(BM_OccupancyGrid_Cast);
 
@@ -159,57 +164,9 @@ BENCHMARK(BM_OccupancyGrid_Clearance)->ArgsProduct({{30, 200}, {0, 1}});
 // random free points.
 void BM_OccupancyGrid_CastBuilding(benchmark::State& state) {
   static const auto grid = BuildingGrid(1);
-  Rng rng(5);
-  std::vector<Vec2> o, d;
-  while (o.size() < 4096) {
-    const Vec2 p{rng.Uniform(1, 139), rng.Uniform(1, 59)};
-    if (grid->Occupied(int(p.x / 0.02), int(p.y / 0.02))) continue;
-    o.push_back(p);
-    d.push_back(UnitFromAngle(rng.Uniform(-kPi, kPi)));
-  }
-  std::size_t i = 0, hits = 0;
-  for (auto _ : state) {
-    hits += grid->Cast(o[i & 4095], d[i & 4095], 5.0).has_value();
-    ++i;
-  }
-  benchmark::DoNotOptimize(hits);
-  state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+  CastFromFreePoints(state, *grid);
 }
 BENCHMARK(BM_OccupancyGrid_CastBuilding);
-
-// The normal fit of EstimateNormal() over Occupied() cell by cell (the baseline): the principal
-// axis of the occupied cells of the 7x7 neighbourhood, by the same arithmetic.
-Vec2 NormalFromEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, Vec2 face_normal) {
-  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-  for (int dy = -3; dy <= 3; ++dy) {
-    int c = 0, s = 0, s2 = 0;
-    for (int dx = -3; dx <= 3; ++dx) {
-      if (!g.Occupied(ix + dx, iy + dy)) continue;
-      ++c;
-      s += dx;
-      s2 += dx * dx;
-    }
-    if (c == 0) continue;
-    n += c;
-    sx += s;
-    sxx += s2;
-    sy += c * dy;
-    syy += c * dy * dy;
-    sxy += dy * s;
-  }
-  if (n < 3) return face_normal;
-  const double mx = sx / n, my = sy / n;
-  const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
-  const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
-  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
-  const double l1 = tr / 2 + disc, l2 = tr / 2 - disc;
-  if (l1 < 1.5 * std::max(l2, 1e-12)) return face_normal;
-  Vec2 t = std::abs(cxy) > 1e-12 ? Vec2{l1 - cyy, cxy} : (cxx >= cyy ? Vec2{1, 0} : Vec2{0, 1});
-  t = t * (1.0 / t.Norm());
-  Vec2 normal{-t.y, t.x};
-  if (Dot(normal, dir) > 0.0) normal = -normal;
-  return normal;
-}
 
 // Surface normals at 4096 random boundary cells of the building (occupied, a free 4-neighbour):
 // OccupancyGrid::EstimateNormal (A = 0) and the fit over every cell (A = 1), checked equal first.
@@ -234,7 +191,7 @@ void BM_OccupancyGrid_Normal(benchmark::State& state) {
   const Vec2 face{0.0, -1.0};
   for (const auto& x : q) {
     const Vec2 a = g.EstimateNormal(x.ix, x.iy, x.dir, face);
-    const Vec2 b = NormalFromEveryCell(g, x.ix, x.iy, x.dir, face);
+    const Vec2 b = EstimateNormalEveryCell(g, x.ix, x.iy, x.dir, face);
     if (a.x != b.x || a.y != b.y) {
       state.SkipWithError("EstimateNormal differs from the fit over every cell");
       return;
@@ -245,7 +202,7 @@ void BM_OccupancyGrid_Normal(benchmark::State& state) {
   double sum = 0;
   for (auto _ : state) {
     const Query& x = q[i++ & 4095];
-    sum += (every_cell ? NormalFromEveryCell(g, x.ix, x.iy, x.dir, face)
+    sum += (every_cell ? EstimateNormalEveryCell(g, x.ix, x.iy, x.dir, face)
                        : g.EstimateNormal(x.ix, x.iy, x.dir, face))
                .x;
   }

@@ -576,4 +576,36 @@ OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path) {
   return GridFromImage(img, res, {ox, oy}, negate, occ_th);
 }
 
+Vec2 EstimateNormalEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, Vec2 face_normal) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (int dy = -3; dy <= 3; ++dy) {
+    int c = 0, s = 0, s2 = 0;
+    for (int dx = -3; dx <= 3; ++dx) {
+      if (!g.Occupied(ix + dx, iy + dy)) continue;
+      ++c;
+      s += dx;
+      s2 += dx * dx;
+    }
+    if (c == 0) continue;
+    n += c;
+    sx += s;
+    sxx += s2;
+    sy += c * dy;
+    syy += c * dy * dy;
+    sxy += dy * s;
+  }
+  if (n < 3) return face_normal;
+  const double mx = sx / n, my = sy / n;
+  const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
+  const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
+  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double l1 = tr / 2 + disc, l2 = tr / 2 - disc;
+  if (l1 < 1.5 * std::max(l2, 1e-12)) return face_normal;
+  Vec2 t = std::abs(cxy) > 1e-12 ? Vec2{l1 - cyy, cxy} : (cxx >= cyy ? Vec2{1, 0} : Vec2{0, 1});
+  t = t * (1.0 / t.Norm());
+  Vec2 normal{-t.y, t.x};
+  if (Dot(normal, dir) > 0.0) normal = -normal;
+  return normal;
+}
+
 }  // namespace sv

@@ -100,4 +100,8 @@ class OccupancyGrid {
 /// negate, occupied_thresh, free_thresh and mode. Throws InputError naming file:line.
 OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path);
 
+/// OccupancyGrid::EstimateNormal() written from its description over Occupied(), cell by cell:
+/// the same arithmetic and the same doubles (tested); the baseline of its benchmark.
+Vec2 EstimateNormalEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, Vec2 face_normal);
+
 }  // namespace sv

@@ -32,40 +32,6 @@ TEST(OccupancyGrid, DiagonalWallNormalIsEstimated) {
   EXPECT_NEAR(hit->normal.y, -std::sqrt(0.5), 0.05);
 }
 
-// EstimateNormal() written from its description, over Occupied() cell by cell: the principal
-// axis of the occupied cells of the 7x7 neighbourhood, by the same arithmetic.
-Vec2 NormalFromEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, Vec2 face_normal) {
-  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-  for (int dy = -3; dy <= 3; ++dy) {
-    int c = 0, s = 0, s2 = 0;
-    for (int dx = -3; dx <= 3; ++dx) {
-      if (!g.Occupied(ix + dx, iy + dy)) continue;
-      ++c;
-      s += dx;
-      s2 += dx * dx;
-    }
-    if (c == 0) continue;
-    n += c;
-    sx += s;
-    sxx += s2;
-    sy += c * dy;
-    syy += c * dy * dy;
-    sxy += dy * s;
-  }
-  if (n < 3) return face_normal;
-  const double mx = sx / n, my = sy / n;
-  const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
-  const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
-  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
-  const double l1 = tr / 2 + disc, l2 = tr / 2 - disc;
-  if (l1 < 1.5 * std::max(l2, 1e-12)) return face_normal;
-  Vec2 t = std::abs(cxy) > 1e-12 ? Vec2{l1 - cyy, cxy} : (cxx >= cyy ? Vec2{1, 0} : Vec2{0, 1});
-  t = t * (1.0 / t.Norm());
-  Vec2 normal{-t.y, t.x};
-  if (Dot(normal, dir) > 0.0) normal = -normal;
-  return normal;
-}
-
 TEST(OccupancyGrid, NormalEqualsAFitOverEveryCell) {
   // Random walls and blobs in a map whose size is no multiple of the blocks: at every occupied
   // cell (the map's edges and the blocks' borders included) the same two doubles.
@@ -86,7 +52,7 @@ TEST(OccupancyGrid, NormalEqualsAFitOverEveryCell) {
       ++cells;
       const Vec2 dir = UnitFromAngle(rng.Uniform(-kPi, kPi)), face{0.0, -1.0};
       const Vec2 a = g.EstimateNormal(ix, iy, dir, face);
-      const Vec2 b = NormalFromEveryCell(g, ix, iy, dir, face);
+      const Vec2 b = EstimateNormalEveryCell(g, ix, iy, dir, face);
       EXPECT_EQ(a.x, b.x) << ix << "," << iy;
       EXPECT_EQ(a.y, b.y) << ix << "," << iy;
       fitted += !(a.x == face.x && a.y == face.y);

@@ -23,6 +23,27 @@ SimConfig Quiet() {
 const char* kWallAhead =
     "size: [10, 4]\nwalls: [{from: [5, 0], to: [5, 4]}]\nrobots: [{pose: [1, 2, 0]}]\n";
 
+// Steps `sim` once and checks that each robot's minimum clearance is exactly Clearance() at its
+// new pose, searched out to its previous minimum (the minimum stays where it was 0); counts the
+// robots whose minimum fell and those whose positive minimum stood.
+::testing::AssertionResult StepKeepsMinimumClearanceExact(Simulator& sim, int* lowered = nullptr,
+                                                          int* stood = nullptr) {
+  std::vector<double> before;
+  for (int i = 0; i < sim.robot_count(); ++i) before.push_back(sim.truth(i).min_clearance_m);
+  sim.Step();
+  for (int i = 0; i < sim.robot_count(); ++i) {
+    const double m = before[std::size_t(i)];
+    const double expected = m > 0.0 ? sim.Clearance(sim.Footprint(sim.truth(i).pose), i, m) : m;
+    if (sim.truth(i).min_clearance_m != expected)
+      return ::testing::AssertionFailure()
+             << "robot " << i << ": minimum " << sim.truth(i).min_clearance_m << ", expected "
+             << expected;
+    if (lowered && expected < m) ++*lowered;
+    if (stood && m > 0.0 && expected == m) ++*stood;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(Simulator, StopsAtAWallAndCountsOneCollision) {
   Simulator sim(Parse(kWallAhead), Quiet(), 1);
   sim.robot(0).Drive({0.6, 0.0});
@@ -109,16 +130,7 @@ TEST(Simulator, MinimumClearanceStaysExactWhileBoxesAppear) {
         sim.robot(i).Drive({0.3, ((step / 60 + i) % 3 - 1) * 0.4});
       }
     }
-    std::vector<double> before;
-    for (int i = 0; i < sim.robot_count(); ++i) before.push_back(sim.truth(i).min_clearance_m);
-    sim.Step();
-    for (int i = 0; i < sim.robot_count(); ++i) {
-      const double m = before[std::size_t(i)];
-      const double expected = m > 0.0 ? sim.Clearance(sim.Footprint(sim.truth(i).pose), i, m) : m;
-      ASSERT_EQ(sim.truth(i).min_clearance_m, expected) << "step " << step << " robot " << i;
-      if (expected < m) ++lowered;
-      if (m > 0.0 && expected == m) ++stood;
-    }
+    ASSERT_TRUE(StepKeepsMinimumClearanceExact(sim, &lowered, &stood)) << "step " << step;
   }
   EXPECT_GT(lowered, 5);
   EXPECT_GT(stood, 500);
@@ -305,26 +317,11 @@ TEST(Simulator, MinimumClearanceIsTheLeastClearanceOfEveryStep) {
         sim.robot(i).Drive({0.4, turn});
       }
     }
-    std::vector<double> before;
-    for (int i = 0; i < sim.robot_count(); ++i) before.push_back(sim.truth(i).min_clearance_m);
-    sim.Step();
-    for (int i = 0; i < sim.robot_count(); ++i) {
-      const double m = before[std::size_t(i)];
-      const double expected = m > 0.0 ? sim.Clearance(sim.Footprint(sim.truth(i).pose), i, m) : m;
-      ASSERT_EQ(sim.truth(i).min_clearance_m, expected) << "step " << step << " robot " << i;
-      if (expected < m) ++lowered;
-      if (m > 0.0 && expected == m) ++stood;
-    }
+    ASSERT_TRUE(StepKeepsMinimumClearanceExact(sim, &lowered, &stood)) << "step " << step;
   }
   EXPECT_GT(lowered, 20);
   EXPECT_GT(stood, 1000);
 }
-
-}  // namespace
-}  // namespace sv
-
-namespace sv {
-namespace {
 
 TEST(Simulator, MinimumClearanceStaysExactForRobotsPushingEachOther) {
   // Two robots drive into each other and keep pushing (standing still, a bisection gap apart);
@@ -342,25 +339,12 @@ TEST(Simulator, MinimumClearanceStaysExactForRobotsPushingEachOther) {
     sim.robot(1).Drive({0.3, 0.0});
     sim.robot(2).Drive({step > 300 ? 0.4 : 0.0, 0.0});
     sim.robot(3).Drive({0.0, step > 500 ? 0.5 : 0.0});
-    std::vector<double> before;
-    for (int i = 0; i < sim.robot_count(); ++i) before.push_back(sim.truth(i).min_clearance_m);
-    sim.Step();
-    for (int i = 0; i < sim.robot_count(); ++i) {
-      const double m = before[std::size_t(i)];
-      const double expected = m > 0.0 ? sim.Clearance(sim.Footprint(sim.truth(i).pose), i, m) : m;
-      ASSERT_EQ(sim.truth(i).min_clearance_m, expected) << "step " << step << " robot " << i;
-    }
+    ASSERT_TRUE(StepKeepsMinimumClearanceExact(sim)) << "step " << step;
     pushing += sim.truth(0).stalled && sim.truth(1).stalled;
   }
   EXPECT_GT(pushing, 100);
   EXPECT_GE(sim.truth(2).collisions, 1);
 }
-
-}  // namespace
-}  // namespace sv
-
-namespace sv {
-namespace {
 
 TEST(Simulator, OdometryIsTheUnicycleIntegralOfTheWheelsBitForBit) {
   // Turning circles in the open (the heading wraps past +-pi many times), straight runs and
@@ -383,12 +367,6 @@ TEST(Simulator, OdometryIsTheUnicycleIntegralOfTheWheelsBitForBit) {
   }
   EXPECT_EQ(sim.truth(0).collisions, 0);
 }
-
-}  // namespace
-}  // namespace sv
-
-namespace sv {
-namespace {
 
 TEST(Simulator, RayCastsAmongManyRobotsMatchEveryRobotTested) {
   // 300 standing robots (the index's cells, not one by one): every ray's hit is the one of a
