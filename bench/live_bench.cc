@@ -111,8 +111,9 @@ class RawClient {
   void Loop() {
     std::vector<char> buf(1 << 20);
     std::size_t begin = 0, end = 0;
-    bool upgraded = false;
+    bool upgraded = false, in_text = false;
     int next_sub = 0;
+    std::string text;
     for (;;) {
       if (end == buf.size()) {  // compact, or grow for a frame larger than the buffer
         if (begin == 0) buf.resize(buf.size() * 2);
@@ -134,9 +135,18 @@ class RawClient {
       }
       while (const std::size_t frame = FrameSize(buf.data() + begin, end - begin)) {
         const auto* b = reinterpret_cast<const std::uint8_t*>(buf.data() + begin);
-        if ((b[0] & 0x0f) == 1) {
+        // A text message may come in fragments (a text frame, then continuation frames, the
+        // last with FIN set): joined before it is read.
+        const int opcode = b[0] & 0x0f;
+        const bool fin = (b[0] & 0x80) != 0;
+        if (opcode == 1 || (opcode == 0 && in_text)) {
           const std::size_t head = frame - PayloadSize(b);
-          next_sub = Subscribe(std::string_view(buf.data() + begin + head, frame - head), next_sub);
+          text.append(buf.data() + begin + head, frame - head);
+          in_text = !fin;
+          if (fin) {
+            next_sub = Subscribe(text, next_sub);
+            text.clear();
+          }
         }
         begin += frame;
       }
@@ -189,6 +199,20 @@ std::vector<std::unique_ptr<RawClient>> Clients(int n, const FoxgloveServer& ser
   std::vector<std::unique_ptr<RawClient>> c;
   for (int i = 0; i < n; ++i) c.push_back(std::make_unique<RawClient>(server.port()));
   return c;
+}
+
+// True once every client has subscribed to the same channels, all those the server has
+// advertised (the server advertises a channel when its first message comes; waits up to 5 s).
+bool AllSubscribed(const std::vector<std::unique_ptr<RawClient>>& clients) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (;;) {
+    const bool all = std::all_of(clients.begin(), clients.end(), [&](const auto& c) {
+      return c->subscribed() > 0 && c->subscribed() == clients.front()->subscribed();
+    });
+    if (all) return true;
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 FoxgloveServerOptions AnyPort() {
@@ -248,6 +272,11 @@ void BM_LiveView_FusionCycle(benchmark::State& state) {
   for (int k = 0; k < 200; ++k) {
     Cycle(c, log, i++);
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!AllSubscribed(clients)) {
+    state.SkipWithError("a client did not subscribe to every advertised channel");
+    if (Pinned()) Unpin();
+    return;
   }
   for (auto _ : state) {
     const double c0 = ThreadCpuUs();
@@ -315,8 +344,13 @@ void BM_LiveView_ClosedLoop(benchmark::State& state) {
   // kIsRate divides by the thread's CPU time.
   state.counters["x_real_time_cpu"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
   std::uint64_t bytes = 0;
-  for (const auto& cl : clients) bytes += cl->bytes();
+  int subs = 0;
+  for (const auto& cl : clients) {
+    bytes += cl->bytes();
+    subs += cl->subscribed();
+  }
   state.counters["client_MB"] = static_cast<double>(bytes) / 1e6;
+  state.counters["subscriptions"] = subs;
   state.counters["dropped"] = static_cast<double>(server.stats().dropped);
   state.counters["inbox_dropped"] = static_cast<double>(server.stats().inbox_dropped);
 }
