@@ -403,7 +403,7 @@ double Simulator::RobotClearance(const OrientedBox& box, const BoxTester& tester
     for (int i = 0; i < 4; ++i) {
       const Vec2 a = l[i], b = l[(i + 1) % 4];
       if (beyond({std::min(a.x, b.x), std::min(a.y, b.y)},
-                 {std::max(a.x, b.x), std::max(a.y, b.y)}) > best + 1e-9) {
+                 {std::max(a.x, b.x), std::max(a.y, b.y)}) > far) {
         continue;
       }
       const Segment edge{k[i], k[(i + 1) % 4]};

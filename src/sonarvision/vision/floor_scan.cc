@@ -92,8 +92,16 @@ void ScanColumn(int u, int H, const FloorScanConfig& config, ScanSetup* s, IsFlo
   s->scan.points_m.push_back({depth, -(u + 0.5 - s->cx) * depth / s->f});
 }
 
+// Every sampled column's foot, `is_floor(u, v)` telling the floor's pixels.
+template <typename IsFloor>
+void ScanColumns(const cv::Mat& bgr, const FloorScanConfig& config, ScanSetup* s,
+                 IsFloor&& is_floor) {
+  for (int u = config.column_step_px / 2; u < bgr.cols; u += config.column_step_px)
+    ScanColumn(u, bgr.rows, config, s, [&](int v) { return is_floor(u, v); });
+}
+
 // The floor as the bottom rows show it: its chromaticity (blue and red shares of B + G + R)
-// and its lit brightness; is_floor tells a pixel of it.
+// and its lit brightness; IsFloor tells a pixel of it.
 struct LearnedFloor {
   double blue = 0, red = 0;  // shares, medians over the band
   double lo = 0, hi = 0;     // accepted B + G + R
@@ -160,20 +168,17 @@ FloorScan ScanFloor(const cv::Mat& bgr, const FloorScanConfig& config,
   if (!s.any_rows) return s.scan;
   if (config.learn_floor) {
     const LearnedFloor floor = LearnFloor(bgr, config);
-    for (int u = config.column_step_px / 2; u < bgr.cols; u += config.column_step_px)
-      ScanColumn(u, bgr.rows, config, &s,
-                 [&](int v) { return floor.IsFloor(bgr.ptr<std::uint8_t>(v) + 3 * u); });
+    ScanColumns(bgr, config, &s,
+                [&](int u, int v) { return floor.IsFloor(bgr.ptr<std::uint8_t>(v) + 3 * u); });
     return s.scan;
   }
   // Only the sampled columns' pixels are read (a quarter of the band's by default).
   const int lo0 = s.lo[0], lo1 = s.lo[1], lo2 = s.lo[2];
   const int hi0 = s.hi[0], hi1 = s.hi[1], hi2 = s.hi[2];
-  for (int u = config.column_step_px / 2; u < bgr.cols; u += config.column_step_px) {
-    ScanColumn(u, bgr.rows, config, &s, [&](int v) {
-      const std::uint8_t* p = bgr.ptr<std::uint8_t>(v) + 3 * u;
-      return p[0] >= lo0 && p[0] <= hi0 && p[1] >= lo1 && p[1] <= hi1 && p[2] >= lo2 && p[2] <= hi2;
-    });
-  }
+  ScanColumns(bgr, config, &s, [&](int u, int v) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(v) + 3 * u;
+    return p[0] >= lo0 && p[0] <= hi0 && p[1] >= lo1 && p[1] <= hi1 && p[2] >= lo2 && p[2] <= hi2;
+  });
   return s.scan;
 }
 
@@ -188,10 +193,8 @@ FloorScan ScanFloorReference(const cv::Mat& bgr, const FloorScanConfig& config,
     cv::inRange(bgr.rowRange(s.top, bgr.rows), cv::Scalar(s.lo[0], s.lo[1], s.lo[2]),
                 cv::Scalar(s.hi[0], s.hi[1], s.hi[2]), floor);  // 255 where floor
   }
-  for (int u = config.column_step_px / 2; u < bgr.cols; u += config.column_step_px) {
-    ScanColumn(u, bgr.rows, config, &s,
-               [&](int v) { return floor.at<std::uint8_t>(v - s.top, u) != 0; });
-  }
+  ScanColumns(bgr, config, &s,
+              [&](int u, int v) { return floor.at<std::uint8_t>(v - s.top, u) != 0; });
   return s.scan;
 }
 
