@@ -5,7 +5,9 @@
 namespace sv {
 
 double WrapAngle(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
+  // fmod(x, 2 pi) is x itself when |x| < 2 pi (fmod is exact): the call is skipped there.
+  const double x = a + kPi;
+  a = std::abs(x) < 2.0 * kPi ? x : std::fmod(x, 2.0 * kPi);
   if (a <= 0.0) a += 2.0 * kPi;
   return a - kPi;
 }

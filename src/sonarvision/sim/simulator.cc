@@ -13,6 +13,11 @@ namespace {
 constexpr std::size_t kBruteForceRobots = 8;
 // How far beyond a robot's minimum clearance its static clearance is searched.
 constexpr double kStaticSearchMargin_m = 0.02;
+// How far, at least, a robot's gap to the other robots is searched when its bound is refreshed.
+constexpr double kRobotGapReach_m = 0.3;
+// Summed travel beyond which every robot's gap bound is rebased (keeps the sums' rounding far
+// below the 1e-9 margins).
+constexpr double kRebaseTravel_m = 1.0;
 }  // namespace
 
 void SimConfig::Validate() const {
@@ -128,6 +133,12 @@ class Simulator::Robot final : public RobotInterface {
   // clearance search had seen (as values of Simulator::footprint_changes_).
   std::uint64_t footprint_changed = 0;
   std::uint64_t robots_seen = 0;
+  // A lower bound on the bounding-circle gap to every other robot when the summed travel
+  // (Simulator::travel_done_m_) was robot_gap_travel_m (-inf: none), and the move phase before
+  // which it is not searched again.
+  double robot_gap_m = -std::numeric_limits<double>::infinity();
+  double robot_gap_travel_m = 0.0;
+  std::uint64_t robot_gap_retry = 0;
   DriveCommand command;
   Pose2 odom_pose;
   double odom_v = 0.0, odom_w = 0.0;
@@ -201,6 +212,7 @@ int Simulator::AddRobot(const RobotSpec& spec) {
   const int index = robot_count();
   robots_.push_back(std::make_unique<Robot>(*this, index, spec));
   FootprintChanged(*robots_.back());
+  ForgetRobotGaps();
   robots_.back()->truth.min_clearance_m = config_.track_clearance
                                               ? Clearance(fp, index, config_.clearance_radius_m)
                                               : config_.clearance_radius_m;
@@ -441,8 +453,12 @@ inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, doub
     *box = BoxTester(center, c1, s1, hl, hw);
     return p;
   };
+  // No sub-step's footprint can meet another robot while r's gap bound (which counts r's sweep)
+  // stays positive.
+  const bool check_robots = !(RobotGapBound(r) > 1e-9);
   auto collides = [&](const BoxTester& box) {
-    return (check_static && CollidesStaticWithBound(box, bound)) || CollidesRobots(box, r.index_);
+    return (check_static && CollidesStaticWithBound(box, bound)) ||
+           (check_robots && CollidesRobots(box, r.index_));
   };
   Sweep m{t.pose, r.footprint};
   BoxTester box = r.footprint;
@@ -496,6 +512,7 @@ void Simulator::MoveRobot(Robot& r, double dt) {
   r.static_free_m = std::max(r.static_free_m, r.static_seen_m - 0.5 * cell_m - 1e-9);
   const bool check_static = !(r.static_free_m > sweep);
   r.static_seen_m -= sweep;
+  phase_sweep_m_ = std::max(phase_sweep_m_, sweep);
   double bound = 0.0;  // static distance bound at the last pose checked
   const Sweep m = SweepFootprint(r, v, w, dt, sweep, check_static, &bound);
   t.distance_m += (m.free.position() - t.pose.position()).Norm();
@@ -516,6 +533,58 @@ void Simulator::MoveRobot(Robot& r, double dt) {
 }
 
 void Simulator::FootprintChanged(Robot& r) { r.footprint_changed = ++footprint_changes_; }
+
+double Simulator::RobotGapBound(const Robot& r) const {
+  // Each of two robots moved at most the longest sweep of every phase since the search, and of
+  // the phase under way (phase_sweep_m_ holds r's own sweep once it moves).
+  return r.robot_gap_m - 2.0 * ((travel_done_m_ - r.robot_gap_travel_m) + phase_sweep_m_);
+}
+
+void Simulator::RefreshRobotGap(Robot& r) {
+  // The bound serves the motion checks while it exceeds the sweep, and the clearance while it
+  // reaches r's minimum: it is searched again, a little beyond both, when it would not survive
+  // two more phases like the last one (at most once per few phases for a robot with company).
+  constexpr double kBeyond_m = 0.1;
+  constexpr std::uint64_t kRetryPhases = 4;
+  if (move_phases_ < r.robot_gap_retry) return;
+  const double travel = 4.0 * last_phase_sweep_m_;
+  const double needed = std::max(travel, config_.track_clearance ? r.truth.min_clearance_m : 0.0);
+  if (RobotGapBound(r) >= needed + travel + 1e-9) return;
+  const double reach = std::max(kRobotGapReach_m, needed + travel + kBeyond_m);
+  // Every robot whose gap is below the reach has its centre, hence its footprint, in the square
+  // (all footprints have r's radius); the index finds every footprint meeting it.
+  const Vec2 c = r.footprint.center();
+  const double own = r.footprint.radius();
+  const double q = 2.0 * own + reach;
+  double gap = reach;
+  ForRobotsNear(c - Vec2{q, q}, c + Vec2{q, q}, r.index_, [&](const Robot& o) {
+    gap = std::min(gap, (o.footprint.center() - c).Norm() - o.footprint.radius() - own);
+  });
+  r.robot_gap_m = gap;
+  r.robot_gap_travel_m = travel_done_m_;
+  r.robot_gap_retry = gap < needed + travel ? move_phases_ + kRetryPhases : 0;
+}
+
+void Simulator::ForgetRobotGaps() {
+  for (auto& r : robots_) {
+    r->robot_gap_m = -std::numeric_limits<double>::infinity();
+    r->robot_gap_retry = 0;
+  }
+}
+
+void Simulator::EndMovePhase() {
+  travel_done_m_ += phase_sweep_m_;
+  last_phase_sweep_m_ = phase_sweep_m_;
+  phase_sweep_m_ = 0.0;
+  if (travel_done_m_ < kRebaseTravel_m) return;
+  // Spend each bound's travel now, so that the sums start again from zero (1e-12 covers the
+  // rounding of the subtraction).
+  for (auto& r : robots_) {
+    r->robot_gap_m -= 2.0 * (travel_done_m_ - r->robot_gap_travel_m) + 1e-12;
+    r->robot_gap_travel_m = 0.0;
+  }
+  travel_done_m_ = 0.0;
+}
 
 bool Simulator::RobotNearerThan(const Robot& r, double m, std::uint64_t changed_after) const {
   // RobotClearance()'s bounding-circle test, as it computes it: false when it passes over every
@@ -546,7 +615,9 @@ void Simulator::UpdateClearance(Robot& r) {
   // Nor can the robot part when r and every robot nearer than m stand as they stood at the
   // last search (it then found nothing nearer than m, which has only dropped since).
   const std::uint64_t changed_after = r.footprint_changed <= r.robots_seen ? r.robots_seen : 0;
-  if (static_far && !RobotNearerThan(r, m, changed_after)) return;
+  // No robot is nearer than m while r's gap bound is at least m.
+  const bool robots_far = RobotGapBound(r) >= m + 1e-9;
+  if (static_far && (robots_far || !RobotNearerThan(r, m, changed_after))) return;
   const OrientedBox box = Footprint(t.pose);
   // BoxTester(box) is the footprint itself unless wrapping changed the heading.
   const BoxTester tester =
@@ -560,7 +631,9 @@ void Simulator::UpdateClearance(Robot& r) {
     r.clearance_pose = t.pose;
     best = std::min(m, s);
   }
-  t.min_clearance_m = RobotClearance(box, tester, r.index_, best);
+  // RobotClearance() passes over every robot whose bounding circle is best or more away.
+  t.min_clearance_m =
+      RobotGapBound(r) >= best + 1e-9 ? best : RobotClearance(box, tester, r.index_, best);
   r.robots_seen = footprint_changes_;
 }
 
@@ -610,6 +683,7 @@ bool Simulator::Teleport(int i, const Pose2& pose) {
   r.static_free_m = 0.0;
   r.static_seen_m = 0.0;
   r.free_travel_m = 0.0;
+  ForgetRobotGaps();
   RebuildRobotIndex();
   return true;
 }
@@ -643,11 +717,14 @@ void Simulator::Step() {
     ForgetStaticBounds();
     next_appear_s_ = NextAppearance(ToSeconds(now()) + dt);
   }
+  ++move_phases_;
   for (auto& r : robots_) MoveRobot(*r, dt);
+  EndMovePhase();
   if (box_appears) ForgetStaticBounds();
   clock_.Advance(config_.step);
   RebuildRobotIndex();
   for (auto& r : robots_) {
+    RefreshRobotGap(*r);
     FireSonars(*r);
     if (config_.track_clearance) UpdateClearance(*r);
   }

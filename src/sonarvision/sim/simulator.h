@@ -137,6 +137,16 @@ class Simulator {
   void UpdateClearance(Robot& r);
   /// Brings active_edges_ up to date with the boxes that have appeared by `now_s`.
   void UpdateActiveEdges(double now_s);
+  /// A lower bound, now, on the gap between r's bounding circle and every other robot's: the
+  /// last search's value less twice the longest travel of any robot since (its sweep bound).
+  double RobotGapBound(const Robot& r) const;
+  /// Searches r's gap to the other robots again (up to kRobotGapReach_m) when its bound is
+  /// about to fall to nothing.
+  void RefreshRobotGap(Robot& r);
+  /// Voids every robot's gap bound (a robot was placed or moved outside a step).
+  void ForgetRobotGaps();
+  /// Ends a move phase: its longest sweep joins the summed travel (rebased when that grows).
+  void EndMovePhase();
 
   World world_;
   SimConfig config_;
@@ -163,6 +173,12 @@ class Simulator {
   std::vector<Vec2> edges_in_reach_;  // one firing's share of them
   double next_edge_appear_s_ = -std::numeric_limits<double>::infinity();
   std::uint64_t footprint_changes_ = 0;  // how many times any robot's footprint changed
+  // The robots' gap bounds: the summed longest sweep of every finished move phase, the longest
+  // sweep of the one under way, and how many phases have begun.
+  double travel_done_m_ = 0.0;
+  double phase_sweep_m_ = 0.0;
+  double last_phase_sweep_m_ = 0.0;
+  std::uint64_t move_phases_ = 0;
   mutable std::uint64_t rays_cast_ = 0;
   std::uint64_t robot_steps_ = 0;
 };

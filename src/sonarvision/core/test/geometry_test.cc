@@ -2,6 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "sonarvision/core/rng.h"
+
 namespace sv {
 namespace {
 
@@ -10,6 +18,37 @@ TEST(Geometry, WrapAngleRange) {
   EXPECT_NEAR(WrapAngle(-3 * kPi), kPi, 1e-12);
   EXPECT_NEAR(WrapAngle(0.5), 0.5, 1e-15);
   EXPECT_NEAR(WrapAngle(-0.5 - 4 * kPi), -0.5, 1e-12);
+}
+
+TEST(Geometry, WrapAngleIsTheFmodFormulaBitForBit) {
+  // The wrap by fmod written out, on angles near and far from the range, the boundaries of its
+  // fast path, and the values that are not numbers.
+  auto by_fmod = [](double a) {
+    a = std::fmod(a + kPi, 2.0 * kPi);
+    if (a <= 0.0) a += 2.0 * kPi;
+    return a - kPi;
+  };
+  std::vector<double> angles = {0.0,
+                                -0.0,
+                                kPi,
+                                -kPi,
+                                3 * kPi,
+                                -3 * kPi,
+                                kPi - 1e-16,
+                                -kPi + 1e-16,
+                                2 * kPi - kPi,
+                                -2 * kPi - kPi,
+                                std::nextafter(kPi, 10.0),
+                                std::nextafter(-3 * kPi, 0.0),
+                                std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN()};
+  Rng rng(7);
+  for (int i = 0; i < 200000; ++i) angles.push_back(rng.Uniform(-20.0, 20.0));
+  for (int i = 0; i < 1000; ++i) angles.push_back(std::nextafter(kPi, rng.Uniform(0.0, 7.0)));
+  for (double a : angles) {
+    const double want = by_fmod(a), got = WrapAngle(a);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << a;
+  }
 }
 
 TEST(Geometry, AngleUnits) {

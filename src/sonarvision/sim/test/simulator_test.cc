@@ -346,6 +346,65 @@ TEST(Simulator, MinimumClearanceStaysExactForRobotsPushingEachOther) {
   EXPECT_GE(sim.truth(2).collisions, 1);
 }
 
+TEST(Simulator, CrowdedRobotsNeverOverlapAndKeepTheirMinimumClearanceExact) {
+  // 70 robots (the index's cells, and each robot's bound on its gap to the others) driving at
+  // random in a small walled map, some moved by hand now and then: after every step no two
+  // footprints overlap (tested pair by pair), and every minimum clearance is exactly Clearance()
+  // at the robot's pose searched out to the previous minimum.
+  World w = Parse("size: [7, 7]\n");
+  auto grid = std::make_shared<OccupancyGrid>(350, 350, 0.02, Vec2{0, 0});
+  auto fill = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) grid->Set(x, y, true);
+  };
+  fill(0, 0, 350, 5);
+  fill(0, 345, 350, 350);
+  fill(0, 0, 5, 350);
+  fill(345, 0, 350, 350);
+  fill(170, 100, 180, 250);
+  w.grid = grid;
+  Simulator sim(w, Quiet(), 11);
+  Rng rng(23);
+  // On a lattice of 1.1 m, a little over the bound's reach apart, facing anywhere.
+  for (int i = 0; i < 36; ++i) {
+    const Pose2 p{0.6 + 1.1 * (i % 6) + (i / 6 % 2) * 0.3, 0.6 + 1.1 * (i / 6),
+                  rng.Uniform(-kPi, kPi)};
+    if (!sim.Collides(sim.Footprint(p), -1)) sim.AddRobot({"r", "p3at", p});
+  }
+  int moved_by_hand = 0;
+  for (int step = 0; step < 1200; ++step) {
+    for (int i = 0; i < sim.robot_count(); ++i) {
+      if ((step + 7 * i) % 40 == 0)
+        sim.robot(i).Drive({rng.Uniform(-0.3, 0.6), rng.Uniform(-0.75, 0.75)});
+    }
+    if (step % 150 == 75) {
+      // Just ahead of another robot, facing it (the first such pose that is free).
+      for (int k = 1; k < sim.robot_count(); ++k) {
+        const Pose2& o = sim.truth(k).pose;
+        const Pose2 p{o.x_m + 0.8 * std::cos(o.heading_rad), o.y_m + 0.8 * std::sin(o.heading_rad),
+                      o.heading_rad + kPi};
+        if (sim.Teleport(0, p)) {
+          ++moved_by_hand;
+          break;
+        }
+      }
+      sim.robot(0).Drive({0.5, 0.0});
+    }
+    ASSERT_TRUE(StepKeepsMinimumClearanceExact(sim)) << "step " << step;
+    for (int i = 0; i < sim.robot_count(); ++i) {
+      const OrientedBox a = sim.Footprint(sim.truth(i).pose);
+      for (int j = i + 1; j < sim.robot_count(); ++j) {
+        ASSERT_FALSE(a.Intersects(sim.Footprint(sim.truth(j).pose)))
+            << "step " << step << ": robots " << i << " and " << j;
+      }
+    }
+  }
+  int collisions = 0;
+  for (int i = 0; i < sim.robot_count(); ++i) collisions += sim.truth(i).collisions;
+  EXPECT_GT(collisions, 40);
+  EXPECT_GT(moved_by_hand, 2);
+}
+
 TEST(Simulator, OdometryIsTheUnicycleIntegralOfTheWheelsBitForBit) {
   // Turning circles in the open (the heading wraps past +-pi many times), straight runs and
   // stops: every step's odometry is IntegrateUnicycle() of the last one at the wheels' speeds.
