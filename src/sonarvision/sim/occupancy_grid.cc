@@ -378,6 +378,74 @@ bool OccupancyGrid::Collides(const BoxTester& box) const {
   return false;
 }
 
+bool OccupancyGrid::CollidesWithBound(const BoxTester& box, double margin_m,
+                                      double* bound_m) const {
+  *bound_m = ClearanceLowerBound(box);
+  if (*bound_m >= margin_m) return false;  // no cell within the margin: no collision
+  // Collides()'s cells are those of the box's axis-aligned bounds (widened by kMargin_m); those
+  // of the bounds widened by margin_m give the bound. A cell square outside those is farther
+  // than margin_m on a world axis.
+  constexpr double kMargin_m = 1e-6;
+  const double inv = 1.0 / resolution_m_;
+  const Vec2 c = box.center() - origin_m_;
+  double ex = 0.0, ey = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    ex = std::max(ex, std::abs(box.corners()[i].x - box.center().x));
+    ey = std::max(ey, std::abs(box.corners()[i].y - box.center().y));
+  }
+  auto cells = [&](double wx, double wy, int* x0, int* x1, int* y0, int* y1) {
+    *x0 = std::max(0, static_cast<int>(std::floor((c.x - wx) * inv)));
+    *x1 = std::min(width_ - 1, static_cast<int>(std::floor((c.x + wx) * inv)));
+    *y0 = std::max(0, static_cast<int>(std::floor((c.y - wy) * inv)));
+    *y1 = std::min(height_ - 1, static_cast<int>(std::floor((c.y + wy) * inv)));
+  };
+  int hx0, hx1, hy0, hy1, x0, x1, y0, y1;
+  cells(ex + kMargin_m, ey + kMargin_m, &hx0, &hx1, &hy0, &hy1);
+  cells(ex + margin_m, ey + margin_m, &x0, &x1, &y0, &y1);
+  double near = margin_m;
+  if (x0 <= x1 && y0 <= y1) {
+    const double h = resolution_m_ / 2;
+    constexpr int kB = 1 << kBlockShift;
+    const double block_half = kB * h + margin_m;
+    for (int by = y0 >> kBlockShift; by <= (y1 >> kBlockShift); ++by) {
+      const int ry0 = std::max(y0, by << kBlockShift), ry1 = std::min(y1, (by << kBlockShift) + 7);
+      const double my = origin_m_.y + (by * kB + kB / 2) * resolution_m_;
+      for (int bx = x0 >> kBlockShift; bx <= (x1 >> kBlockShift); ++bx) {
+        const std::uint64_t bits = BlockBits(bx, by);
+        // A block whose square, widened by the margin, the box misses holds no cell within it.
+        if (bits == 0 || !box.IntersectsAxisSquare(
+                             {origin_m_.x + (bx * kB + kB / 2) * resolution_m_, my}, block_half)) {
+          continue;
+        }
+        const int cx0 = std::max(x0, bx << kBlockShift) & 7;
+        const int cx1 = std::min(x1, (bx << kBlockShift) + 7) & 7;
+        const unsigned columns = ((2u << cx1) - 1) & ~((1u << cx0) - 1);
+        for (int iy = ry0; iy <= ry1; ++iy) {
+          unsigned m = static_cast<unsigned>(bits >> ((iy & 7) << 3)) & columns;
+          while (m != 0) {
+            const int ix = (bx << kBlockShift) + __builtin_ctz(m);
+            m &= m - 1;
+            const Vec2 cell{origin_m_.x + (ix + 0.5) * resolution_m_,
+                            origin_m_.y + (iy + 0.5) * resolution_m_};
+            const double gap = box.AxisSquareGap(cell, h);
+            // Every gap at most 0 is IntersectsAxisSquare() true; Collides() tests only the
+            // cells of its own bounds.
+            if (!(gap > 0.0) && ix >= hx0 && ix <= hx1 && iy >= hy0 && iy <= hy1) {
+              *bound_m = 0.0;
+              return true;
+            }
+            near = std::min(near, gap);
+          }
+        }
+      }
+    }
+  }
+  // The gaps are exact to far less than 1e-9 m.
+  *bound_m = std::max(*bound_m, near - 1e-9);
+  *bound_m = std::max(*bound_m, 0.0);
+  return false;
+}
+
 double OccupancyGrid::ClearanceLowerBound(const BoxTester& box) const {
   // Any occupied block is at least D - 1 whole blocks away from the centre's block.
   const Vec2 c = (box.center() - origin_m_) * (1.0 / resolution_m_);
