@@ -160,59 +160,6 @@ void BM_OccupancyGrid_Clearance(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyGrid_Clearance)->ArgsProduct({{30, 200}, {0, 1}});
 
-// A robot's static checks while it drives 50 steps of 4 mm straight on from 1024 random free
-// poses near the building's walls (within a block of a cell), the way Simulator::Step() makes
-// them: a check when the bound from the last one is spent. A = 0: OccupancyGrid::Collides with
-// the block-distance bound (the baseline); A = 1: CollidesWithBound with 4 cm of cells around
-// the footprint. Both stop at the same first contact (checked first).
-void BM_OccupancyGrid_StaticChecksAlongWalls(benchmark::State& state) {
-  static const auto grid = BuildingGrid(1);
-  constexpr double kStep_m = 0.004, kMargin_m = 0.04;
-  Rng rng(9);
-  std::vector<Pose2> starts;
-  while (starts.size() < 1024) {
-    const Pose2 p{rng.Uniform(2, 138), rng.Uniform(2, 58), rng.Uniform(-kPi, kPi)};
-    const BoxTester b(OrientedBox{p, kP3atLength_m / 2, kP3atWidth_m / 2});
-    if (!grid->Collides(b) && grid->ClearanceLowerBound(b) == 0.0) starts.push_back(p);
-  }
-  const bool with_bound = state.range(0) != 0;
-  // The steps driven before the first contact, and the checks made.
-  auto drive = [&](const Pose2& p, bool bounded, int* checks) {
-    double free_m = 0.0;
-    for (int k = 1; k <= 50; ++k) {
-      const double d = k * kStep_m;
-      const BoxTester b(
-          Vec2{p.x_m + d * std::cos(p.heading_rad), p.y_m + d * std::sin(p.heading_rad)},
-          std::cos(p.heading_rad), std::sin(p.heading_rad), kP3atLength_m / 2, kP3atWidth_m / 2);
-      if (free_m > kStep_m) {
-        free_m -= kStep_m;
-        continue;
-      }
-      ++*checks;
-      double bound = 0.0;
-      const bool hit = bounded ? grid->CollidesWithBound(b, kMargin_m, &bound)
-                               : grid->Collides(b) || (bound = grid->ClearanceLowerBound(b), false);
-      if (hit) return k - 1;
-      free_m = bound;
-    }
-    return 50;
-  };
-  int checks_old = 0, checks_new = 0;
-  for (const Pose2& p : starts) {
-    if (drive(p, false, &checks_old) != drive(p, true, &checks_new)) {
-      state.SkipWithError("the first contacts differ");
-      return;
-    }
-  }
-  std::size_t i = 0;
-  int checks = 0, steps = 0;
-  for (auto _ : state) steps += drive(starts[i++ & 1023], with_bound, &checks);
-  benchmark::DoNotOptimize(steps);
-  state.counters["checks_per_path"] = double(with_bound ? checks_new : checks_old) / 1024.0;
-  state.SetLabel(with_bound ? "4 cm cell bound" : "block bound (baseline)");
-}
-BENCHMARK(BM_OccupancyGrid_StaticChecksAlongWalls)->Arg(0)->Arg(1);
-
 // Ray casts of 5 m in the generated building (140 m x 60 m at 2 cm, many small rooms), from
 // random free points.
 void BM_OccupancyGrid_CastBuilding(benchmark::State& state) {

@@ -188,15 +188,6 @@ bool BoxTester::IntersectsAxisSquare(Vec2 center, double half) const {
   return true;
 }
 
-double BoxTester::AxisSquareGap(Vec2 center, double half) const {
-  // IntersectsAxisSquare()'s comparisons as differences: a - b > 0 exactly when a > b.
-  const Vec2 d = center - center_;
-  const double r = half * (std::abs(c_) + std::abs(s_));
-  return std::max(std::max(std::abs(d.x) - (ex_ + half), std::abs(d.y) - (ey_ + half)),
-                  std::max(std::abs(c_ * d.x + s_ * d.y) - (hl_ + r),
-                           std::abs(-s_ * d.x + c_ * d.y) - (hw_ + r)));
-}
-
 double BoxTester::DistanceToSegment(const Segment& s) const {
   if (IntersectsSegment(s)) return 0.0;
   // In the box frame: the segment against the four edges.

@@ -110,9 +110,6 @@ class BoxTester {
   bool IntersectsSegment(const Segment& seg) const;
   /// Overlap with the axis-aligned square of half side `half` centred at `center`.
   bool IntersectsAxisSquare(Vec2 center, double half) const;
-  /// The largest separating-axis gap (world axes, then the box's) between the box and that
-  /// square: a lower bound on their distance; at most 0 exactly when IntersectsAxisSquare().
-  double AxisSquareGap(Vec2 center, double half) const;
   double DistanceToSegment(const Segment& seg) const;
   bool Intersects(const BoxTester& other) const;
   /// Ray (unit dir) entry distance and face normal; false on a miss, beyond max_m, or when the

@@ -57,10 +57,6 @@ class OccupancyGrid {
   Vec2 EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
   /// A cheap lower bound on Clearance() from the block distance map (0 near anything).
   double ClearanceLowerBound(const BoxTester& box) const;
-  /// Collides(box), also giving (when false) a lower bound on the distance from the box to
-  /// every occupied cell's square: the larger of ClearanceLowerBound() and the least
-  /// separating-axis gap to the cells within `margin_m` of the box's bounds (at most margin_m).
-  bool CollidesWithBound(const BoxTester& box, double margin_m, double* bound_m) const;
   std::size_t MemoryBytes() const;
 
  private:

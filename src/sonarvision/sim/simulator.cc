@@ -352,27 +352,16 @@ bool Simulator::CollidesStatic(const BoxTester& tester) const {
   return world_.grid && world_.grid->Collides(tester);
 }
 
-bool Simulator::CollidesStaticWithBound(const BoxTester& tester, double* bound_m,
-                                        bool want_bound) const {
+bool Simulator::CollidesStaticWithBound(const BoxTester& tester, double* bound_m) const {
   // A margin of 0.3 m lets a robot in the open skip static checks for many steps.
   constexpr double kMargin_m = 0.3;
   if (walls_->CollidesWithBound(tester, kMargin_m, ToSeconds(now()), bound_m)) return true;
   if (world_.grid) {
-    // Near the map, the cells a few centimetres around the footprint bound the next steps.
-    constexpr double kGridMargin_m = 0.04;
-    double grid_bound = 0.0;
-    if (!want_bound) {
-      if (world_.grid->Collides(tester)) {
-        *bound_m = 0.0;
-        return true;
-      }
-      return false;
-    }
-    if (world_.grid->CollidesWithBound(tester, kGridMargin_m, &grid_bound)) {
+    if (world_.grid->Collides(tester)) {
       *bound_m = 0.0;
       return true;
     }
-    *bound_m = std::min(*bound_m, grid_bound);
+    *bound_m = std::min(*bound_m, world_.grid->ClearanceLowerBound(tester));
   }
   return false;
 }
@@ -467,9 +456,8 @@ inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, doub
   // No sub-step's footprint can meet another robot while r's gap bound (which counts r's sweep)
   // stays positive.
   const bool check_robots = !(RobotGapBound(r) > 1e-9);
-  // The bisection needs no bound (a contact voids it): the map's cells are tested alone there.
-  auto collides = [&](const BoxTester& box, bool want_bound = true) {
-    return (check_static && CollidesStaticWithBound(box, bound, want_bound)) ||
+  auto collides = [&](const BoxTester& box) {
+    return (check_static && CollidesStaticWithBound(box, bound)) ||
            (check_robots && CollidesRobots(box, r.index_));
   };
   Sweep m{t.pose, r.footprint};
@@ -486,7 +474,7 @@ inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, doub
       for (int k = 0; k < iterations; ++k) {
         const double mid = (lo + hi) / 2;
         advance(mid, &box);
-        if (collides(box, false)) {
+        if (collides(box)) {
           hi = mid;
         } else {
           lo = mid;

@@ -115,9 +115,8 @@ class Simulator {
   bool CollidesStatic(const BoxTester& box) const;
   bool CollidesRobots(const BoxTester& box, int ignore_robot) const;
   /// CollidesStatic(), also giving a lower bound on the distance from the box to walls,
-  /// present boxes and the map when there is no collision (without `want_bound`, that of the
-  /// map may be left out).
-  bool CollidesStaticWithBound(const BoxTester& box, double* bound_m, bool want_bound) const;
+  /// present boxes and the map when there is no collision.
+  bool CollidesStaticWithBound(const BoxTester& box, double* bound_m) const;
   /// The first time after `after_s` at which a box appears (+inf if none).
   double NextAppearance(double after_s) const;
   /// Voids every robot's static distance bound (and the pose of its last clearance search).

@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <algorithm>
 #include <cmath>
 
@@ -192,54 +190,6 @@ TEST(OccupancyGrid, ClearanceEqualsAVisitOfEveryCell) {
   EXPECT_GT(nonzero, 500);
   EXPECT_GT(below_radius, 1000);
   EXPECT_LT(below_radius, 2900);
-}
-
-TEST(OccupancyGrid, CollisionBoundIsCollidesAndBelowEveryCellsDistance) {
-  // Walls, filled boxes and single cells; footprints anywhere, turned at random: the answer is
-  // Collides()'s, and the bound is at most the margin and at most the distance from the box to
-  // every occupied cell's square (measured edge by edge, cell by cell).
-  OccupancyGrid g(300, 250, 0.02, {-1, 0.5});
-  Rng rng(13);
-  for (int k = 0; k < 30; ++k) {
-    const int x = int(rng.UniformInt(300)), y = int(rng.UniformInt(250));
-    const int w = 1 + int(rng.UniformInt(k < 15 ? 4 : 40)), h = 1 + int(rng.UniformInt(40));
-    for (int iy = y; iy < std::min(250, y + h); ++iy) {
-      for (int ix = x; ix < std::min(300, x + w); ++ix) g.Set(ix, iy, true);
-    }
-  }
-  for (int k = 0; k < 150; ++k) g.Set(int(rng.UniformInt(300)), int(rng.UniformInt(250)), true);
-  int hits = 0, near = 0;
-  for (int k = 0; k < 3000; ++k) {
-    const OrientedBox box{
-        {rng.Uniform(-1.5, 5.5), rng.Uniform(0, 6), rng.Uniform(-kPi, kPi)}, 0.313, 0.2525};
-    const BoxTester tester(box);
-    const double margin = k % 2 ? 0.04 : 0.3;
-    double bound = -1.0;
-    const bool hit = g.CollidesWithBound(tester, margin, &bound);
-    ASSERT_EQ(hit, g.Collides(tester)) << k;
-    if (hit) {
-      ++hits;
-      continue;
-    }
-    ASSERT_GE(bound, 0.0) << k;
-    // Cells outside the square of 1 m around the centre are farther than any margin.
-    double nearest = 1.0 - box.BoundingRadius();
-    const Vec2 c = (box.pose.position() - g.origin_m()) * 50.0;
-    for (int iy = int(c.y) - 51; iy <= int(c.y) + 51; ++iy) {
-      for (int ix = int(c.x) - 51; ix <= int(c.x) + 51; ++ix) {
-        if (!g.Occupied(ix, iy)) continue;
-        const Vec2 a = g.origin_m() + Vec2{ix * 0.02, iy * 0.02}, b = a + Vec2{0.02, 0.02};
-        const Segment edges[4] = {
-            {a, {b.x, a.y}}, {{b.x, a.y}, b}, {b, {a.x, b.y}}, {{a.x, b.y}, a}};
-        for (const Segment& e : edges) nearest = std::min(nearest, box.DistanceToSegment(e));
-      }
-    }
-    ASSERT_LE(bound, nearest) << k;
-    ASSERT_LE(bound, std::max(margin, g.ClearanceLowerBound(tester))) << k;
-    near += bound > 0.0 && nearest < margin;
-  }
-  EXPECT_GT(hits, 200);
-  EXPECT_GT(near, 50);  // boxes a few centimetres from cells, bounded by them
 }
 
 TEST(OccupancyGrid, FootprintCollisionAndClearance) {
