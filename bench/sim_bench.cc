@@ -168,6 +168,40 @@ void BM_OccupancyGrid_CastBuilding(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyGrid_CastBuilding);
 
+// Ray casts of 5 m in the generated building from 4096 random free points: OccupancyGrid::Cast
+// (A = 0) and the plain cell-by-cell walk (A = 1, the baseline), checked first to give the same
+// hits, normals and (within rounding) distances.
+void BM_OccupancyGrid_CastVsCellWalk(benchmark::State& state) {
+  static const auto grid = BuildingGrid(1);
+  const OccupancyGrid& g = *grid;
+  Rng rng(5);
+  std::vector<Vec2> o, d;
+  while (o.size() < 4096) {
+    const Vec2 p{rng.Uniform(1, 139), rng.Uniform(1, 59)};
+    if (g.Occupied(int(p.x / 0.02), int(p.y / 0.02))) continue;
+    o.push_back(p);
+    d.push_back(UnitFromAngle(rng.Uniform(-kPi, kPi)));
+  }
+  for (std::size_t k = 0; k < o.size(); ++k) {
+    const auto a = g.Cast(o[k], d[k], 5.0), b = CastCellByCell(g, o[k], d[k], 5.0);
+    if (a.has_value() != b.has_value() ||
+        (a && (std::abs(a->distance_m - b->distance_m) > 1e-9 || !(a->normal == b->normal)))) {
+      state.SkipWithError("Cast differs from the cell-by-cell walk");
+      return;
+    }
+  }
+  const bool cells = state.range(0) != 0;
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & 4095;
+    hits += (cells ? CastCellByCell(g, o[k], d[k], 5.0) : g.Cast(o[k], d[k], 5.0)).has_value();
+  }
+  benchmark::DoNotOptimize(hits);
+  state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
+  state.SetLabel(cells ? "cell by cell (baseline)" : "blocks, cached normals");
+}
+BENCHMARK(BM_OccupancyGrid_CastVsCellWalk)->Arg(0)->Arg(1);
+
 // Surface normals at 4096 random boundary cells of the building (occupied, a free 4-neighbour):
 // OccupancyGrid::EstimateNormal (A = 0) and the fit over every cell (A = 1), checked equal first.
 void BM_OccupancyGrid_Normal(benchmark::State& state) {

@@ -45,6 +45,12 @@ void OccupancyGrid::Set(int ix, int iy, bool occupied) {
   }
 }
 
+void OccupancyGrid::ComputeDerived() const {
+  ComputeBlockDistance();
+  ComputeNormals();
+  block_dist_dirty_ = false;
+}
+
 void OccupancyGrid::ComputeBlockDistance() const {
   // Two-pass chamfer transform with unit weights on all eight neighbours: the exact
   // Chebyshev distance to the nearest occupied block.
@@ -77,7 +83,6 @@ void OccupancyGrid::ComputeBlockDistance() const {
       relax(x, y, x - 1, y + 1);
     }
   }
-  block_dist_dirty_ = false;
 }
 
 std::size_t OccupancyGrid::OccupiedCount() const {
@@ -87,8 +92,10 @@ std::size_t OccupancyGrid::OccupiedCount() const {
 }
 
 std::size_t OccupancyGrid::MemoryBytes() const {
-  return (bits_.capacity() + block_bits_.capacity()) * sizeof(std::uint64_t) +
-         block_dist_.capacity();
+  return (bits_.capacity() + block_bits_.capacity() + boundary_bits_.capacity()) *
+             sizeof(std::uint64_t) +
+         block_dist_.capacity() + normal_start_.capacity() * sizeof(std::uint32_t) +
+         normals_.capacity() * sizeof(Vec2);
 }
 
 namespace {
@@ -111,11 +118,11 @@ struct RowStats {
 const RowStats kRowStats;
 }  // namespace
 
-Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
+Vec2 OccupancyGrid::FittedNormal(int ix, int iy) const {
   // The surface direction is the principal axis of the occupied cells in the 7x7 neighbourhood
-  // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
-  // facing the ray.
+  // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular.
   // The sums are integers (at most 49 * 9), summed exactly as ints and converted once.
+  constexpr Vec2 kUnclear{std::numeric_limits<double>::quiet_NaN(), 0.0};
   int in = 0, isx = 0, isy = 0, isxx = 0, isyy = 0, isxy = 0;
   // The window [ix - 3, ix + 3] x [iy - 3, iy + 3] lies in the 2x2 blocks from (bx, by).
   const int x0 = ix - 3, bx = x0 >> kBlockShift, by = (iy - 3) >> kBlockShift;
@@ -134,7 +141,7 @@ Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) c
     isyy += c * dy * dy;
     isxy += dy * kRowStats.sum[m];
   }
-  if (in < 3) return face_normal;
+  if (in < 3) return kUnclear;
   const double n = in, sx = isx, sy = isy, sxx = isxx, syy = isyy, sxy = isxy;
   const double mx = sx / n, my = sy / n;
   const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
@@ -142,12 +149,54 @@ Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) c
   const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
   const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
   const double l1 = tr / 2 + disc, l2 = tr / 2 - disc;
-  if (l1 < 1.5 * std::max(l2, 1e-12)) return face_normal;  // no clear direction (corner, blob)
+  if (l1 < 1.5 * std::max(l2, 1e-12)) return kUnclear;  // no clear direction (corner, blob)
   Vec2 t = std::abs(cxy) > 1e-12 ? Vec2{l1 - cyy, cxy} : (cxx >= cyy ? Vec2{1, 0} : Vec2{0, 1});
   t = t * (1.0 / t.Norm());
-  Vec2 normal{-t.y, t.x};
-  if (Dot(normal, dir) > 0.0) normal = -normal;
+  return {-t.y, t.x};
+}
+
+Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
+  if (block_dist_dirty_) ComputeDerived();
+  Vec2 normal;
+  const std::size_t b = BlockIndex(ix >> kBlockShift, iy >> kBlockShift);
+  const int k = ((iy & 7) << 3) | (ix & 7);
+  if (ix >= 0 && iy >= 0 && ix < width_ && iy < height_ && ((boundary_bits_[b] >> k) & 1u)) {
+    const std::uint64_t below = boundary_bits_[b] & ((std::uint64_t{1} << k) - 1);
+    normal = normals_[normal_start_[b] + static_cast<std::uint32_t>(__builtin_popcountll(below))];
+  } else {
+    normal = FittedNormal(ix, iy);
+  }
+  if (std::isnan(normal.x)) return face_normal;
+  if (Dot(normal, dir) > 0.0) normal = -normal;  // facing the ray
   return normal;
+}
+
+void OccupancyGrid::ComputeNormals() const {
+  // A ray that enters an occupied cell comes from a free 4-neighbour (cells off the map are
+  // free): those boundary cells get their fitted normal once, in block order.
+  boundary_bits_.assign(block_bits_.size(), 0);
+  normal_start_.assign(block_bits_.size(), 0);
+  normals_.clear();
+  for (int by = 0; by < blocks_y_; ++by) {
+    for (int bx = 0; bx < blocks_x_; ++bx) {
+      const std::size_t b = BlockIndex(bx, by);
+      normal_start_[b] = static_cast<std::uint32_t>(normals_.size());
+      std::uint64_t m = block_bits_[b], boundary = 0;
+      while (m != 0) {
+        const int k = __builtin_ctzll(m);
+        m &= m - 1;
+        const int ix = (bx << kBlockShift) | (k & 7), iy = (by << kBlockShift) | (k >> 3);
+        if (Occupied(ix - 1, iy) && Occupied(ix + 1, iy) && Occupied(ix, iy - 1) &&
+            Occupied(ix, iy + 1)) {
+          continue;
+        }
+        boundary |= std::uint64_t{1} << k;
+        normals_.push_back(FittedNormal(ix, iy));
+      }
+      boundary_bits_[b] = boundary;
+    }
+  }
+  normals_.shrink_to_fit();
 }
 
 namespace {
@@ -179,10 +228,12 @@ struct Cell {  // a cell's column and row
   int x, y;
 };
 
-/// The cell at length t along the ray g + t dir (cell units), clamped to a w x h map.
+/// The cell at length t along the ray g + t dir (cell units), clamped to a w x h map. The ray
+/// lies within the map there, so a coordinate is never far below 0: truncation and floor()
+/// differ only on (-1, 0), which both clamp to 0.
 inline Cell CellAt(double gx, double gy, Vec2 dir, double t, int w, int h) {
-  return {std::clamp(static_cast<int>(std::floor(gx + dir.x * t)), 0, w - 1),
-          std::clamp(static_cast<int>(std::floor(gy + dir.y * t)), 0, h - 1)};
+  return {std::clamp(static_cast<int>(std::max(gx + dir.x * t, -1.0)), 0, w - 1),
+          std::clamp(static_cast<int>(std::max(gy + dir.y * t, -1.0)), 0, h - 1)};
 }
 
 }  // namespace
@@ -274,23 +325,33 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
   const Cell c0 = r.At(t_enter);
   int bx = c0.x >> kBlockShift, by = c0.y >> kBlockShift;
   double tbx = r.ExitX(bx, kB), tby = r.ExitY(by, kB);
+  bool exits_known = true;  // false after a jump, until a block walk needs tbx and tby
   Vec2 face = enter_axis == 0   ? Vec2{double(-sx), 0.0}
               : enter_axis == 1 ? Vec2{0.0, double(-sy)}
                                 : Vec2{0.0, 0.0};
   double t_in = t_enter;
+  if (block_dist_dirty_) ComputeDerived();
+  const std::uint8_t* dist = block_dist_.data();
+  std::ptrdiff_t b = static_cast<std::ptrdiff_t>(BlockIndex(bx, by));
+  const std::ptrdiff_t row_step = sy * static_cast<std::ptrdiff_t>(blocks_x_);
   for (;;) {
     // Far from anything: jump (D - 1) blocks at once, then restart the block walk there.
-    const int D = BlockDistance(bx, by);
+    const int D = dist[b];
     if (D >= 3) {
       t_in += (D - 1) * kB;
       if (t_in >= t_exit) return std::nullopt;
       const Cell c = r.At(t_in);
       bx = c.x >> kBlockShift;
       by = c.y >> kBlockShift;
-      tbx = r.ExitX(bx, kB);
-      tby = r.ExitY(by, kB);
+      b = static_cast<std::ptrdiff_t>(BlockIndex(bx, by));
+      exits_known = false;
       face = {0.0, 0.0};
       continue;
+    }
+    if (!exits_known) {
+      tbx = r.ExitX(bx, kB);
+      tby = r.ExitY(by, kB);
+      exits_known = true;
     }
     const double t_out = std::min({tbx, tby, t_exit});
     if (D == 0) {  // the block holds an occupied cell
@@ -302,12 +363,14 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
       t_in = tbx;
       tbx += tdbx;
       bx += sx;
+      b += sx;
       face = {double(-sx), 0.0};
       if (bx < 0 || bx >= blocks_x_) return std::nullopt;
     } else {
       t_in = tby;
       tby += tdby;
       by += sy;
+      b += row_step;
       face = {0.0, double(-sy)};
       if (by < 0 || by >= blocks_y_) return std::nullopt;
     }
@@ -606,6 +669,43 @@ Vec2 EstimateNormalEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, V
   Vec2 normal{-t.y, t.x};
   if (Dot(normal, dir) > 0.0) normal = -normal;
   return normal;
+}
+
+std::optional<SurfaceHit> CastCellByCell(const OccupancyGrid& g, Vec2 origin, Vec2 dir,
+                                         double max_range_m) {
+  const double res = g.resolution_m();
+  const double gx = (origin.x - g.origin_m().x) / res, gy = (origin.y - g.origin_m().y) / res;
+  double t_enter = 0.0, t_exit = max_range_m / res;
+  const double o[2] = {gx, gy}, d[2] = {dir.x, dir.y},
+               hi[2] = {double(g.width()), double(g.height())};
+  int enter_axis = -1;
+  if (!ClipToMap(o, d, hi, t_enter, t_exit, enter_axis)) return std::nullopt;
+  const int sx = dir.x > 0 ? 1 : -1, sy = dir.y > 0 ? 1 : -1;
+  int ix = std::clamp(static_cast<int>(std::floor(gx + dir.x * t_enter)), 0, g.width() - 1);
+  int iy = std::clamp(static_cast<int>(std::floor(gy + dir.y * t_enter)), 0, g.height() - 1);
+  const double tdx = dir.x != 0.0 ? std::abs(1.0 / dir.x) : kInf;
+  const double tdy = dir.y != 0.0 ? std::abs(1.0 / dir.y) : kInf;
+  double tmx = dir.x != 0.0 ? ((sx > 0 ? ix + 1 : ix) - gx) / dir.x : kInf;
+  double tmy = dir.y != 0.0 ? ((sy > 0 ? iy + 1 : iy) - gy) / dir.y : kInf;
+  Vec2 face =
+      enter_axis == 0 ? Vec2{double(-sx), 0.0} : (enter_axis == 1 ? Vec2{0.0, double(-sy)} : -dir);
+  double t = t_enter;
+  for (;;) {
+    if (g.Occupied(ix, iy))
+      return SurfaceHit{t * res, EstimateNormalEveryCell(g, ix, iy, dir, face)};
+    if (tmx < tmy) {
+      t = tmx;
+      tmx += tdx;
+      ix += sx;
+      face = {double(-sx), 0.0};
+    } else {
+      t = tmy;
+      tmy += tdy;
+      iy += sy;
+      face = {0.0, double(-sy)};
+    }
+    if (t >= t_exit || ix < 0 || iy < 0 || ix >= g.width() || iy >= g.height()) return std::nullopt;
+  }
 }
 
 }  // namespace sv

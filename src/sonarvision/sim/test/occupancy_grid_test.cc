@@ -139,6 +139,64 @@ TEST(OccupancyGrid, HitsAndNormalsDoNotDependOnTheBlockGrid) {
   EXPECT_GT(slanted, 50);  // estimated normals, not only the faces of entry
 }
 
+// Cast() against the plain cell-by-cell walk on k rays in g from random points of `area` (lower
+// left lo, size): the same hit or miss, the same normal (so the same cell and face), the distance
+// within rounding. Every fifth ray runs along an axis (a zero component) from a grid line when
+// `on_lines`. Returns the hits.
+int ExpectCastsLikeTheCellWalk(const OccupancyGrid& g, Vec2 lo, Vec2 size, int k, bool on_lines,
+                               Rng& rng) {
+  int hits = 0;
+  for (int i = 0; i < k; ++i) {
+    Vec2 o{lo.x + rng.Uniform(0, size.x), lo.y + rng.Uniform(0, size.y)};
+    Vec2 d = UnitFromAngle(rng.Uniform(-kPi, kPi));
+    if (i % 5 == 0) {
+      const double s = i % 10 == 0 ? 1.0 : -1.0;
+      d = i % 20 < 10 ? Vec2{s, 0.0} : Vec2{0.0, s};
+      if (on_lines) {  // on a cell edge: the origin's other coordinate on a grid line
+        const double res = g.resolution_m();
+        if (d.x == 0.0) o.x = g.origin_m().x + std::round((o.x - g.origin_m().x) / res) * res;
+        if (d.y == 0.0) o.y = g.origin_m().y + std::round((o.y - g.origin_m().y) / res) * res;
+      }
+    }
+    const double range = i % 7 == 0 ? rng.Uniform(0.0, 0.5) : 5.0;
+    const auto got = g.Cast(o, d, range), want = CastCellByCell(g, o, d, range);
+    EXPECT_EQ(got.has_value(), want.has_value()) << "ray " << i;
+    if (!got || !want) continue;
+    ++hits;
+    EXPECT_NEAR(got->distance_m, want->distance_m, 1e-9) << "ray " << i;
+    EXPECT_EQ(got->normal.x, want->normal.x) << "ray " << i;
+    EXPECT_EQ(got->normal.y, want->normal.y) << "ray " << i;
+  }
+  return hits;
+}
+
+TEST(OccupancyGrid, CastEqualsTheCellByCellWalk) {
+  // Random grids whose size is no multiple of the blocks, of walls, boxes and single cells, with
+  // rays from inside and outside the map, along cell edges, with zero components, stopping short.
+  Rng rng(31);
+  for (int m = 0; m < 6; ++m) {
+    const int w = 40 + int(rng.UniformInt(300)), h = 30 + int(rng.UniformInt(200));
+    // Resolution 0.25 m puts the grid lines on exact doubles (rays along cell edges).
+    const double res = m % 2 ? 0.25 : 0.02;
+    OccupancyGrid g(w, h, res, {m % 3 ? 0.0 : -0.7, m % 3 ? 0.0 : 0.3});
+    for (int k = 0; k < 25; ++k) {
+      const int x = int(rng.UniformInt(std::uint64_t(w))),
+                y = int(rng.UniformInt(std::uint64_t(h)));
+      const int bw = 1 + int(rng.UniformInt(k % 2 ? 3 : 40)), bh = 1 + int(rng.UniformInt(30));
+      for (int iy = y; iy < std::min(h, y + bh); ++iy) {
+        for (int ix = x; ix < std::min(w, x + bw); ++ix) g.Set(ix, iy, true);
+      }
+    }
+    for (int k = 0; k < 100; ++k) {
+      g.Set(int(rng.UniformInt(std::uint64_t(w))), int(rng.UniformInt(std::uint64_t(h))), true);
+    }
+    for (int y = 0; y < h; ++y) g.Set(w - 1, y, true);  // a wall on the map's last column
+    const Vec2 ext = g.extent_m(), lo = g.origin_m() - ext * 0.1;
+    const int hits = ExpectCastsLikeTheCellWalk(g, lo, ext * 1.2, 1500, m % 2 == 1, rng);
+    EXPECT_GT(hits, 150) << "grid " << m;
+  }
+}
+
 // Clearance() as a visit of every cell of the search square: the minimum of max(0, distance
 // from the box to the cell's centre - half a cell), starting from radius_m.
 double ClearanceOfEveryCell(const OccupancyGrid& g, const OrientedBox& box, double radius_m) {
