@@ -265,9 +265,15 @@ struct OccupancyGrid::RayWalk {
   }
   /// The cell at ray length t, clamped to the map.
   Cell At(double t) const { return CellAt(gx, gy, dir, t, grid.width_, grid.height_); }
-  /// The cell walk inside block (bx, by) from t_in to t_out, entered through `face`: true, with
-  /// `hit` set, at the first occupied cell; false if the ray leaves the block without one.
-  bool WalkBlock(int bx, int by, double t_in, double t_out, Vec2 face, SurfaceHit* hit) const {
+  /// The outward normal of the face the ray crosses on a step along `axis` (0: x, 1: y; -1:
+  /// none, the zero vector).
+  Vec2 Face(int axis) const {
+    return axis == 0 ? Vec2{double(-sx), 0.0} : axis == 1 ? Vec2{0.0, double(-sy)} : Vec2{};
+  }
+  /// The cell walk inside block (bx, by) from t_in to t_out, entered by a step along
+  /// `entry_axis` (Face()): true, with `hit` set, at the first occupied cell; false if the ray
+  /// leaves the block without one.
+  bool WalkBlock(int bx, int by, double t_in, double t_out, int entry_axis, SurfaceHit* hit) const {
     const Cell c = At(t_in);
     int ix = std::clamp(c.x, bx << kBlockShift,
                         std::min(grid.width_ - 1, ((bx + 1) << kBlockShift) - 1));
@@ -283,7 +289,7 @@ struct OccupancyGrid::RayWalk {
     int axis = -1;  // the axis of the last step (-1: none yet, the cell of entry)
     for (;;) {
       if ((bits >> k) & 1u) {
-        Vec2 f = axis < 0 ? face : axis == 0 ? Vec2{double(-sx), 0.0} : Vec2{0.0, double(-sy)};
+        Vec2 f = Face(axis < 0 ? entry_axis : axis);
         if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
         const int hx = (bx << kBlockShift) | (k & 7), hy = (by << kBlockShift) | (k >> 3);
         *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(hx, hy, dir, f)};
@@ -326,9 +332,7 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
   int bx = c0.x >> kBlockShift, by = c0.y >> kBlockShift;
   double tbx = r.ExitX(bx, kB), tby = r.ExitY(by, kB);
   bool exits_known = true;  // false after a jump, until a block walk needs tbx and tby
-  Vec2 face = enter_axis == 0   ? Vec2{double(-sx), 0.0}
-              : enter_axis == 1 ? Vec2{0.0, double(-sy)}
-                                : Vec2{0.0, 0.0};
+  int face = enter_axis;    // the axis of the step into the current block (Face())
   double t_in = t_enter;
   if (block_dist_dirty_) ComputeDerived();
   const std::uint8_t* dist = block_dist_.data();
@@ -345,7 +349,7 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
       by = c.y >> kBlockShift;
       b = static_cast<std::ptrdiff_t>(BlockIndex(bx, by));
       exits_known = false;
-      face = {0.0, 0.0};
+      face = -1;
       continue;
     }
     if (!exits_known) {
@@ -364,14 +368,14 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
       tbx += tdbx;
       bx += sx;
       b += sx;
-      face = {double(-sx), 0.0};
+      face = 0;
       if (bx < 0 || bx >= blocks_x_) return std::nullopt;
     } else {
       t_in = tby;
       tby += tdby;
       by += sy;
       b += row_step;
-      face = {0.0, double(-sy)};
+      face = 1;
       if (by < 0 || by >= blocks_y_) return std::nullopt;
     }
   }
