@@ -155,20 +155,38 @@ Vec2 OccupancyGrid::FittedNormal(int ix, int iy) const {
   return {-t.y, t.x};
 }
 
-Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
-  if (block_dist_dirty_) ComputeDerived();
-  Vec2 normal;
-  const std::size_t b = BlockIndex(ix >> kBlockShift, iy >> kBlockShift);
-  const int k = ((iy & 7) << 3) | (ix & 7);
-  if (ix >= 0 && iy >= 0 && ix < width_ && iy < height_ && ((boundary_bits_[b] >> k) & 1u)) {
-    const std::uint64_t below = boundary_bits_[b] & ((std::uint64_t{1} << k) - 1);
-    normal = normals_[normal_start_[b] + static_cast<std::uint32_t>(__builtin_popcountll(below))];
-  } else {
-    normal = FittedNormal(ix, iy);
-  }
+namespace {
+/// The number of set bits (a few instructions, where __builtin_popcountll is a library call).
+inline int PopCount(std::uint64_t v) {
+  v -= (v >> 1) & 0x5555555555555555u;
+  v = (v & 0x3333333333333333u) + ((v >> 2) & 0x3333333333333333u);
+  v = (v + (v >> 4)) & 0x0f0f0f0f0f0f0f0fu;
+  return static_cast<int>((v * 0x0101010101010101u) >> 56);
+}
+}  // namespace
+
+inline Vec2 OccupancyGrid::CellNormal(std::size_t b, int k, int ix, int iy, Vec2 dir,
+                                      Vec2 face_normal) const {
+  const std::uint64_t boundary = boundary_bits_[b];
+  Vec2 normal =
+      ((boundary >> k) & 1u)
+          ? normals_[normal_start_[b] +
+                     static_cast<std::uint32_t>(PopCount(boundary & ((std::uint64_t{1} << k) - 1)))]
+          : FittedNormal(ix, iy);
   if (std::isnan(normal.x)) return face_normal;
   if (Dot(normal, dir) > 0.0) normal = -normal;  // facing the ray
   return normal;
+}
+
+Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
+  if (block_dist_dirty_) ComputeDerived();
+  if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) {
+    const Vec2 normal = FittedNormal(ix, iy);
+    if (std::isnan(normal.x)) return face_normal;
+    return Dot(normal, dir) > 0.0 ? -normal : normal;
+  }
+  return CellNormal(BlockIndex(ix >> kBlockShift, iy >> kBlockShift), ((iy & 7) << 3) | (ix & 7),
+                    ix, iy, dir, face_normal);
 }
 
 void OccupancyGrid::ComputeNormals() const {
@@ -292,7 +310,8 @@ struct OccupancyGrid::RayWalk {
         Vec2 f = Face(axis < 0 ? entry_axis : axis);
         if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
         const int hx = (bx << kBlockShift) | (k & 7), hy = (by << kBlockShift) | (k >> 3);
-        *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(hx, hy, dir, f)};
+        *hit = SurfaceHit{t * grid.resolution_m_,
+                          grid.CellNormal(grid.BlockIndex(bx, by), k, hx, hy, dir, f)};
         return true;
       }
       if (tmx < tmy) {
@@ -357,7 +376,7 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
       tby = r.ExitY(by, kB);
       exits_known = true;
     }
-    const double t_out = std::min({tbx, tby, t_exit});
+    const double t_out = std::min(std::min(tbx, tby), t_exit);
     if (D == 0) {  // the block holds an occupied cell
       SurfaceHit hit;
       if (r.WalkBlock(bx, by, t_in, t_out, face, &hit)) return hit;

@@ -84,6 +84,8 @@ class OccupancyGrid {
   /// EstimateNormal()'s fit at cell (ix, iy) before it faces the ray: the unit normal to the
   /// principal axis, or x = NaN where the axis is unclear (the face of entry is then used).
   Vec2 FittedNormal(int ix, int iy) const;
+  /// EstimateNormal() at cell (ix, iy) of the map, bit k of block b, the derived data built.
+  Vec2 CellNormal(std::size_t b, int k, int ix, int iy, Vec2 dir, Vec2 face_normal) const;
   /// Clearance()'s minimum lowered by the occupied cells [x0, x1] x [y0, y1] of one block.
   double BlockClearance(const OrientedBox& box, const BoxTester& tester, int x0, int x1, int y0,
                         int y1, double best) const;
