@@ -198,7 +198,7 @@ void BM_OccupancyGrid_CastVsCellWalk(benchmark::State& state) {
   }
   benchmark::DoNotOptimize(hits);
   state.counters["rays_per_s"] = benchmark::Counter(double(i), benchmark::Counter::kIsRate);
-  state.SetLabel(cells ? "cell by cell (baseline)" : "blocks, cached normals");
+  state.SetLabel(cells ? "cell by cell (baseline)" : "two-level walk");
 }
 BENCHMARK(BM_OccupancyGrid_CastVsCellWalk)->Arg(0)->Arg(1);
 

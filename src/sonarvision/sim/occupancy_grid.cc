@@ -45,12 +45,6 @@ void OccupancyGrid::Set(int ix, int iy, bool occupied) {
   }
 }
 
-void OccupancyGrid::ComputeDerived() const {
-  ComputeBlockDistance();
-  ComputeNormals();
-  block_dist_dirty_ = false;
-}
-
 void OccupancyGrid::ComputeBlockDistance() const {
   // Two-pass chamfer transform with unit weights on all eight neighbours: the exact
   // Chebyshev distance to the nearest occupied block.
@@ -83,6 +77,7 @@ void OccupancyGrid::ComputeBlockDistance() const {
       relax(x, y, x - 1, y + 1);
     }
   }
+  block_dist_dirty_ = false;
 }
 
 std::size_t OccupancyGrid::OccupiedCount() const {
@@ -92,10 +87,8 @@ std::size_t OccupancyGrid::OccupiedCount() const {
 }
 
 std::size_t OccupancyGrid::MemoryBytes() const {
-  return (bits_.capacity() + block_bits_.capacity() + boundary_bits_.capacity()) *
-             sizeof(std::uint64_t) +
-         block_dist_.capacity() + normal_start_.capacity() * sizeof(std::uint32_t) +
-         normals_.capacity() * sizeof(Vec2);
+  return (bits_.capacity() + block_bits_.capacity()) * sizeof(std::uint64_t) +
+         block_dist_.capacity();
 }
 
 namespace {
@@ -118,11 +111,11 @@ struct RowStats {
 const RowStats kRowStats;
 }  // namespace
 
-Vec2 OccupancyGrid::FittedNormal(int ix, int iy) const {
+Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
   // The surface direction is the principal axis of the occupied cells in the 7x7 neighbourhood
-  // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular.
+  // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
+  // facing the ray.
   // The sums are integers (at most 49 * 9), summed exactly as ints and converted once.
-  constexpr Vec2 kUnclear{std::numeric_limits<double>::quiet_NaN(), 0.0};
   int in = 0, isx = 0, isy = 0, isxx = 0, isyy = 0, isxy = 0;
   // The window [ix - 3, ix + 3] x [iy - 3, iy + 3] lies in the 2x2 blocks from (bx, by).
   const int x0 = ix - 3, bx = x0 >> kBlockShift, by = (iy - 3) >> kBlockShift;
@@ -141,7 +134,7 @@ Vec2 OccupancyGrid::FittedNormal(int ix, int iy) const {
     isyy += c * dy * dy;
     isxy += dy * kRowStats.sum[m];
   }
-  if (in < 3) return kUnclear;
+  if (in < 3) return face_normal;
   const double n = in, sx = isx, sy = isy, sxx = isxx, syy = isyy, sxy = isxy;
   const double mx = sx / n, my = sy / n;
   const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
@@ -149,72 +142,12 @@ Vec2 OccupancyGrid::FittedNormal(int ix, int iy) const {
   const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
   const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
   const double l1 = tr / 2 + disc, l2 = tr / 2 - disc;
-  if (l1 < 1.5 * std::max(l2, 1e-12)) return kUnclear;  // no clear direction (corner, blob)
+  if (l1 < 1.5 * std::max(l2, 1e-12)) return face_normal;  // no clear direction (corner, blob)
   Vec2 t = std::abs(cxy) > 1e-12 ? Vec2{l1 - cyy, cxy} : (cxx >= cyy ? Vec2{1, 0} : Vec2{0, 1});
   t = t * (1.0 / t.Norm());
-  return {-t.y, t.x};
-}
-
-namespace {
-/// The number of set bits (a few instructions, where __builtin_popcountll is a library call).
-inline int PopCount(std::uint64_t v) {
-  v -= (v >> 1) & 0x5555555555555555u;
-  v = (v & 0x3333333333333333u) + ((v >> 2) & 0x3333333333333333u);
-  v = (v + (v >> 4)) & 0x0f0f0f0f0f0f0f0fu;
-  return static_cast<int>((v * 0x0101010101010101u) >> 56);
-}
-}  // namespace
-
-inline Vec2 OccupancyGrid::CellNormal(std::size_t b, int k, int ix, int iy, Vec2 dir,
-                                      Vec2 face_normal) const {
-  const std::uint64_t boundary = boundary_bits_[b];
-  Vec2 normal =
-      ((boundary >> k) & 1u)
-          ? normals_[normal_start_[b] +
-                     static_cast<std::uint32_t>(PopCount(boundary & ((std::uint64_t{1} << k) - 1)))]
-          : FittedNormal(ix, iy);
-  if (std::isnan(normal.x)) return face_normal;
-  if (Dot(normal, dir) > 0.0) normal = -normal;  // facing the ray
+  Vec2 normal{-t.y, t.x};
+  if (Dot(normal, dir) > 0.0) normal = -normal;
   return normal;
-}
-
-Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
-  if (block_dist_dirty_) ComputeDerived();
-  if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) {
-    const Vec2 normal = FittedNormal(ix, iy);
-    if (std::isnan(normal.x)) return face_normal;
-    return Dot(normal, dir) > 0.0 ? -normal : normal;
-  }
-  return CellNormal(BlockIndex(ix >> kBlockShift, iy >> kBlockShift), ((iy & 7) << 3) | (ix & 7),
-                    ix, iy, dir, face_normal);
-}
-
-void OccupancyGrid::ComputeNormals() const {
-  // A ray that enters an occupied cell comes from a free 4-neighbour (cells off the map are
-  // free): those boundary cells get their fitted normal once, in block order.
-  boundary_bits_.assign(block_bits_.size(), 0);
-  normal_start_.assign(block_bits_.size(), 0);
-  normals_.clear();
-  for (int by = 0; by < blocks_y_; ++by) {
-    for (int bx = 0; bx < blocks_x_; ++bx) {
-      const std::size_t b = BlockIndex(bx, by);
-      normal_start_[b] = static_cast<std::uint32_t>(normals_.size());
-      std::uint64_t m = block_bits_[b], boundary = 0;
-      while (m != 0) {
-        const int k = __builtin_ctzll(m);
-        m &= m - 1;
-        const int ix = (bx << kBlockShift) | (k & 7), iy = (by << kBlockShift) | (k >> 3);
-        if (Occupied(ix - 1, iy) && Occupied(ix + 1, iy) && Occupied(ix, iy - 1) &&
-            Occupied(ix, iy + 1)) {
-          continue;
-        }
-        boundary |= std::uint64_t{1} << k;
-        normals_.push_back(FittedNormal(ix, iy));
-      }
-      boundary_bits_[b] = boundary;
-    }
-  }
-  normals_.shrink_to_fit();
 }
 
 namespace {
@@ -310,8 +243,7 @@ struct OccupancyGrid::RayWalk {
         Vec2 f = Face(axis < 0 ? entry_axis : axis);
         if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
         const int hx = (bx << kBlockShift) | (k & 7), hy = (by << kBlockShift) | (k >> 3);
-        *hit = SurfaceHit{t * grid.resolution_m_,
-                          grid.CellNormal(grid.BlockIndex(bx, by), k, hx, hy, dir, f)};
+        *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(hx, hy, dir, f)};
         return true;
       }
       if (tmx < tmy) {
@@ -353,7 +285,7 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
   bool exits_known = true;  // false after a jump, until a block walk needs tbx and tby
   int face = enter_axis;    // the axis of the step into the current block (Face())
   double t_in = t_enter;
-  if (block_dist_dirty_) ComputeDerived();
+  if (block_dist_dirty_) ComputeBlockDistance();
   const std::uint8_t* dist = block_dist_.data();
   std::ptrdiff_t b = static_cast<std::ptrdiff_t>(BlockIndex(bx, by));
   const std::ptrdiff_t row_step = sy * static_cast<std::ptrdiff_t>(blocks_x_);

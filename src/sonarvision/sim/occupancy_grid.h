@@ -73,19 +73,10 @@ class OccupancyGrid {
   /// Chebyshev distance, in blocks, from block (bx, by) to the nearest block holding an
   /// occupied cell (0 = this block; capped at 255). Recomputed lazily after Set().
   int BlockDistance(int bx, int by) const {
-    if (block_dist_dirty_) ComputeDerived();
+    if (block_dist_dirty_) ComputeBlockDistance();
     return block_dist_[BlockIndex(bx, by)];
   }
-  /// Rebuilds the derived data below (the block distance map and the boundary normals).
-  void ComputeDerived() const;
   void ComputeBlockDistance() const;
-  /// Fills boundary_bits_, normal_start_ and normals_.
-  void ComputeNormals() const;
-  /// EstimateNormal()'s fit at cell (ix, iy) before it faces the ray: the unit normal to the
-  /// principal axis, or x = NaN where the axis is unclear (the face of entry is then used).
-  Vec2 FittedNormal(int ix, int iy) const;
-  /// EstimateNormal() at cell (ix, iy) of the map, bit k of block b, the derived data built.
-  Vec2 CellNormal(std::size_t b, int k, int ix, int iy, Vec2 dir, Vec2 face_normal) const;
   /// Clearance()'s minimum lowered by the occupied cells [x0, x1] x [y0, y1] of one block.
   double BlockClearance(const OrientedBox& box, const BoxTester& tester, int x0, int x1, int y0,
                         int y1, double best) const;
@@ -102,11 +93,6 @@ class OccupancyGrid {
   std::vector<std::uint64_t> block_bits_;  // each 8x8 block's cells, one bit each
   // Derived acceleration data (not thread-safe while the grid is being modified).
   mutable std::vector<std::uint8_t> block_dist_;
-  // Per block, its boundary cells (occupied, with a free 4-neighbour), one bit each, and where
-  // their FittedNormal()s start in normals_ (in bit order).
-  mutable std::vector<std::uint64_t> boundary_bits_;
-  mutable std::vector<std::uint32_t> normal_start_;
-  mutable std::vector<Vec2> normals_;
   mutable bool block_dist_dirty_ = true;
 };
 
