@@ -179,10 +179,12 @@ struct Cell {  // a cell's column and row
   int x, y;
 };
 
-/// The cell at length t along the ray g + t dir (cell units), clamped to a w x h map.
+/// The cell at length t along the ray g + t dir (cell units), clamped to a w x h map. The ray
+/// lies within the map there, so a coordinate is never far below 0: truncation and floor()
+/// differ only on (-1, 0), which both clamp to 0.
 inline Cell CellAt(double gx, double gy, Vec2 dir, double t, int w, int h) {
-  return {std::clamp(static_cast<int>(std::floor(gx + dir.x * t)), 0, w - 1),
-          std::clamp(static_cast<int>(std::floor(gy + dir.y * t)), 0, h - 1)};
+  return {std::clamp(static_cast<int>(std::max(gx + dir.x * t, -1.0)), 0, w - 1),
+          std::clamp(static_cast<int>(std::max(gy + dir.y * t, -1.0)), 0, h - 1)};
 }
 
 }  // namespace
@@ -214,9 +216,15 @@ struct OccupancyGrid::RayWalk {
   }
   /// The cell at ray length t, clamped to the map.
   Cell At(double t) const { return CellAt(gx, gy, dir, t, grid.width_, grid.height_); }
-  /// The cell walk inside block (bx, by) from t_in to t_out, entered through `face`: true, with
-  /// `hit` set, at the first occupied cell; false if the ray leaves the block without one.
-  bool WalkBlock(int bx, int by, double t_in, double t_out, Vec2 face, SurfaceHit* hit) const {
+  /// The outward normal of the face the ray crosses on a step along `axis` (0: x, 1: y; -1:
+  /// none, the zero vector).
+  Vec2 Face(int axis) const {
+    return axis == 0 ? Vec2{double(-sx), 0.0} : axis == 1 ? Vec2{0.0, double(-sy)} : Vec2{};
+  }
+  /// The cell walk inside block (bx, by) from t_in to t_out, entered by a step along
+  /// `entry_axis` (Face()): true, with `hit` set, at the first occupied cell; false if the ray
+  /// leaves the block without one.
+  bool WalkBlock(int bx, int by, double t_in, double t_out, int entry_axis, SurfaceHit* hit) const {
     const Cell c = At(t_in);
     int ix = std::clamp(c.x, bx << kBlockShift,
                         std::min(grid.width_ - 1, ((bx + 1) << kBlockShift) - 1));
@@ -232,7 +240,7 @@ struct OccupancyGrid::RayWalk {
     int axis = -1;  // the axis of the last step (-1: none yet, the cell of entry)
     for (;;) {
       if ((bits >> k) & 1u) {
-        Vec2 f = axis < 0 ? face : axis == 0 ? Vec2{double(-sx), 0.0} : Vec2{0.0, double(-sy)};
+        Vec2 f = Face(axis < 0 ? entry_axis : axis);
         if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
         const int hx = (bx << kBlockShift) | (k & 7), hy = (by << kBlockShift) | (k >> 3);
         *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(hx, hy, dir, f)};
@@ -274,25 +282,33 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
   const Cell c0 = r.At(t_enter);
   int bx = c0.x >> kBlockShift, by = c0.y >> kBlockShift;
   double tbx = r.ExitX(bx, kB), tby = r.ExitY(by, kB);
-  Vec2 face = enter_axis == 0   ? Vec2{double(-sx), 0.0}
-              : enter_axis == 1 ? Vec2{0.0, double(-sy)}
-                                : Vec2{0.0, 0.0};
+  bool exits_known = true;  // false after a jump, until a block walk needs tbx and tby
+  int face = enter_axis;    // the axis of the step into the current block (Face())
   double t_in = t_enter;
+  if (block_dist_dirty_) ComputeBlockDistance();
+  const std::uint8_t* dist = block_dist_.data();
+  std::ptrdiff_t b = static_cast<std::ptrdiff_t>(BlockIndex(bx, by));
+  const std::ptrdiff_t row_step = sy * static_cast<std::ptrdiff_t>(blocks_x_);
   for (;;) {
     // Far from anything: jump (D - 1) blocks at once, then restart the block walk there.
-    const int D = BlockDistance(bx, by);
+    const int D = dist[b];
     if (D >= 3) {
       t_in += (D - 1) * kB;
       if (t_in >= t_exit) return std::nullopt;
       const Cell c = r.At(t_in);
       bx = c.x >> kBlockShift;
       by = c.y >> kBlockShift;
-      tbx = r.ExitX(bx, kB);
-      tby = r.ExitY(by, kB);
-      face = {0.0, 0.0};
+      b = static_cast<std::ptrdiff_t>(BlockIndex(bx, by));
+      exits_known = false;
+      face = -1;
       continue;
     }
-    const double t_out = std::min({tbx, tby, t_exit});
+    if (!exits_known) {
+      tbx = r.ExitX(bx, kB);
+      tby = r.ExitY(by, kB);
+      exits_known = true;
+    }
+    const double t_out = std::min(std::min(tbx, tby), t_exit);
     if (D == 0) {  // the block holds an occupied cell
       SurfaceHit hit;
       if (r.WalkBlock(bx, by, t_in, t_out, face, &hit)) return hit;
@@ -302,13 +318,15 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
       t_in = tbx;
       tbx += tdbx;
       bx += sx;
-      face = {double(-sx), 0.0};
+      b += sx;
+      face = 0;
       if (bx < 0 || bx >= blocks_x_) return std::nullopt;
     } else {
       t_in = tby;
       tby += tdby;
       by += sy;
-      face = {0.0, double(-sy)};
+      b += row_step;
+      face = 1;
       if (by < 0 || by >= blocks_y_) return std::nullopt;
     }
   }
@@ -606,6 +624,43 @@ Vec2 EstimateNormalEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, V
   Vec2 normal{-t.y, t.x};
   if (Dot(normal, dir) > 0.0) normal = -normal;
   return normal;
+}
+
+std::optional<SurfaceHit> CastCellByCell(const OccupancyGrid& g, Vec2 origin, Vec2 dir,
+                                         double max_range_m) {
+  const double res = g.resolution_m();
+  const double gx = (origin.x - g.origin_m().x) / res, gy = (origin.y - g.origin_m().y) / res;
+  double t_enter = 0.0, t_exit = max_range_m / res;
+  const double o[2] = {gx, gy}, d[2] = {dir.x, dir.y},
+               hi[2] = {double(g.width()), double(g.height())};
+  int enter_axis = -1;
+  if (!ClipToMap(o, d, hi, t_enter, t_exit, enter_axis)) return std::nullopt;
+  const int sx = dir.x > 0 ? 1 : -1, sy = dir.y > 0 ? 1 : -1;
+  int ix = std::clamp(static_cast<int>(std::floor(gx + dir.x * t_enter)), 0, g.width() - 1);
+  int iy = std::clamp(static_cast<int>(std::floor(gy + dir.y * t_enter)), 0, g.height() - 1);
+  const double tdx = dir.x != 0.0 ? std::abs(1.0 / dir.x) : kInf;
+  const double tdy = dir.y != 0.0 ? std::abs(1.0 / dir.y) : kInf;
+  double tmx = dir.x != 0.0 ? ((sx > 0 ? ix + 1 : ix) - gx) / dir.x : kInf;
+  double tmy = dir.y != 0.0 ? ((sy > 0 ? iy + 1 : iy) - gy) / dir.y : kInf;
+  Vec2 face =
+      enter_axis == 0 ? Vec2{double(-sx), 0.0} : (enter_axis == 1 ? Vec2{0.0, double(-sy)} : -dir);
+  double t = t_enter;
+  for (;;) {
+    if (g.Occupied(ix, iy))
+      return SurfaceHit{t * res, EstimateNormalEveryCell(g, ix, iy, dir, face)};
+    if (tmx < tmy) {
+      t = tmx;
+      tmx += tdx;
+      ix += sx;
+      face = {double(-sx), 0.0};
+    } else {
+      t = tmy;
+      tmy += tdy;
+      iy += sy;
+      face = {0.0, double(-sy)};
+    }
+    if (t >= t_exit || ix < 0 || iy < 0 || ix >= g.width() || iy >= g.height()) return std::nullopt;
+  }
 }
 
 }  // namespace sv

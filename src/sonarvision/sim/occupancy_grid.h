@@ -104,4 +104,10 @@ OccupancyGrid LoadRosMap(const std::filesystem::path& yaml_path);
 /// the same arithmetic and the same doubles (tested); the baseline of its benchmark.
 Vec2 EstimateNormalEveryCell(const OccupancyGrid& g, int ix, int iy, Vec2 dir, Vec2 face_normal);
 
+/// OccupancyGrid::Cast() as a plain cell-by-cell walk over Occupied() with
+/// EstimateNormalEveryCell(): the same cell, face and normal, the distance within rounding
+/// (tested); the baseline of its benchmark.
+std::optional<SurfaceHit> CastCellByCell(const OccupancyGrid& g, Vec2 origin, Vec2 dir,
+                                         double max_range_m);
+
 }  // namespace sv
