@@ -61,6 +61,31 @@ function(sv_add_library module)
     FILES_MATCHING PATTERN "*.h" PATTERN "test" EXCLUDE)
 endfunction()
 
+# With clang, the GoogleTest programs share one precompiled header, built once per tree by
+# sv_test_pch: GoogleTest, nlohmann::json, OpenCV's core and the standard headers that most of
+# them parse (docs/testing.md has what it saves). A program reuses it only with the same compile
+# options, which sv_target_defaults gives them all; C++17 programs (the ROS ones) keep their own
+# parse. Not with GCC 12: it reports warnings inside the standard headers when they come from a
+# precompiled header (-Wstringop-overflow in tests/e2e/shard_test.cc at -O3), and warnings are
+# errors. -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns it off.
+function(sv_use_test_pch target)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    return()
+  endif()
+  if(NOT TARGET sv_test_pch)
+    add_library(sv_test_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/test_pch.cc)
+    target_link_libraries(sv_test_pch PRIVATE GTest::gtest nlohmann_json::nlohmann_json
+                          opencv_core)
+    target_include_directories(sv_test_pch SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    sv_target_defaults(sv_test_pch)
+    target_precompile_headers(sv_test_pch PRIVATE
+      <gtest/gtest.h> <nlohmann/json.hpp> <opencv2/core.hpp>
+      <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio> <filesystem> <fstream> <functional>
+      <map> <memory> <optional> <sstream> <string> <thread> <vector>)
+  endif()
+  target_precompile_headers(${target} REUSE_FROM sv_test_pch)
+endfunction()
+
 # sv_add_test(<module> <unit> [DEPS ...]) builds test/<unit>_test.cc of the module.
 function(sv_add_test module unit)
   if(NOT SONARVISION_BUILD_TESTS OR NOT SONARVISION_UNIT_TESTS)
@@ -71,6 +96,7 @@ function(sv_add_test module unit)
   add_executable(${target} test/${unit}_test.cc)
   target_link_libraries(${target} PRIVATE sonarvision::${module} ${ARG_DEPS} GTest::gtest_main)
   sv_target_defaults(${target})
+  sv_use_test_pch(${target})
   add_test(NAME ${target} COMMAND ${target})
   set_tests_properties(${target} PROPERTIES LABELS "unit" TIMEOUT 300
     ENVIRONMENT "SV_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
