@@ -86,12 +86,14 @@ function(sv_use_test_pch target)
   target_precompile_headers(${target} REUSE_FROM sv_test_pch)
 endfunction()
 
-# sv_add_test(<module> <unit> [DEPS ...]) builds test/<unit>_test.cc of the module.
+# sv_add_test(<module> <unit> [DEPS ...] [COST seconds]) builds test/<unit>_test.cc of the
+# module. COST, its seconds in the slower sanitizer tree (ASan+UBSan or TSan), lets `ctest -j`
+# start the long ones first in a tree that has no timings of its own yet (a fresh clone).
 function(sv_add_test module unit)
   if(NOT SONARVISION_BUILD_TESTS OR NOT SONARVISION_UNIT_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "COST" "DEPS" ${ARGN})
   set(target ${module}_${unit}_test)
   add_executable(${target} test/${unit}_test.cc)
   target_link_libraries(${target} PRIVATE sonarvision::${module} ${ARG_DEPS} GTest::gtest_main)
@@ -100,4 +102,7 @@ function(sv_add_test module unit)
   add_test(NAME ${target} COMMAND ${target})
   set_tests_properties(${target} PROPERTIES LABELS "unit" TIMEOUT 300
     ENVIRONMENT "SV_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+  if(ARG_COST)
+    set_tests_properties(${target} PROPERTIES COST ${ARG_COST})
+  endif()
 endfunction()

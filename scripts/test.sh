@@ -59,7 +59,8 @@ cmake -S . -B build-tsan -G Ninja "${san_flags[@]}" -DSONARVISION_SANITIZE=threa
 cmake --build build-tsan -j "$jobs" --target core_parallel_test fusion_mailbox_test fusion_realtime_test nav_realtime_run_test nav_sim_robot_test log_run_log_test eval_experiment_test \
   drivers_pioneer_test drivers_mjpeg_test sim_server_nxt_brick_test sim_server_arcos_server_test
 
-# A short run of each parser fuzzer (scripts/fuzz_long.sh runs them for longer).
+# A short run of each parser fuzzer (scripts/fuzz_long.sh runs them for longer), as many at a
+# time as there are cores: each is one process on one core for its own seconds.
 fuzz() {  # target seconds [seed corpus]
   local corpus
   corpus=$(mktemp -d)
@@ -68,18 +69,31 @@ fuzz() {  # target seconds [seed corpus]
   echo "$1: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$corpus.log" | grep -o '[0-9]*$') executions in $2 s, no finding"
   rm -rf "$corpus" "$corpus.log"
 }
-fuzz world_parser_fuzz "${SV_FUZZ_SECONDS:-10}" fuzz/corpus/world
-fuzz aria_map_fuzz "${SV_ARIA_FUZZ_SECONDS:-4}" fuzz/corpus/aria
-fuzz arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-6}"
-fuzz nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-4}"
-fuzz mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-4}"
-fuzz mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-6}" fuzz/corpus/mcap
+fuzzing=0
+fuzz_next() {  # as fuzz, once a core is free; the first failure ends the script
+  if [ "$fuzzing" -ge "$jobs" ]; then
+    wait -n || exit 1
+    fuzzing=$((fuzzing - 1))
+  fi
+  fuzz "$@" &
+  fuzzing=$((fuzzing + 1))
+}
 arff_seeds=$(bash scripts/fuzz_seeds.sh arff)
-fuzz arff_fuzz "${SV_ARFF_FUZZ_SECONDS:-8}" "$arff_seeds"
+fuzz_next world_parser_fuzz "${SV_FUZZ_SECONDS:-10}" fuzz/corpus/world
+fuzz_next arff_fuzz "${SV_ARFF_FUZZ_SECONDS:-8}" "$arff_seeds"
+fuzz_next profile_fuzz "${SV_PROFILE_FUZZ_SECONDS:-8}" data/profiles
+fuzz_next arcos_fuzz "${SV_ARCOS_FUZZ_SECONDS:-6}"
+fuzz_next mcap_fuzz "${SV_MCAP_FUZZ_SECONDS:-6}" fuzz/corpus/mcap
+fuzz_next aria_map_fuzz "${SV_ARIA_FUZZ_SECONDS:-4}" fuzz/corpus/aria
+fuzz_next nxt_fuzz "${SV_NXT_FUZZ_SECONDS:-4}"
+fuzz_next mjpeg_fuzz "${SV_MJPEG_FUZZ_SECONDS:-4}"
+fuzz_next robot_params_fuzz "${SV_ROBOT_PARAMS_FUZZ_SECONDS:-4}" data/robots
+fuzz_next foxglove_fuzz "${SV_FOXGLOVE_FUZZ_SECONDS:-4}" fuzz/corpus/foxglove
+while [ "$fuzzing" -gt 0 ]; do
+  wait -n || exit 1
+  fuzzing=$((fuzzing - 1))
+done
 rm -rf "$arff_seeds"
-fuzz profile_fuzz "${SV_PROFILE_FUZZ_SECONDS:-8}" data/profiles
-fuzz robot_params_fuzz "${SV_ROBOT_PARAMS_FUZZ_SECONDS:-4}" data/robots
-fuzz foxglove_fuzz "${SV_FOXGLOVE_FUZZ_SECONDS:-4}" fuzz/corpus/foxglove
 
 echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -1,4 +1,6 @@
-# End-to-end tests: run the sonarvision CLI on small built-in worlds.
+# End-to-end tests: run the sonarvision CLI on small built-in worlds. COST (seconds on the 2-core
+# machine, docs/testing.md) starts the longest first on a fresh clone, where ctest has no
+# timings yet.
 add_executable(e2e_cli_test cli_test.cc)
 target_link_libraries(e2e_cli_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main
                       opencv_core opencv_imgproc opencv_imgcodecs)
@@ -8,7 +10,7 @@ target_compile_definitions(e2e_cli_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvisio
 sv_target_defaults(e2e_cli_test)
 add_dependencies(e2e_cli_test sonarvision)
 add_test(NAME e2e_cli_test COMMAND e2e_cli_test)
-set_tests_properties(e2e_cli_test PROPERTIES LABELS "e2e" TIMEOUT 600)
+set_tests_properties(e2e_cli_test PROPERTIES LABELS "e2e" TIMEOUT 600 COST 114)
 
 # Controller profiles, and the default results kept bit for bit (tests/golden/).
 add_executable(e2e_profile_test profile_test.cc)
@@ -23,6 +25,7 @@ foreach(case ShowDiffAndTheShippedOnes BadProfilesAndSettingsAreLocatedOneLineEr
   add_test(NAME e2e_profile_${case} COMMAND e2e_profile_test --gtest_filter=Profiles.${case})
   set_tests_properties(e2e_profile_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
+set_tests_properties(e2e_profile_DefaultResultsAreTheGoldenOnes PROPERTIES COST 70)
 
 # robot run against sim serve: real links, real time (each corridor run takes ~17 s of wall
 # time, so the cases are separate ctest entries that run side by side).
@@ -99,7 +102,7 @@ endforeach()
 add_test(NAME slurm_cluster
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh $<TARGET_FILE:sonarvision>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm_cluster PROPERTIES LABELS "e2e;slurm" TIMEOUT 900)
+set_tests_properties(slurm_cluster PROPERTIES LABELS "e2e;slurm" TIMEOUT 900 COST 103)
 
 # The golden cases (tests/golden/cases.txt): every output file of small runs of each command
 # compared by SHA-256 with what the code gave before (scripts/golden.py).
@@ -110,6 +113,7 @@ foreach(line ${golden_lines})
            COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/golden.py $<TARGET_FILE:sonarvision> check ${case})
   set_tests_properties(golden_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
 endforeach()
+set_tests_properties(golden_cascade PROPERTIES COST 44)
 
 # The docs check (scripts/check_docs.py): no development-process wording in tracked files, no
 # dangling reference to a doc, data file or script in the docs, README and comments.

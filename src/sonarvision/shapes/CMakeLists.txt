@@ -4,7 +4,7 @@ sv_add_library(shapes
   PUBLIC_DEPS sonarvision::sim sonarvision::recognition sonarvision::nn sonarvision::eval
               sonarvision::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS sonarvision::viz Threads::Threads opencv_imgproc opencv_imgcodecs opencv_objdetect)
-sv_add_test(shapes shape_runs)
+sv_add_test(shapes shape_runs COST 64)
 sv_add_test(shapes cascade_eval DEPS opencv_imgproc)
 sv_add_test(shapes paper_tables)
 sv_add_test(shapes cascade_files DEPS opencv_imgproc opencv_imgcodecs)

@@ -6,6 +6,6 @@ sv_add_library(vision
 target_include_directories(sonarvision_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 sv_add_test(vision landmark_detector DEPS sonarvision::sim opencv_imgproc)
 sv_add_test(vision shape_pipeline DEPS opencv_imgproc)
-sv_add_test(vision cascade DEPS opencv_imgproc opencv_objdetect)
+sv_add_test(vision cascade DEPS opencv_imgproc opencv_objdetect COST 46)
 sv_add_test(vision floor_scan DEPS sonarvision::nav opencv_imgproc)
 sv_add_test(vision cascade_detect DEPS opencv_imgproc opencv_objdetect)
