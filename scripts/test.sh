@@ -104,4 +104,15 @@ TSAN_OPTIONS=halt_on_error=1:suppressions=$PWD/scripts/tsan.supp ctest --test-di
   --output-on-failure
 
 echo "== all tests (Release)"
-ctest --test-dir build --output-on-failure -j "$jobs"
+# The Slurm test mostly waits on its cluster: it runs beside the others, not in one of their
+# slots, and its output follows theirs.
+slurm_log=$(mktemp)
+ctest --test-dir build -R '^slurm_cluster$' --output-on-failure > "$slurm_log" 2>&1 &
+slurm_pid=$!
+status=0
+ctest --test-dir build -E '^slurm_cluster$' --output-on-failure -j "$jobs" || status=$?
+slurm_status=0
+wait "$slurm_pid" || slurm_status=$?
+cat "$slurm_log"
+rm -f "$slurm_log"
+[ "$status" = 0 ] && [ "$slurm_status" = 0 ]
