@@ -2,18 +2,23 @@
 // Beast (its compile time is kept to this file).
 #include "sonarvision/live/live_server.h"
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <cerrno>
 #include <chrono>
 #include <deque>
 #include <map>
 #include <mutex>
 #include <set>
 #include <thread>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "sonarvision/core/error.h"
 #include "sonarvision/live/foxglove_protocol.h"
@@ -28,6 +33,21 @@ namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 using SteadyClock = std::chrono::steady_clock;
 using Bytes = std::shared_ptr<const std::string>;
+
+// The server's thread yields to the control loop when both want a CPU: it runs this many nice
+// steps above the thread that started it (Linux keeps the nice value per thread). It still
+// takes every idle cycle, so a viewer loses nothing while a CPU is free.
+constexpr int kNiceAboveCaller = 10;
+
+int ThreadNice() {
+  errno = 0;
+  const int n = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+  return errno == 0 ? n : 0;
+}
+
+void SetThreadNice(int nice) {
+  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), std::min(19, nice));
+}
 
 /// One frame to write: a text or binary message, or a messageData header and its payload.
 struct Frame {
@@ -225,7 +245,10 @@ class FoxgloveServer::Impl {
   void Start() {
     Accept();
     Tick();
-    thread_ = std::thread([this] { ioc_.run(); });
+    thread_ = std::thread([this, nice = ThreadNice() + kNiceAboveCaller] {
+      SetThreadNice(nice);
+      ioc_.run();
+    });
   }
 
   void Stop() {

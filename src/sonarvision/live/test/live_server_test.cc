@@ -2,14 +2,19 @@
 #include "sonarvision/live/live_server.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "sonarvision/core/error.h"
@@ -129,6 +134,33 @@ TEST(LiveServer, AdvertisesOnTheFirstMessageAndStreamsToSubscribers) {
   d.Op("serverInfo");
   EXPECT_EQ(d.Op("advertise")["channels"].size(), 1u);
   EXPECT_TRUE(Eventually([&] { return server.stats().clients == 2; }));
+}
+
+// How many of this process's threads run at nice value `nice` (field 19 of
+// /proc/self/task/TID/stat, counted after the command name's closing parenthesis).
+int ThreadsAtNice(int nice) {
+  int n = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "stat");
+    const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 1));
+    std::string f;
+    for (int k = 3; k <= 19 && fields >> f; ++k) {
+    }
+    if (f == std::to_string(nice)) ++n;
+  }
+  return n;
+}
+
+TEST(LiveServer, ItsThreadYieldsToTheThreadThatStartedIt) {
+  const int own = ::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+  const int lower = std::min(19, own + 10);
+  const int before = ThreadsAtNice(lower);
+  FoxgloveServer server(Table(), Any());
+  EXPECT_TRUE(Eventually([&] { return ThreadsAtNice(lower) == before + 1; }));
+  EXPECT_EQ(::getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid())), own);
 }
 
 TEST(LiveServer, ManyMessagesArriveWholeAndInOrder) {
