@@ -113,11 +113,7 @@ bool BoxTester::Intersects(const BoxTester& o) const {
 
 bool BoxTester::Ray(Vec2 origin, Vec2 dir, double max_m, double* distance_m, Vec2* normal) const {
   // Quick reject: the ray's line passes farther from the centre than the bounding radius.
-  const Vec2 w = center_ - origin;
-  const double along = Dot(w, dir);
-  if (along + radius_ < 0.0 || along - radius_ > max_m) return false;
-  const double perp = Cross(dir, w);
-  if (perp * perp > radius_ * radius_) return false;
+  if (!MayMeetRay(origin, dir, max_m)) return false;
   const Vec2 o = ToLocal(origin);
   const Vec2 d{c_ * dir.x + s_ * dir.y, -s_ * dir.x + c_ * dir.y};
   double t0 = 0.0, t1 = max_m;

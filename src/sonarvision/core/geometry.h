@@ -112,6 +112,15 @@ class BoxTester {
   bool IntersectsAxisSquare(Vec2 center, double half) const;
   double DistanceToSegment(const Segment& seg) const;
   bool Intersects(const BoxTester& other) const;
+  /// False when the ray (unit dir) provably misses the bounding circle within max_m: Ray()'s
+  /// first test, inline for callers that reject many boxes.
+  bool MayMeetRay(Vec2 origin, Vec2 dir, double max_m) const {
+    const Vec2 w = center_ - origin;
+    const double along = Dot(w, dir);
+    if (along + radius_ < 0.0 || along - radius_ > max_m) return false;
+    const double perp = Cross(dir, w);
+    return !(perp * perp > radius_ * radius_);
+  }
   /// Ray (unit dir) entry distance and face normal; false on a miss, beyond max_m, or when the
   /// origin is inside.
   bool Ray(Vec2 origin, Vec2 dir, double max_m, double* distance_m, Vec2* normal) const;

@@ -331,13 +331,8 @@ std::optional<SurfaceHit> Simulator::CastRay(Vec2 origin, Vec2 dir, double max_m
     const Vec2 lo{std::min(origin.x, end.x), std::min(origin.y, end.y)};
     const Vec2 hi{std::max(origin.x, end.x), std::max(origin.y, end.y)};
     ForRobotsNear(lo, hi, ignore_robot, [&](const Robot& r) {
-      // BoxTester::Ray()'s first test, inline: most robots near the ray's bounds are off its
-      // line.
-      const Vec2 w = r.footprint.center() - origin;
-      const double along = Dot(w, dir), radius = r.footprint.radius();
-      if (along + radius < 0.0 || along - radius > reach) return;
-      const double perp = Cross(dir, w);
-      if (perp * perp > radius * radius) return;
+      // Most robots near the ray's bounds are off its line.
+      if (!r.footprint.MayMeetRay(origin, dir, reach)) return;
       SurfaceHit h;
       if (r.footprint.Ray(origin, dir, reach, &h.distance_m, &h.normal) && h.distance_m < reach) {
         best = h;
