@@ -141,14 +141,35 @@ void PartialStore::Write(std::size_t unit, const nlohmann::json& result) const {
   WriteFileAtomic(PartialUnitPath(dir_, unit), result.dump() + "\n");
 }
 
+void ShardSet::Add(const ShardSpec& s, const std::filesystem::path& dir) {
+  if (count_ == 0) {
+    count_ = s.count;
+    first_ = dir;
+  } else if (s.count != count_) {
+    throw InputError(dir.string() + " and " + first_.string() + ": shards of " +
+                     std::to_string(s.count) + " and of " + std::to_string(count_));
+  }
+  const auto [at, added] = by_index_.emplace(s.index, dir);
+  if (!added) {
+    throw InputError(at->second.string() + " and " + dir.string() + ": both are shard " + s.Text());
+  }
+}
+
+const std::map<int, std::filesystem::path>& ShardSet::Complete(const std::string& what) const {
+  std::string missing;
+  for (int i = 0; i < count_; ++i) {
+    if (!by_index_.count(i)) missing += (missing.empty() ? "" : ", ") + ShardSpec{i, count_}.Text();
+  }
+  if (!missing.empty()) throw InputError(what + ": shard(s) " + missing + " missing");
+  return by_index_;
+}
+
 namespace {
 
 // partial.json of each directory, checked against `want` (but the shard); the shards by index.
 std::map<int, std::filesystem::path> CheckHeaders(const std::vector<std::filesystem::path>& dirs,
                                                   const nlohmann::json& want) {
-  std::map<int, std::filesystem::path> by_index;
-  int count = 0;
-  std::filesystem::path first;
+  ShardSet shards;
   for (const auto& d : dirs) {
     nlohmann::json h;
     if (!ReadJsonFile(d / "partial.json", &h))
@@ -156,24 +177,9 @@ std::map<int, std::filesystem::path> CheckHeaders(const std::vector<std::filesys
     const std::string why = Difference(h, want, true);
     if (!why.empty())
       throw InputError(d.string() + ": does not belong to this merge (" + why + ")");
-    const ShardSpec s = ShardSpec::Parse(h.value("shard", ""), (d / "partial.json").string());
-    if (count == 0) {
-      count = s.count;
-      first = d;
-    } else if (s.count != count) {
-      throw InputError(d.string() + " and " + first.string() + ": shards of " +
-                       std::to_string(s.count) + " and of " + std::to_string(count));
-    }
-    if (by_index.count(s.index))
-      throw InputError(by_index[s.index].string() + " and " + d.string() + ": both are shard " +
-                       s.Text());
-    by_index[s.index] = d;
+    shards.Add(ShardSpec::Parse(h.value("shard", ""), (d / "partial.json").string()), d);
   }
-  std::string missing;
-  for (int i = 0; i < count; ++i)
-    if (!by_index.count(i)) missing += (missing.empty() ? "" : ", ") + ShardSpec{i, count}.Text();
-  if (!missing.empty()) throw InputError("merge: shard(s) " + missing + " missing");
-  return by_index;
+  return shards.Complete("merge");
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -90,6 +91,22 @@ std::size_t MergePartialsWhile(const std::vector<std::filesystem::path>& dirs,
                                const PartialHeader& expected, std::size_t units,
                                const std::function<bool(std::size_t, const nlohmann::json&)>& take,
                                const std::function<std::string(std::size_t)>& missing_hint);
+
+/// The shards found for one merge, by index: each of one count, each once, and at the end all
+/// of 0..N-1. Errors are InputErrors of one line naming the directories.
+class ShardSet {
+ public:
+  /// Records that `dir` holds shard `s`: an error if its count differs from the first's or
+  /// another directory holds the same shard.
+  void Add(const ShardSpec& s, const std::filesystem::path& dir);
+  /// The directories by shard index; "`what`: shard(s) ... missing" if any index is absent.
+  const std::map<int, std::filesystem::path>& Complete(const std::string& what) const;
+
+ private:
+  std::map<int, std::filesystem::path> by_index_;
+  int count_ = 0;
+  std::filesystem::path first_;
+};
 
 /// A short stable identity of a JSON value (FNV-1a of its dump, 16 hex digits).
 std::string JsonDigest(const nlohmann::json& value);

@@ -632,8 +632,7 @@ namespace {
 std::map<int, std::filesystem::path> CheckShardHeaders(
     const ExperimentConfig& c, const std::vector<std::filesystem::path>& dirs) {
   const nlohmann::json want = nlohmann::json::parse(ExperimentPartialJson(c));
-  std::map<int, std::filesystem::path> by_index;
-  int count = 0;
+  ShardSet shards;
   for (const auto& d : dirs) {
     const std::vector<std::filesystem::path> files = ShardFiles(d);
     if (files.empty())
@@ -646,22 +645,10 @@ std::map<int, std::filesystem::path> CheckShardHeaders(
           Difference(h, want, {"format", "command", "version", "settings", "units"});
       if (!why.empty())
         throw InputError(d.string() + ": does not belong to this merge (" + why + ")");
-      const ShardSpec s = ShardSpec::Parse(h.value("shard", ""), f.string());
-      if (count != 0 && s.count != count)
-        throw InputError(d.string() + " and " + by_index.begin()->second.string() + ": shards of " +
-                         std::to_string(s.count) + " and of " + std::to_string(count));
-      count = s.count;
-      if (by_index.count(s.index))
-        throw InputError(by_index[s.index].string() + " and " + d.string() + ": both are shard " +
-                         s.Text());
-      by_index[s.index] = d;
+      shards.Add(ShardSpec::Parse(h.value("shard", ""), f.string()), d);
     }
   }
-  std::string missing;
-  for (int i = 0; i < count; ++i)
-    if (!by_index.count(i)) missing += (missing.empty() ? "" : ", ") + ShardSpec{i, count}.Text();
-  if (!missing.empty()) throw InputError("experiment merge: shard(s) " + missing + " missing");
-  return by_index;
+  return shards.Complete("experiment merge");
 }
 
 }  // namespace

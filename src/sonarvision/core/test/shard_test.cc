@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "sonarvision/core/error.h"
+#include "sonarvision/core/test/expect_error.h"
 
 namespace sv {
 namespace {
@@ -158,6 +159,21 @@ TEST(Shard, MergeRefusesPartialsThatDoNotBelongTogether) {
             std::string::npos);
   EXPECT_NE(ErrorOf([&] { MergePartials({root / "none"}, h, 6); }).find("not a partial result"),
             std::string::npos);
+}
+
+TEST(ShardSet, TakesEachShardOfOneCountOnceAndNamesWhatIsWrong) {
+  ShardSet set;
+  set.Add(ShardSpec{1, 3}, "p1");
+  set.Add(ShardSpec{0, 3}, "p0");
+  const ShardSpec of_two{0, 2}, again{1, 3};
+  EXPECT_THROW_WITH(set.Add(of_two, "q"), InputError, "q and p1: shards of 2 and of 3");
+  EXPECT_THROW_WITH(set.Add(again, "r"), InputError, "p1 and r: both are shard 1/3");
+  EXPECT_THROW_WITH(set.Complete("merge"), InputError, "merge: shard(s) 2/3 missing");
+  set.Add(ShardSpec{2, 3}, "p2");
+  const std::map<int, std::filesystem::path>& all = set.Complete("merge");
+  ASSERT_EQ(all.size(), 3u);
+  EXPECT_EQ(all.at(0), "p0");
+  EXPECT_EQ(all.at(2), "p2");
 }
 
 }  // namespace
