@@ -19,6 +19,7 @@
 #include "sonarvision/eval/arff.h"
 #include "sonarvision/eval/experiment.h"
 #include "sonarvision/eval/mlp_cv.h"
+#include "weka_golden.h"
 
 namespace sv {
 namespace {
@@ -29,33 +30,12 @@ const fs::path kExamples = "/usr/share/doc/weka/examples";
 // The rows of golden_examples.tsv (data sets x learning rates x epoch counts).
 constexpr std::size_t kConfigurations = 10 * 4 + 6 * 2;
 
-struct Golden {
-  std::string file;
-  double lr = 0;
-  int epochs = 0;
-  double pc = 0, mae = 0, rae = 0, wf = 0, wauc = 0;
-};
+using weka_test::DataDir;
+using weka_test::Golden;
+using weka_test::Printed;
 
 std::vector<Golden> ReadGolden() {
-  const char* d = std::getenv("SV_DATA_DIR");
-  std::ifstream in(fs::path(d ? d : "data") / "weka" / "golden_examples.tsv");
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<Golden> g;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    Golden r;
-    ss >> r.file >> r.lr >> r.epochs >> r.pc >> r.mae >> r.rae >> r.wf >> r.wauc;
-    g.push_back(r);
-  }
-  return g;
-}
-
-// Weka prints with Utils.doubleToString(x, 4) (3 decimals in the per-class table): x * 10^d
-// rounded as floor(|x| + 0.5), half away from zero.
-double Printed(double v, int decimals) {
-  const double s = std::pow(10.0, decimals);
-  return std::copysign(std::floor(std::abs(v * s) + 0.5), v) / s;
+  return weka_test::ReadGolden(DataDir() / "golden_examples.tsv");
 }
 
 TEST(WekaExamples, EveryExampleDataSetMatchesWekasPrintedDigits) {

@@ -16,43 +16,18 @@
 #include "sonarvision/eval/experiment.h"
 #include "sonarvision/eval/mlp_cv.h"
 #include "sonarvision/eval/stats.h"
+#include "weka_golden.h"
 
 namespace sv {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path DataDir() {
-  const char* d = std::getenv("SV_DATA_DIR");
-  return fs::path(d ? d : "data") / "weka";
-}
+using weka_test::DataDir;
+using weka_test::Golden;
+using weka_test::Printed;
 
-struct Golden {
-  std::string file;
-  double lr;
-  int epochs;
-  double pc, mae, rae, wf, wauc;
-};
-
-std::vector<Golden> ReadGolden() {
-  std::ifstream in(DataDir() / "golden.tsv");
-  std::string line;
-  std::getline(in, line);  // header
-  std::vector<Golden> g;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    Golden r;
-    ss >> r.file >> r.lr >> r.epochs >> r.pc >> r.mae >> r.rae >> r.wf >> r.wauc;
-    g.push_back(r);
-  }
-  return g;
-}
-
-// Weka prints with Utils.doubleToString(x, 4) (or 3 decimals in the per-class table).
-double Printed(double v, int decimals) {
-  const double s = std::pow(10.0, decimals);
-  return std::round(v * s) / s;
-}
+std::vector<Golden> ReadGolden() { return weka_test::ReadGolden(DataDir() / "golden.tsv"); }
 
 TEST(WekaOracle, CrossValidationMatchesWekasPrintedDigits) {
   const auto golden = ReadGolden();
