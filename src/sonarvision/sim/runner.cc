@@ -35,7 +35,10 @@ void TraceRobots(Simulator& sim, int n, const std::vector<LatestRanges>& latest,
     TraceSample s;
     s.t_s = t_s;
     s.pose = sim.truth(i).pose;
-    for (const auto& r : latest[static_cast<std::size_t>(i)].latest()) {
+    const auto& ranges = latest[static_cast<std::size_t>(i)].latest();
+    s.ranges_m.reserve(ranges.size());
+    s.echoes.reserve(ranges.size());
+    for (const auto& r : ranges) {
       s.ranges_m.push_back(r ? r->range_m : max_range);
       s.echoes.push_back(r ? r->echo : false);
     }

@@ -55,6 +55,7 @@ class Simulator::Robot final : public RobotInterface {
 
   std::vector<RangeReading> TakeRanges() override {
     std::vector<RangeReading> out;
+    if (pending.empty()) return out;  // most steps fire nothing: no allocation
     out.swap(pending);
     pending.reserve(out.capacity());
     return out;
