@@ -106,3 +106,26 @@ function(sv_add_test module unit)
     set_tests_properties(${target} PROPERTIES COST ${ARG_COST})
   endif()
 endfunction()
+
+# sv_add_gtest_cases(<target> <prefix> SOURCE <file> [LABELS ...] [TIMEOUT s])
+# One ctest entry per TEST(Suite, Name) of <file> (relative to the calling directory's sources):
+# <prefix>_<Name> runs `<target> --gtest_filter=Suite.Name`, so that `ctest -j` spreads a long
+# program's cases over the cores instead of running them one after another in one slot. The cases are read from the
+# source at configure time, and editing it configures again, so a case added is a case run.
+function(sv_add_gtest_cases target prefix)
+  cmake_parse_arguments(ARG "" "SOURCE;TIMEOUT" "LABELS" ${ARGN})
+  get_filename_component(source ${ARG_SOURCE} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+  file(READ ${source} text)
+  string(REGEX MATCHALL "\nTEST\\([A-Za-z0-9_]+,[ \n]*[A-Za-z0-9_]+\\)" cases "${text}")
+  if(NOT cases)
+    message(FATAL_ERROR "sv_add_gtest_cases: no TEST(Suite, Name) in ${source}")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})
+  foreach(case ${cases})
+    string(REGEX REPLACE "\nTEST\\(([A-Za-z0-9_]+),[ \n]*([A-Za-z0-9_]+)\\)" "\\1;\\2" parts "${case}")
+    list(GET parts 0 suite)
+    list(GET parts 1 name)
+    add_test(NAME ${prefix}_${name} COMMAND ${target} --gtest_filter=${suite}.${name})
+    set_tests_properties(${prefix}_${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+  endforeach()
+endfunction()

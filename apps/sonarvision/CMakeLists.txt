@@ -3,3 +3,8 @@ target_link_libraries(sonarvision PRIVATE sonarvision::sim sonarvision::fusion s
                       nlohmann_json::nlohmann_json)
 sv_target_defaults(sonarvision)
 set_target_properties(sonarvision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# Every file of the CLI parses CLI11, nlohmann::json and OpenCV's headers; compiled in batches
+# (unity build) they are parsed and their templates instantiated once per batch instead of
+# once per file (docs/testing.md has what it saves). The files' own helpers are named apart.
+set_target_properties(sonarvision PROPERTIES UNITY_BUILD ON
+                                             UNITY_BUILD_BATCH_SIZE 10)

@@ -79,7 +79,7 @@ struct TrainArgs {
   CascadeTrainConfig cfg;
 };
 
-int RunTrain(TrainArgs& ta) {
+int RunCascadeTrain(TrainArgs& ta) {
   ta.cfg.boost = ParseBoost(ta.boost);
   if (ta.mode != "BASIC" && ta.mode != "ALL")
     throw InputError("--mode: must be BASIC or ALL, not '" + ta.mode + "'");
@@ -97,7 +97,7 @@ int RunTrain(TrainArgs& ta) {
   return 0;
 }
 
-void AddTrainCommand(CLI::App* cc, Action* action) {
+void AddCascadeTrainCommand(CLI::App* cc, Action* action) {
   auto ta = std::make_shared<TrainArgs>();
   CLI::App* train = cc->add_subcommand(
       "train", "Train a Haar cascade (Gentle AdaBoost stumps) and write OpenCV's cascade XML");
@@ -129,10 +129,10 @@ void AddTrainCommand(CLI::App* cc, Action* action) {
   train->add_option("--out", ta->out, "Cascade XML (written after every stage)")
       ->capture_default_str();
   train->add_flag("--resume", ta->resume, "Keep the stages already in --out and go on");
-  train->callback([=] { *action = [=] { return RunTrain(*ta); }; });
+  train->callback([=] { *action = [=] { return RunCascadeTrain(*ta); }; });
 }
 
-void AddDetectCommand(CLI::App* cc, Action* action) {
+void AddCascadeDetectCommand(CLI::App* cc, Action* action) {
   struct DetectArgs {
     std::string cascade;
     std::vector<std::string> images;
@@ -168,7 +168,7 @@ void AddDetectCommand(CLI::App* cc, Action* action) {
   });
 }
 
-void AddEvalCommand(CLI::App* cc, Action* action) {
+void AddCascadeEvalCommand(CLI::App* cc, Action* action) {
   struct EvalArgs {
     CascadeEvalConfig cfg;
     std::string out = "cascade-eval";
@@ -212,9 +212,9 @@ void AddCascadeCommands(CLI::App& app, Action* action) {
       "cascade", "Object detector: Haar cascade samples, training (OpenCV's format), detection");
   cc->require_subcommand(1);
   AddSamplesCommand(cc, action);
-  AddTrainCommand(cc, action);
-  AddDetectCommand(cc, action);
-  AddEvalCommand(cc, action);
+  AddCascadeTrainCommand(cc, action);
+  AddCascadeDetectCommand(cc, action);
+  AddCascadeEvalCommand(cc, action);
 }
 
 }  // namespace sv::cli

@@ -54,7 +54,7 @@ void ParseShard(const std::string& shard, ExperimentConfig* c) {
   }
 }
 
-ExperimentConfig ConfigOf(const ExperimentArgs& a) {
+ExperimentConfig ExperimentConfigOf(const ExperimentArgs& a) {
   if (a.data.empty()) throw InputError("experiment: give at least one data file");
   ExperimentConfig c;
   for (const auto& d : a.data) c.datasets.push_back(d);
@@ -116,7 +116,7 @@ void Report(const ExperimentConfig& c, const std::vector<std::filesystem::path>&
 }
 
 int RunGrid(const ExperimentArgs& a) {
-  const ExperimentConfig c = ConfigOf(a);
+  const ExperimentConfig c = ExperimentConfigOf(a);
   Progress progress("experiment units", true);
   const int computed = RunExperiment(c, a.out, [&](int d, int t) { progress.Update(d, t); });
   progress.Finish();

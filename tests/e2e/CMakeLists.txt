@@ -9,8 +9,12 @@ target_compile_definitions(e2e_cli_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvisio
                            SV_DATA="${PROJECT_SOURCE_DIR}/data")
 sv_target_defaults(e2e_cli_test)
 add_dependencies(e2e_cli_test sonarvision)
-add_test(NAME e2e_cli_test COMMAND e2e_cli_test)
-set_tests_properties(e2e_cli_test PROPERTIES LABELS "e2e" TIMEOUT 600 COST 114)
+sv_add_gtest_cases(e2e_cli_test e2e_cli SOURCE cli_test.cc LABELS e2e TIMEOUT 300)
+set_tests_properties(e2e_cli_CascadeSamplesTrainDetectEvalAndRc PROPERTIES COST 24)
+set_tests_properties(e2e_cli_HelpEverywhere PROPERTIES COST 14)
+set_tests_properties(e2e_cli_NavRunCollectTrainAndUseAModel PROPERTIES COST 7)
+set_tests_properties(e2e_cli_LandmarkEvalReportsDetectionDistance
+                     e2e_cli_NavEvalReportsTheContractKeys PROPERTIES COST 5)
 
 # Controller profiles, and the default results kept bit for bit (tests/golden/).
 add_executable(e2e_profile_test profile_test.cc)
@@ -20,11 +24,7 @@ target_compile_definitions(e2e_profile_test PRIVATE SV_CLI="$<TARGET_FILE:sonarv
                            SV_GOLDEN="${PROJECT_SOURCE_DIR}/tests/golden")
 sv_target_defaults(e2e_profile_test)
 add_dependencies(e2e_profile_test sonarvision)
-foreach(case ShowDiffAndTheShippedOnes BadProfilesAndSettingsAreLocatedOneLineErrors
-             TheRemovedExperimentsHaveNoOptions DefaultResultsAreTheGoldenOnes)
-  add_test(NAME e2e_profile_${case} COMMAND e2e_profile_test --gtest_filter=Profiles.${case})
-  set_tests_properties(e2e_profile_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
-endforeach()
+sv_add_gtest_cases(e2e_profile_test e2e_profile SOURCE profile_test.cc LABELS e2e TIMEOUT 300)
 set_tests_properties(e2e_profile_DefaultResultsAreTheGoldenOnes PROPERTIES COST 70)
 
 # robot run against sim serve: real links, real time (each corridor run takes ~17 s of wall
@@ -35,13 +35,7 @@ target_compile_definitions(e2e_robot_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvis
                            SV_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/mcap/check_mcap.mjs")
 sv_target_defaults(e2e_robot_test)
 add_dependencies(e2e_robot_test sonarvision)
-foreach(case CorridorThroughTcp CorridorThroughAPseudoTerminal
-             TheFusionControllerPassesTheDoorInVirtualTime AServerThatDiesIsAFaultAndTheRunIsKept
-             AServerThatStallsIsAFaultWithinTwoSecondsAndTheRunIsKept TwoRobotsOnTwoPorts
-             BadLinksAreClearErrors APeerThatIsNotARobotIsAOneLineError)
-  add_test(NAME e2e_robot_${case} COMMAND e2e_robot_test --gtest_filter=RobotRun.${case})
-  set_tests_properties(e2e_robot_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
-endforeach()
+sv_add_gtest_cases(e2e_robot_test e2e_robot SOURCE robot_test.cc LABELS e2e TIMEOUT 300)
 
 # MCAP logs, read back by Foxglove's @mcap/core (installed by scripts/test.sh) and by `log`.
 add_executable(e2e_log_test log_test.cc)
@@ -50,8 +44,7 @@ target_compile_definitions(e2e_log_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvisio
                            SV_MCAP_CHECK="${PROJECT_SOURCE_DIR}/tests/mcap/check_mcap.mjs")
 sv_target_defaults(e2e_log_test)
 add_dependencies(e2e_log_test sonarvision)
-add_test(NAME e2e_log_test COMMAND e2e_log_test)
-set_tests_properties(e2e_log_test PROPERTIES LABELS "e2e" TIMEOUT 300)
+sv_add_gtest_cases(e2e_log_test e2e_log SOURCE log_test.cc LABELS e2e TIMEOUT 300)
 
 # The live view (--foxglove) watched by Foxglove's WebSocket client (tests/foxglove, npm).
 add_executable(e2e_live_test live_test.cc)
@@ -61,8 +54,7 @@ target_compile_definitions(e2e_live_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvisi
                            SV_TELEOP_SERVE="${PROJECT_SOURCE_DIR}/tests/foxglove/teleop_serve.mjs")
 sv_target_defaults(e2e_live_test)
 add_dependencies(e2e_live_test sonarvision)
-add_test(NAME e2e_live_test COMMAND e2e_live_test)
-set_tests_properties(e2e_live_test PROPERTIES LABELS "e2e" TIMEOUT 120)
+sv_add_gtest_cases(e2e_live_test e2e_live SOURCE live_test.cc LABELS e2e TIMEOUT 120)
 
 # The ROS 1 node on loopback (SONARVISION_ROS=ON): a master, the node, rostopic and rosbag.
 if(SONARVISION_ROS)
@@ -72,11 +64,7 @@ if(SONARVISION_ROS)
                              SV_CLI="$<TARGET_FILE:sonarvision>")
   sv_target_defaults(e2e_ros_test)
   add_dependencies(e2e_ros_test sonarvision_ros_node sonarvision)
-  foreach(case PublishesAtItsRatesATwistMovesItAndTheBagReadsBack
-               TheFusionControllerDrivesAndSaysWhatItDecided BadSetupsAreOneLineErrors)
-    add_test(NAME e2e_ros_${case} COMMAND e2e_ros_test --gtest_filter=RosNode.${case})
-    set_tests_properties(e2e_ros_${case} PROPERTIES LABELS "e2e;ros" TIMEOUT 300)
-  endforeach()
+  sv_add_gtest_cases(e2e_ros_test e2e_ros SOURCE ros_test.cc LABELS "e2e;ros" TIMEOUT 300)
 endif()
 
 # Batch commands split into shards, resumed and merged.
@@ -86,17 +74,7 @@ target_compile_definitions(e2e_shard_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvis
                            SV_DATA="${PROJECT_SOURCE_DIR}/data")
 sv_target_defaults(e2e_shard_test)
 add_dependencies(e2e_shard_test sonarvision)
-foreach(case NavEvalShardsMergeToTheUnshardedOutput NavCollectShardsMergeToTheUnshardedDataset
-             DaggerRoundsAsAChainGiveTheOneMachineModel
-             AShardStartedAgainDoesOnlyWhatItLacks
-             MergeRefusesPartialsThatDoNotBelongTogether
-             LandmarkEvalShardsMergeToTheUnshardedOutput ExperimentShardsMergeToTheUnshardedTables
-             ExperimentMergeRefusesMissingUnitsAndForeignShards
-             ShapesScenarioShardsMergeToTheUnshardedOutput
-             ShapesDatasetShardsMergeToTheUnshardedDataset)
-  add_test(NAME e2e_shard_${case} COMMAND e2e_shard_test --gtest_filter=Shards.${case})
-  set_tests_properties(e2e_shard_${case} PROPERTIES LABELS "e2e" TIMEOUT 600)
-endforeach()
+sv_add_gtest_cases(e2e_shard_test e2e_shard SOURCE shard_test.cc LABELS e2e TIMEOUT 600)
 
 # The Slurm recipes (scripts/slurm/) on a single-node cluster started by the test on localhost.
 add_test(NAME slurm_cluster
@@ -151,12 +129,7 @@ target_compile_definitions(e2e_sim_serve_test PRIVATE SV_CLI="$<TARGET_FILE:sona
                            SV_DATA="${PROJECT_SOURCE_DIR}/data")
 sv_target_defaults(e2e_sim_serve_test)
 add_dependencies(e2e_sim_serve_test sonarvision)
-foreach(case ThreeAriaClientsOnThreePortsPlacedBySetPoseReadTheirTruePose
-             AClientsMessageIsPrintedAndItsSimExitEndsTheServerWithItsCode
-             BadPosesAndParameterFilesAreOneLineErrors)
-  add_test(NAME e2e_sim_serve_${case} COMMAND e2e_sim_serve_test --gtest_filter=SimServe.${case})
-  set_tests_properties(e2e_sim_serve_${case} PROPERTIES LABELS "e2e" TIMEOUT 120)
-endforeach()
+sv_add_gtest_cases(e2e_sim_serve_test e2e_sim_serve SOURCE sim_serve_test.cc LABELS e2e TIMEOUT 120)
 
 # Batch commands killed at random moments and resumed end with the uninterrupted run's bytes.
 add_executable(e2e_resume_test resume_test.cc)
@@ -165,8 +138,4 @@ target_compile_definitions(e2e_resume_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvi
                            SV_DATA="${PROJECT_SOURCE_DIR}/data")
 sv_target_defaults(e2e_resume_test)
 add_dependencies(e2e_resume_test sonarvision)
-foreach(case ExperimentEndsWithTheUninterruptedBytes NavEvalShardEndsWithTheUninterruptedBytes
-             CascadeTrainEndsWithTheUninterruptedBytes ShapesDatasetShardEndsWithTheUninterruptedBytes)
-  add_test(NAME e2e_resume_${case} COMMAND e2e_resume_test --gtest_filter=KillResume.${case})
-  set_tests_properties(e2e_resume_${case} PROPERTIES LABELS "e2e" TIMEOUT 300)
-endforeach()
+sv_add_gtest_cases(e2e_resume_test e2e_resume SOURCE resume_test.cc LABELS e2e TIMEOUT 300)
