@@ -108,21 +108,23 @@ function(sv_add_test module unit)
 endfunction()
 
 # sv_add_gtest_cases(<target> <prefix> SOURCE <file> [LABELS ...] [TIMEOUT s])
-# One ctest entry per TEST(Suite, Name) of <file> (relative to the calling directory's sources):
-# <prefix>_<Name> runs `<target> --gtest_filter=Suite.Name`, so that `ctest -j` spreads a long
-# program's cases over the cores instead of running them one after another in one slot. The cases are read from the
-# source at configure time, and editing it configures again, so a case added is a case run.
+# One ctest entry per TEST(Suite, Name) or TEST_F of <file> (relative to the calling
+# directory's sources): <prefix>_<Name> runs `<target> --gtest_filter=Suite.Name`, so that
+# `ctest -j` spreads a long program's cases over the cores instead of running them one after
+# another in one slot. The cases are read from the source at configure time, and editing it
+# configures again, so a case added is a case run.
 function(sv_add_gtest_cases target prefix)
   cmake_parse_arguments(ARG "" "SOURCE;TIMEOUT" "LABELS" ${ARGN})
   get_filename_component(source ${ARG_SOURCE} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
   file(READ ${source} text)
-  string(REGEX MATCHALL "\nTEST\\([A-Za-z0-9_]+,[ \n]*[A-Za-z0-9_]+\\)" cases "${text}")
-  if(NOT cases)
-    message(FATAL_ERROR "sv_add_gtest_cases: no TEST(Suite, Name) in ${source}")
+  string(REGEX MATCHALL "\nTEST(_F)?\\([A-Za-z0-9_]+,[ \n]*[A-Za-z0-9_]+\\)" cases "${text}")
+  if(NOT cases OR text MATCHES "\nTYPED_TEST|\nTEST_P\\(")
+    message(FATAL_ERROR "sv_add_gtest_cases: ${source} needs TEST or TEST_F cases only")
   endif()
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${source})
   foreach(case ${cases})
-    string(REGEX REPLACE "\nTEST\\(([A-Za-z0-9_]+),[ \n]*([A-Za-z0-9_]+)\\)" "\\1;\\2" parts "${case}")
+    string(REGEX REPLACE "\nTEST(_F)?\\(([A-Za-z0-9_]+),[ \n]*([A-Za-z0-9_]+)\\)" "\\2;\\3"
+           parts "${case}")
     list(GET parts 0 suite)
     list(GET parts 1 name)
     add_test(NAME ${prefix}_${name} COMMAND ${target} --gtest_filter=${suite}.${name})

@@ -10,6 +10,7 @@ target_compile_definitions(e2e_cli_test PRIVATE SV_CLI="$<TARGET_FILE:sonarvisio
 sv_target_defaults(e2e_cli_test)
 add_dependencies(e2e_cli_test sonarvision)
 sv_add_gtest_cases(e2e_cli_test e2e_cli SOURCE cli_test.cc LABELS e2e TIMEOUT 300)
+set_tests_properties(e2e_cli_ShapesScenariosDatasetsAndTables PROPERTIES COST 100)
 set_tests_properties(e2e_cli_CascadeSamplesTrainDetectEvalAndRc PROPERTIES COST 24)
 set_tests_properties(e2e_cli_HelpEverywhere PROPERTIES COST 14)
 set_tests_properties(e2e_cli_NavRunCollectTrainAndUseAModel PROPERTIES COST 7)
