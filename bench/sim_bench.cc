@@ -160,6 +160,41 @@ void BM_OccupancyGrid_Clearance(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyGrid_Clearance)->ArgsProduct({{30, 200}, {0, 1}});
 
+// Footprint clearance in the building plan from 1024 random free poses with a map cell within
+// R cm, searched out to R cm: OccupancyGrid::ClearanceOutside (A = 0, the cells with a free
+// neighbour) against Clearance (A = 1, every occupied cell, the baseline), checked equal first.
+void BM_OccupancyGrid_ClearanceOutside(benchmark::State& state) {
+  static const auto grid = BuildingGrid(1);
+  const double radius = double(state.range(0)) / 100.0;
+  Rng rng(9);
+  std::vector<OrientedBox> boxes;
+  while (boxes.size() < 1024) {
+    const OrientedBox b{{rng.Uniform(2, 138), rng.Uniform(2, 58), rng.Uniform(-kPi, kPi)},
+                        kP3atLength_m / 2,
+                        kP3atWidth_m / 2};
+    if (!grid->Collides(b) && grid->Clearance(b, radius) < radius) boxes.push_back(b);
+  }
+  for (const auto& b : boxes) {
+    if (grid->ClearanceOutside(b, BoxTester(b), radius) != ClearanceOfEveryCell(*grid, b, radius)) {
+      state.SkipWithError("ClearanceOutside differs from the visit of every cell");
+      return;
+    }
+  }
+  std::vector<BoxTester> testers;
+  for (const auto& b : boxes) testers.emplace_back(b);
+  const bool every_occupied = state.range(1) != 0;
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & 1023;
+    sum += every_occupied ? grid->Clearance(boxes[k], testers[k], radius)
+                          : grid->ClearanceOutside(boxes[k], testers[k], radius);
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetLabel(every_occupied ? "every occupied cell (baseline)" : "cells with a free neighbour");
+}
+BENCHMARK(BM_OccupancyGrid_ClearanceOutside)->ArgsProduct({{5, 30}, {0, 1}});
+
 // Ray casts of 5 m in the generated building (140 m x 60 m at 2 cm, many small rooms), from
 // random free points.
 void BM_OccupancyGrid_CastBuilding(benchmark::State& state) {

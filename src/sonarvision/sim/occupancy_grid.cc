@@ -411,6 +411,28 @@ double OccupancyGrid::Clearance(const OrientedBox& box, double radius_m) const {
 
 double OccupancyGrid::Clearance(const OrientedBox& box, const BoxTester& tester,
                                 double radius_m) const {
+  return SearchClearance(box, tester, radius_m, /*edges_only=*/false);
+}
+
+double OccupancyGrid::ClearanceOutside(const OrientedBox& box, const BoxTester& tester,
+                                       double radius_m) const {
+  // Why a cell whose 4 neighbours are occupied never holds the minimum. Let p be its centre, q
+  // the point of the box nearest to p, f = |q - p| and h half a cell. The box is convex and
+  // meets none of the five squares (the plus around p), so it lies beyond the line through q
+  // perpendicular to q - p, and f is at least the plus's reach from p along (q - p) / f:
+  // h (3 max(|nx|, |ny|) + min(|nx|, |ny|)) >= 2 sqrt(2) h = sqrt(2) res. Let e be the unit
+  // axis along which q - p has its largest component (>= f / sqrt(2)); the neighbour p + res e
+  // is within |q - p - res e| = sqrt(f^2 - 2 res (q - p).e + res^2) <= sqrt(f^2 - sqrt(2) res f
+  // + res^2) <= f - 0.41 res of the box (the last for f >= sqrt(2) res). Its value max(0,
+  // distance - h) is thus below the cell's (f - h >= 0.9 res > 0) by 0.41 res, far above
+  // rounding (and above the rounding of the collision tests that keep the box outside). That
+  // neighbour is in the search square, or beyond it and then at least radius_m away: the
+  // minimum over the square's cells and radius_m is the same without the cell.
+  return SearchClearance(box, tester, radius_m, /*edges_only=*/true);
+}
+
+double OccupancyGrid::SearchClearance(const OrientedBox& box, const BoxTester& tester,
+                                      double radius_m, bool edges_only) const {
   // The minimum over the occupied cells of the search square of max(0, |cell centre - box| -
   // res / 2), starting from radius_m. A block or cell whose lower bound exceeds the best so far
   // (by far more than rounding) is passed over: the minimum is over the same values as a visit
@@ -443,18 +465,21 @@ double OccupancyGrid::Clearance(const OrientedBox& box, const BoxTester& tester,
       const double ex = std::max(0.0, std::abs(l.x) - box.half_length_m);
       const double ey = std::max(0.0, std::abs(l.y) - box.half_width_m);
       if (std::sqrt(ex * ex + ey * ey) - spread - h > best + 1e-9) continue;
-      best = BlockClearance(box, tester, std::max(x0, bx * kB), std::min(x1, bx * kB + kB - 1),
-                            std::max(y0, by * kB), std::min(y1, by * kB + kB - 1), best);
+      const std::uint64_t bits = edges_only ? BlockEdgeBits(bx, by) : BlockBits(bx, by);
+      if (bits == 0) continue;
+      best =
+          BlockClearance(box, tester, bits, std::max(x0, bx * kB), std::min(x1, bx * kB + kB - 1),
+                         std::max(y0, by * kB), std::min(y1, by * kB + kB - 1), best);
     }
   }
   return best;
 }
 
-double OccupancyGrid::BlockClearance(const OrientedBox& box, const BoxTester& tester, int x0,
-                                     int x1, int y0, int y1, double best) const {
-  // [x0, x1] x [y0, y1] lies in one block: its rows come from the block's bits.
+double OccupancyGrid::BlockClearance(const OrientedBox& box, const BoxTester& tester,
+                                     std::uint64_t bits, int x0, int x1, int y0, int y1,
+                                     double best) const {
+  // [x0, x1] x [y0, y1] lies in one block, whose cells to visit are `bits`.
   const double h = resolution_m_ / 2;
-  const std::uint64_t bits = BlockBits(x0 >> kBlockShift, y0 >> kBlockShift);
   const std::uint64_t row_mask = (std::uint64_t{1} << (x1 - x0 + 1)) - 1;
   for (int iy = y0; iy <= y1; ++iy) {
     std::uint64_t m = (bits >> (((iy & 7) << 3) | (x0 & 7))) & row_mask;
@@ -473,6 +498,20 @@ double OccupancyGrid::BlockClearance(const OrientedBox& box, const BoxTester& te
     }
   }
   return best;
+}
+
+std::uint64_t OccupancyGrid::BlockEdgeBits(int bx, int by) const {
+  // Bit 8 * y + x of a block is cell (x, y) of it: a shift by one moves a row's cells one column
+  // (the column that leaves the block comes from the neighbouring block), a shift by 8 one row.
+  // Cells outside the map are free (WindowBlock()), as Occupied() says.
+  constexpr std::uint64_t kColumn0 = 0x0101010101010101ull, kColumn7 = kColumn0 << 7;
+  const std::uint64_t b = WindowBlock(bx, by);
+  if (b == 0) return 0;
+  const std::uint64_t left = ((b << 1) & ~kColumn0) | ((WindowBlock(bx - 1, by) & kColumn7) >> 7);
+  const std::uint64_t right = ((b >> 1) & ~kColumn7) | ((WindowBlock(bx + 1, by) & kColumn0) << 7);
+  const std::uint64_t below = (b << 8) | (WindowBlock(bx, by - 1) >> 56);
+  const std::uint64_t above = (b >> 8) | (WindowBlock(bx, by + 1) << 56);
+  return b & ~(left & right & below & above);
 }
 
 namespace {

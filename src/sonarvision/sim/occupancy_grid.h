@@ -77,9 +77,10 @@ class OccupancyGrid {
     return block_dist_[BlockIndex(bx, by)];
   }
   void ComputeBlockDistance() const;
-  /// Clearance()'s minimum lowered by the occupied cells [x0, x1] x [y0, y1] of one block.
-  double BlockClearance(const OrientedBox& box, const BoxTester& tester, int x0, int x1, int y0,
-                        int y1, double best) const;
+  /// Clearance()'s minimum lowered by the cells `bits` (of one block's) within [x0, x1] x
+  /// [y0, y1].
+  double BlockClearance(const OrientedBox& box, const BoxTester& tester, std::uint64_t bits, int x0,
+                        int x1, int y0, int y1, double best) const;
   /// BlockBits(bx, by), or 0 for a block outside the map.
   std::uint64_t WindowBlock(int bx, int by) const {
     return bx < 0 || by < 0 || bx >= blocks_x_ || by >= blocks_y_ ? 0 : BlockBits(bx, by);
@@ -94,6 +95,19 @@ class OccupancyGrid {
   // Derived acceleration data (not thread-safe while the grid is being modified).
   mutable std::vector<std::uint8_t> block_dist_;
   mutable bool block_dist_dirty_ = true;
+
+ public:
+  /// Clearance() of a box that overlaps no occupied cell's square: the same number, from the
+  /// occupied cells with a free 4-neighbour alone (another cell is always strictly nearer to
+  /// such a box than a cell whose 4 neighbours are occupied; occupancy_grid.cc proves it).
+  double ClearanceOutside(const OrientedBox& box, const BoxTester& tester, double radius_m) const;
+
+ private:
+  /// Clearance(), or ClearanceOutside() when `edges_only`.
+  double SearchClearance(const OrientedBox& box, const BoxTester& tester, double radius_m,
+                         bool edges_only) const;
+  /// The occupied cells of block (bx, by) with a free 4-neighbour (as BlockBits()).
+  std::uint64_t BlockEdgeBits(int bx, int by) const;
 };
 
 /// Loads a ROS map_server map: a YAML file naming a PGM/PNG image, with resolution, origin,

@@ -97,6 +97,11 @@ class Simulator::Robot final : public RobotInterface {
   Pose2 OdometryStep(double v, double w, double dt) {
     const Pose2& p = odom_pose;
     const double dth = w * dt;
+    if (dt == 0.0 && p.x_m != 0.0 && p.y_m != 0.0 && std::isfinite(v)) {
+      // What IntegrateUnicycle() gives over no time (a stalled robot): its displacement v * 0 *
+      // cos(...) is a zero, and adding a zero leaves a non-zero coordinate as it is.
+      return {p.x_m, p.y_m, WrapAngle(p.heading_rad + dth)};
+    }
     if (std::abs(dth) < 1e-9) return IntegrateUnicycle(p, v, w, dt);
     const double h1 = p.heading_rad + dth;
     const double s1 = std::sin(h1), c1 = std::cos(h1);
@@ -139,6 +144,15 @@ class Simulator::Robot final : public RobotInterface {
   double robot_gap_m = -std::numeric_limits<double>::infinity();
   double robot_gap_travel_m = 0.0;
   std::uint64_t robot_gap_retry = 0;
+  // The inputs of a step whose first sub-step met static geometry with nothing to bisect (a
+  // robot pushing against a wall), and where it left the robot. Static geometry never goes
+  // away, so the same inputs give that same step again.
+  struct StaticStall {
+    Pose2 pose{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+    double cos_heading = 0.0, sin_heading = 0.0, v = 0.0, w = 0.0, dt = 0.0;
+    Pose2 free;
+    BoxTester free_box{OrientedBox{}};
+  } stall;
   DriveCommand command;
   Pose2 odom_pose;
   double odom_v = 0.0, odom_w = 0.0;
@@ -380,14 +394,16 @@ bool Simulator::CollidesRobots(const BoxTester& tester, int ignore_robot) const 
 
 double Simulator::Clearance(const OrientedBox& box, int ignore_robot, double radius) const {
   const BoxTester tester(box);
-  return RobotClearance(box, tester, ignore_robot, StaticClearance(box, tester, radius));
+  return RobotClearance(box, tester, ignore_robot,
+                        StaticClearance(box, tester, radius, /*outside_map=*/false));
 }
 
-double Simulator::StaticClearance(const OrientedBox& box, const BoxTester& tester,
-                                  double radius) const {
+double Simulator::StaticClearance(const OrientedBox& box, const BoxTester& tester, double radius,
+                                  bool outside_map) const {
   const double best = walls_->Clearance(tester, radius, ToSeconds(now()));
-  return world_.grid && best > 0.0 ? std::min(best, world_.grid->Clearance(box, tester, best))
-                                   : best;
+  if (!world_.grid || !(best > 0.0)) return best;
+  return std::min(best, outside_map ? world_.grid->ClearanceOutside(box, tester, best)
+                                    : world_.grid->Clearance(box, tester, best));
 }
 
 double Simulator::RobotClearance(const OrientedBox& box, const BoxTester& tester, int ignore_robot,
@@ -438,7 +454,13 @@ struct Simulator::Sweep {
   double free_frac = 0.0;
 };
 
-inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, double w, double dt,
+namespace {
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+}  // namespace
+
+inline Simulator::Sweep Simulator::SweepFootprint(Robot& r, double v, double w, double dt,
                                                   double sweep, bool check_static,
                                                   double* bound) const {
   const RobotTruth& t = r.truth;
@@ -458,11 +480,26 @@ inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, doub
   // No sub-step's footprint can meet another robot while r's gap bound (which counts r's sweep)
   // stays positive.
   const bool check_robots = !(RobotGapBound(r) > 1e-9);
+  bool static_hit = false;  // whether the static part of the last check met something
   auto collides = [&](const BoxTester& box) {
-    return (check_static && CollidesStaticWithBound(box, bound)) ||
-           (check_robots && CollidesRobots(box, r.index_));
+    static_hit = check_static && CollidesStaticWithBound(box, bound);
+    return static_hit || (check_robots && CollidesRobots(box, r.index_));
   };
   Sweep m{t.pose, r.footprint};
+  const Robot::StaticStall& st = r.stall;
+  if (check_static && SameBits(st.pose.x_m, t.pose.x_m) && SameBits(st.pose.y_m, t.pose.y_m) &&
+      SameBits(st.pose.heading_rad, t.pose.heading_rad) && SameBits(st.cos_heading, c0) &&
+      SameBits(st.sin_heading, s0) && SameBits(st.v, v) && SameBits(st.w, w) &&
+      SameBits(st.dt, dt)) {
+    // The step of r.stall again: the first sub-step's footprint (the same doubles) meets static
+    // geometry as it did (walls, boxes and map only ever appear), whatever the robots do; the
+    // bisection has no iteration (the same sweep), so the robot ends at advance(0) of the same
+    // inputs, where that step left it.
+    m.free = st.free;
+    m.free_box = st.free_box;
+    m.hit = true;
+    return m;
+  }
   BoxTester box = r.footprint;
   for (int s = 1; s <= n; ++s) {
     const double frac = double(s) / n;
@@ -473,6 +510,7 @@ inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, doub
       const double span_m = sweep / n;
       const int iterations =
           span_m > 0.0005 ? static_cast<int>(std::ceil(std::log2(span_m / 0.0005))) : 0;
+      const bool stall = s == 1 && static_hit && iterations == 0;
       for (int k = 0; k < iterations; ++k) {
         const double mid = (lo + hi) / 2;
         advance(mid, &box);
@@ -485,6 +523,7 @@ inline Simulator::Sweep Simulator::SweepFootprint(const Robot& r, double v, doub
       m.free_frac = lo;
       m.free = advance(lo, &m.free_box);
       m.hit = true;
+      if (stall) r.stall = {t.pose, c0, s0, v, w, dt, m.free, m.free_box};
       break;
     }
     m.free = p;
@@ -628,7 +667,9 @@ void Simulator::UpdateClearance(Robot& r) {
   if (!static_far) {
     // Searched beyond m, the value bounds the static distance for the steps that follow; the
     // minimum over the same values below m is the same number.
-    const double s = StaticClearance(box, tester, m + kStaticSearchMargin_m);
+    // A robot's footprint overlaps no map cell (every pose it takes passed Collides(), or a
+    // bound kept it away from the map).
+    const double s = StaticClearance(box, tester, m + kStaticSearchMargin_m, /*outside_map=*/true);
     r.static_seen_m = s;
     r.clearance_pose = t.pose;
     best = std::min(m, s);

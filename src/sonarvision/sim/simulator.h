@@ -110,8 +110,8 @@ class Simulator {
   struct Sweep;
   /// Moves r's footprint along one step of dt at (v, w), in sub-steps, stopping at the first
   /// contact (bisected); `bound` gets the static distance bound at the last pose checked.
-  Sweep SweepFootprint(const Robot& r, double v, double w, double dt, double sweep,
-                       bool check_static, double* bound) const;
+  Sweep SweepFootprint(Robot& r, double v, double w, double dt, double sweep, bool check_static,
+                       double* bound) const;
   bool CollidesStatic(const BoxTester& box) const;
   bool CollidesRobots(const BoxTester& box, int ignore_robot) const;
   /// CollidesStatic(), also giving a lower bound on the distance from the box to walls,
@@ -122,8 +122,10 @@ class Simulator {
   /// Voids every robot's static distance bound (and the pose of its last clearance search).
   void ForgetStaticBounds();
   void FireSonars(Robot& r);
-  /// Clearance() of walls, present boxes and the map alone.
-  double StaticClearance(const OrientedBox& box, const BoxTester& tester, double radius) const;
+  /// Clearance() of walls, present boxes and the map alone (`outside_map`: the box overlaps no
+  /// map cell, OccupancyGrid::ClearanceOutside()).
+  double StaticClearance(const OrientedBox& box, const BoxTester& tester, double radius,
+                         bool outside_map) const;
   /// `best` lowered to the distance to any other robot nearer than it.
   double RobotClearance(const OrientedBox& box, const BoxTester& tester, int ignore_robot,
                         double best) const;

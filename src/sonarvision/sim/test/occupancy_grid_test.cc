@@ -250,6 +250,37 @@ TEST(OccupancyGrid, ClearanceEqualsAVisitOfEveryCell) {
   EXPECT_LT(below_radius, 2900);
 }
 
+TEST(OccupancyGrid, ClearanceOutsideEqualsAVisitOfEveryCellForFreeBoxes) {
+  // Thick walls and filled blobs (most of their cells have 4 occupied neighbours) on a map whose
+  // size is no whole number of blocks: for every box that overlaps no cell, the search over the
+  // cells with a free neighbour gives the double of a visit of every cell.
+  OccupancyGrid g(397, 301, 0.02, {0.3, -0.7});
+  Rng rng(23);
+  for (int k = 0; k < 30; ++k) {
+    const int x = int(rng.UniformInt(397)), y = int(rng.UniformInt(301));
+    const int w = 3 + int(rng.UniformInt(k < 15 ? 12 : 70)), h = 3 + int(rng.UniformInt(70));
+    for (int iy = y; iy < std::min(301, y + h); ++iy) {
+      for (int ix = x; ix < std::min(397, x + w); ++ix) g.Set(ix, iy, true);
+    }
+  }
+  for (int iy = 0; iy < 301; ++iy) {
+    for (int ix = 0; ix < 12; ++ix) g.Set(ix, iy, true);  // a thick wall on the map's edge
+  }
+  int tested = 0, below_radius = 0;
+  for (int k = 0; k < 6000 && tested < 2000; ++k) {
+    const OrientedBox box{
+        {rng.Uniform(-0.5, 8.5), rng.Uniform(-1, 6.5), rng.Uniform(-kPi, kPi)}, 0.313, 0.2525};
+    if (g.Collides(box)) continue;
+    const double radius = k % 10 == 0 ? 2.5 : rng.Uniform(0.0, 1.0);
+    const double expected = ClearanceOfEveryCell(g, box, radius);
+    ASSERT_EQ(g.ClearanceOutside(box, BoxTester(box), radius), expected) << k;
+    ++tested;
+    below_radius += expected < radius;
+  }
+  EXPECT_GT(tested, 500);
+  EXPECT_GT(below_radius, tested / 3);
+}
+
 TEST(OccupancyGrid, FootprintCollisionAndClearance) {
   OccupancyGrid g(100, 100, 0.02, {0, 0});
   for (int y = 0; y < 100; ++y) g.Set(50, y, true);  // x in [1.00, 1.02]

@@ -427,6 +427,53 @@ TEST(Simulator, OdometryIsTheUnicycleIntegralOfTheWheelsBitForBit) {
   EXPECT_EQ(sim.truth(0).collisions, 0);
 }
 
+TEST(Simulator, RobotsPushingIntoTheMapStayPutAndIntegrateNoOdometry) {
+  // Robots driving and turning into a thick map wall, and one turning on the spot into a
+  // corner: once stalled, each step restarts from standing, meets the wall at once and leaves
+  // the robot where it stood, bit for bit, its odometry IntegrateUnicycle() over no time at the
+  // wheels' speeds of that step.
+  World w = Parse("size: [6, 4]\n");
+  auto grid = std::make_shared<OccupancyGrid>(300, 200, 0.02, Vec2{0, 0});
+  for (int y = 0; y < 200; ++y) {
+    for (int x = 200; x < 220; ++x) grid->Set(x, y, true);  // x in [4.0, 4.4]
+  }
+  for (int x = 0; x < 300; ++x) {
+    for (int y = 160; y < 180; ++y) grid->Set(x, y, true);  // y in [3.2, 3.6]
+  }
+  w.grid = grid;
+  Simulator sim(w, Quiet(), 1);
+  const DriveCommand cmds[] = {{0.4, 0.0}, {0.3, 0.2}, {0.5, -0.3}, {0.0, 0.6}};
+  sim.AddRobot({"a", "p3at", {3.0, 1.0, 0.0}});
+  sim.AddRobot({"b", "p3at", {3.0, 2.2, 0.1}});
+  sim.AddRobot({"c", "p3at", {1.0, 2.2, 1.4}});
+  sim.AddRobot({"d", "p3at", {3.6, 2.8, 0.0}});
+  for (int i = 0; i < 4; ++i) sim.robot(i).Drive(cmds[i]);
+  const double dt = ToSeconds(sim.config().step);
+  std::vector<Pose2> pose(4), odom(4);
+  int stalled_steps = 0;
+  for (int step = 0; step < 1500; ++step) {
+    for (int i = 0; i < 4; ++i) {
+      pose[std::size_t(i)] = sim.truth(i).pose;
+      odom[std::size_t(i)] = sim.robot(i).Odometry().pose;
+    }
+    std::vector<bool> was_stalled(4);
+    for (int i = 0; i < 4; ++i) was_stalled[std::size_t(i)] = sim.truth(i).stalled;
+    sim.Step();
+    for (int i = 0; i < 4; ++i) {
+      if (!was_stalled[std::size_t(i)] || !sim.truth(i).stalled) continue;
+      ++stalled_steps;
+      // From standing, the wheels reach one step's acceleration before the wall stops them.
+      const DriveState d = StepDrive({0.0, 0.0}, cmds[i], sim.config().limits, dt);
+      ASSERT_EQ(sim.truth(i).pose, pose[std::size_t(i)]) << "robot " << i << " step " << step;
+      ASSERT_EQ(sim.robot(i).Odometry().pose,
+                IntegrateUnicycle(odom[std::size_t(i)], d.forward_mps, d.turn_radps, 0.0))
+          << "robot " << i << " step " << step;
+    }
+  }
+  for (int i = 0; i < 4; ++i) EXPECT_GE(sim.truth(i).collisions, 1) << "robot " << i;
+  EXPECT_GT(stalled_steps, 3000);
+}
+
 TEST(Simulator, RayCastsAmongManyRobotsMatchEveryRobotTested) {
   // 300 standing robots (the index's cells, not one by one): every ray's hit is the one of a
   // test against every other robot's footprint, distance and normal alike.
