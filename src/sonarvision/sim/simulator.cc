@@ -317,15 +317,8 @@ void Simulator::ForRobotsNear(Vec2 lo, Vec2 hi, int ignore, F&& f) const {
 std::optional<SurfaceHit> Simulator::CastRay(Vec2 origin, Vec2 dir, double max_m,
                                              int ignore_robot) const {
   ++rays_cast_;
-  const double now_s = ToSeconds(now());
-  std::optional<SurfaceHit> best = walls_->Cast(origin, dir, max_m, now_s);
+  std::optional<SurfaceHit> best = CastStatic(origin, dir, max_m);
   double reach = best ? best->distance_m : max_m;
-  if (world_.grid) {
-    if (auto g = world_.grid->Cast(origin, dir, reach); g && g->distance_m < reach) {
-      best = g;
-      reach = g->distance_m;
-    }
-  }
   if (!robots_.empty()) {
     const Vec2 end = origin + dir * reach;
     const Vec2 lo{std::min(origin.x, end.x), std::min(origin.y, end.y)};
@@ -664,8 +657,13 @@ void Simulator::FireSonars(Robot& r) {
     const int self = r.index_;
     // The sonar model skips every edge beyond its edge range: it sees only those within.
     if (config_.sonar.edge_echoes) active_edges_.Within(at, &edges_in_reach_);
+    // Every ray of the firing (the cone's and those to edges in it) lies in this beam.
+    GatherBeamRobots(at, UnitFromAngle(world_pose.heading_rad),
+                     std::max(config_.sonar.max_range_m,
+                              config_.sonar.edge_echoes ? config_.sonar.edge_range_m : 0.0),
+                     self);
     const SonarMeasurement m = sonar_.Fire(
-        world_pose, [&](Vec2 o, Vec2 d, double max_m) { return CastRay(o, d, max_m, self); },
+        world_pose, [&](Vec2 o, Vec2 d, double max_m) { return CastBeamRay(o, d, max_m); },
         std::span<const Vec2>(edges_in_reach_), r.sonar_rng_);
     r.last_[static_cast<std::size_t>(k)] = m;
     r.pending.push_back({k, m.range_m, m.echo, r.next_fire});
@@ -731,6 +729,71 @@ void Simulator::Step() {
     if (config_.track_clearance) UpdateClearance(*r);
   }
   robot_steps_ += robots_.size();
+}
+
+std::optional<SurfaceHit> Simulator::CastStatic(Vec2 origin, Vec2 dir, double max_m) const {
+  std::optional<SurfaceHit> best = walls_->Cast(origin, dir, max_m, ToSeconds(now()));
+  const double reach = best ? best->distance_m : max_m;
+  if (world_.grid) {
+    if (auto g = world_.grid->Cast(origin, dir, reach); g && g->distance_m < reach) best = g;
+  }
+  return best;
+}
+
+void Simulator::GatherBeamRobots(Vec2 origin, Vec2 axis, double range_m, int ignore_robot) {
+  beam_robots_.clear();
+  if (robots_.empty()) return;
+  // The beam's rays lie within angle a of the axis (up to rounding), so within the bounds of
+  // the origin and the ends at -a, 0 and a, widened by the arc's sagitta range (1 - cos(a/2)).
+  if (!beam_trig_known_) {
+    const double a = config_.sonar.cone.radians() / 2;
+    beam_cos_ = std::cos(a);
+    beam_sin_ = std::sin(a);
+    beam_sagitta_ = 1.0 - std::cos(a / 2);
+    beam_trig_known_ = true;
+  }
+  const double ca = beam_cos_, sa = beam_sin_;
+  const Vec2 left{axis.x * ca - axis.y * sa, axis.y * ca + axis.x * sa};
+  const Vec2 right{axis.x * ca + axis.y * sa, axis.y * ca - axis.x * sa};
+  constexpr double kMargin_m = 1e-6;  // far above the rounding of the rays' directions
+  const double sag = range_m * beam_sagitta_ + kMargin_m;
+  Vec2 lo = origin, hi = origin;
+  for (const Vec2 u : {left, axis, right}) {
+    const Vec2 e = origin + u * range_m;
+    lo = {std::min(lo.x, e.x), std::min(lo.y, e.y)};
+    hi = {std::max(hi.x, e.x), std::max(hi.y, e.y)};
+  }
+  lo = lo - Vec2{sag, sag};
+  hi = hi + Vec2{sag, sag};
+  // A ray's own bounds (CastRay()) lie within these, so ForRobotsNear() visits a superset of
+  // its robots in the same (cell, then index) order. Of those, a robot whose bounding circle
+  // lies beyond range_m, or wholly outside one of the cone's edge lines (each point of the
+  // beam has perp cos(a) - along sin(a) <= 0, a function that changes no faster than the point
+  // moves), meets no ray: dropping it leaves the same robots met, in the same order.
+  ForRobotsNear(lo, hi, ignore_robot, [&](const Robot& r) {
+    const BoxTester& f = r.footprint;
+    const Vec2 v = f.center() - origin;
+    const double reach = range_m + f.radius() + kMargin_m;
+    if (Dot(v, v) > reach * reach) return;
+    const double along = Dot(v, axis), perp = std::abs(Cross(axis, v));
+    if (perp * ca - along * sa > f.radius() + kMargin_m) return;
+    beam_robots_.push_back(&f);
+  });
+}
+
+std::optional<SurfaceHit> Simulator::CastBeamRay(Vec2 origin, Vec2 dir, double max_m) const {
+  ++rays_cast_;
+  std::optional<SurfaceHit> best = CastStatic(origin, dir, max_m);
+  double reach = best ? best->distance_m : max_m;
+  for (const BoxTester* f : beam_robots_) {
+    if (!f->MayMeetRay(origin, dir, reach)) continue;
+    SurfaceHit h;
+    if (f->Ray(origin, dir, reach, &h.distance_m, &h.normal) && h.distance_m < reach) {
+      best = h;
+      reach = h.distance_m;
+    }
+  }
+  return best;
 }
 
 }  // namespace sv

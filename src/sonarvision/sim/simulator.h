@@ -181,6 +181,19 @@ class Simulator {
   std::uint64_t move_phases_ = 0;
   mutable std::uint64_t rays_cast_ = 0;
   std::uint64_t robot_steps_ = 0;
+
+  /// What a ray meets of the walls, boxes and map (CastRay() without the robots).
+  std::optional<SurfaceHit> CastStatic(Vec2 origin, Vec2 dir, double max_m) const;
+  /// Sets beam_robots_ to the robots whose bounding circle may meet one firing's beam: the rays
+  /// from `origin` within half the cone of `axis`, at most `range_m` long, in ForRobotsNear()'s
+  /// order.
+  void GatherBeamRobots(Vec2 origin, Vec2 axis, double range_m, int ignore_robot);
+  /// CastRay() for a ray of the beam gathered last: the robots from beam_robots_.
+  std::optional<SurfaceHit> CastBeamRay(Vec2 origin, Vec2 dir, double max_m) const;
+  std::vector<const BoxTester*> beam_robots_;
+  // cos and sin of half the cone and the beam's sagitta per metre, set on the first gather.
+  double beam_cos_ = 0.0, beam_sin_ = 0.0, beam_sagitta_ = 0.0;
+  bool beam_trig_known_ = false;
 };
 
 }  // namespace sv

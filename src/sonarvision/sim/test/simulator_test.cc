@@ -466,5 +466,54 @@ TEST(Simulator, RayCastsAmongManyRobotsMatchEveryRobotTested) {
   EXPECT_GT(hits, 500);
 }
 
+TEST(Simulator, SonarReadingsAmongManyRobotsAreThoseOfRayByRayCasts) {
+  // 300 standing robots among walls and a map: the sonar gathers the robots near each firing's
+  // beam once; every reading's true range and cause are those of the sonar model firing through
+  // CastRay() ray by ray (a hard incidence step and no noise make them depend on geometry only).
+  World w = Parse(
+      "size: [30, 30]\nwalls: [{from: [10, 2], to: [10, 20]}, {from: [3, 25], to: [27, 22]}]\n");
+  auto grid = std::make_shared<OccupancyGrid>(1500, 1500, 0.02, Vec2{0.0, 0.0});
+  for (int i = 0; i < 1200; ++i) {
+    grid->Set(200 + i, 1000, true);
+    grid->Set(1300, 100 + i / 2, true);
+    grid->Set(300 + i / 3, 200 + i, true);
+  }
+  w.grid = grid;
+  SimConfig c = Quiet();
+  c.sonar.incidence_softness = Angle::Degrees(0);
+  c.sonar.edge_echoes = false;
+  Simulator sim(w, c, 4);
+  Rng rng(23);
+  while (sim.robot_count() < 300) {
+    const Pose2 p{rng.Uniform(1, 29), rng.Uniform(1, 29), rng.Uniform(-kPi, kPi)};
+    if (sim.Collides(sim.Footprint(p), -1)) continue;
+    sim.AddRobot({"r", "p3at", p});
+  }
+  const SonarModel model(c.sonar);
+  int readings = 0, robot_echoes = 0;
+  for (int step = 0; step < 30; ++step) {
+    sim.Step();
+    for (int i = 0; i < sim.robot_count(); ++i) {
+      const Pose2& pose = sim.truth(i).pose;
+      for (std::size_t k = 0; k < sim.transducers().size(); ++k) {
+        const auto& got = sim.last_sonar(i, int(k));
+        if (!got) continue;
+        const TransducerPose& tp = sim.transducers()[k];
+        const Vec2 at = pose.Transform(tp.position_m);
+        Rng unused(1);
+        const SonarMeasurement want = model.Fire(
+            {at.x, at.y, pose.heading_rad + tp.heading_rad},
+            [&](Vec2 o, Vec2 d, double m) { return sim.CastRay(o, d, m, i); }, unused);
+        ASSERT_EQ(got->true_range_m, want.true_range_m) << "robot " << i << " sonar " << k;
+        ASSERT_EQ(got->cause, want.cause) << "robot " << i << " sonar " << k;
+        ++readings;
+        robot_echoes += want.echo && want.true_range_m < 1.0;
+      }
+    }
+  }
+  EXPECT_GT(readings, 20000);
+  EXPECT_GT(robot_echoes, 1000);
+}
+
 }  // namespace
 }  // namespace sv
