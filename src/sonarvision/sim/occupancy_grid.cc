@@ -36,7 +36,6 @@ void OccupancyGrid::Set(int ix, int iy, bool occupied) {
   std::uint64_t& block = block_bits_[BlockIndex(ix >> kBlockShift, iy >> kBlockShift)];
   const std::uint64_t in_block = std::uint64_t{1} << (((iy & 7) << 3) | (ix & 7));
   block_dist_dirty_ = true;
-  ray_caches_dirty_ = true;
   if (occupied) {
     bits_[i >> 6] |= (std::uint64_t{1} << (i & 63));
     block |= in_block;
@@ -89,9 +88,7 @@ std::size_t OccupancyGrid::OccupiedCount() const {
 
 std::size_t OccupancyGrid::MemoryBytes() const {
   return (bits_.capacity() + block_bits_.capacity()) * sizeof(std::uint64_t) +
-         block_dist_.capacity() + normal_slab_.capacity() * sizeof(std::uint32_t) +
-         normal_codes_.capacity() * sizeof(std::uint16_t) + normals_.capacity() * sizeof(Vec2) +
-         normal_by_sums_.size() * 32;
+         block_dist_.capacity();
 }
 
 namespace {
@@ -114,9 +111,12 @@ struct RowStats {
 const RowStats kRowStats;
 }  // namespace
 
-OccupancyGrid::WindowSums OccupancyGrid::NormalWindowSums(int ix, int iy) const {
-  // The sums are integers (at most 49 * 9), summed exactly as ints.
-  WindowSums s{0, 0, 0, 0, 0, 0};
+Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
+  // The surface direction is the principal axis of the occupied cells in the 7x7 neighbourhood
+  // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
+  // facing the ray.
+  // The sums are integers (at most 49 * 9), summed exactly as ints and converted once.
+  int in = 0, isx = 0, isy = 0, isxx = 0, isyy = 0, isxy = 0;
   // The window [ix - 3, ix + 3] x [iy - 3, iy + 3] lies in the 2x2 blocks from (bx, by).
   const int x0 = ix - 3, bx = x0 >> kBlockShift, by = (iy - 3) >> kBlockShift;
   const std::uint64_t w[2][2] = {{WindowBlock(bx, by), WindowBlock(bx + 1, by)},
@@ -127,22 +127,14 @@ OccupancyGrid::WindowSums OccupancyGrid::NormalWindowSums(int ix, int iy) const 
         ((((w[r][0] >> row) & 0xffu) | (((w[r][1] >> row) & 0xffu) << 8)) >> (x0 & 7)) & 0x7fu);
     if (m == 0) continue;
     const int c = kRowStats.count[m];
-    s.n += c;
-    s.sx += kRowStats.sum[m];
-    s.sxx += kRowStats.sum2[m];
-    s.sy += c * dy;
-    s.syy += c * dy * dy;
-    s.sxy += dy * kRowStats.sum[m];
+    in += c;
+    isx += kRowStats.sum[m];
+    isxx += kRowStats.sum2[m];
+    isy += c * dy;
+    isyy += c * dy * dy;
+    isxy += dy * kRowStats.sum[m];
   }
-  return s;
-}
-
-namespace {
-
-/// The principal-axis normal of EstimateNormal() from its window sums, before it is turned to
-/// face the ray; false where there is no clear direction (the face normal is used).
-bool AxisNormal(int in, int isx, int isy, int isxx, int isyy, int isxy, Vec2* normal) {
-  if (in < 3) return false;
+  if (in < 3) return face_normal;
   const double n = in, sx = isx, sy = isy, sxx = isxx, syy = isyy, sxy = isxy;
   const double mx = sx / n, my = sy / n;
   const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
@@ -150,26 +142,12 @@ bool AxisNormal(int in, int isx, int isy, int isxx, int isyy, int isxy, Vec2* no
   const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
   const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
   const double l1 = tr / 2 + disc, l2 = tr / 2 - disc;
-  if (l1 < 1.5 * std::max(l2, 1e-12)) return false;  // no clear direction (corner, blob)
+  if (l1 < 1.5 * std::max(l2, 1e-12)) return face_normal;  // no clear direction (corner, blob)
   Vec2 t = std::abs(cxy) > 1e-12 ? Vec2{l1 - cyy, cxy} : (cxx >= cyy ? Vec2{1, 0} : Vec2{0, 1});
   t = t * (1.0 / t.Norm());
-  *normal = {-t.y, t.x};
-  return true;
-}
-
-/// The normal turned to face a ray along dir (negation is exact).
-Vec2 FacingRay(Vec2 normal, Vec2 dir) { return Dot(normal, dir) > 0.0 ? -normal : normal; }
-
-}  // namespace
-
-Vec2 OccupancyGrid::EstimateNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
-  // The surface direction is the principal axis of the occupied cells in the 7x7 neighbourhood
-  // of the hit (a thin line or the edge of a filled region alike); the normal is perpendicular,
-  // facing the ray.
-  const WindowSums s = NormalWindowSums(ix, iy);
-  Vec2 normal;
-  if (!AxisNormal(s.n, s.sx, s.sy, s.sxx, s.syy, s.sxy, &normal)) return face_normal;
-  return FacingRay(normal, dir);
+  Vec2 normal{-t.y, t.x};
+  if (Dot(normal, dir) > 0.0) normal = -normal;
+  return normal;
 }
 
 namespace {
@@ -265,7 +243,7 @@ struct OccupancyGrid::RayWalk {
         Vec2 f = Face(axis < 0 ? entry_axis : axis);
         if (f.x == 0.0 && f.y == 0.0) f = -dir;  // the ray starts inside an occupied cell
         const int hx = (bx << kBlockShift) | (k & 7), hy = (by << kBlockShift) | (k >> 3);
-        *hit = SurfaceHit{t * grid.resolution_m_, grid.CachedNormal(hx, hy, dir, f)};
+        *hit = SurfaceHit{t * grid.resolution_m_, grid.EstimateNormal(hx, hy, dir, f)};
         return true;
       }
       if (tmx < tmy) {
@@ -308,7 +286,6 @@ std::optional<SurfaceHit> OccupancyGrid::Cast(Vec2 origin, Vec2 dir, double max_
   int face = enter_axis;    // the axis of the step into the current block (Face())
   double t_in = t_enter;
   if (block_dist_dirty_) ComputeBlockDistance();
-  if (ray_caches_dirty_) ResetRayCaches();
   const std::uint8_t* dist = block_dist_.data();
   std::ptrdiff_t b = static_cast<std::ptrdiff_t>(BlockIndex(bx, by));
   const std::ptrdiff_t row_step = sy * static_cast<std::ptrdiff_t>(blocks_x_);
@@ -684,47 +661,6 @@ std::optional<SurfaceHit> CastCellByCell(const OccupancyGrid& g, Vec2 origin, Ve
     }
     if (t >= t_exit || ix < 0 || iy < 0 || ix >= g.width() || iy >= g.height()) return std::nullopt;
   }
-}
-
-void OccupancyGrid::ResetRayCaches() const {
-  normal_slab_.assign(block_bits_.size(), 0);
-  normal_codes_.clear();
-  normals_.clear();
-  normal_by_sums_.clear();
-  ray_caches_dirty_ = false;
-}
-
-std::uint16_t OccupancyGrid::NormalCode(int ix, int iy) const {
-  const WindowSums s = NormalWindowSums(ix, iy);
-  // The sums fit in 6, 9, 9, 9, 9 and 10 bits once offset to be non-negative.
-  const std::uint64_t key =
-      static_cast<std::uint64_t>(s.n) | static_cast<std::uint64_t>(s.sx + 147) << 6 |
-      static_cast<std::uint64_t>(s.sy + 147) << 15 | static_cast<std::uint64_t>(s.sxx) << 24 |
-      static_cast<std::uint64_t>(s.syy) << 33 | static_cast<std::uint64_t>(s.sxy + 441) << 42;
-  if (auto it = normal_by_sums_.find(key); it != normal_by_sums_.end()) return it->second;
-  Vec2 normal;
-  std::uint16_t code = kFaceNormal;
-  if (AxisNormal(s.n, s.sx, s.sy, s.sxx, s.syy, s.sxy, &normal)) {
-    if (normals_.size() + 2 >= kNotCached) return kNotCached;
-    code = static_cast<std::uint16_t>(normals_.size() + 2);
-    normals_.push_back(normal);
-  }
-  normal_by_sums_.emplace(key, code);
-  return code;
-}
-
-Vec2 OccupancyGrid::CachedNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const {
-  const std::size_t b = BlockIndex(ix >> kBlockShift, iy >> kBlockShift);
-  if (normal_slab_[b] == 0) {
-    normal_codes_.resize(normal_codes_.size() + 64, 0);
-    normal_slab_[b] = static_cast<std::uint32_t>(normal_codes_.size() / 64);
-  }
-  std::uint16_t& code =
-      normal_codes_[(normal_slab_[b] - 1) * std::size_t{64} + (((iy & 7) << 3) | (ix & 7))];
-  if (code == 0) code = NormalCode(ix, iy);
-  if (code == kFaceNormal) return face_normal;
-  if (code == kNotCached) return EstimateNormal(ix, iy, dir, face_normal);
-  return FacingRay(normals_[code - 2], dir);
 }
 
 }  // namespace sv

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <unordered_map>
 #include <vector>
 
 #include "sonarvision/core/geometry.h"
@@ -41,7 +40,7 @@ class OccupancyGrid {
   std::size_t OccupiedCount() const;
 
   /// First occupied cell along the ray (unit `dir`) within max_range_m, with a normal estimated
-  /// from the occupancy around the hit cell. Fills per-cell caches on the way (not thread-safe).
+  /// from the occupancy around the hit cell.
   std::optional<SurfaceHit> Cast(Vec2 origin, Vec2 dir, double max_range_m) const;
   /// True if any occupied cell (as a solid square) overlaps the box.
   bool Collides(const BoxTester& box) const;
@@ -95,27 +94,6 @@ class OccupancyGrid {
   // Derived acceleration data (not thread-safe while the grid is being modified).
   mutable std::vector<std::uint8_t> block_dist_;
   mutable bool block_dist_dirty_ = true;
-
-  /// The sums over the occupied cells of the 7x7 window around (ix, iy) that EstimateNormal()
-  /// derives the normal from.
-  struct WindowSums {
-    int n, sx, sy, sxx, syy, sxy;
-  };
-  WindowSums NormalWindowSums(int ix, int iy) const;
-  /// EstimateNormal() through a per-cell memo of its part that does not depend on the ray: the
-  /// same doubles.
-  Vec2 CachedNormal(int ix, int iy, Vec2 dir, Vec2 face_normal) const;
-  /// The memo's code for cell (ix, iy): kFaceNormal, or 2 + the index in normals_ of its normal
-  /// before it is turned to face the ray (kNotCached once normals_ is full).
-  std::uint16_t NormalCode(int ix, int iy) const;
-  /// Empties the per-cell caches (after Set()).
-  void ResetRayCaches() const;
-  static constexpr std::uint16_t kFaceNormal = 1, kNotCached = 0xffff;
-  mutable std::vector<std::uint32_t> normal_slab_;   // per block: 0, or 1 + its slab of codes
-  mutable std::vector<std::uint16_t> normal_codes_;  // 64 a slab, by cell bit; 0: not known yet
-  mutable std::vector<Vec2> normals_;                // distinct normals, before facing the ray
-  mutable std::unordered_map<std::uint64_t, std::uint16_t> normal_by_sums_;
-  mutable bool ray_caches_dirty_ = true;
 };
 
 /// Loads a ROS map_server map: a YAML file naming a PGM/PNG image, with resolution, origin,

@@ -261,34 +261,5 @@ TEST(OccupancyGrid, FootprintCollisionAndClearance) {
   EXPECT_LT(g.MemoryBytes(), 100u * 100u);
 }
 
-TEST(OccupancyGrid, NormalsFromThePerCellMemoStayExactAfterCellsChange) {
-  // Cast() keeps each hit cell's normal: the same rays cast again read it from the memo, and
-  // after Set() changes the walls they see the new ones; every time the normal is bit for bit
-  // the cell-by-cell walk's (EstimateNormalEveryCell()).
-  Rng rng(57);
-  OccupancyGrid g(260, 190, 0.02, {0.0, 0.0});
-  auto add_walls = [&](int n) {
-    for (int k = 0; k < n; ++k) {
-      const int x = int(rng.UniformInt(260)), y = int(rng.UniformInt(190));
-      const int slope = int(rng.UniformInt(5)) - 2, len = 10 + int(rng.UniformInt(80));
-      for (int i = 0; i < len; ++i) {
-        const int ix = x + (k % 2 ? i : i * slope / 4), iy = y + (k % 2 ? i * slope / 4 : i);
-        if (ix >= 0 && iy >= 0 && ix < 260 && iy < 190) g.Set(ix, iy, true);
-      }
-    }
-  };
-  add_walls(30);
-  const Vec2 ext = g.extent_m();
-  for (int round = 0; round < 3; ++round) {
-    const std::uint64_t seed = 100 + std::uint64_t(round);
-    for (int pass = 0; pass < 2; ++pass) {  // the same rays, first filling the memo, then from it
-      Rng rays(seed);
-      const int hits = ExpectCastsLikeTheCellWalk(g, {0.0, 0.0}, ext, 1500, false, rays);
-      EXPECT_GT(hits, 600) << "round " << round << " pass " << pass;
-    }
-    add_walls(15);  // cells change under the memo
-  }
-}
-
 }  // namespace
 }  // namespace sv
