@@ -10,6 +10,8 @@ option(SONARVISION_UNIT_TESTS "Build the modules' unit tests (with SONARVISION_B
 option(SONARVISION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SONARVISION_BUILD_APPS "Build the sonarvision CLI" ON)
 option(SONARVISION_WERROR "Treat warnings as errors" OFF)
+option(SONARVISION_UNITY_BUILD
+  "Compile the libraries and the CLI in batches of files (unity build; docs/testing.md)" ON)
 option(SONARVISION_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SONARVISION_ROS "Build the ROS 1 bridge node sonarvision_ros (needs Debian's ROS 1 packages)" OFF)
 set(SONARVISION_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")

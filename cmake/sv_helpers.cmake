@@ -48,6 +48,12 @@ function(sv_add_library module)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${module})
+  # A library's files parse the same heavy headers (OpenCV, nlohmann::json, yaml-cpp): compiled
+  # in batches of 8 they are parsed once per batch. Not nn: its files carry their own
+  # floating-point and instruction-set flags, on which its exactness rests.
+  if(SONARVISION_UNITY_BUILD AND NOT module STREQUAL "nn")
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   sv_target_defaults(${target})
   if(SONARVISION_FUZZ AND module IN_LIST SV_FUZZ_COVERAGE_MODULES)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)

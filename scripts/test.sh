@@ -52,8 +52,10 @@ cmake -S . -B build-asan -G Ninja "${san_flags[@]}" -DCMAKE_CXX_COMPILER=clang++
   -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF -DSONARVISION_WERROR=ON >/dev/null
 cmake --build build-asan -j "$jobs"
 
+# The TSan tree compiles every file alone (no unity batches): a file that builds only on an
+# include of a batch-mate's fails here.
 echo "== thread sanitizer build (the threaded units)"
-cmake -S . -B build-tsan -G Ninja "${san_flags[@]}" -DSONARVISION_SANITIZE=thread \
+cmake -S . -B build-tsan -G Ninja "${san_flags[@]}" -DSONARVISION_SANITIZE=thread -DSONARVISION_UNITY_BUILD=OFF \
   -DSONARVISION_BUILD_TESTS=ON -DSONARVISION_BUILD_BENCHMARKS=OFF -DSONARVISION_BUILD_APPS=OFF \
   -DSONARVISION_WERROR=ON >/dev/null
 cmake --build build-tsan -j "$jobs" --target core_parallel_test fusion_mailbox_test fusion_realtime_test nav_realtime_run_test nav_sim_robot_test log_run_log_test eval_experiment_test \

@@ -6,5 +6,5 @@ set_target_properties(sonarvision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_
 # Every file of the CLI parses CLI11, nlohmann::json and OpenCV's headers; compiled in batches
 # (unity build) they are parsed and their templates instantiated once per batch instead of
 # once per file (docs/testing.md has what it saves). The files' own helpers are named apart.
-set_target_properties(sonarvision PROPERTIES UNITY_BUILD ON
+set_target_properties(sonarvision PROPERTIES UNITY_BUILD ${SONARVISION_UNITY_BUILD}
                                              UNITY_BUILD_BATCH_SIZE 10)

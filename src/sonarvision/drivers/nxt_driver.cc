@@ -7,7 +7,7 @@
 namespace sv {
 namespace {
 
-constexpr double kDegPerRad = 57.29577951308232;
+constexpr double kWheelDegPerRad = 57.29577951308232;
 
 const char* OpName(std::uint8_t op) {
   switch (op) {
@@ -157,7 +157,7 @@ void NxtDriver::Drive(const DriveCommand& cmd) {
   if (!std::isfinite(c.forward_mps) || !std::isfinite(c.turn_radps)) c = {};
   command_ = c;
   const double half = config_.track_m / 2;
-  const double to_deg = kDegPerRad / config_.wheel_radius_m;
+  const double to_deg = kWheelDegPerRad / config_.wheel_radius_m;
   try {
     SetWheels((c.forward_mps - c.turn_radps * half) * to_deg,
               (c.forward_mps + c.turn_radps * half) * to_deg);
@@ -172,7 +172,7 @@ void NxtDriver::UpdateOdometry() const {
       Transact(nxt::GetOutputState(static_cast<std::uint8_t>(config_.left_port))));
   const auto r = nxt::DecodeOutputState(
       Transact(nxt::GetOutputState(static_cast<std::uint8_t>(config_.right_port))));
-  const double to_m = config_.wheel_radius_m / kDegPerRad;
+  const double to_m = config_.wheel_radius_m / kWheelDegPerRad;
   const double dl = (l.rotation_count - last_left_deg_) * to_m;
   const double dr = (r.rotation_count - last_right_deg_) * to_m;
   last_left_deg_ = l.rotation_count;
@@ -246,8 +246,8 @@ void NxtDriver::MoveMount(Angle d_pan, Angle d_tilt) {
                        std::lround(std::abs(d_pan.degrees()) * config_.mount_gear)));
       } else {
         // Turn in place: each wheel rolls the arc (track / 2) * angle, in opposite directions.
-        const double wheel_deg =
-            std::abs(d_pan.radians()) * (config_.track_m / 2) / config_.wheel_radius_m * kDegPerRad;
+        const double wheel_deg = std::abs(d_pan.radians()) * (config_.track_m / 2) /
+                                 config_.wheel_radius_m * kWheelDegPerRad;
         UpdateOdometry();
         RunToLimit({{config_.left_port, -sign * config_.mount_power},
                     {config_.right_port, sign * config_.mount_power}},

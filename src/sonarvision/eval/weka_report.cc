@@ -11,7 +11,7 @@ namespace {
 // Weka's Utils.doubleToString(v, digits) for the figures it prints: v * 10^digits rounded half
 // away from zero as floor(|x| + 0.5) (75.78125 prints 75.7813, where printf's rounding of the
 // binary value would give 75.7812), then divided back.
-std::string Fixed(double v, int digits) {
+std::string WekaFixed(double v, int digits) {
   const double scale = std::pow(10.0, digits);
   const double x = v * scale;
   if (std::isfinite(x) && std::abs(x) < 9.2e18) {
@@ -27,15 +27,15 @@ void Summary(std::ostream& o, const Evaluation& e) {
   const double n = e.total_weight();
   const double correct = e.PercentCorrect() * n / 100.0;
   o << "=== Stratified cross-validation ===\n\n"
-    << "Correctly Classified Instances      " << correct << "    " << Fixed(e.PercentCorrect(), 4)
-    << " %\n"
+    << "Correctly Classified Instances      " << correct << "    "
+    << WekaFixed(e.PercentCorrect(), 4) << " %\n"
     << "Incorrectly Classified Instances    " << n - correct << "    "
-    << Fixed(100.0 - e.PercentCorrect(), 4) << " %\n"
-    << "Kappa statistic                     " << Fixed(e.Kappa(), 4) << "\n"
-    << "Mean absolute error                 " << Fixed(e.MeanAbsoluteError(), 4) << "\n"
-    << "Root mean squared error             " << Fixed(e.RootMeanSquaredError(), 4) << "\n"
-    << "Relative absolute error            " << Fixed(e.RelativeAbsoluteError(), 4) << " %\n"
-    << "Root relative squared error        " << Fixed(e.RootRelativeSquaredError(), 4) << " %\n"
+    << WekaFixed(100.0 - e.PercentCorrect(), 4) << " %\n"
+    << "Kappa statistic                     " << WekaFixed(e.Kappa(), 4) << "\n"
+    << "Mean absolute error                 " << WekaFixed(e.MeanAbsoluteError(), 4) << "\n"
+    << "Root mean squared error             " << WekaFixed(e.RootMeanSquaredError(), 4) << "\n"
+    << "Relative absolute error            " << WekaFixed(e.RelativeAbsoluteError(), 4) << " %\n"
+    << "Root relative squared error        " << WekaFixed(e.RootRelativeSquaredError(), 4) << " %\n"
     << "Total Number of Instances           " << n << "\n\n";
 }
 
@@ -44,14 +44,15 @@ void DetailedAccuracy(std::ostream& o, const Evaluation& e,
   o << "=== Detailed Accuracy By Class ===\n\n"
     << "               TP Rate   FP Rate   Precision   Recall  F-Measure   ROC Area  Class\n";
   for (int c = 0; c < e.num_classes(); ++c) {
-    o << "                 " << Fixed(e.Recall(c), 3) << "     " << Fixed(e.FalsePositiveRate(c), 3)
-      << "      " << Fixed(e.Precision(c), 3) << "     " << Fixed(e.Recall(c), 3) << "     "
-      << Fixed(e.FMeasure(c), 3) << "      " << Fixed(e.AreaUnderRoc(c), 3) << "    "
-      << class_names[static_cast<std::size_t>(c)] << "\n";
+    o << "                 " << WekaFixed(e.Recall(c), 3) << "     "
+      << WekaFixed(e.FalsePositiveRate(c), 3) << "      " << WekaFixed(e.Precision(c), 3) << "     "
+      << WekaFixed(e.Recall(c), 3) << "     " << WekaFixed(e.FMeasure(c), 3) << "      "
+      << WekaFixed(e.AreaUnderRoc(c), 3) << "    " << class_names[static_cast<std::size_t>(c)]
+      << "\n";
   }
-  o << "Weighted Avg.                                " << Fixed(e.WeightedPrecision(), 3) << "     "
-    << Fixed(e.WeightedRecall(), 3) << "     " << Fixed(e.WeightedFMeasure(), 3) << "      "
-    << Fixed(e.WeightedAreaUnderRoc(), 3) << "\n\n";
+  o << "Weighted Avg.                                " << WekaFixed(e.WeightedPrecision(), 3)
+    << "     " << WekaFixed(e.WeightedRecall(), 3) << "     " << WekaFixed(e.WeightedFMeasure(), 3)
+    << "      " << WekaFixed(e.WeightedAreaUnderRoc(), 3) << "\n\n";
 }
 
 void ConfusionMatrix(std::ostream& o, const Evaluation& e,
