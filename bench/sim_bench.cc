@@ -129,19 +129,29 @@ double ClearanceOfEveryCell(const OccupancyGrid& g, const OrientedBox& box, doub
   return best;
 }
 
-// Footprint clearance in the building plan from 1024 random free poses, searched out to R cm:
-// OccupancyGrid::Clearance (A = 0) and the visit of every cell (A = 1), checked equal first.
-void BM_OccupancyGrid_Clearance(benchmark::State& state) {
-  static const auto grid = BuildingGrid(1);
-  const double radius = double(state.range(0)) / 100.0;
-  Rng rng(8);
+// 1024 P3-AT footprints at random poses of the building plan (seeded) that meet no occupied
+// cell and satisfy `keep`.
+template <typename Keep>
+std::vector<OrientedBox> FreeFootprints(const OccupancyGrid& grid, std::uint64_t seed,
+                                        Keep&& keep) {
+  Rng rng(seed);
   std::vector<OrientedBox> boxes;
   while (boxes.size() < 1024) {
     const OrientedBox b{{rng.Uniform(2, 138), rng.Uniform(2, 58), rng.Uniform(-kPi, kPi)},
                         kP3atLength_m / 2,
                         kP3atWidth_m / 2};
-    if (!grid->Collides(b)) boxes.push_back(b);
+    if (!grid.Collides(b) && keep(b)) boxes.push_back(b);
   }
+  return boxes;
+}
+
+// Footprint clearance in the building plan from 1024 random free poses, searched out to R cm:
+// OccupancyGrid::Clearance (A = 0) and the visit of every cell (A = 1), checked equal first.
+void BM_OccupancyGrid_Clearance(benchmark::State& state) {
+  static const auto grid = BuildingGrid(1);
+  const double radius = double(state.range(0)) / 100.0;
+  const std::vector<OrientedBox> boxes =
+      FreeFootprints(*grid, 8, [](const OrientedBox&) { return true; });
   for (const auto& b : boxes) {
     if (grid->Clearance(b, radius) != ClearanceOfEveryCell(*grid, b, radius)) {
       state.SkipWithError("Clearance differs from the visit of every cell");
@@ -166,14 +176,8 @@ BENCHMARK(BM_OccupancyGrid_Clearance)->ArgsProduct({{30, 200}, {0, 1}});
 void BM_OccupancyGrid_ClearanceOutside(benchmark::State& state) {
   static const auto grid = BuildingGrid(1);
   const double radius = double(state.range(0)) / 100.0;
-  Rng rng(9);
-  std::vector<OrientedBox> boxes;
-  while (boxes.size() < 1024) {
-    const OrientedBox b{{rng.Uniform(2, 138), rng.Uniform(2, 58), rng.Uniform(-kPi, kPi)},
-                        kP3atLength_m / 2,
-                        kP3atWidth_m / 2};
-    if (!grid->Collides(b) && grid->Clearance(b, radius) < radius) boxes.push_back(b);
-  }
+  const std::vector<OrientedBox> boxes = FreeFootprints(
+      *grid, 9, [&](const OrientedBox& b) { return grid->Clearance(b, radius) < radius; });
   for (const auto& b : boxes) {
     if (grid->ClearanceOutside(b, BoxTester(b), radius) != ClearanceOfEveryCell(*grid, b, radius)) {
       state.SkipWithError("ClearanceOutside differs from the visit of every cell");
