@@ -101,9 +101,10 @@ echo "== unit tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions="$PWD/scripts/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan -L unit --output-on-failure -j "$jobs"
 
+# Most of them wait on sockets and clocks: as many at a time as there are cores.
 echo "== threaded unit tests under TSan"
 TSAN_OPTIONS=halt_on_error=1:suppressions=$PWD/scripts/tsan.supp ctest --test-dir build-tsan -R 'core_parallel_test|fusion_mailbox_test|fusion_realtime_test|nav_realtime_run_test|nav_sim_robot_test|log_run_log_test|eval_experiment_test|drivers_pioneer_test|drivers_mjpeg_test|sim_server_nxt_brick_test|sim_server_arcos_server_test' \
-  --output-on-failure
+  --output-on-failure -j "$jobs"
 
 echo "== all tests (Release)"
 # The Slurm test mostly waits on its cluster: it runs beside the others, not in one of their
