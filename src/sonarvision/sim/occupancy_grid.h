@@ -50,6 +50,10 @@ class OccupancyGrid {
   double Clearance(const OrientedBox& box, double radius_m) const;
   /// The same, given BoxTester(box) (the same numbers, without building it again).
   double Clearance(const OrientedBox& box, const BoxTester& tester, double radius_m) const;
+  /// Clearance() of a box that overlaps no occupied cell's square: the same number, from the
+  /// occupied cells with a free 4-neighbour alone (another cell is always strictly nearer to
+  /// such a box than a cell whose 4 neighbours are occupied; occupancy_grid.cc proves it).
+  double ClearanceOutside(const OrientedBox& box, const BoxTester& tester, double radius_m) const;
   /// The surface normal Cast() reports at cell (ix, iy) for a ray along `dir` that entered it
   /// through the face with outward normal `face_normal`: perpendicular to the principal axis of
   /// the occupied cells of the 7x7 neighbourhood, facing the ray (`face_normal` where that axis
@@ -96,13 +100,6 @@ class OccupancyGrid {
   mutable std::vector<std::uint8_t> block_dist_;
   mutable bool block_dist_dirty_ = true;
 
- public:
-  /// Clearance() of a box that overlaps no occupied cell's square: the same number, from the
-  /// occupied cells with a free 4-neighbour alone (another cell is always strictly nearer to
-  /// such a box than a cell whose 4 neighbours are occupied; occupancy_grid.cc proves it).
-  double ClearanceOutside(const OrientedBox& box, const BoxTester& tester, double radius_m) const;
-
- private:
   /// Clearance(), or ClearanceOutside() when `edges_only`.
   double SearchClearance(const OrientedBox& box, const BoxTester& tester, double radius_m,
                          bool edges_only) const;
