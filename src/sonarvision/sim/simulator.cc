@@ -175,6 +175,11 @@ Simulator::Simulator(World world, SimConfig config, std::uint64_t seed)
       transducers_(config.body.transducers) {
   config_.Validate();
   robot_pad_m_ = std::max(0.5, config_.body.ReachFromCenter_m() + 0.1);
+  // The beam's half-angle a: cos a, sin a and the sagitta per metre of its arc, 1 - cos(a/2).
+  const double a = config_.sonar.cone.radians() / 2;
+  beam_cos_ = std::cos(a);
+  beam_sin_ = std::sin(a);
+  beam_sagitta_ = 1.0 - std::cos(a / 2);
   std::vector<IndexedSegment> segs;
   segs.reserve(world_.walls.size());
   for (const Wall& w : world_.walls) segs.push_back({w.segment, w.appear_s});
@@ -787,13 +792,6 @@ void Simulator::GatherBeamRobots(Vec2 origin, Vec2 axis, double range_m, int ign
   if (robots_.empty()) return;
   // The beam's rays lie within angle a of the axis (up to rounding), so within the bounds of
   // the origin and the ends at -a, 0 and a, widened by the arc's sagitta range (1 - cos(a/2)).
-  if (!beam_trig_known_) {
-    const double a = config_.sonar.cone.radians() / 2;
-    beam_cos_ = std::cos(a);
-    beam_sin_ = std::sin(a);
-    beam_sagitta_ = 1.0 - std::cos(a / 2);
-    beam_trig_known_ = true;
-  }
   const double ca = beam_cos_, sa = beam_sin_;
   const Vec2 left{axis.x * ca - axis.y * sa, axis.y * ca + axis.x * sa};
   const Vec2 right{axis.x * ca + axis.y * sa, axis.y * ca - axis.x * sa};

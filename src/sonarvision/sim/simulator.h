@@ -193,9 +193,8 @@ class Simulator {
   /// CastRay() for a ray of the beam gathered last: the robots from beam_robots_.
   std::optional<SurfaceHit> CastBeamRay(Vec2 origin, Vec2 dir, double max_m) const;
   std::vector<const BoxTester*> beam_robots_;
-  // cos and sin of half the cone and the beam's sagitta per metre, set on the first gather.
+  // cos and sin of half the cone and the beam's sagitta per metre (set by the constructor).
   double beam_cos_ = 0.0, beam_sin_ = 0.0, beam_sagitta_ = 0.0;
-  bool beam_trig_known_ = false;
 };
 
 }  // namespace sv

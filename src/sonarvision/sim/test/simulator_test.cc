@@ -148,6 +148,24 @@ TEST(Simulator, SonarsFireOneAfterAnother) {
   EXPECT_TRUE(sim.robot(0).TakeRanges().empty());
 }
 
+TEST(Simulator, TakingRangesEveryStepLosesAndReordersNone) {
+  // Most steps fire nothing; a take then returns empty without touching what comes next.
+  Simulator each(Parse(kWallAhead), Quiet(), 1), once(Parse(kWallAhead), Quiet(), 1);
+  std::vector<RangeReading> taken;
+  for (int i = 0; i < 32; ++i) {
+    each.Step();
+    once.Step();
+    for (const RangeReading& r : each.robot(0).TakeRanges()) taken.push_back(r);
+  }
+  const std::vector<RangeReading> all = once.robot(0).TakeRanges();
+  ASSERT_EQ(taken.size(), all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    EXPECT_EQ(taken[k].transducer, all[k].transducer);
+    EXPECT_EQ(taken[k].range_m, all[k].range_m);
+    EXPECT_EQ(taken[k].stamp, all[k].stamp);
+  }
+}
+
 TEST(Simulator, CorridorSideSonarsReadTheWalls) {
   Simulator sim(
       Parse("size: [10, 2]\nwalls: [{from: [0, 0], to: [10, 0]}, {from: [0, 2], to: [10, 2]}]\n"
